@@ -1,0 +1,231 @@
+"""The standard Denavit-Hartenberg serial-link model (thesis section "Manipulator Kinematics").
+
+A :class:`Robot` is a frozen value: D-H parameters, joint limits, inertial parameters and motor
+parameters of ``n`` links, stored as read-only arrays (one entry per link). Algorithms live in
+:mod:`fruitarm.kinematics` and :mod:`fruitarm.dynamics`; the methods here only forward to them.
+Variants are made with :meth:`Robot.replace` (``dataclasses.replace``), never by mutation.
+
+Conventions (SI units, radians):
+
+- link ``j`` transform (eq. 2-2): ``A_j = Rz(theta_j) Tz(d_j) Tx(a_j) Rx(alpha_j)`` with
+  ``theta_j = q_j + offset_j`` for a revolute joint and ``d_j = q_j + offset_j`` for a prismatic one;
+- ``com[j]`` is the centre of mass in frame ``j``; ``inertia[j]`` the 3x3 inertia tensor about the
+  centre of mass in frame ``j`` (input order ``[Ixx Iyy Izz Ixy Iyz Ixz]`` as in the Toolbox);
+- motor data as the Robotics Toolbox stores it: rotor inertia ``Jm``, gear ratio ``G`` (signed),
+  viscous ``B`` and Coulomb ``Tc = (Tc+, Tc-)`` friction, all referred to the motor;
+- ``gravity`` is the gravitational acceleration in the base frame, default ``(0, 0, -9.81)``
+  (the Toolbox's ``gravity = [0 0 9.81]`` describes the same field as an upward base acceleration).
+"""
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+
+import numpy as np
+
+FRICTION_MODELS = ("rtb8", "rtb9")
+
+
+def _ro(x, shape=None, name="array") -> np.ndarray:
+    a = np.array(x, dtype=float)
+    if shape is not None and a.shape != shape:
+        raise ValueError(f"{name} must have shape {shape}, got {a.shape}")
+    a.setflags(write=False)
+    return a
+
+
+def inertia_tensor(six) -> np.ndarray:
+    """3x3 symmetric tensor from the Toolbox 6-vector ``[Ixx Iyy Izz Ixy Iyz Ixz]``.
+
+    >>> inertia_tensor([1, 2, 3, 0.1, 0.2, 0.3])
+    array([[1. , 0.1, 0.3],
+           [0.1, 2. , 0.2],
+           [0.3, 0.2, 3. ]])
+    """
+    ixx, iyy, izz, ixy, iyz, ixz = np.asarray(six, dtype=float)
+    return np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
+
+
+@dataclass(frozen=True, eq=False)
+class Robot:
+    """A serial robot in standard D-H form. Arrays have one entry (row) per link.
+
+    Build one with :func:`dh_robot`; read a field as ``robot.a``; make a variant with
+    ``robot.replace(mass=...)``.
+    """
+
+    alpha: np.ndarray
+    a: np.ndarray
+    d: np.ndarray
+    offset: np.ndarray
+    prismatic: np.ndarray
+    qlim: np.ndarray
+    mass: np.ndarray
+    com: np.ndarray
+    inertia: np.ndarray
+    Jm: np.ndarray
+    G: np.ndarray
+    B: np.ndarray
+    Tc: np.ndarray
+    name: str = "robot"
+    gravity: np.ndarray = field(default_factory=lambda: _ro([0.0, 0.0, -9.81]))
+    base: np.ndarray = field(default_factory=lambda: _ro(np.eye(4)))
+    tool: np.ndarray = field(default_factory=lambda: _ro(np.eye(4)))
+    friction_model: str = "rtb9"
+
+    def __post_init__(self):
+        n = np.asarray(self.alpha).shape[0] if np.ndim(self.alpha) == 1 else -1
+        if n < 1:
+            raise ValueError("alpha must be a non-empty 1-D array of link twists")
+        shapes = {
+            "alpha": (n,), "a": (n,), "d": (n,), "offset": (n,), "qlim": (n, 2), "mass": (n,),
+            "com": (n, 3), "inertia": (n, 3, 3), "Jm": (n,), "G": (n,), "B": (n,), "Tc": (n, 2),
+            "gravity": (3,), "base": (4, 4), "tool": (4, 4),
+        }
+        for key, shape in shapes.items():
+            arr = _ro(getattr(self, key), shape, key)
+            if key != "qlim" and not np.all(np.isfinite(arr)):
+                raise ValueError(f"{key} must be finite, got {arr}")
+            object.__setattr__(self, key, arr)
+        pr = np.array(self.prismatic, dtype=bool)
+        if pr.shape != (n,):
+            raise ValueError(f"prismatic must have shape ({n},), got {pr.shape}")
+        pr.setflags(write=False)
+        object.__setattr__(self, "prismatic", pr)
+        if np.any(np.isnan(self.qlim)) or np.any(self.qlim[:, 0] > self.qlim[:, 1]):
+            raise ValueError(f"qlim rows must be (min, max) with min <= max, got {self.qlim.tolist()}")
+        if np.any(self.mass < 0):
+            raise ValueError(f"mass must be >= 0, got {self.mass.tolist()}")
+        if self.friction_model not in FRICTION_MODELS:
+            raise ValueError(f"friction_model must be one of {FRICTION_MODELS}, got {self.friction_model!r}")
+
+    # ------------------------------------------------------------------ values
+    @property
+    def n(self) -> int:
+        """Number of joints."""
+        return int(self.alpha.shape[0])
+
+    def replace(self, **changes) -> "Robot":
+        """A copy with some fields changed (the original is untouched)."""
+        return dataclasses.replace(self, **changes)
+
+    def nofriction(self, which: str = "coulomb") -> "Robot":
+        """The Toolbox's ``nofriction``: by default only Coulomb friction is removed.
+
+        ``nofriction(puma560)`` in the thesis (Toolbox 7/8 and later alike) sets ``Tc = 0`` and keeps
+        the viscous friction ``B`` and the motor inertia ``Jm``; ``which="all"`` also zeroes ``B``,
+        ``which="viscous"`` zeroes only ``B``.
+        """
+        if which == "coulomb":
+            return self.replace(Tc=np.zeros((self.n, 2)), name=f"NF/{self.name}")
+        if which == "viscous":
+            return self.replace(B=np.zeros(self.n), name=f"NF/{self.name}")
+        if which == "all":
+            return self.replace(Tc=np.zeros((self.n, 2)), B=np.zeros(self.n), name=f"NF/{self.name}")
+        raise ValueError(f"which must be 'coulomb', 'viscous' or 'all', got {which!r}")
+
+    def nomotor(self) -> "Robot":
+        """Rigid links only: no motor inertia and no friction (what Pinocchio models without armature)."""
+        return self.replace(Jm=np.zeros(self.n), B=np.zeros(self.n), Tc=np.zeros((self.n, 2)))
+
+    @property
+    def armature(self) -> np.ndarray:
+        """Motor inertia referred to the joint, ``Jm * G**2`` (n,) kg m^2."""
+        return self.Jm * self.G**2
+
+    def __repr__(self) -> str:
+        joints = "".join("P" if p else "R" for p in self.prismatic)
+        return f"Robot({self.name!r}, n={self.n}, joints={joints})"
+
+    # -------------------------------------------------------- thin algorithms
+    def fkine(self, q):
+        """End-effector pose ``(4, 4)`` or ``(N, 4, 4)``; see :func:`fruitarm.kinematics.fkine`."""
+        from .kinematics import fkine
+        return fkine(self, q)
+
+    def fkine_all(self, q):
+        """Frames of base and every link ``(n+1, 4, 4)`` or ``(N, n+1, 4, 4)``."""
+        from .kinematics import fkine_all
+        return fkine_all(self, q)
+
+    def jacob0(self, q):
+        """Geometric Jacobian in the base frame ``(6, n)`` or ``(N, 6, n)``."""
+        from .kinematics import jacob0
+        return jacob0(self, q)
+
+    def ikine_all(self, T):
+        """All analytic solutions of a Puma-geometry arm; see :func:`fruitarm.ikine.ikine_all`."""
+        from .ikine import ikine_all
+        return ikine_all(self, T)
+
+    def ikine(self, T, q0=None, **kw):
+        """Numerical inverse kinematics; see :func:`fruitarm.ikine.ikine`."""
+        from .ikine import ikine
+        return ikine(self, T, q0=q0, **kw)
+
+    def rne(self, q, qd, qdd, gravity=None):
+        """Inverse dynamics torques; see :func:`fruitarm.dynamics.rne`."""
+        from .dynamics import rne
+        return rne(self, q, qd, qdd, gravity=gravity)
+
+    def gravload(self, q, gravity=None):
+        """Gravity torques; see :func:`fruitarm.dynamics.gravload`."""
+        from .dynamics import gravload
+        return gravload(self, q, gravity=gravity)
+
+    def inertia_matrix(self, q):
+        """Joint-space inertia ``M(q)``; see :func:`fruitarm.dynamics.inertia`."""
+        from .dynamics import inertia
+        return inertia(self, q)
+
+    def coriolis(self, q, qd):
+        """Velocity-torque matrix ``C(q, qd)``; see :func:`fruitarm.dynamics.coriolis`."""
+        from .dynamics import coriolis
+        return coriolis(self, q, qd)
+
+    def friction(self, qd):
+        """Joint friction torques; see :func:`fruitarm.dynamics.friction`."""
+        from .dynamics import friction
+        return friction(self, qd)
+
+    def accel(self, q, qd, tau):
+        """Forward dynamics (Walker-Orin method 1); see :func:`fruitarm.dynamics.accel`."""
+        from .dynamics import accel
+        return accel(self, q, qd, tau)
+
+    def fdyn(self, t, q0, qd0, torque=None, **kw):
+        """Integrate forward dynamics; see :func:`fruitarm.dynamics.fdyn`."""
+        from .dynamics import fdyn
+        return fdyn(self, t, q0, qd0, torque=torque, **kw)
+
+
+def dh_robot(alpha, a, d, offset=None, joint=None, *, qlim=None, mass=None, com=None, inertia=None,
+             Jm=None, G=None, B=None, Tc=None, name="robot", **kw) -> Robot:
+    """Build a :class:`Robot` from per-link lists; anything not given is zero (no limits: +-inf).
+
+    ``joint`` is a string or list of ``"R"``/``"P"``; ``inertia`` may be (n, 6) Toolbox vectors
+    ``[Ixx Iyy Izz Ixy Iyz Ixz]`` or (n, 3, 3) tensors; ``G`` defaults to 1 (no gearbox).
+
+    >>> r = dh_robot(alpha=[0, 0], a=[1.0, 1.0], d=[0, 0], name="planar 2R")
+    >>> r.n, r.fkine([0, 0])[:3, 3].tolist()
+    (2, [2.0, 0.0, 0.0])
+    """
+    alpha = np.asarray(alpha, dtype=float)
+    if alpha.ndim != 1 or alpha.size == 0:
+        raise ValueError(f"alpha must be a non-empty list of link twists, got {alpha!r}")
+    n = alpha.size
+    joint = "R" * n if joint is None else joint
+    if len(joint) != n or any(j not in ("R", "P") for j in joint):
+        raise ValueError(f"joint must give 'R' or 'P' for each of the {n} links, got {joint!r}")
+    inertia = np.zeros((n, 3, 3)) if inertia is None else np.asarray(inertia, dtype=float)
+    if inertia.shape == (n, 6):
+        inertia = np.array([inertia_tensor(v) for v in inertia])
+    qlim = np.tile([-np.inf, np.inf], (n, 1)) if qlim is None else qlim
+    zeros = np.zeros(n)
+    return Robot(
+        alpha=alpha, a=a, d=d, offset=zeros if offset is None else offset,
+        prismatic=[j == "P" for j in joint], qlim=qlim,
+        mass=zeros if mass is None else mass, com=np.zeros((n, 3)) if com is None else com,
+        inertia=inertia, Jm=zeros if Jm is None else Jm, G=np.ones(n) if G is None else G,
+        B=zeros if B is None else B, Tc=np.zeros((n, 2)) if Tc is None else Tc, name=name, **kw,
+    )
