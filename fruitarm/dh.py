@@ -8,8 +8,9 @@ Variants are made with :meth:`Robot.replace` (``dataclasses.replace``), never by
 Conventions (SI units, radians):
 
 - link ``j`` transform (eq. 2-2): ``A_j = Rz(theta_j) Tz(d_j) Tx(a_j) Rx(alpha_j)`` with
-  ``theta_j = q_j + offset_j`` for a revolute joint and ``d_j = q_j + offset_j`` for a prismatic one;
-- ``com[j]`` is the centre of mass in frame ``j``; ``inertia[j]`` the 3x3 inertia tensor about the
+  ``theta_j = q_j + offset_j`` (``d_j`` constant) for a revolute joint and ``d_j = q_j + offset_j``
+  (``theta_j`` constant, field ``theta``) for a prismatic one, as the Toolbox's ``Link``;
+- ``com[j]`` is the centre of mass in frame ``j``; ``link_inertia[j]`` the 3x3 inertia tensor about the
   centre of mass in frame ``j`` (input order ``[Ixx Iyy Izz Ixy Iyz Ixz]`` as in the Toolbox);
 - motor data as the Robotics Toolbox stores it: rotor inertia ``Jm``, gear ratio ``G`` (signed),
   viscous ``B`` and Coulomb ``Tc = (Tc+, Tc-)`` friction, all referred to the motor;
@@ -58,11 +59,12 @@ class Robot:
     a: np.ndarray
     d: np.ndarray
     offset: np.ndarray
+    theta: np.ndarray
     prismatic: np.ndarray
     qlim: np.ndarray
     mass: np.ndarray
     com: np.ndarray
-    inertia: np.ndarray
+    link_inertia: np.ndarray
     Jm: np.ndarray
     G: np.ndarray
     B: np.ndarray
@@ -78,8 +80,8 @@ class Robot:
         if n < 1:
             raise ValueError("alpha must be a non-empty 1-D array of link twists")
         shapes = {
-            "alpha": (n,), "a": (n,), "d": (n,), "offset": (n,), "qlim": (n, 2), "mass": (n,),
-            "com": (n, 3), "inertia": (n, 3, 3), "Jm": (n,), "G": (n,), "B": (n,), "Tc": (n, 2),
+            "alpha": (n,), "a": (n,), "d": (n,), "offset": (n,), "theta": (n,), "qlim": (n, 2), "mass": (n,),
+            "com": (n, 3), "link_inertia": (n, 3, 3), "Jm": (n,), "G": (n,), "B": (n,), "Tc": (n, 2),
             "gravity": (3,), "base": (4, 4), "tool": (4, 4),
         }
         for key, shape in shapes.items():
@@ -173,10 +175,12 @@ class Robot:
         from .dynamics import gravload
         return gravload(self, q, gravity=gravity)
 
-    def inertia_matrix(self, q):
+    def inertia(self, q):
         """Joint-space inertia ``M(q)``; see :func:`fruitarm.dynamics.inertia`."""
         from .dynamics import inertia
         return inertia(self, q)
+
+    inertia_matrix = inertia
 
     def coriolis(self, q, qd):
         """Velocity-torque matrix ``C(q, qd)``; see :func:`fruitarm.dynamics.coriolis`."""
@@ -199,11 +203,12 @@ class Robot:
         return fdyn(self, t, q0, qd0, torque=torque, **kw)
 
 
-def dh_robot(alpha, a, d, offset=None, joint=None, *, qlim=None, mass=None, com=None, inertia=None,
+def dh_robot(alpha, a, d, offset=None, joint=None, *, theta=None, qlim=None, mass=None, com=None, inertia=None,
              Jm=None, G=None, B=None, Tc=None, name="robot", **kw) -> Robot:
     """Build a :class:`Robot` from per-link lists; anything not given is zero (no limits: +-inf).
 
-    ``joint`` is a string or list of ``"R"``/``"P"``; ``inertia`` may be (n, 6) Toolbox vectors
+    ``joint`` is a string or list of ``"R"``/``"P"``; ``theta`` is the constant joint angle of
+    prismatic joints (ignored for revolute ones, as ``d`` is for prismatic ones); ``inertia`` may be (n, 6) Toolbox vectors
     ``[Ixx Iyy Izz Ixy Iyz Ixz]`` or (n, 3, 3) tensors; ``G`` defaults to 1 (no gearbox).
 
     >>> r = dh_robot(alpha=[0, 0], a=[1.0, 1.0], d=[0, 0], name="planar 2R")
@@ -224,8 +229,9 @@ def dh_robot(alpha, a, d, offset=None, joint=None, *, qlim=None, mass=None, com=
     zeros = np.zeros(n)
     return Robot(
         alpha=alpha, a=a, d=d, offset=zeros if offset is None else offset,
+        theta=zeros if theta is None else theta,
         prismatic=[j == "P" for j in joint], qlim=qlim,
         mass=zeros if mass is None else mass, com=np.zeros((n, 3)) if com is None else com,
-        inertia=inertia, Jm=zeros if Jm is None else Jm, G=np.ones(n) if G is None else G,
+        link_inertia=inertia, Jm=zeros if Jm is None else Jm, G=np.ones(n) if G is None else G,
         B=zeros if B is None else B, Tc=np.zeros((n, 2)) if Tc is None else Tc, name=name, **kw,
     )

@@ -11,7 +11,7 @@ from .checks import joints, like
 
 def link_transforms(robot, q: np.ndarray) -> np.ndarray:
     """Link transforms ``A_j`` of eq. 2-2 for checked ``q`` (N, n) -> (N, n, 4, 4)."""
-    theta = np.where(robot.prismatic, robot.offset, q + robot.offset)
+    theta = np.where(robot.prismatic, robot.theta, q + robot.offset)
     d = np.where(robot.prismatic, q + robot.offset, robot.d)
     ct, st = np.cos(theta), np.sin(theta)
     ca, sa = np.cos(robot.alpha), np.sin(robot.alpha)

@@ -53,7 +53,7 @@ def puma560(params: str = "thesis", friction_model: str = "rtb8") -> Robot:
         See :func:`fruitarm.dynamics.friction`.
 
     >>> r = puma560()
-    >>> r.n, r.qlim[:3].round(4).tolist()[0], float(r.inertia[3, 1, 1])
+    >>> r.n, r.qlim[:3].round(4).tolist()[0], float(r.link_inertia[3, 1, 1])
     (6, [-2.7925, 2.7925], 0.0025)
     """
     if params not in PARAMS:
@@ -70,9 +70,9 @@ def puma560(params: str = "thesis", friction_model: str = "rtb8") -> Robot:
     mass, com, inertia = _links(folder, text=params == "thesis-text")
     mot = read_table(data_path("puma560", "motors.csv"), _MOTOR_UNITS)
     return Robot(
-        alpha=dh["alpha"], a=dh["a"], d=dh["d"], offset=dh["offset"],
+        alpha=dh["alpha"], a=dh["a"], d=dh["d"], offset=dh["offset"], theta=np.zeros(n),
         prismatic=[j.strip() == "P" for j in dh["joint"]], qlim=qlim,
-        mass=mass, com=com, inertia=inertia, Jm=mot["Jm"], G=mot["G"], B=mot["B"],
+        mass=mass, com=com, link_inertia=inertia, Jm=mot["Jm"], G=mot["G"], B=mot["B"],
         Tc=np.column_stack([mot["Tc_pos"], mot["Tc_neg"]]),
         name=f"Puma 560 ({params})", friction_model=friction_model,
     )

@@ -1,0 +1,88 @@
+"""Bridge to Pinocchio, the trusted reference our numbers are checked against (never an engine
+behind the API).
+
+:func:`to_pinocchio` builds a ``pin.Model`` directly from the D-H and inertial parameters (no URDF):
+joint j is a revolute (``RZ``) or prismatic (``PZ``) joint about ``z_{j-1}``, placed at D-H frame
+j-1 turned by the joint offset; the constant rest of the D-H transform, ``Tz(d) Tx(a) Rx(alpha)``
+(``Tx(a) Rx(alpha)`` for a prismatic joint), carries link j's inertia and the next joint. The
+motor inertia ``G^2 Jm`` goes into ``model.armature``, which Pinocchio's ``rnea``, ``crba`` and
+``aba`` apply; Pinocchio models no joint friction, so friction is compared separately.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+
+def _pin():
+    try:
+        import pinocchio as pin
+    except ImportError as exc:  # pragma: no cover - pin is in requirements.txt
+        raise ImportError("fruitarm.pinocchio needs Pinocchio: pip install pin") from exc
+    return pin
+
+
+def _tz(pin, d):
+    return pin.SE3(np.eye(3), np.array([0.0, 0.0, d]))
+
+
+def _rz(pin, theta):
+    c, s = np.cos(theta), np.sin(theta)
+    return pin.SE3(np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]]), np.zeros(3))
+
+
+def _tx_rx(pin, a, alpha):
+    c, s = np.cos(alpha), np.sin(alpha)
+    return pin.SE3(np.array([[1.0, 0, 0], [0, c, -s], [0, s, c]]), np.array([a, 0.0, 0.0]))
+
+
+def to_pinocchio(robot, armature: bool = True):
+    """A ``pin.Model`` of ``robot``; frame ``"tool"`` is the end effector (tool transform included).
+
+    ``armature=False`` leaves ``model.armature`` zero (rigid links only).
+    """
+    pin = _pin()
+    model = pin.Model()
+    model.name = robot.name
+    parent, placement = 0, pin.SE3(robot.base)
+    for j in range(robot.n):
+        if robot.prismatic[j]:
+            jm = pin.JointModelPZ()
+            placement = placement * _rz(pin, robot.theta[j]) * _tz(pin, robot.offset[j])
+            rest = _tx_rx(pin, robot.a[j], robot.alpha[j])
+        else:
+            jm = pin.JointModelRZ()
+            placement = placement * _rz(pin, robot.offset[j])
+            rest = _tz(pin, robot.d[j]) * _tx_rx(pin, robot.a[j], robot.alpha[j])
+        lo, hi = robot.qlim[j]
+        jid = model.addJoint(parent, jm, placement, f"joint{j + 1}",
+                             np.array([1e6]), np.array([1e6]), np.array([lo]), np.array([hi]))
+        inertia = pin.Inertia(float(robot.mass[j]), robot.com[j].copy(), robot.link_inertia[j].copy())
+        model.appendBodyToJoint(jid, rest.act(inertia), pin.SE3.Identity())
+        model.addFrame(pin.Frame(f"link{j + 1}", jid, 0, rest, pin.FrameType.OP_FRAME))
+        parent, placement = jid, rest
+    model.addFrame(pin.Frame("tool", parent, 0, placement * pin.SE3(robot.tool), pin.FrameType.OP_FRAME))
+    model.gravity.linear = robot.base[:3, :3].T @ robot.gravity
+    if armature:
+        model.armature = robot.armature.copy()
+    return model
+
+
+def pin_batch(fun, model, *arrays) -> np.ndarray:
+    """Apply a Pinocchio algorithm ``fun(model, data, *row)`` sample by sample (a Python loop).
+
+    Used by the tests and the benchmarks as the reference; arrays are (N, n).
+    """
+    data = model.createData()
+    return np.array([np.array(fun(model, data, *row)).copy() for row in zip(*arrays)])
+
+
+def fkine_pin(model, q: np.ndarray) -> np.ndarray:
+    """Tool pose from Pinocchio for q (N, n) -> (N, 4, 4)."""
+    pin = _pin()
+    data = model.createData()
+    fid = model.getFrameId("tool")
+    out = np.empty((len(q), 4, 4))
+    for i, qi in enumerate(q):
+        pin.framesForwardKinematics(model, data, qi)
+        out[i] = data.oMf[fid].homogeneous
+    return out
