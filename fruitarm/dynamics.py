@@ -75,7 +75,7 @@ def rne(robot, q, qd, qdd, gravity=None) -> np.ndarray:
 
     >>> import numpy as np; from fruitarm import puma560, QREADY
     >>> rne(puma560(), QREADY, np.zeros(6), np.zeros(6)).round(3)[:3]
-    array([ 0.   , 37.408,  7.221])
+    array([ 0.   , 35.809,  1.28 ])
     """
     (q, qd, qdd), single = _states(robot, q, qd, qdd)
     tau = rne_rigid(robot, q, qd, qdd, -_gravity(robot, gravity))

@@ -61,7 +61,7 @@ def to_pinocchio(robot, armature: bool = True):
         model.addFrame(pin.Frame(f"link{j + 1}", jid, 0, rest, pin.FrameType.OP_FRAME))
         parent, placement = jid, rest
     model.addFrame(pin.Frame("tool", parent, 0, placement * pin.SE3(robot.tool), pin.FrameType.OP_FRAME))
-    model.gravity.linear = robot.base[:3, :3].T @ robot.gravity
+    model.gravity.linear = robot.gravity.copy()          # world frame, where the base is placed
     if armature:
         model.armature = robot.armature.copy()
     return model

@@ -1,8 +1,10 @@
 """Batch recursive Newton-Euler inverse dynamics in the link frames (thesis eqs. 2-12 ... 2-31).
 
 This module holds the rigid-body recursion only; motor inertia and friction are added by
-:func:`fruitarm.dynamics.rne`. Vectors are kept component-first, shape ``(3, N)``, so that each
-step of the recursion is a handful of element-wise array operations over all ``N`` samples.
+:func:`fruitarm.dynamics.rne`. A 3-vector is a tuple of three components, each an array over the
+``N`` samples or a plain number; the small helpers below skip every product with a constant zero,
+so the many zero D-H lengths and centre-of-mass components of a real arm cost nothing, and each
+step of the recursion is a handful of element-wise operations over all samples at once.
 
 The recursion is the Toolbox's ``rne_dh`` (Luh, Walker & Paul 1980), written with the thesis's
 symbols: for link ``j`` with ``R = {}^{j-1}R_j`` (eq. 2-16), ``p* = [a, d sin(alpha), d cos(alpha)]``
@@ -14,10 +16,62 @@ from __future__ import annotations
 
 import numpy as np
 
+_EPS = 1e-15
 
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Row-wise cross product of component-first vectors (3, N) x (3, N)."""
-    return np.stack((a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]))
+
+def _c(x: float) -> float:
+    """A constant, with values within rounding of zero (cos(pi/2)) made exactly zero."""
+    x = float(x)
+    return 0.0 if abs(x) < _EPS else x
+
+
+def _mul(x, y):
+    if type(x) is float:
+        if x == 0.0:
+            return 0.0
+        if type(y) is float:
+            return x * y
+        return y if x == 1.0 else (-y if x == -1.0 else x * y)
+    if type(y) is float:
+        if y == 0.0:
+            return 0.0
+        return x if y == 1.0 else (-x if y == -1.0 else x * y)
+    return x * y
+
+
+def _add(*terms):
+    out = 0.0
+    for t in terms:
+        if type(t) is float and t == 0.0:
+            continue
+        out = t if (type(out) is float and out == 0.0) else out + t
+    return out
+
+
+def _sub(x, y):
+    if type(y) is float and y == 0.0:
+        return x
+    if type(x) is float and x == 0.0:
+        return -y
+    return x - y
+
+
+def _vadd(*vs):
+    return tuple(_add(*(v[i] for v in vs)) for i in range(3))
+
+
+def _vscale(s, v):
+    return tuple(_mul(s, c) for c in v)
+
+
+def _cross(a, b):
+    return (_sub(_mul(a[1], b[2]), _mul(a[2], b[1])),
+            _sub(_mul(a[2], b[0]), _mul(a[0], b[2])),
+            _sub(_mul(a[0], b[1]), _mul(a[1], b[0])))
+
+
+def _matvec(M: np.ndarray, v):
+    return tuple(_add(*(_mul(_c(M[i, k]), v[k]) for k in range(3))) for i in range(3))
 
 
 class _Rot:
@@ -25,22 +79,21 @@ class _Rot:
 
     __slots__ = ("ct", "st", "ca", "sa")
 
-    def __init__(self, theta: np.ndarray, alpha: float):
+    def __init__(self, theta, alpha: float):
         self.ct, self.st = np.cos(theta), np.sin(theta)
-        self.ca, self.sa = np.cos(alpha), np.sin(alpha)
+        self.ca, self.sa = _c(np.cos(alpha)), _c(np.sin(alpha))
 
-    def apply(self, v: np.ndarray) -> np.ndarray:
+    def apply(self, v):
         """``R v``: a vector in frame j expressed in frame j-1."""
-        ct, st, ca, sa = self.ct, self.st, self.ca, self.sa
-        y = ca * v[1] - sa * v[2]
-        return np.stack((ct * v[0] - st * y, st * v[0] + ct * y, sa * v[1] + ca * v[2]))
+        y = _sub(_mul(self.ca, v[1]), _mul(self.sa, v[2]))
+        return (_sub(_mul(self.ct, v[0]), _mul(self.st, y)), _add(_mul(self.st, v[0]), _mul(self.ct, y)),
+                _add(_mul(self.sa, v[1]), _mul(self.ca, v[2])))
 
-    def apply_t(self, v: np.ndarray) -> np.ndarray:
+    def apply_t(self, v):
         """``R^T v`` (eq. 2-17): a vector in frame j-1 expressed in frame j."""
-        ct, st, ca, sa = self.ct, self.st, self.ca, self.sa
-        x = ct * v[0] + st * v[1]
-        y = -st * v[0] + ct * v[1]
-        return np.stack((x, ca * y + sa * v[2], -sa * y + ca * v[2]))
+        x = _add(_mul(self.ct, v[0]), _mul(self.st, v[1]))
+        y = _sub(_mul(self.ct, v[1]), _mul(self.st, v[0]))
+        return (x, _add(_mul(self.ca, y), _mul(self.sa, v[2])), _sub(_mul(self.ca, v[2]), _mul(self.sa, y)))
 
 
 def rne_rigid(robot, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, base_accel: np.ndarray) -> np.ndarray:
@@ -50,44 +103,46 @@ def rne_rigid(robot, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, base_accel:
     base frame: the Toolbox's trick of introducing gravity as an upward acceleration of link 0.
     """
     N, n = q.shape
-    zero = np.zeros((3, N))
-    w, wd = zero, zero
-    vd = np.broadcast_to(np.asarray(base_accel, float)[:, None], (3, N))
+    q, qd, qdd = (np.ascontiguousarray(np.asarray(x, dtype=float).T) for x in (q, qd, qdd))   # (n, N) rows
+    w = wd = (0.0, 0.0, 0.0)
+    vd = tuple(_c(g) for g in base_accel)
     rots, pstars, forces, moments = [], [], [], []
     for j in range(n):
-        pris = bool(robot.prismatic[j])
-        theta = np.full(N, robot.theta[j]) if pris else q[:, j] + robot.offset[j]
-        d = q[:, j] + robot.offset[j] if pris else np.full(N, robot.d[j])
-        R = _Rot(theta, robot.alpha[j])
-        ps = np.stack((np.full(N, robot.a[j]), d * R.sa, d * R.ca))
-        if pris:                                              # eqs. 2-18 ... 2-21
+        qdj, qddj = qd[j], qdd[j]
+        if robot.prismatic[j]:                                # eqs. 2-18 ... 2-21
+            R = _Rot(robot.theta[j], robot.alpha[j])
+            d = q[j] + robot.offset[j]
+            ps = (_c(robot.a[j]), _mul(R.sa, d), _mul(R.ca, d))
             w, wd = R.apply_t(w), R.apply_t(wd)
-            zq = np.array([[0.0], [R.sa], [R.ca]])             # R^T z0
-            vd = (R.apply_t(vd) + zq * qdd[:, j] + _cross(wd, ps)
-                  + 2.0 * _cross(w, zq * qd[:, j]) + _cross(w, _cross(w, ps)))
+            zq = (0.0, R.sa, R.ca)                            # R^T z0
+            vd = _vadd(R.apply_t(vd), _vscale(qddj, zq), _cross(wd, ps),
+                       _vscale(2.0, _cross(w, _vscale(qdj, zq))), _cross(w, _cross(w, ps)))
         else:                                                 # eqs. 2-12 ... 2-15
-            wz = np.stack((w[0], w[1], w[2] + qd[:, j]))
-            wd = R.apply_t(np.stack((wd[0] + w[1] * qd[:, j], wd[1] - w[0] * qd[:, j], wd[2] + qdd[:, j])))
-            w = R.apply_t(wz)
-            vd = _cross(wd, ps) + _cross(w, _cross(w, ps)) + R.apply_t(vd)
-        r = robot.com[j][:, None]
-        vhat = _cross(wd, r) + _cross(w, _cross(w, r)) + vd  # eq. 2-22
+            R = _Rot(q[j] + robot.offset[j] if robot.offset[j] else q[j], robot.alpha[j])
+            d = _c(robot.d[j])
+            ps = (_c(robot.a[j]), _c(d * R.sa), _c(d * R.ca))
+            wd = R.apply_t((_add(wd[0], _mul(w[1], qdj)), _sub(wd[1], _mul(w[0], qdj)), _add(wd[2], qddj)))
+            w = R.apply_t((w[0], w[1], _add(w[2], qdj)))
+            vd = _vadd(_cross(wd, ps), _cross(w, _cross(w, ps)), R.apply_t(vd))
+        r = tuple(_c(x) for x in robot.com[j])
+        m = _c(robot.mass[j])
+        vhat = _vadd(_cross(wd, r), _cross(w, _cross(w, r)), vd)   # eq. 2-22
         I = robot.link_inertia[j]
-        forces.append(robot.mass[j] * vhat)                    # eq. 2-23
-        moments.append(I @ wd + _cross(w, I @ w))               # eq. 2-24
+        forces.append(_vscale(m, vhat))                         # eq. 2-23
+        moments.append(_vadd(_matvec(I, wd), _cross(w, _matvec(I, w))))   # eq. 2-24
         rots.append(R)
         pstars.append(ps)
-    tau = np.empty((N, n))
-    f = nn = zero
+    tau = np.zeros((n, N))
+    f = nn = (0.0, 0.0, 0.0)
     for j in range(n - 1, -1, -1):                            # eqs. 2-29 ... 2-31
         if j < n - 1:
-            nxt = rots[j + 1]
-            fR = nxt.apply(f)
-            nn = nxt.apply(nn) + _cross(pstars[j], fR)
+            fR = rots[j + 1].apply(f)
+            nn = _vadd(rots[j + 1].apply(nn), _cross(pstars[j], fR))
         else:
-            fR = zero
-        nn = nn + _cross(pstars[j] + robot.com[j][:, None], forces[j]) + moments[j]
-        f = fR + forces[j]
+            fR = (0.0, 0.0, 0.0)
+        arm = _vadd(pstars[j], tuple(_c(x) for x in robot.com[j]))
+        nn = _vadd(nn, _cross(arm, forces[j]), moments[j])
+        f = _vadd(fR, forces[j])
         axis = f if robot.prismatic[j] else nn                # projection on R^T z0 = [0, sa, ca]
-        tau[:, j] = rots[j].sa * axis[1] + rots[j].ca * axis[2]
-    return tau
+        tau[j] = _add(_mul(rots[j].sa, axis[1]), _mul(rots[j].ca, axis[2]))
+    return tau.T

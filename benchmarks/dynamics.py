@@ -1,0 +1,70 @@
+"""Per-sample timing of our batch rne / fkine / ikine_all against a Python loop over Pinocchio.
+
+    python benchmarks/dynamics.py
+
+Everything is measured in this one run on this machine and printed as ratios; nothing is asserted.
+"""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pinocchio as pin
+
+import fruitarm as fa
+from fruitarm.pinocchio import to_pinocchio
+
+
+def best_of(fun, repeat=5):
+    """Best wall time of ``repeat`` calls, s."""
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fun()
+        times.append(time.perf_counter() - t0)
+    return min(times)
+
+
+def pin_loop(model, fun, *arrays):
+    data = model.createData()
+    for row in zip(*arrays):
+        fun(model, data, *row)
+
+
+def main():
+    rng = np.random.default_rng(0)
+    robot = fa.puma560().nofriction("all")
+    model = to_pinocchio(robot)
+    print(f"{'what':34s} {'N':>6s} {'ours us/sample':>15s} {'pin loop us/sample':>19s} {'pin/ours':>9s}")
+    for N in (1, 100, 10_000):
+        q, qd, qdd = (rng.uniform(-np.pi, np.pi, (N, 6)) for _ in range(3))
+        reps = 20 if N < 10_000 else 5
+        ours = best_of(lambda: robot.rne(q, qd, qdd), reps) / N * 1e6
+        ref = best_of(lambda: pin_loop(model, pin.rnea, q, qd, qdd), reps) / N * 1e6
+        print(f"{'rne (batch) vs pin.rnea':34s} {N:6d} {ours:15.2f} {ref:19.2f} {ref / ours:9.2f}")
+    N = 10_000
+    q = rng.uniform(-np.pi, np.pi, (N, 6))
+    data = model.createData()
+    fid = model.getFrameId("tool")
+
+    def pin_fk():
+        for qi in q:
+            pin.framesForwardKinematics(model, data, qi)
+            data.oMf[fid].homogeneous
+
+    ours = best_of(lambda: robot.fkine(q)) / N * 1e6
+    ref = best_of(pin_fk) / N * 1e6
+    print(f"{'fkine vs pin.framesForwardKin.':34s} {N:6d} {ours:15.2f} {ref:19.2f} {ref / ours:9.2f}")
+    try:
+        from fruitarm.ikine import ikine_all
+    except ImportError:
+        print("ikine_all: not available")
+        return
+    T = robot.fkine(q)
+    t = best_of(lambda: ikine_all(robot, T))
+    print(f"{'ikine_all (8 solutions)':34s} {N:6d} {t / N * 1e6:15.2f} {'-':>19s} {'-':>9s}"
+          f"   total {t * 1e3:.1f} ms for 10,000 poses")
+
+
+if __name__ == "__main__":
+    main()
