@@ -7,13 +7,14 @@ from __future__ import annotations
 import numpy as np
 
 from .checks import joints, like
+from .fastmath import sincos
 
 
 def link_transforms(robot, q: np.ndarray) -> np.ndarray:
     """Link transforms ``A_j`` of eq. 2-2 for checked ``q`` (N, n) -> (N, n, 4, 4)."""
     theta = np.where(robot.prismatic, robot.theta, q + robot.offset)
     d = np.where(robot.prismatic, q + robot.offset, robot.d)
-    ct, st = np.cos(theta), np.sin(theta)
+    st, ct = sincos(theta)
     ca, sa = np.cos(robot.alpha), np.sin(robot.alpha)
     A = np.zeros(q.shape + (4, 4))
     A[..., 0, 0] = ct

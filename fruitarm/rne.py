@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .fastmath import sincos
+
 _EPS = 1e-15
 
 
@@ -80,7 +82,10 @@ class _Rot:
     __slots__ = ("ct", "st", "ca", "sa")
 
     def __init__(self, theta, alpha: float):
-        self.ct, self.st = np.cos(theta), np.sin(theta)
+        if isinstance(theta, np.ndarray):
+            self.st, self.ct = sincos(theta)
+        else:
+            self.ct, self.st = _c(np.cos(theta)), _c(np.sin(theta))
         self.ca, self.sa = _c(np.cos(alpha)), _c(np.sin(alpha))
 
     def apply(self, v):
