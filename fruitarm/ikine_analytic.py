@@ -1,0 +1,238 @@
+"""Closed-form inverse kinematics of an arm of Puma geometry (thesis chapter 3, "Inverse Kinematics
+for Puma 560"; Paul & Zhang 1986, as the Toolbox's ``ikine560``/``ikine6s`` solve it).
+
+**Puma geometry** (standard D-H, six revolute joints), derived here for any link lengths:
+
+========  =======  =====  =========================================================
+link      alpha    a      d
+========  =======  =====  =========================================================
+1         +-90 deg 0      d1 (base height, any)
+2         0        a2!=0  d2 \\  shoulder offset D = d2 + d3 (z1 and z2 are parallel):
+3         +-90 deg a3     d3 /  the thesis puts it on link 2, the Toolbox model on link 3
+4         +-90 deg 0      d4 (forearm length; a3 and d4 not both 0)
+5         -alpha4  0      0       (spherical wrist: axes 4, 5, 6 meet in one point)
+6         any      a6     d6 (tool length; link-6 constants are absorbed like a tool)
+========  =======  =====  =========================================================
+
+The signs of alpha1 and alpha3 may be chosen independently (the Puma has +90/-90), joint offsets
+are allowed, and ``robot.base`` / ``robot.tool`` are undone first.
+
+**Derivation.** With ``T' = Tz(-d1) base^-1 T tool^-1 (Tz(d6) Tx(a6) Rx(alpha6))^-1`` the wrist
+centre is ``w = T'[:3, 3]``. In frame 1 the wrist centre is ``(Rz(theta2) (u, v), D)`` with
+``u = a2 + a3 c3 + s_3 d4 s3``, ``v = a3 s3 - s_3 d4 c3`` (``s_j = sin alpha_j``), so
+
+- shoulder: ``r sin(theta1 - phi) = s_1 D`` with ``(r, phi)`` the polar form of ``(wx, wy)``;
+  ``X = cos(theta1) wx + sin(theta1) wy``, ``Y = s_1 wz`` are the wrist centre in the arm plane;
+- elbow: ``a3 c3 + s_3 d4 s3 = (X^2 + Y^2 - a2^2 - a3^2 - d4^2) / (2 a2)``;
+- ``theta2 = atan2(Y, X) - atan2(v, u)``;
+- wrist: ``R3^T R' = Rz(theta4) Ry(-s_4 theta5) Rz(theta6)``, ZYZ Euler angles.
+
+**Rows** of the result, ``row = 4*shoulder + 2*elbow + wrist``:
+
+===  ========  =====  =======
+row  shoulder  elbow  wrist
+===  ========  =====  =======
+0    left      up     noflip
+1    left      up     flip
+2    left      down   noflip
+3    left      down   flip
+4    right     up     noflip
+5    right     up     flip
+6    right     down   noflip
+7    right     down   flip
+===  ========  =====  =======
+
+- left: ``theta1 = phi + asin(s_1 D / r)`` (the wrist centre lies on +x1: ``X >= 0``; the
+  Toolbox's ``ikine6s`` ``'l'``); right: ``theta1 = phi + pi - asin(s_1 D / r)`` (``X <= 0``);
+- up: the elbow (origin of frame 2) lies above the line from the shoulder to the wrist centre,
+  along +z0 of the base frame (``ikine6s`` ``'u'`` for the left arm);
+- noflip: ``theta5`` in ``[0, pi]``; flip: ``(theta4 + pi, -theta5, theta6 + pi)``.
+
+A row is all-NaN when its branch cannot reach the pose (wrist centre closer to the z0 axis than
+the shoulder offset, or beyond / inside the elbow's reach): the only NaN this function returns.
+
+**Singular wrist** (``sin theta5 = 0``, axes 4 and 6 aligned; tested as
+``hypot(M02, M12) < SINGULAR``): ``theta4 = 0`` is chosen and ``theta6`` takes the whole rotation,
+as the Toolbox's ``ikine6s`` (via ``tr2eul``) does; the flip rows then equal the noflip rows.
+A singular shoulder (wrist centre on z0 and ``D = 0``) gives ``theta1 = 0`` (left) and ``pi``.
+
+Angles are returned as joint coordinates ``q = theta - offset``, wrapped to ``(-pi, pi]``.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .checks import like, poses
+
+#: ``hypot(M02, M12)`` below which the wrist is treated as singular (``theta4 = 0``).
+SINGULAR = 1e-12
+_ANG = 1e-9      # rad, tolerance on the twist pattern
+_LEN = 1e-12     # m, tolerance on lengths that must be zero
+_EDGE = 1e-12    # relative slack on asin/acos arguments at the edge of the workspace
+#: Branch labels of the eight rows, in order.
+BRANCHES = tuple(f"{s}/{e}/{w}" for s in ("left", "right") for e in ("up", "down")
+                 for w in ("noflip", "flip"))
+
+
+def wrap(x) -> np.ndarray:
+    """Angles wrapped to ``(-pi, pi]``.
+
+    >>> wrap([np.pi, -np.pi, 3 * np.pi / 2]).round(4).tolist()
+    [3.1416, 3.1416, -1.5708]
+    """
+    w = np.pi - np.mod(np.pi - np.asarray(x, dtype=float), 2.0 * np.pi)
+    return np.where(w <= -np.pi, w + 2.0 * np.pi, w)     # mod can round up to 2 pi
+
+
+def puma_geometry(robot) -> dict[str, float]:
+    """The parameters of a Puma-geometry robot, or ValueError naming what breaks the pattern.
+
+    Returns ``s1, s3, s4`` (sines of alpha1, alpha3, alpha4), ``d1, D = d2 + d3, a2, a3, d4`` (m).
+
+    >>> g = puma_geometry(__import__("fruitarm").puma560())
+    >>> g["D"], g["a2"], g["s1"], g["s4"]
+    (0.15005, 0.4318, 1.0, 1.0)
+    """
+    name = f"robot {robot.name!r} is not of Puma geometry"
+    if robot.n != 6:
+        raise ValueError(f"{name}: it has n={robot.n} joints, Puma geometry needs 6")
+    if np.any(robot.prismatic):
+        j = int(np.flatnonzero(robot.prismatic)[0]) + 1
+        raise ValueError(f"{name}: joint {j} is prismatic, all six must be revolute")
+    al, a, d = robot.alpha, robot.a, robot.d
+    for j in (0, 2, 3):
+        if abs(np.cos(al[j])) > _ANG:
+            raise ValueError(f"{name}: alpha{j + 1} = {np.degrees(al[j]):.6g} deg, must be +-90 deg")
+    if abs(np.sin(al[1])) > _ANG or np.cos(al[1]) < 0:
+        raise ValueError(f"{name}: alpha2 = {np.degrees(al[1]):.6g} deg, must be 0 (z1 parallel to z2)")
+    if abs(np.sin(al[4]) + np.sin(al[3])) > _ANG or abs(np.cos(al[4])) > _ANG:
+        raise ValueError(f"{name}: alpha5 = {np.degrees(al[4]):.6g} deg, must be -alpha4 = "
+                         f"{-np.degrees(al[3]):.6g} deg (spherical wrist)")
+    for j, arr, what in ((0, a, "a"), (3, a, "a"), (4, a, "a"), (4, d, "d")):
+        if abs(arr[j]) > _LEN:
+            raise ValueError(f"{name}: {what}{j + 1} = {arr[j]:.6g} m, must be 0"
+                             + (" (no link-1 length)" if j == 0 else " (spherical wrist)"))
+    if abs(a[1]) <= _LEN:
+        raise ValueError(f"{name}: a2 = {a[1]:.6g} m, the upper arm must have a length")
+    if np.hypot(a[2], d[3]) <= _LEN:
+        raise ValueError(f"{name}: a3 = {a[2]:.6g} m and d4 = {d[3]:.6g} m, the forearm must have a length")
+    return {"s1": float(np.sign(np.sin(al[0]))), "s3": float(np.sign(np.sin(al[2]))),
+            "s4": float(np.sign(np.sin(al[3]))), "d1": float(d[0]), "D": float(d[1] + d[2]),
+            "a2": float(a[1]), "a3": float(a[2]), "d4": float(d[3])}
+
+
+def _rot(axis: str, t: np.ndarray) -> np.ndarray:
+    """Rotation matrices about x or z, ``t (...) -> (..., 3, 3)``."""
+    c, s = np.cos(t), np.sin(t)
+    o, z = np.ones_like(t), np.zeros_like(t)
+    rows = ([[o, z, z], [z, c, -s], [z, s, c]] if axis == "x" else [[c, -s, z], [s, c, z], [z, z, o]])
+    return np.stack([np.stack(r, axis=-1) for r in rows], axis=-2)
+
+
+def _asin_acos(x: np.ndarray, fn) -> np.ndarray:
+    """``asin``/``acos`` with a little slack at +-1; NaN beyond it."""
+    ok = np.abs(x) <= 1.0 + _EDGE
+    with np.errstate(invalid="ignore"):
+        return np.where(ok, fn(np.clip(x, -1.0, 1.0)), np.nan)
+
+
+def _wrist_frame(robot, T: np.ndarray, d1: float) -> np.ndarray:
+    """``T' = Tz(-d1) base^-1 T tool^-1 Tt^-1`` with ``Tt = Tz(d6) Tx(a6) Rx(alpha6)``, (N, 4, 4)."""
+    ca, sa = np.cos(robot.alpha[5]), np.sin(robot.alpha[5])
+    Tt = np.array([[1, 0, 0, robot.a[5]], [0, ca, -sa, 0], [0, sa, ca, robot.d[5]], [0, 0, 0, 1.0]])
+    Tp = np.linalg.inv(robot.base) @ T @ np.linalg.inv(Tt @ robot.tool)
+    Tp[:, 2, 3] -= d1
+    return Tp
+
+
+def _arm(g: dict, w: np.ndarray):
+    """theta1 (N,2), theta2 and theta3 (N,2,2) from wrist centres ``w`` (N, 3)."""
+    wx, wy, wz = w[:, 0], w[:, 1], w[:, 2]
+    r = np.hypot(wx, wy)
+    phi = np.arctan2(wy, wx)
+    sD = g["s1"] * g["D"]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.where(r > 0, sD / r, np.where(abs(sD) <= _LEN, 0.0, np.inf))
+    gam = _asin_acos(ratio, np.arcsin)
+    th1 = np.stack([phi + gam, phi + np.pi - gam], axis=1)                   # (N, 2) left, right
+    X = np.cos(th1) * wx[:, None] + np.sin(th1) * wy[:, None]                 # (N, 2)
+    Y = np.broadcast_to((g["s1"] * wz)[:, None], X.shape)
+    a2, a3, d4 = g["a2"], g["a3"], g["d4"]
+    rho = np.hypot(a3, d4)
+    K = (X**2 + Y**2 - a2**2 - a3**2 - d4**2) / (2.0 * a2)
+    delta = _asin_acos(K / rho, np.arccos)                                    # (N, 2), in [0, pi]
+    beta = np.arctan2(g["s3"] * d4, a3)
+    up = g["s1"] * np.sign(a2) * np.array([1.0, -1.0])                        # sign for left, right
+    th3 = beta - np.stack([up * delta, -up * delta], axis=2)                  # (N, 2, 2) up, down
+    s3, c3 = np.sin(th3), np.cos(th3)
+    u = a2 + a3 * c3 + g["s3"] * d4 * s3
+    v = a3 * s3 - g["s3"] * d4 * c3
+    th2 = np.arctan2(Y, X)[..., None] - np.arctan2(v, u)
+    return th1, th2, th3
+
+
+def _wrist(g: dict, M: np.ndarray):
+    """theta4, theta5, theta6 (..., 2) noflip/flip from ``M = R3^T R' = Rz(t4) Ry(-s4 t5) Rz(t6)``."""
+    hyp = np.hypot(M[..., 0, 2], M[..., 1, 2])
+    sing = hyp < SINGULAR
+    eps = np.stack([-g["s4"] * np.ones_like(hyp), g["s4"] * np.ones_like(hyp)], axis=-1)
+    t4 = np.where(sing[..., None], 0.0,
+                  np.arctan2(eps * M[..., 1, 2, None], eps * M[..., 0, 2, None]))
+    c4, s4 = np.cos(t4), np.sin(t4)
+    col = c4 * M[..., 0, 2, None] + s4 * M[..., 1, 2, None]
+    b = np.arctan2(col, M[..., 2, 2, None])                                   # ZYZ middle angle
+    t6 = np.arctan2(-s4 * M[..., 0, 0, None] + c4 * M[..., 1, 0, None],
+                    -s4 * M[..., 0, 1, None] + c4 * M[..., 1, 1, None])
+    return t4, -g["s4"] * b, t6
+
+
+def ikine_all(robot, T) -> np.ndarray:
+    """Every closed-form inverse-kinematics solution of a Puma-geometry robot.
+
+    T: (4, 4) or (N, 4, 4) end-effector pose(s) in the world frame (including ``robot.base`` and
+    ``robot.tool``) -> q: (8, 6) or (N, 8, 6) rad, joint coordinates wrapped to ``(-pi, pi]``, one
+    row per branch in the order of :data:`BRANCHES` (see the module docstring); a row is all-NaN
+    when that branch cannot reach the pose. Vectorised over N (no loop over poses).
+
+    Raises ValueError if the robot is not of Puma geometry, naming the parameter that breaks it,
+    or if ``T`` has the wrong shape, is not finite, or has no rotation in its upper-left block.
+
+    >>> from fruitarm import puma560, QREADY
+    >>> from fruitarm.kinematics import fkine
+    >>> r = puma560()
+    >>> Q = ikine_all(r, fkine(r, QREADY))
+    >>> BRANCHES[2], Q[2].round(4).tolist()
+    ('left/down/noflip', [0.0, -0.7854, 0.7854, 0.0, 0.0, 0.0])
+    >>> bool(np.allclose(fkine(r, Q), fkine(r, QREADY)))
+    True
+    """
+    g = puma_geometry(robot)
+    T, single = poses(T)
+    check_rotations(T)
+    Tp = _wrist_frame(robot, T, g["d1"])
+    th1, th2, th3 = _arm(g, Tp[:, :3, 3])
+    R3 = (_rot("z", th1)[:, :, None] @ _rot("x", np.arcsin(g["s1"]) * np.ones_like(th1))[:, :, None]
+          @ _rot("z", th2 + th3) @ _rot("x", np.arcsin(g["s3"]) * np.ones_like(th2)))
+    M = np.swapaxes(R3, -1, -2) @ Tp[:, None, None, :3, :3]                  # (N, 2, 2, 3, 3)
+    t4, t5, t6 = _wrist(g, M)
+    N = T.shape[0]
+    theta = np.empty((N, 2, 2, 2, 6))
+    theta[..., 0] = th1[:, :, None, None]
+    theta[..., 1] = th2[..., None]
+    theta[..., 2] = th3[..., None]
+    theta[..., 3], theta[..., 4], theta[..., 5] = t4, t5, t6
+    q = wrap(theta.reshape(N, 8, 6) - robot.offset)
+    q[np.any(np.isnan(q), axis=-1)] = np.nan
+    return like(q, single)
+
+
+def check_rotations(T: np.ndarray, name: str = "T", tol: float = 1e-6) -> None:
+    """ValueError unless every ``T[i, :3, :3]`` is a rotation and the last row is ``[0 0 0 1]``."""
+    R = T[:, :3, :3]
+    err = np.linalg.norm(np.swapaxes(R, 1, 2) @ R - np.eye(3), axis=(1, 2))
+    det = np.linalg.det(R)
+    bad = np.flatnonzero((err > tol) | (det < 0) | np.any(np.abs(T[:, 3] - [0, 0, 0, 1]) > tol, axis=1))
+    if bad.size:
+        i = int(bad[0])
+        raise ValueError(f"{name}[{i}] is not a homogeneous transform: |R^T R - I| = {err[i]:.3g}, "
+                         f"det R = {det[i]:.6g}, last row {T[i, 3].tolist()} (limit {tol:g})")
