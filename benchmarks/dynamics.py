@@ -3,6 +3,12 @@
     python benchmarks/dynamics.py
 
 Everything is measured in this one run on this machine and printed as ratios; nothing is asserted.
+
+The batch rne makes a few hundred temporary arrays per call. With glibc's initial allocator
+thresholds each freed 80 kB temporary may be returned to the OS and faulted in again, which costs
+about 40 % of the time at N = 10,000; glibc raises its thresholds by itself once a process has
+freed one large (multi-MB) array, as any numpy session soon does. The rne rows are therefore
+measured twice: "cold" (fresh process) and "warm" (after one 16 MB temporary).
 """
 from __future__ import annotations
 
@@ -31,17 +37,25 @@ def pin_loop(model, fun, *arrays):
         fun(model, data, *row)
 
 
+def rne_rows(robot, model, rng, label):
+    for N in (1, 100, 10_000):
+        q, qd, qdd = (rng.uniform(-np.pi, np.pi, (N, 6)) for _ in range(3))
+        reps = 20 if N < 10_000 else 7
+        ours = best_of(lambda: robot.rne(q, qd, qdd), reps) / N * 1e6
+        ref = best_of(lambda: pin_loop(model, pin.rnea, q, qd, qdd), reps) / N * 1e6
+        print(f"{'rne (batch) vs pin.rnea, ' + label:34s} {N:6d} {ours:15.2f} {ref:19.2f} {ref / ours:9.2f}")
+
+
 def main():
     rng = np.random.default_rng(0)
     robot = fa.puma560().nofriction("all")
     model = to_pinocchio(robot)
     print(f"{'what':34s} {'N':>6s} {'ours us/sample':>15s} {'pin loop us/sample':>19s} {'pin/ours':>9s}")
-    for N in (1, 100, 10_000):
-        q, qd, qdd = (rng.uniform(-np.pi, np.pi, (N, 6)) for _ in range(3))
-        reps = 20 if N < 10_000 else 5
-        ours = best_of(lambda: robot.rne(q, qd, qdd), reps) / N * 1e6
-        ref = best_of(lambda: pin_loop(model, pin.rnea, q, qd, qdd), reps) / N * 1e6
-        print(f"{'rne (batch) vs pin.rnea':34s} {N:6d} {ours:15.2f} {ref:19.2f} {ref / ours:9.2f}")
+    rne_rows(robot, model, rng, "cold")
+    big = np.ones(1 << 21)
+    big[:] = 0.0
+    del big                                   # glibc now keeps freed memory for reuse
+    rne_rows(robot, model, rng, "warm")
     N = 10_000
     q = rng.uniform(-np.pi, np.pi, (N, 6))
     data = model.createData()

@@ -14,6 +14,8 @@ the inward pass accumulates ``f`` and ``n`` (2-29, 2-30) and projects on the joi
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .fastmath import sincos
@@ -85,7 +87,7 @@ class _Rot:
         if isinstance(theta, np.ndarray):
             self.st, self.ct = sincos(theta)
         else:
-            self.ct, self.st = _c(np.cos(theta)), _c(np.sin(theta))
+            self.ct, self.st = _c(math.cos(theta)), _c(math.sin(theta))
         self.ca, self.sa = _c(np.cos(alpha)), _c(np.sin(alpha))
 
     def apply(self, v):
@@ -109,6 +111,8 @@ def rne_rigid(robot, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, base_accel:
     """
     N, n = q.shape
     q, qd, qdd = (np.ascontiguousarray(np.asarray(x, dtype=float).T) for x in (q, qd, qdd))   # (n, N) rows
+    if N == 1:                               # one sample: plain floats are ~10x faster than arrays
+        q, qd, qdd = (x[:, 0].tolist() for x in (q, qd, qdd))
     w = wd = (0.0, 0.0, 0.0)
     vd = tuple(_c(g) for g in base_accel)
     rots, pstars, forces, moments = [], [], [], []
