@@ -7,8 +7,13 @@ meshcat's server; :func:`fruitarm.viz.meshcat.live_viewer` starts and stops it.
 """
 from __future__ import annotations
 
+import warnings
+
 import tornado.web
-from meshcat.servers import zmqserver
+
+with warnings.catch_warnings():   # meshcat imports pyzmq's deprecated zmq.eventloop.ioloop
+    warnings.simplefilter("ignore", DeprecationWarning)
+    from meshcat.servers import zmqserver
 
 HOST = "127.0.0.1"
 
