@@ -1,0 +1,19 @@
+"""The Fruit Picking Arm Designer of thesis chapter 5, on top of the core library.
+
+Five fruit positions in (tree frame of Figure 5-5), an arm out: link length ``a``, base height
+``b``, base distance ``d`` (:mod:`.sizing`), the scaled Puma arm (:mod:`.arm`), its pick cycle
+with inverse kinematics and inverse dynamics (:mod:`.cycle`), the reproduction of Tables 5-1 and
+5-2 (:mod:`.reproduction`) and, beyond the thesis, canopy coverage (:mod:`.coverage`), motor
+sizing (:mod:`.motors`) and the pick-duration trade-off (:mod:`.duration`).
+
+>>> from fruitarm.designer import design_arm, load_fruits
+>>> d = design_arm(load_fruits("citrus"))
+>>> round(d.a, 3), round(d.b, 3), round(d.d, 3)
+(0.869, 1.737, 1.298)
+"""
+from .arm import QREADY3, base_pose, scaled_arm  # noqa: F401
+from .cycle import PickCycle, peak_torques, pick_cycle, thesis_pause, thesis_time  # noqa: F401
+from .design import Design, design_arm  # noqa: F401
+from .fruits import FRUIT_NAMES, FruitError, FruitSet, bundled_trees, fruit_set, load_fruits  # noqa: F401
+from .reach import Reach, reach_angles  # noqa: F401
+from .sizing import READY_REACH, REACH_FACTOR, RULES, Sizing, size_arm  # noqa: F401

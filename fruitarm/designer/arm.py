@@ -1,0 +1,115 @@
+"""The designed arm: the first three links of the Puma 560 scaled to two equal links of length ``a``
+(thesis Ch. 5, "Assumption" and eq. 5-1), standing at ``(d, 0, b)`` in the tree frame.
+
+Built from :func:`fruitarm.puma560` (the thesis's parameters), never from literals:
+
+- **kinematics** — Puma links 1-3 (twists 90, 0, -90 deg); upper arm ``a2 = a``; the forearm is
+  the Puma's ``d4``, carried here as the tool ``Tz(a)`` of link 3 (link 3's frame and centre of
+  gravity are the Puma's: the forearm lies along ``z3``). The Puma's offsets are **not** kept
+  (``offsets="none"``): no shoulder offset ``d2``, no elbow offset ``a3``, and no lateral
+  centre-of-gravity offset of link 2 (``rz2``). Evidence: Table 5-1 prints a joint-1 torque of 0
+  for the highest and lowest fruit (on the robot's axis y = 0); any lateral offset makes joint 1
+  turn, or carry the reaction of the links swinging beside its axis (10^0 ... 10^2 N m, see
+  ``offsets="puma"``). ``offsets="puma"`` keeps all three, scaled, for comparison;
+- **mass** proportional to length at the same density: ``m_j = k_j m_j,puma`` with
+  ``k = a / a2_puma`` for link 2 and ``a / d4_puma`` for link 3; link 1 has no D-H length
+  (``a1 = d1 = 0``) and keeps the Puma's values;
+- **centre of gravity** proportional to length: ``r_j = k_j r_j,puma``;
+- **inertia** from Armstrong's suspension model (eq. 5-1) ``I = M g r^2 / (omega^2 l)`` with the
+  wires ``l`` and frequency ``omega`` fixed: ``I ∝ M r^2``. About an axis across the link ``r``
+  scales with the length, so ``I ∝ k^3``; about the link's own long axis (``x2`` for the upper
+  arm, ``z3`` for the forearm) ``r`` is the cross-section's size, which the length does not
+  change, so ``I ∝ k`` (``inertia="suspension"``, default; products of inertia, all zero for the
+  Puma, scale as ``k^3``). Table 5-1's joint-1 column is
+  reproduced to ~1 % with it; ``inertia="cube"`` (every axis ``k^3``) over-predicts joint 1 by up
+  to 7 % (reproduction report);
+- **motors** — the Puma's rotor inertia and gear ratio of joints 1-3 are kept (``Jm G^2`` at the
+  joint: it lifts the small arms' joint-3 torques to the printed values); **no friction**
+  (``B = Tc = 0``: "the motor internal frictions are not considered");
+- **limits** — the Puma's joint limits of joints 1-3;
+- **base** — ``transl(d, 0, b) Rz(pi)``: the robot stands on the tree frame's +x axis and faces
+  the tree (its x axis points to -x of the tree frame).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..dh import Robot
+from ..models import QREADY, puma560
+
+OFFSETS = ("none", "puma")
+INERTIA = ("suspension", "cube")
+#: Index of each link's own long axis in its frame (link 1: none, link 2: x2, link 3: z3).
+LONG_AXIS = (None, 0, 2)
+#: The ready pose of the designed arm: the thesis's qready, joints 1-3 (rad).
+QREADY3 = np.array(QREADY[:3])
+QREADY3.setflags(write=False)
+
+
+def _rotz_pi() -> np.ndarray:
+    return np.diag([-1.0, -1.0, 1.0, 1.0])
+
+
+def base_pose(b: float, d: float) -> np.ndarray:
+    """Base frame of the designed arm in the tree frame, ``transl(d, 0, b) Rz(pi)`` (4, 4).
+
+    >>> base_pose(1.5, 2.0)[:3, 3].tolist(), float(base_pose(1.5, 2.0)[0, 0])
+    ([2.0, 0.0, 1.5], -1.0)
+    """
+    T = _rotz_pi()
+    T[:3, 3] = (d, 0.0, b)
+    return T
+
+
+def _check_length(name: str, value: float, positive: bool) -> float:
+    v = float(value)
+    if not np.isfinite(v) or (positive and v <= 0):
+        need = "a finite length > 0 m" if positive else "a finite length in m"
+        raise ValueError(f"{name} must be {need}, got {value!r}")
+    return v
+
+
+def scaled_arm(a: float, b: float = 0.0, d: float = 0.0, *, offsets: str = "none",
+               inertia: str = "suspension", motors: bool = True, puma: Robot | None = None) -> Robot:
+    """The designed 3-joint arm of link length ``a`` (m) with its base at ``(d, 0, b)`` (m).
+
+    See the module docstring for every assumption. ``puma`` (default ``puma560("thesis")``) is
+    the model scaled. Returns a :class:`~fruitarm.dh.Robot` (n = 3) whose ``fkine`` gives poses
+    in the tree frame.
+
+    >>> r = scaled_arm(0.4318)                      # k = 1: the Puma's own links 1-3
+    >>> r.n, r.mass.tolist(), r.fkine(QREADY3)[:3, 3].round(4).tolist()
+    (3, [4.43, 10.2, 4.8], [-0.3053, 0.0, 0.1265])
+    """
+    a = _check_length("a", a, positive=True)
+    b, d = _check_length("b", b, False), _check_length("d", d, False)
+    if offsets not in OFFSETS:
+        raise ValueError(f"offsets must be one of {OFFSETS}, got {offsets!r}")
+    if inertia not in INERTIA:
+        raise ValueError(f"inertia must be one of {INERTIA}, got {inertia!r}")
+    p = puma560("thesis") if puma is None else puma
+    k = np.array([1.0, a / p.a[1], a / p.d[3]])           # link 1: no length, kept as is
+    mass = p.mass[:3] * k
+    com = p.com[:3] * k[:, None]
+    I = p.link_inertia[:3] * (k**3)[:, None, None]
+    if inertia == "suspension":
+        for j, ax in enumerate(LONG_AXIS):
+            if ax is not None:                              # about the long axis: I ∝ k
+                I[j, ax, ax] = p.link_inertia[j, ax, ax] * k[j]
+    alink = np.array([0.0, a, 0.0])
+    dlink = np.zeros(3)
+    if offsets == "puma":
+        alink[2] = p.a[2] * k[1]
+        dlink[1] = p.d[1] * k[1]
+    else:
+        com[1, 2] = 0.0                                     # no lateral offset of link 2's CoG
+    tool = np.eye(4)
+    tool[2, 3] = a
+    zeros = np.zeros(3)
+    return Robot(
+        alpha=p.alpha[:3], a=alink, d=dlink, offset=p.offset[:3], theta=zeros,
+        prismatic=[False] * 3, qlim=p.qlim[:3], mass=mass, com=com, link_inertia=I,
+        Jm=p.Jm[:3] if motors else zeros, G=p.G[:3] if motors else np.ones(3), B=zeros,
+        Tc=np.zeros((3, 2)), name=f"designed arm a={a:.3f} m", base=base_pose(b, d), tool=tool,
+        friction_model=p.friction_model,
+    )

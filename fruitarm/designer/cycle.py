@@ -1,0 +1,168 @@
+"""The pick cycle of the designed arm (thesis Ch. 5, Figures 5-9 and 5-11).
+
+Fruit after fruit: from the ready pose to the fruit, a pause for the end-effector, back to the
+ready pose. As the thesis's Toolbox programs (Ch. 3 and 4) did it:
+
+- **inverse kinematics** (the "Inverse Kinematics" plot): a straight line in Cartesian space,
+  ``ctraj(T_ready, transl(p), length(t))`` with the constant-speed path of Toolbox releases 7/8
+  (:func:`fruitarm.trajectory.ctraj` ``s="linear"``), solved by the numerical ``ikine``
+  (:func:`fruitarm.ikine.ikine`, position only: the arm has three joints) warm-started from the
+  ready pose, sample by sample; the return leg likewise from the fruit;
+- **inverse dynamics** (the "Inverse Dynamics" plot, Tables 5-1, 5-2): the joint-space quintic
+  ``[q, qd, qdd] = jtraj(qready, qreach, t)`` to the ikine solution ``qreach`` and back,
+  ``tau = rne(arm, q, qd, qdd)`` (:func:`fruitarm.dynamics.rne`: rigid links plus the motor
+  inertia ``Jm G^2``; the arm has no friction); during the pause ``tau = gravload(qreach)``.
+
+Time: each leg uses the thesis's ``t = [0:0.056:2]`` (36 samples, 1.96 s, ``data/thesis``); the
+pause lasts ``round(1 s / 0.056 s)`` = 18 samples ("it pauses for a second", Ch. 3). One pick is
+36 + 18 + 36 = 90 samples = 5.04 s ("each pick spends almost 5 seconds"), five picks 25.2 s.
+The peak torque of a pick is that of its approach leg: the return leg is the same motion
+reversed in time (same ``|tau|``) and the pause holds the approach's final, static torque.
+"""
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from ..dynamics import gravload, rne
+from ..ikine import ikine
+from ..io import thesis_results
+from ..trajectory import ctraj, jtraj, matlab_range, transl
+from .arm import QREADY3
+
+PHASES = ("approach", "pause", "return")
+
+
+def thesis_time() -> np.ndarray:
+    """The thesis's time vector ``t = [0:0.056:2]`` (36,) s, read from ``data/thesis``."""
+    r = thesis_results()
+    return matlab_range(0.0, r["ch3.t.step"]["value"], r["ch3.t.end"]["value"])
+
+
+def thesis_pause() -> float:
+    """The pause at the fruit (s): "it pauses for a second" (Ch. 3), from ``data/thesis``."""
+    return float(thesis_results()["ch3.ik.pause"]["value"])
+
+
+def _time(t) -> np.ndarray:
+    t = thesis_time() if t is None else np.asarray(t, dtype=float)
+    if t.ndim != 1 or t.size < 2 or not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0) or t[0] != 0:
+        raise ValueError(f"t must be a strictly increasing time vector from 0 s, got shape {t.shape}")
+    return t
+
+
+def approach(qreach, t=None, qready=QREADY3) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Quintic ``jtraj(qready, qreach, t)`` to F targets at once.
+
+    qreach: (F, n) rad -> q, qd, qdd each (F, M, n) (rad, rad/s, rad/s^2), M = len(t).
+    """
+    t = _time(t)
+    Q = np.atleast_2d(np.asarray(qreach, dtype=float))
+    F, n = Q.shape
+    q0 = np.broadcast_to(np.asarray(qready, dtype=float), (F, n))
+    q, qd, qdd = jtraj(q0.ravel(), Q.ravel(), t)              # one call: F*n independent joints
+    shape = (t.size, F, n)
+    return tuple(x.reshape(shape).transpose(1, 0, 2) for x in (q, qd, qdd))
+
+
+def approach_torques(robot, qreach, t=None, qready=QREADY3) -> np.ndarray:
+    """Joint torques of the approach legs (F, M, n) N m; NaN rows for NaN targets."""
+    Q = np.atleast_2d(np.asarray(qreach, dtype=float))
+    ok = np.all(np.isfinite(Q), axis=1)
+    t = _time(t)
+    out = np.full((Q.shape[0], t.size, robot.n), np.nan)
+    if np.any(ok):
+        q, qd, qdd = approach(Q[ok], t, qready)
+        k = q.shape[0] * q.shape[1]
+        tau = rne(robot, q.reshape(k, -1), qd.reshape(k, -1), qdd.reshape(k, -1))
+        out[ok] = tau.reshape(q.shape)
+    return out
+
+
+def peak_torques(robot, qreach, t=None, qready=QREADY3) -> np.ndarray:
+    """Peak ``|tau|`` of picking each target, (F, n) N m (the thesis's ``max(abs(tau))``)."""
+    return np.abs(approach_torques(robot, qreach, t, qready)).max(axis=1)
+
+
+def ik_path(robot, p, q0, t=None) -> np.ndarray:
+    """``ikine`` along ``ctraj(fkine(q0), transl(p), length(t))`` (linear, Toolbox 7/8) (M, n) rad."""
+    t = _time(t)
+    T = ctraj(robot.fkine(q0), transl(*np.asarray(p, dtype=float)), t.size, s="linear")
+    return ikine(robot, T[:, :3, 3], q0=q0, position_only=True)
+
+
+class PickCycle(NamedTuple):
+    """One pick cycle over F fruits, K samples in all.
+
+    t (K,) s; q, qd, qdd (K, n) rad, rad/s, rad/s^2 of the jtraj motion; tau (K, n) N m;
+    q_ik (K, n) rad of ikine along the straight lines (the IK plot); fruit (K,) int index of the
+    fruit being picked; phase (K,) int index into :data:`PHASES`; qreach (F, n) rad; names (F,).
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    tau: np.ndarray
+    q_ik: np.ndarray
+    fruit: np.ndarray
+    phase: np.ndarray
+    qreach: np.ndarray
+    names: tuple
+
+    def peak(self) -> np.ndarray:
+        """Peak ``|tau|`` per fruit and joint (F, n) N m."""
+        return np.array([np.abs(self.tau[self.fruit == i]).max(axis=0) for i in range(len(self.names))])
+
+
+def _leg(robot, q0, q1, t):
+    """jtraj leg q0 -> q1 and its torques: (q, qd, qdd, tau), each (M, n)."""
+    q, qd, qdd = jtraj(q0, q1, t)
+    return q, qd, qdd, rne(robot, q, qd, qdd)
+
+
+def pick_cycle(robot, points, names=None, *, t=None, pause=None, qready=QREADY3) -> PickCycle:
+    """The Figure 5-9 sequence for fruits ``points`` (F, 3) m in the world frame (see module doc).
+
+    Raises ValueError naming the fruit if the numerical ikine cannot reach it.
+    """
+    t = _time(t)
+    P = np.atleast_2d(np.asarray(points, dtype=float))
+    names = tuple(names) if names is not None else tuple(f"fruit {i + 1}" for i in range(len(P)))
+    if len(names) != len(P):
+        raise ValueError(f"names has {len(names)} entries for {len(P)} points")
+    pause = thesis_pause() if pause is None else float(pause)
+    if not (np.isfinite(pause) and pause >= 0):
+        raise ValueError(f"pause must be a finite time >= 0 s, got {pause!r}")
+    dt = float(t[1] - t[0])
+    n_p = int(round(pause / dt))
+    qready = np.asarray(qready, dtype=float)
+    p_ready = robot.fkine(qready)[:3, 3]
+    seg_t = np.concatenate([t, t[-1] + dt * np.arange(1, n_p + 1), t[-1] + dt * (n_p + 1) + t])
+    period = seg_t[-1] + dt
+    parts = {k: [] for k in ("t", "q", "qd", "qdd", "tau", "q_ik", "fruit", "phase")}
+    qreach = []
+    for i, (p, name) in enumerate(zip(P, names)):
+        try:
+            ik_go = ik_path(robot, p, qready, t)
+            ik_back = ik_path(robot, p_ready, ik_go[-1], t)
+        except ValueError as exc:
+            raise ValueError(f"{name}: fruit at {p.round(3).tolist()} m cannot be reached ({exc})") from None
+        qr = ik_go[-1]
+        go, back = _leg(robot, qready, qr, t), _leg(robot, qr, qready, t)
+        hold_q = np.tile(qr, (n_p, 1))
+        hold = (hold_q, np.zeros_like(hold_q), np.zeros_like(hold_q), gravload(robot, hold_q))
+        for k, j in zip(("q", "qd", "qdd", "tau"), range(4)):
+            parts[k].append(np.concatenate([go[j], hold[j], back[j]]))
+        parts["q_ik"].append(np.concatenate([ik_go, hold_q, ik_back]))
+        parts["t"].append(i * period + seg_t)
+        parts["fruit"].append(np.full(seg_t.size, i))
+        parts["phase"].append(np.repeat([0, 1, 2], [t.size, n_p, t.size]))
+        qreach.append(qr)
+    cat = {k: np.concatenate(v) for k, v in parts.items()}
+    return PickCycle(qreach=np.array(qreach), names=names, **cat)
+
+
+__all__ = ["PHASES", "PickCycle", "approach", "approach_torques", "ik_path", "peak_torques",
+           "pick_cycle", "thesis_pause", "thesis_time"]

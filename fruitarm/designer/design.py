@@ -1,0 +1,145 @@
+"""``design_arm``: five fruits in, the designed arm and its pick performance out (thesis Ch. 5).
+
+>>> from fruitarm.designer import design_arm, load_fruits
+>>> d = design_arm(load_fruits("peach"))
+>>> round(d.a, 3), round(d.b, 3), round(d.d, 3)
+(1.651, 1.184, 1.77)
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+
+from ..dh import Robot
+from .arm import QREADY3, scaled_arm
+from .cycle import PickCycle, ik_path, peak_torques, pick_cycle, thesis_pause, thesis_time
+from .fruits import FRUIT_NAMES, FruitSet, fruit_set
+from .reach import Reach, reach_angles
+from .sizing import Sizing, size_arm
+
+
+@dataclass(frozen=True, eq=False)
+class Design:
+    """A designed arm: the fruits, the sizing, the scaled robot and the motion's timing.
+
+    Attributes: ``fruits`` (:class:`FruitSet`, m, tree frame), ``sizing`` (:class:`Sizing`),
+    ``robot`` (3-joint :class:`~fruitarm.dh.Robot` in the tree frame), ``t`` (M,) s time vector of
+    one leg, ``pause`` s at each fruit, ``qready`` (3,) rad.
+    """
+
+    fruits: FruitSet
+    sizing: Sizing
+    robot: Robot
+    t: np.ndarray = field(default_factory=thesis_time)
+    pause: float = field(default_factory=thesis_pause)
+    qready: np.ndarray = field(default_factory=lambda: QREADY3.copy())
+
+    @property
+    def a(self) -> float:
+        """Link length a (m), both links."""
+        return self.sizing.a
+
+    @property
+    def b(self) -> float:
+        """Base height b (m)."""
+        return self.sizing.b
+
+    @property
+    def d(self) -> float:
+        """Base distance d (m) from the trunk along x."""
+        return self.sizing.d
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return FRUIT_NAMES
+
+    def points(self) -> np.ndarray:
+        """The five fruit positions (5, 3) m, tree frame, in :data:`FRUIT_NAMES` order."""
+        return self.fruits.array()
+
+    @cached_property
+    def reach(self) -> Reach:
+        """Joint angles at the five fruits: closed form (:mod:`.reach`) for the offset-free arm,
+        else the end of the warm-started ``ikine`` path (NaN where it fails)."""
+        try:
+            return reach_angles(self.robot, self.points())
+        except ValueError:
+            pass
+        q = np.full((5, 3), np.nan)
+        for i, p in enumerate(self.points()):
+            try:
+                q[i] = ik_path(self.robot, p, self.qready, self.t)[-1]
+            except ValueError:
+                pass
+        ok = np.all(np.isfinite(q), axis=1)
+        lo, hi = self.robot.qlim[:, 0], self.robot.qlim[:, 1]
+        with np.errstate(invalid="ignore"):
+            inside = ok & np.all((q >= lo) & (q <= hi), axis=1)
+        return Reach(q, ok, inside)
+
+    def unreachable(self) -> list[str]:
+        """Names of the fruits the arm cannot reach (out of reach or outside its joint limits)."""
+        return [n for n, ok in zip(FRUIT_NAMES, self.reach.within_limits) if not ok]
+
+    @cached_property
+    def _peaks(self) -> np.ndarray:
+        return peak_torques(self.robot, self.reach.q, self.t, self.qready)
+
+    def max_torque_array(self) -> np.ndarray:
+        """Peak joint torques of picking each fruit (5, 3) N m (NaN rows: unreachable)."""
+        return self._peaks.copy()
+
+    def max_torques(self) -> dict[str, np.ndarray]:
+        """``{fruit name: (3,) peak |tau| of joints 1-3 in N m}`` over that fruit's pick."""
+        return {n: row.copy() for n, row in zip(FRUIT_NAMES, self._peaks)}
+
+    def pick_cycle(self) -> PickCycle:
+        """The Figure 5-9 pick sequence (ikine along straight lines, jtraj, rne); see :mod:`.cycle`."""
+        return pick_cycle(self.robot, self.points(), FRUIT_NAMES, t=self.t, pause=self.pause,
+                          qready=self.qready)
+
+    def to_dict(self) -> dict:
+        """``{"a", "b", "d", "max_torque": {fruit: [t1, t2, t3]}}`` (m, N m; None if unreachable)."""
+        def num(x):
+            return None if not np.isfinite(x) else float(x)
+        return {"a": self.a, "b": self.b, "d": self.d,
+                "max_torque": {n: [num(v) for v in row] for n, row in zip(FRUIT_NAMES, self._peaks)}}
+
+    def summary(self) -> str:
+        """A readable multi-line summary (what the GUI's output panel shows, and more)."""
+        lines = [f"Fruit picking arm ({self.sizing.rule} rule)",
+                 f"  arm length     a = {self.a:.3f} m",
+                 f"  base height    b = {self.b:.3f} m",
+                 f"  base distance  d = {self.d:.3f} m",
+                 "  peak joint torques of each pick (N m):",
+                 f"    {'fruit':<8} {'x':>7} {'y':>7} {'z':>7}   {'joint 1':>8} {'joint 2':>8} {'joint 3':>8}"]
+        for n, p, row in zip(FRUIT_NAMES, self.points(), self._peaks):
+            tq = " ".join(f"{v:8.1f}" if np.isfinite(v) else f"{'-':>8}" for v in row)
+            lines.append(f"    {n:<8} {p[0]:7.3f} {p[1]:7.3f} {p[2]:7.3f}   {tq}")
+        bad = self.unreachable()
+        if bad:
+            lines.append(f"  warning: out of reach: {', '.join(bad)}")
+        return "\n".join(lines)
+
+
+def design_arm(fruits, *, rule: str = "thesis", offsets: str = "none", inertia: str = "suspension",
+               motors: bool = True, t=None, pause: float | None = None) -> Design:
+    """Design the arm for five fruits (thesis Ch. 5, "Generate").
+
+    fruits: mapping ``{highest, lowest, left, right, front: (x, y, z)}`` m in the tree frame, or a
+    :class:`FruitSet`. rule: sizing rule (:func:`~fruitarm.designer.sizing.size_arm`); offsets,
+    inertia, motors: arm model (:func:`~fruitarm.designer.arm.scaled_arm`); t: time vector of one
+    leg (default the thesis's, 36 samples, 1.96 s); pause: s at each fruit (default 1 s).
+    Raises :class:`~fruitarm.designer.fruits.FruitError` (ValueError) for bad fruits.
+    """
+    f = fruit_set(fruits)
+    s = size_arm(f, rule=rule)
+    robot = scaled_arm(s.a, s.b, s.d, offsets=offsets, inertia=inertia, motors=motors)
+    kw = {}
+    if t is not None:
+        kw["t"] = np.asarray(t, dtype=float)
+    if pause is not None:
+        kw["pause"] = float(pause)
+    return Design(fruits=f, sizing=s, robot=robot, **kw)
