@@ -9,15 +9,18 @@
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .checks import joints, like, poses
 from .ikine_analytic import BRANCHES, ikine_all, wrap  # noqa: F401
-from .kinematics import fkine, jacob0
+from .kinematics import fkine, jacob0, link_transforms  # noqa: F401
 
 __all__ = ["IKError", "ikine", "ikine_all", "pose_error", "rotation_log", "within_limits"]
 
 _LAM_MAX = 1e12   # damping beyond which the search has stalled
+_LAM_MIN = 1e-8   # floor of the damping carried from one trajectory sample to the next
 
 
 class IKError(ValueError):
@@ -63,7 +66,7 @@ def rotation_log(R) -> np.ndarray:
 
 
 def pose_error(T_target, T) -> np.ndarray:
-    """Pose error ``[p* - p; log(R* R^T)]`` in the base frame, ``(4, 4)``/``(N, 4, 4)`` -> ``(6,)``/``(N, 6)``.
+    """Pose error ``[p* - p; log(R* R^T)]`` in the base frame: (4, 4)/(N, 4, 4) -> (6,)/(N, 6).
 
     Translation in m, rotation vector in rad; the same ordering ``[v; w]`` as :func:`jacob0`, so
     a small joint step ``dq`` changes it by ``-J dq``. (The Toolbox's ``tr2diff`` uses
@@ -129,30 +132,59 @@ def _targets(T, W: np.ndarray) -> tuple[np.ndarray, bool]:
     return T, single
 
 
+def _pose_jacobian(robot, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``fkine(robot, q)`` (4, 4) and ``jacob0(robot, q)`` (6, n) of one joint vector in one pass
+    (the per-iteration work of :func:`ikine`; tested against the batch functions)."""
+    A = link_transforms(robot, q[None])[0]
+    F = np.empty((robot.n + 1, 4, 4))
+    F[0] = robot.base
+    for j in range(robot.n):
+        F[j + 1] = F[j] @ A[j]
+    T = F[-1] @ robot.tool
+    z, d = F[:-1, :3, 2], T[:3, 3] - F[:-1, :3, 3]
+    zxd = np.column_stack([z[:, 1] * d[:, 2] - z[:, 2] * d[:, 1], z[:, 2] * d[:, 0] - z[:, 0] * d[:, 2],
+                           z[:, 0] * d[:, 1] - z[:, 1] * d[:, 0]])
+    rev = ~robot.prismatic[:, None]
+    return T, np.vstack([np.where(rev, zxd, z).T, np.where(rev, z, 0.0).T])
+
+
+def _error(Tt: np.ndarray, T: np.ndarray, W: np.ndarray) -> np.ndarray:
+    """Masked :func:`pose_error` of one pose, (6,); scalar log unless the angle is near pi."""
+    R = Tt[:3, :3] @ T[:3, :3].T
+    w = 0.5 * np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    c = 0.5 * (R[0, 0] + R[1, 1] + R[2, 2] - 1.0)
+    if c < -0.9:
+        rot = rotation_log(R)
+    else:
+        s = math.sqrt(w[0] ** 2 + w[1] ** 2 + w[2] ** 2)
+        rot = w * (math.atan2(s, c) / s if s > 1e-300 else 1.0)
+    return W * np.concatenate([Tt[:3, 3] - T[:3, 3], rot])
+
+
 def _solve(robot, Tt, q, W, tol, ilimit, lam, lo, hi):
-    """LM iterations for one pose; returns (q, residual, converged)."""
-    n = robot.n
-    e = W * pose_error(Tt, fkine(robot, q))
+    """LM iterations for one pose; returns (q, residual, converged, damping, iterations)."""
+    eye = np.eye(robot.n)
+    T, J = _pose_jacobian(robot, q)
+    e = _error(Tt, T, W)
     E = float(np.linalg.norm(e))
-    J = None
-    for _ in range(ilimit):
+    for it in range(ilimit):
         if E <= tol:
-            return q, E, True
-        if J is None:                                      # only after q has changed
-            J = W[:, None] * jacob0(robot, q)
-            JtJ, Jte = J.T @ J, J.T @ e
-        dq = np.linalg.solve(JtJ + lam * np.eye(n), Jte)
-        qn = np.clip(q + dq, lo, hi)
-        en = W * pose_error(Tt, fkine(robot, qn))
-        En = float(np.linalg.norm(en))
-        if En < E:
-            q, e, E, J = qn, en, En, None
-            lam *= 0.5
-        else:
+            return q, E, True, lam, it
+        J = W[:, None] * J
+        JtJ, Jte = J.T @ J, J.T @ e
+        while True:                                        # damping up until a step helps
+            qn = np.clip(q + np.linalg.solve(JtJ + lam * eye, Jte), lo, hi)
+            Tn, Jn = _pose_jacobian(robot, qn)
+            en = _error(Tt, Tn, W)
+            En = float(np.linalg.norm(en))
+            if En < E:
+                break
             lam *= 2.0
             if lam > _LAM_MAX:
-                break
-    return q, E, E <= tol
+                return q, E, False, lam, it
+        q, e, E, J = qn, en, En, Jn
+        lam *= 0.5
+    return q, E, E <= tol, lam, ilimit
 
 
 def ikine(robot, T, q0=None, *, mask=None, position_only: bool = False, tol: float = 1e-10,
@@ -163,7 +195,11 @@ def ikine(robot, T, q0=None, *, mask=None, position_only: bool = False, tol: flo
     :func:`pose_error`: ``dq = (J^T J + lam I)^-1 J^T e`` with ``J = W jacob0(q)``; ``lam`` is
     halved after a step that lowers ``|e|`` and doubled (step rejected) otherwise, as the
     Toolbox's (release 9) ``ikine`` does; releases 7/8 of the thesis took full ``pinv(J)`` Newton
-    steps, which reach the same solution from the same start when the path is followed smoothly.
+    steps, which reach the same solution from the same start when the path is followed smoothly
+    (on the thesis's chapter-3 example they agree to 1e-8 rad from the second sample on; the first,
+    at the singular wrist of ``qready``, shares ``theta4 + theta6`` out differently). Along a
+    trajectory the damping reached at one sample (at least 1e-8) starts the next, so that
+    warm-started samples take nearly Gauss-Newton steps; the first sample starts from ``lam``.
 
     T:
         (4, 4) or (N, 4, 4) target pose(s) in the world frame; with ``position_only`` also points
@@ -208,15 +244,18 @@ def ikine(robot, T, q0=None, *, mask=None, position_only: bool = False, tol: flo
         raise ValueError(f"q0 must have shape ({n},) or ({N}, {n}) to match T, got {Q0.shape}")
     lo, hi = (robot.qlim[:, 0], robot.qlim[:, 1]) if qlim else (-np.inf, np.inf)
     out = np.empty((N, n))
-    q = np.clip(Q0[0], lo, hi)
+    q, damping = np.clip(Q0[0], lo, hi), float(lam)
     for i in range(N):
         start = q if q0_single else np.clip(Q0[i], lo, hi)
-        q, res, ok = _solve(robot, Tt[i], start, W, tol, int(ilimit), float(lam), lo, hi)
+        if not q0_single:
+            damping = float(lam)
+        q, res, ok, damping, its = _solve(robot, Tt[i], start, W, tol, int(ilimit), damping, lo, hi)
+        damping = max(damping, _LAM_MIN)
         if not ok:
             where = "" if single else f" at sample {i} of {N}"
             lim = " within the joint limits" if qlim else ""
+            why = "the damping grew without a better step" if its < ilimit else f"{int(ilimit)} iterations"
             raise IKError(f"ikine did not converge{where}{lim}: residual |e| = {res:.3g} > tol = {tol:g} "
-                          f"after {int(ilimit)} iterations (target out of reach?)", res,
-                          None if single else i, q)
+                          f"after {why} (target out of reach?)", res, None if single else i, q)
         out[i] = q
     return like(out, single)

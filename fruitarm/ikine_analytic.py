@@ -80,8 +80,9 @@ def wrap(x) -> np.ndarray:
     >>> wrap([np.pi, -np.pi, 3 * np.pi / 2]).round(4).tolist()
     [3.1416, 3.1416, -1.5708]
     """
-    w = np.pi - np.mod(np.pi - np.asarray(x, dtype=float), 2.0 * np.pi)
-    return np.where(w <= -np.pi, w + 2.0 * np.pi, w)     # mod can round up to 2 pi
+    x = np.asarray(x, dtype=float)
+    w = x - (2.0 * np.pi) * np.ceil((x - np.pi) * (0.5 / np.pi))     # (ceil is faster than mod)
+    return np.where(w <= -np.pi, w + 2.0 * np.pi, np.where(w > np.pi, w - 2.0 * np.pi, w))
 
 
 def puma_geometry(robot) -> dict[str, float]:
@@ -121,12 +122,20 @@ def puma_geometry(robot) -> dict[str, float]:
             "a2": float(a[1]), "a3": float(a[2]), "d4": float(d[3])}
 
 
-def _rot(axis: str, t: np.ndarray) -> np.ndarray:
-    """Rotation matrices about x or z, ``t (...) -> (..., 3, 3)``."""
-    c, s = np.cos(t), np.sin(t)
-    o, z = np.ones_like(t), np.zeros_like(t)
-    rows = ([[o, z, z], [z, c, -s], [z, s, c]] if axis == "x" else [[c, -s, z], [s, c, z], [z, z, o]])
-    return np.stack([np.stack(r, axis=-1) for r in rows], axis=-2)
+def _wrist_rotation(g: dict, th1: np.ndarray, th23: np.ndarray, R: np.ndarray):
+    """Rows of ``M = R3^T R' = Rx(-alpha3) Rz(-theta2-theta3) Rx(-alpha1) Rz(-theta1) R'``.
+
+    th1 (N, 2), th23 (N, 2, 2), R (N, 3, 3) -> three rows, each (N, 2, 2, 3). The twists are
+    +-90 deg, so ``Rx(-alpha)`` only swaps rows with a sign (no matrix products).
+    """
+    c1, s1 = np.cos(th1)[..., None], np.sin(th1)[..., None]
+    R0, R1, R2 = R[:, None, 0], R[:, None, 1], R[:, None, 2]
+    A0, A1 = c1 * R0 + s1 * R1, c1 * R1 - s1 * R0                           # Rz(-theta1) R'
+    B0, B1, B2 = A0, np.broadcast_to(g["s1"] * R2, A0.shape), -g["s1"] * A1   # Rx(-alpha1)
+    c, s = np.cos(th23)[..., None], np.sin(th23)[..., None]
+    B0, B1, B2 = B0[:, :, None], B1[:, :, None], B2[:, :, None]
+    C0, C1 = c * B0 + s * B1, c * B1 - s * B0                                # Rz(-theta23)
+    return C0, np.broadcast_to(g["s3"] * B2, C0.shape), -g["s3"] * C1        # Rx(-alpha3)
 
 
 def _asin_acos(x: np.ndarray, fn) -> np.ndarray:
@@ -171,18 +180,17 @@ def _arm(g: dict, w: np.ndarray):
     return th1, th2, th3
 
 
-def _wrist(g: dict, M: np.ndarray):
-    """theta4, theta5, theta6 (..., 2) noflip/flip from ``M = R3^T R' = Rz(t4) Ry(-s4 t5) Rz(t6)``."""
-    hyp = np.hypot(M[..., 0, 2], M[..., 1, 2])
-    sing = hyp < SINGULAR
-    eps = np.stack([-g["s4"] * np.ones_like(hyp), g["s4"] * np.ones_like(hyp)], axis=-1)
-    t4 = np.where(sing[..., None], 0.0,
-                  np.arctan2(eps * M[..., 1, 2, None], eps * M[..., 0, 2, None]))
+def _wrist(g: dict, M0, M1, M2):
+    """theta4, theta5, theta6 (..., 2) noflip/flip from the rows of
+    ``M = R3^T R' = Rz(t4) Ry(-s4 t5) Rz(t6)`` (ZYZ Euler angles, as the Toolbox's ``tr2eul``)."""
+    m02, m12 = M0[..., 2, None], M1[..., 2, None]
+    sing = np.hypot(m02, m12) < SINGULAR
+    eps = np.array([-g["s4"], g["s4"]])                 # sign of the ZYZ middle angle: noflip, flip
+    t4 = np.where(sing, 0.0, np.arctan2(eps * m12, eps * m02))
     c4, s4 = np.cos(t4), np.sin(t4)
-    col = c4 * M[..., 0, 2, None] + s4 * M[..., 1, 2, None]
-    b = np.arctan2(col, M[..., 2, 2, None])                                   # ZYZ middle angle
-    t6 = np.arctan2(-s4 * M[..., 0, 0, None] + c4 * M[..., 1, 0, None],
-                    -s4 * M[..., 0, 1, None] + c4 * M[..., 1, 1, None])
+    b = np.arctan2(c4 * m02 + s4 * m12, M2[..., 2, None])                   # ZYZ middle angle
+    t6 = np.arctan2(-s4 * M0[..., 0, None] + c4 * M1[..., 0, None],
+                    -s4 * M0[..., 1, None] + c4 * M1[..., 1, None])
     return t4, -g["s4"] * b, t6
 
 
@@ -201,7 +209,7 @@ def ikine_all(robot, T) -> np.ndarray:
     >>> from fruitarm.kinematics import fkine
     >>> r = puma560()
     >>> Q = ikine_all(r, fkine(r, QREADY))
-    >>> BRANCHES[2], Q[2].round(4).tolist()
+    >>> BRANCHES[2], (Q[2].round(4) + 0.0).tolist()
     ('left/down/noflip', [0.0, -0.7854, 0.7854, 0.0, 0.0, 0.0])
     >>> bool(np.allclose(fkine(r, Q), fkine(r, QREADY)))
     True
@@ -211,10 +219,7 @@ def ikine_all(robot, T) -> np.ndarray:
     check_rotations(T)
     Tp = _wrist_frame(robot, T, g["d1"])
     th1, th2, th3 = _arm(g, Tp[:, :3, 3])
-    R3 = (_rot("z", th1)[:, :, None] @ _rot("x", np.arcsin(g["s1"]) * np.ones_like(th1))[:, :, None]
-          @ _rot("z", th2 + th3) @ _rot("x", np.arcsin(g["s3"]) * np.ones_like(th2)))
-    M = np.swapaxes(R3, -1, -2) @ Tp[:, None, None, :3, :3]                  # (N, 2, 2, 3, 3)
-    t4, t5, t6 = _wrist(g, M)
+    t4, t5, t6 = _wrist(g, *_wrist_rotation(g, th1, th2 + th3, Tp[:, :3, :3]))
     N = T.shape[0]
     theta = np.empty((N, 2, 2, 2, 6))
     theta[..., 0] = th1[:, :, None, None]
@@ -230,7 +235,7 @@ def check_rotations(T: np.ndarray, name: str = "T", tol: float = 1e-6) -> None:
     """ValueError unless every ``T[i, :3, :3]`` is a rotation and the last row is ``[0 0 0 1]``."""
     R = T[:, :3, :3]
     err = np.linalg.norm(np.swapaxes(R, 1, 2) @ R - np.eye(3), axis=(1, 2))
-    det = np.linalg.det(R)
+    det = np.sum(np.cross(R[:, 0], R[:, 1]) * R[:, 2], axis=1)
     bad = np.flatnonzero((err > tol) | (det < 0) | np.any(np.abs(T[:, 3] - [0, 0, 0, 1]) > tol, axis=1))
     if bad.size:
         i = int(bad[0])

@@ -7,10 +7,11 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from fruitarm import IKError, QREADY, dh_robot, ikine, ikine_all, puma560
-from fruitarm.ikine import pose_error, rotation_log, within_limits
+from fruitarm.ikine import _error, _pose_jacobian, pose_error, rotation_log, within_limits
 from fruitarm.ikine_analytic import BRANCHES, puma_geometry, wrap
 from fruitarm.io import thesis_results, thesis_vector
 from fruitarm.kinematics import fkine, fkine_all, jacob0
+from fruitarm.se3 import tr2diff
 from fruitarm.trajectory import ctraj, matlab_range, transl
 
 SETTINGS = settings(max_examples=60, deadline=None)
@@ -247,6 +248,23 @@ def test_thesis_ch3_ikine_trajectory_is_solved_and_continuous(thesis_ik):
     assert wrapped_distance(ikine_all(robot, TR01[35])[BRANCHES.index("left/down/noflip")], q[35]) < 1e-9
 
 
+def test_thesis_ch3_ikine_agrees_with_the_toolbox_7_8_algorithm(thesis_ik):
+    """Releases 7/8 iterate ``q += pinv(jacob0(q)) tr2diff(fkine(q), T)`` until |dq| < 1e-12."""
+    robot, TR01, q = thesis_ik
+    qt, out = np.zeros(6), []
+    for T in TR01:
+        for _ in range(1000):
+            dq = np.linalg.pinv(jacob0(robot, qt)) @ tr2diff(fkine(robot, qt), T)
+            qt = qt + dq
+            if np.linalg.norm(dq) < 1e-12:
+                break
+        out.append(qt)
+    out = np.array(out)
+    assert np.max(np.abs(out[1:] - q[1:])) < 1e-8
+    assert np.max(np.abs(out[0] - q[0])) < 1e-3            # singular wrist at qready: theta4 + theta6
+    np.testing.assert_allclose(fkine(robot, out[0]), fkine(robot, q[0]), atol=1e-10)
+
+
 def three_link(a=1.0):
     """First three Puma links with a2 = d4 = a (the forearm d4 as the tool), as the designer's arm."""
     return dh_robot(alpha=[np.pi / 2, 0, -np.pi / 2], a=[0, a, 0], d=[0, 0, 0],
@@ -298,12 +316,19 @@ def test_qlim_keeps_the_solution_within_limits():
     robot = puma560()
     q = np.array([0.2, -0.5, 0.7, 0.1, 0.6, 0.3])
     T = fkine(robot, q)
-    start = q + np.array([0, 0, 0, 0, 0, 0.0])
-    assert within_limits(robot, ikine(robot, T, start, qlim=True))
+    assert within_limits(robot, ikine(robot, T, q + 0.05, qlim=True))
     # joint 2 limited to +-125 deg: a start beyond it is clipped, and the answer stays inside
     sol = ikine(robot, T, np.array([0.2, 2.5, 0.7, 0.1, 0.6, 0.3]), qlim=True)
     assert within_limits(robot, sol) and np.allclose(fkine(robot, sol), T, atol=1e-9)
     assert within_limits(robot, np.array([QREADY, QREADY + [3, 0, 0, 0, 0, 0]])).tolist() == [True, False]
+
+
+def test_qlim_reports_a_target_that_needs_a_joint_beyond_its_limits():
+    arm = three_link(1.0).replace(qlim=[[-0.1, 0.1], [-np.inf, np.inf], [-np.inf, np.inf]])
+    p = fkine(arm, [1.0, 0.3, 0.4])[:3, 3]                  # needs theta1 = 1 or 1 + pi
+    assert np.allclose(fkine(arm, ikine(arm, p, position_only=True))[:3, 3], p, atol=1e-9)
+    with pytest.raises(IKError, match="within the joint limits"):
+        ikine(arm, p, position_only=True, qlim=True)
 
 
 @pytest.mark.parametrize("kwargs, match", [
@@ -371,6 +396,32 @@ def test_pose_error_is_log_of_relative_rotation_and_translation_difference():
     T = fkine(robot, Qa[0])
     de = pose_error(T, fkine(robot, Qa[0] + dq))
     np.testing.assert_allclose(de, -jacob0(robot, Qa[0]) @ dq, atol=1e-11)
+
+
+@SETTINGS
+@given(robot=robots, q=joint6, prismatic=st.lists(st.booleans(), min_size=6, max_size=6))
+def test_single_pass_pose_and_jacobian_match_fkine_and_jacob0(robot, q, prismatic):
+    robot = robot.replace(prismatic=prismatic)
+    T, J = _pose_jacobian(robot, q)
+    np.testing.assert_allclose(T, fkine(robot, q), atol=1e-12)
+    np.testing.assert_allclose(J, jacob0(robot, q), atol=1e-12)
+
+
+@SETTINGS
+@given(qa=joint6, qb=joint6, W=st.lists(st.floats(0, 2), min_size=6, max_size=6).map(np.array))
+def test_single_pose_error_matches_pose_error(qa, qb, W):
+    robot = puma560()
+    Ta, Tb = fkine(robot, qa), fkine(robot, qb)
+    np.testing.assert_allclose(_error(Ta, Tb, W), W * pose_error(Ta, Tb), atol=1e-12)
+
+
+def test_single_pose_error_near_pi():
+    Ta = np.eye(4)
+    for th in (np.pi - 1e-3, np.pi - 1e-9, np.pi):
+        Tb = pose(np.array([0.6, 0.0, 0.8]) * th, [0.1, 0.2, 0.3])
+        e = _error(Ta, Tb, np.ones(6))
+        np.testing.assert_allclose(rodrigues(e[3:]), Tb[:3, :3].T, atol=1e-9)
+        np.testing.assert_allclose(e, pose_error(Ta, Tb), atol=1e-12)
 
 
 @given(x=st.floats(-50, 50))
