@@ -241,3 +241,53 @@ def check_rotations(T: np.ndarray, name: str = "T", tol: float = 1e-6) -> None:
         i = int(bad[0])
         raise ValueError(f"{name}[{i}] is not a homogeneous transform: |R^T R - I| = {err[i]:.3g}, "
                          f"det R = {det[i]:.6g}, last row {T[i, 3].tolist()} (limit {tol:g})")
+
+
+_LETTERS = {"l": ("shoulder", 0), "r": ("shoulder", 1), "u": ("elbow", 0), "d": ("elbow", 1),
+            "n": ("wrist", 0), "f": ("wrist", 1)}
+
+
+def branch_index(config: str) -> int:
+    """Row of :func:`ikine_all` for a configuration: a label of :data:`BRANCHES`
+    (``"left/down/noflip"``) or the Toolbox's letters (``"ldn"``: left/right, up/down,
+    noflip/flip; a missing letter takes the first choice, as ``ikine560``'s defaults ``l u n``).
+
+    >>> branch_index("left/down/noflip"), branch_index("ldn"), branch_index("rf")
+    (2, 2, 5)
+    """
+    if not isinstance(config, str):
+        raise ValueError(f"config must be a string, got {config!r}")
+    if config in BRANCHES:
+        return BRANCHES.index(config)
+    choice = {"shoulder": 0, "elbow": 0, "wrist": 0}
+    seen = set()
+    for ch in config.lower():
+        if ch not in _LETTERS or _LETTERS[ch][0] in seen:
+            raise ValueError(f"unknown configuration {config!r}: use one of {', '.join(BRANCHES)} "
+                             "or letters from l|r, u|d, n|f (at most one of each pair)")
+        part, value = _LETTERS[ch]
+        seen.add(part)
+        choice[part] = value
+    return 4 * choice["shoulder"] + 2 * choice["elbow"] + choice["wrist"]
+
+
+def ikine_config(robot, T, config: str = "lun") -> np.ndarray:
+    """The closed-form solution of one configuration (see :func:`branch_index`).
+
+    T: (4, 4) or (N, 4, 4) -> q: (6,) or (N, 6) rad. Raises ValueError naming the pose when that
+    branch cannot reach it (no silent NaN here).
+
+    >>> from fruitarm import puma560, QREADY
+    >>> from fruitarm.kinematics import fkine
+    >>> r = puma560()
+    >>> (ikine_config(r, fkine(r, QREADY), "ldn").round(4) + 0.0).tolist()
+    [0.0, -0.7854, 0.7854, 0.0, 0.0, 0.0]
+    """
+    k = branch_index(config)
+    Q = ikine_all(robot, T)
+    q = Q[..., k, :]
+    bad = np.flatnonzero(np.isnan(np.atleast_2d(q)[:, 0]))
+    if bad.size:
+        raise ValueError(f"T[{int(bad[0])}] is out of reach for configuration {BRANCHES[k]!r} "
+                         f"({np.count_nonzero(~np.isnan(np.atleast_2d(Q[..., 0])))} of 8 branches reach it)")
+    return q

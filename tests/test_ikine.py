@@ -429,3 +429,23 @@ def test_wrap_range(x):
     w = float(wrap(x))
     assert -np.pi < w <= np.pi
     assert abs(np.sin(w) - np.sin(x)) < 1e-9 and abs(np.cos(w) - np.cos(x)) < 1e-9
+
+
+# ---------------------------------------------------------------- configuration selection (lead)
+def test_config_selection_and_unknown_configuration():
+    from fruitarm.ikine_analytic import branch_index, ikine_config
+
+    r = puma560()
+    q = np.array([0.3, -0.6, 0.9, 0.4, 0.7, -0.2])
+    T = fkine(r, q)
+    Q = ikine_all(r, T)
+    for k, label in enumerate(BRANCHES):
+        letters = "".join(part[0] for part in label.split("/"))
+        assert branch_index(label) == branch_index(letters) == k
+        np.testing.assert_allclose(ikine_config(r, T, letters), Q[k])
+    for bad in ("xyz", "llu", "left/up", 3):
+        with pytest.raises(ValueError, match="config"):
+            ikine_config(r, T, bad)
+    far = transl(5.0, 0.0, 0.0)
+    with pytest.raises(ValueError, match="out of reach"):
+        ikine_config(r, far, "lun")
