@@ -30,6 +30,7 @@ from ..ikine import ikine
 from ..io import thesis_results
 from ..trajectory import ctraj, jtraj, matlab_range, transl
 from .arm import QREADY3
+from .reach import Reach, reach_angles
 
 PHASES = ("approach", "pause", "return")
 
@@ -90,6 +91,27 @@ def ik_path(robot, p, q0, t=None) -> np.ndarray:
     t = _time(t)
     T = ctraj(robot.fkine(q0), transl(*np.asarray(p, dtype=float)), t.size, s="linear")
     return ikine(robot, T[:, :3, 3], q0=q0, position_only=True)
+
+
+def solve_reach(robot, points, qready=QREADY3, t=None) -> Reach:
+    """Joint angles at points (N, 3) m: closed form (:func:`.reach.reach_angles`) for the
+    offset-free arm, else the end of the warm-started ``ikine`` path (NaN where it fails)."""
+    try:
+        return reach_angles(robot, points)
+    except ValueError:
+        pass
+    P = np.atleast_2d(np.asarray(points, dtype=float))
+    q = np.full((len(P), robot.n), np.nan)
+    for i, p in enumerate(P):
+        try:
+            q[i] = ik_path(robot, p, qready, t)[-1]
+        except ValueError:
+            pass
+    ok = np.all(np.isfinite(q), axis=1)
+    lo, hi = robot.qlim[:, 0], robot.qlim[:, 1]
+    with np.errstate(invalid="ignore"):
+        inside = ok & np.all((q >= lo) & (q <= hi), axis=1)
+    return Reach(q, ok, inside)
 
 
 class PickCycle(NamedTuple):
@@ -165,4 +187,4 @@ def pick_cycle(robot, points, names=None, *, t=None, pause=None, qready=QREADY3)
 
 
 __all__ = ["PHASES", "PickCycle", "approach", "approach_torques", "ik_path", "peak_torques",
-           "pick_cycle", "thesis_pause", "thesis_time"]
+           "pick_cycle", "solve_reach", "thesis_pause", "thesis_time"]

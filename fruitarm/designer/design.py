@@ -14,9 +14,9 @@ import numpy as np
 
 from ..dh import Robot
 from .arm import QREADY3, scaled_arm
-from .cycle import PickCycle, ik_path, peak_torques, pick_cycle, thesis_pause, thesis_time
+from .cycle import PickCycle, peak_torques, pick_cycle, solve_reach, thesis_pause, thesis_time
 from .fruits import FRUIT_NAMES, FruitSet, fruit_set
-from .reach import Reach, reach_angles
+from .reach import Reach
 from .sizing import Sizing, size_arm
 
 
@@ -61,23 +61,8 @@ class Design:
 
     @cached_property
     def reach(self) -> Reach:
-        """Joint angles at the five fruits: closed form (:mod:`.reach`) for the offset-free arm,
-        else the end of the warm-started ``ikine`` path (NaN where it fails)."""
-        try:
-            return reach_angles(self.robot, self.points())
-        except ValueError:
-            pass
-        q = np.full((5, 3), np.nan)
-        for i, p in enumerate(self.points()):
-            try:
-                q[i] = ik_path(self.robot, p, self.qready, self.t)[-1]
-            except ValueError:
-                pass
-        ok = np.all(np.isfinite(q), axis=1)
-        lo, hi = self.robot.qlim[:, 0], self.robot.qlim[:, 1]
-        with np.errstate(invalid="ignore"):
-            inside = ok & np.all((q >= lo) & (q <= hi), axis=1)
-        return Reach(q, ok, inside)
+        """Joint angles at the five fruits (closed form, or ikine for an arm with offsets)."""
+        return solve_reach(self.robot, self.points(), self.qready, self.t)
 
     def unreachable(self) -> list[str]:
         """Names of the fruits the arm cannot reach (out of reach or outside its joint limits)."""
