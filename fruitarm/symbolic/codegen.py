@@ -1,0 +1,292 @@
+"""Code generation for Armstrong's model: nesting, common-subexpression elimination and a
+vectorised numpy module.
+
+The entries of ``A`` (upper triangle), ``B``, ``C`` and ``G`` are written in nested (Horner) form
+in ``s_j, c_j`` straight from their polynomials, then ``sympy.cse`` finds the sub-expressions they
+share. The emitted functions take ``q`` of shape ``(n,)`` (Python floats and ``math``, fast for
+one sample) or ``(N, n)`` (one numpy operation per sub-expression over all N samples).
+:func:`op_counts` reports ``sympy.count_ops`` before and after each step.
+"""
+from __future__ import annotations
+
+import sympy as sp
+from sympy.printing.pycode import PythonCodePrinter
+
+from .armstrong import Armstrong, pairs
+from .template import MODULE
+
+
+class _Printer(PythonCodePrinter):
+    """Plain arithmetic; floats printed with ``repr`` so that they round-trip exactly."""
+
+    def _print_Float(self, e):
+        return repr(float(e))
+
+    def _print_Rational(self, e):
+        return repr(float(e))
+
+    def _print_Integer(self, e):
+        return str(int(e))
+
+    def _print_Add(self, e, order=None):
+        """Positive terms first (``b - a*c`` rather than ``-a*c + b``: no unary minus on arrays)."""
+        terms = list(e.args)
+        pos = [t for t in terms if not t.could_extract_minus_sign()]
+        neg = [-t for t in terms if t.could_extract_minus_sign()]
+        pos.sort(key=sp.default_sort_key)
+        neg.sort(key=sp.default_sort_key)
+        if not pos:
+            return "-(" + " + ".join(self._print(t) for t in neg) + ")" if len(neg) > 1 \
+                else "-" + self.parenthesize(neg[0], 40)
+        out = " + ".join(self.parenthesize(t, 40) for t in pos)
+        return out + "".join(" - " + self.parenthesize(t, 40) for t in neg)
+
+
+def angle_names(alg) -> list[str]:
+    """Index label of each joint's angle variable: ``"1", "2", "23"`` (angle sums of parallel joints,
+    see :meth:`~.algebra.Algebra.sums`)."""
+    labels = [str(j + 1) for j in range(alg.table.n)]
+    for run in alg.runs:
+        for k, j in enumerate(run[1:], start=2):
+            labels[j] = "".join(str(i + 1) for i in run[:k])
+    return labels
+
+
+def code_symbols(alg) -> list[sp.Symbol]:
+    """One symbol per joint ring variable: ``s1, c1, s23, c23`` (revolute), ``q1`` (prismatic)."""
+    t = alg.table
+    out = []
+    for j, lab in enumerate(angle_names(alg)):
+        out += [sp.Symbol(f"q{j + 1}")] if t.prismatic[j] else [sp.Symbol(f"s{lab}"), sp.Symbol(f"c{lab}")]
+    return out
+
+
+def _coeff(alg, v):
+    c = sp.Rational(int(v.numerator), int(v.denominator))
+    return c if alg.exact else sp.Float(float(c))
+
+
+def nested(alg, p, symbols, order=None) -> sp.Expr:
+    """Ring polynomial ``p`` in Horner form as a sympy expression; the variables (``symbols``, one
+    per ring variable) are taken in ``order`` (indices, default ring order)."""
+    k_max = len(symbols)
+    order = list(range(k_max)) if order is None else list(order)
+    if any(any(m[k_max:]) for m in p.keys()):
+        raise ValueError("nested() needs a polynomial in the joint variables only (numeric table)")
+
+    def rec(terms, pos):
+        if pos == len(order):
+            return sp.Add(*[_coeff(alg, v) for v in terms.values()])
+        k = order[pos]
+        if all(m[k] == 0 for m in terms):
+            return rec(terms, pos + 1)
+        groups = {}
+        for m, v in terms.items():
+            groups.setdefault(m[k], {})[m] = v
+        out = sp.Integer(0)
+        for e in range(max(groups), -1, -1):
+            out = out * symbols[k] + (rec(groups[e], pos + 1) if e in groups else 0)
+        return out
+
+    return rec(dict(p.items()), 0) if p else sp.Integer(0)
+
+
+def entries(arm: Armstrong) -> list[tuple[str, object]]:
+    """``(name, polynomial)`` of every independent entry: ``A_i_j`` (i <= j), ``B_i_k``, ``C_i_j``,
+    ``G_i`` (0-based indices, ``k`` in the order of :func:`~.armstrong.pairs`)."""
+    n = arm.alg.table.n
+    out = [(f"A_{i}_{j}", arm.A[i][j]) for i in range(n) for j in range(i, n)]
+    out += [(f"B_{i}_{k}", arm.B[i][k]) for i in range(n) for k in range(len(pairs(n)))]
+    out += [(f"C_{i}_{j}", arm.C[i][j]) for i in range(n) for j in range(n)]
+    return out + [(f"G_{i}", arm.G[i]) for i in range(n)]
+
+
+def _count(exprs) -> int:
+    return int(sum(sp.count_ops(e) for e in exprs))
+
+
+def optimise(arm: Armstrong, order=None):
+    """``(names, replacements, reduced, counts)``: CSE of the nested non-zero entries.
+
+    The model is first written in angle sums (:meth:`~.armstrong.Armstrong.with_sums`).
+    ``counts`` gives ``sympy.count_ops`` of the entries expanded in ``sin(q_j), cos(q_j)``
+    (``"expanded"``), expanded in angle sums (``"sums"``), nested (``"nested"``) and after CSE
+    (``"cse"``: replacements plus reduced expressions).
+    """
+    alg = arm.alg
+    plain = None if arm.sums else arm
+    arm = arm.with_sums()
+    syms = code_symbols(alg)
+    ent = [(name, p) for name, p in entries(arm) if p]
+    expanded = [alg.expr(p) for _, p in entries(plain) if p] if plain else None
+    summed = [alg.expr(p, sums=True) for _, p in ent]
+    nest = [nested(alg, p, syms, order) for _, p in ent]
+    repl, red = _inline_negations(*sp.cse(nest, symbols=sp.numbered_symbols("x"), order="canonical",
+                                          optimizations="basic"))
+    counts = {"expanded": _count(expanded) if plain else None, "sums": _count(summed),
+              "nested": _count(nest), "cse": _count([v for _, v in repl]) + _count(red)}
+    return [name for name, _ in ent], repl, red, counts
+
+
+def _inline_negations(repl, red):
+    """Keep every temporary positive: ``x = -y`` is dropped and ``x = -(expr)`` becomes
+    ``x = expr``, the sign moving into the expressions that use ``x`` (where it is mostly a
+    subtraction instead of a unary minus on an array)."""
+    out, sub = [], {}
+    for x, v in repl:
+        v = v.xreplace(sub)
+        if v.could_extract_minus_sign():
+            if (-v).is_Symbol:
+                sub[x] = v
+                continue
+            v, sub[x] = -v, -x
+        out.append((x, v))
+    return out, [e.xreplace(sub) for e in red]
+
+
+def op_counts(arm: Armstrong) -> dict[str, int]:
+    """``sympy.count_ops`` of all entries: expanded, nested, and after CSE (see :func:`optimise`)."""
+    return optimise(arm)[3]
+
+
+def _contraction(names, red, n):
+    """Per row ``i`` of tau: ``{entry expression: [+-rate monomial, ...]}``, equal entries merged."""
+    entry = dict(zip(names, red))
+    rows = [dict() for _ in range(n)]
+
+    def add(i, name, m):
+        if name not in entry:
+            return
+        e, sign = entry[name], 1
+        if e.could_extract_minus_sign():
+            e, sign = -e, -1
+        rows[i].setdefault(e, []).append(sign * m)
+
+    for i in range(n):
+        for j in range(n):
+            add(i, f"A_{min(i, j)}_{max(i, j)}", sp.Symbol(f"w{j}"))
+        for k, (j, l) in enumerate(pairs(n)):
+            add(i, f"B_{i}_{k}", sp.Symbol(f"u{j}_{l}"))
+        for j in range(n):
+            add(i, f"C_{i}_{j}", sp.Symbol(f"u{j}_{j}"))
+        add(i, f"G_{i}", sp.Integer(1))
+    return rows
+
+
+def _with_dels(stmts, keep) -> list[str]:
+    """Print ``(target, expr[, "+="])`` statements, deleting each temporary after its last use so
+    that numpy reuses the memory of dead arrays (much faster than keeping hundreds alive).
+
+    An accumulation ``t += expr`` is done in place only when ``t`` holds an array of its own
+    (not an alias of another variable); otherwise it is printed as ``t = t + expr``."""
+    printer = _Printer()
+    last = {}
+    for k, st in enumerate(stmts):
+        for sym in st[1].free_symbols:
+            last[sym.name] = k
+    defined = {st[0] for st in stmts}
+    own, lines = set(), []
+    for k, st in enumerate(stmts):
+        t, e = st[0], st[1]
+        if len(st) == 3 and t in own:
+            neg = e.could_extract_minus_sign()
+            lines.append(f"    {t} {'-=' if neg else '+='} {printer.doprint(-e if neg else e)}")
+        elif len(st) == 3:
+            lines.append(f"    {t} = {printer.doprint(sp.Add(sp.Symbol(t), e))}")
+            own.add(t)
+        else:
+            lines.append(f"    {t} = {printer.doprint(e)}")
+            if e.is_Symbol:
+                own.discard(t)
+            else:
+                own.add(t)
+        dead = sorted((v for v, kk in last.items() if kk == k and v in defined and v not in keep),
+                      key=lambda v: (v[0], len(v), v))
+        if dead:
+            lines.append(f"    del {', '.join(dead)}")
+    return lines
+
+
+def _tau_statements(repl, names, red, n):
+    """Statements of the fused ``_tau``: CSE temporaries, each torque accumulated as soon as the
+    entries it needs exist, shared entries computed once."""
+    rows = _contraction(names, red, n)
+    index = {x: k for k, (x, _) in enumerate(repl)}
+    uses = {}
+    for row in rows:
+        for e in row:
+            uses[e] = uses.get(e, 0) + 1
+    shared = {e: sp.Symbol(f"e{k}") for k, e in enumerate(e for e in uses if uses[e] > 1
+                                                           and not (e.is_Symbol or e.is_Number))}
+
+    def ready(e):
+        return max((index[s] for s in e.free_symbols if s in index), default=-1)
+
+    events = {}
+    for e, sym in shared.items():
+        events.setdefault(ready(e), [[], {}])[0].append((sym.name, e))
+    for i, row in enumerate(rows):
+        for e, ms in row.items():
+            term = shared.get(e, e) * sp.Add(*ms)
+            events.setdefault(ready(e), [[], {}])[1].setdefault(i, []).append(term)
+    started, stmts = set(), []
+    monomials = sorted({m.name for row in rows for ms in row.values() for t in ms
+                        for m in t.free_symbols if m.name.startswith("u")}, key=lambda v: (len(v), v))
+    for m in monomials:
+        j, l = m[1:].split("_")
+        stmts.append((m, sp.Symbol(f"u{j}") * sp.Symbol(f"u{l}")))
+    for k in range(-1, len(repl)):
+        if k >= 0:
+            stmts.append((repl[k][0].name, repl[k][1]))
+        temps, acc = events.get(k, [[], {}])
+        stmts += temps
+        for i, terms in sorted(acc.items()):
+            stmts.append((f"tau{i}", sp.Add(*terms)) + (("+=",) if i in started else ()))
+            started.add(i)
+    stmts += [(f"tau{i}", sp.Float(0.0)) for i in range(n) if i not in started]
+    return stmts
+
+
+def module_source(arm: Armstrong, title: str, source: str) -> str:
+    """The text of the generated module for ``arm`` (deterministic for the same input)."""
+    alg = arm.alg
+    n = alg.table.n
+    if alg.params or any(alg.table.prismatic):
+        raise ValueError("code generation needs a numeric table of revolute joints; "
+                         f"free parameters: {alg.params}")
+    names, repl, red, counts = optimise(arm)
+    used = set().union(*(v.free_symbols for _, v in repl), *(e.free_symbols for e in red))
+    labels = angle_names(alg)
+    angles, args = [], []
+    for j, lab in enumerate(labels):
+        s, c = sp.Symbol(f"s{lab}"), sp.Symbol(f"c{lab}")
+        if s in used or c in used:
+            angles.append(tuple(int(i) - 1 for i in lab) if len(lab) > 1 else (j,))
+            args += [s.name, c.name]
+    entry_stmts = [(x.name, v) for x, v in repl] + list(zip(names, red))
+    tau_stmts = _tau_statements(repl, names, red, n)
+    keep = set(names) | {f"tau{i}" for i in range(n)}
+    grav = tuple(float(g) for g in alg.table.gravity)
+    counts["tau"] = _count([st[1] for st in tau_stmts]) + sum(len(st) == 3 for st in tau_stmts)
+    rates = ", ".join(f"u{j}" for j in range(n)) + " = u\n    " + ", ".join(f"w{j}" for j in range(n)) + " = w"
+    return MODULE.format(
+        title=title, source=source, n=n, nm1=n - 1, npairs=len(pairs(n)),
+        counts=", ".join(f"{k} {v}" for k, v in counts.items() if v is not None),
+        pairs=repr(tuple(pairs(n))), gravity=repr(grav), angles=repr(tuple(angles)),
+        names=_wrap_tuple(names), args=", ".join(args),
+        entries_body="\n".join(_with_dels(entry_stmts, keep)), entry_names=", ".join(names),
+        unpack=rates, tau_body="\n".join(_with_dels(tau_stmts, keep)),
+        taus=", ".join(f"tau{i}" for i in range(n)),
+    )
+
+
+def _wrap_tuple(names, width=96) -> str:
+    lines, cur = [], "("
+    for name in names:
+        item = repr(name) + ", "
+        if len(cur) + len(item) > width:
+            lines.append(cur.rstrip())
+            cur = "    "
+        cur += item
+    lines.append(cur.rstrip() + ")")
+    return "\n".join(lines)
