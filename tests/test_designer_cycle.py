@@ -159,3 +159,15 @@ def test_unreachable_fruit_is_reported():
     assert d.to_dict()["max_torque"]["highest"] == [None, None, None]
     with pytest.raises(ValueError, match="highest: fruit at"):
         d.pick_cycle()
+
+
+def test_lowest_elbow():
+    """Beyond the thesis: the peach arm's elbow goes below ground for the lowest fruit."""
+    from fruitarm.kinematics import fkine_all
+    d = design_arm(load_fruits("peach"))
+    low = d.lowest_elbow()
+    elbow_end = fkine_all(d.robot, d.reach.q)[:, 2, 2, 3]
+    elbow_ready = fkine_all(d.robot, QREADY3)[2, 2, 3]
+    assert np.all(low <= elbow_end + 1e-12) and np.all(low <= elbow_ready + 1e-12)
+    assert low[FRUIT_NAMES.index("lowest")] < 0 < low[FRUIT_NAMES.index("highest")]
+    assert "below the ground" in d.summary()

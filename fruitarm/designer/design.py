@@ -13,8 +13,9 @@ from functools import cached_property
 import numpy as np
 
 from ..dh import Robot
+from ..kinematics import fkine_all
 from .arm import QREADY3, scaled_arm
-from .cycle import PickCycle, peak_torques, pick_cycle, solve_reach, thesis_pause, thesis_time
+from .cycle import PickCycle, approach, peak_torques, pick_cycle, solve_reach, thesis_pause, thesis_time
 from .fruits import FRUIT_NAMES, FruitSet, fruit_set
 from .reach import Reach
 from .sizing import Sizing, size_arm
@@ -85,6 +86,18 @@ class Design:
         return pick_cycle(self.robot, self.points(), FRUIT_NAMES, t=self.t, pause=self.pause,
                           qready=self.qready)
 
+    def lowest_elbow(self) -> np.ndarray:
+        """Lowest height of the elbow (m, tree frame z) during each fruit's pick (5,).
+
+        Beyond the thesis: a negative value means the arm as sized would dig its elbow into
+        the ground (e.g. the peach's lowest fruit); NaN for an unreachable fruit.
+        """
+        q = approach(self.reach.q[self.reach.reachable], self.t, self.qready)[0]
+        z = fkine_all(self.robot, q.reshape(-1, 3))[:, 2, 2, 3].reshape(q.shape[:2]).min(axis=1)
+        out = np.full(5, np.nan)
+        out[self.reach.reachable] = z
+        return out
+
     def to_dict(self) -> dict:
         """``{"a", "b", "d", "max_torque": {fruit: [t1, t2, t3]}}`` (m, N m; None if unreachable)."""
         def num(x):
@@ -106,6 +119,9 @@ class Design:
         bad = self.unreachable()
         if bad:
             lines.append(f"  warning: out of reach: {', '.join(bad)}")
+        for n, z in zip(FRUIT_NAMES, self.lowest_elbow()):
+            if z < 0:
+                lines.append(f"  warning: picking the {n} fruit takes the elbow {-z:.2f} m below the ground")
         return "\n".join(lines)
 
 

@@ -1,0 +1,7 @@
+"""``python -m fruitarm``: see :mod:`fruitarm.cli`."""
+import sys
+
+from .cli import main
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,99 @@
+"""``python -m fruitarm``: the command line.
+
+Subcommand ``design`` — the Fruit Picking Arm Designer of thesis Ch. 5::
+
+    python -m fruitarm design --highest X Y Z --lowest X Y Z --left X Y Z --right X Y Z --front X Y Z
+    python -m fruitarm design --fruits peach            # or a YAML file: name: [x, y, z] per fruit
+    python -m fruitarm design --fruits tree.yaml --json
+    python -m fruitarm design --fruits tree.yaml --report out/
+
+Positions in m in the tree frame (origin at the trunk on the ground, x towards the robot, z up).
+``--fruits`` takes a YAML file or a bundled tree (peach, citrus, hedge); single fruits given as
+options replace the file's. Output: a readable summary; ``--json`` prints
+``{"a", "b", "d", "max_torque": {fruit: [t1, t2, t3]}}`` (m, N m); ``--report DIR`` writes the
+plots as PNG and a self-contained ``report.html`` into DIR.
+
+Exit status: 0 on success, 2 for bad input (one line on stderr naming the field and the problem,
+no traceback, no output files), 1 if the report cannot be written.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from .designer.fruits import FRUIT_NAMES, bundled_trees, fruit_set, load_fruits
+from .designer.sizing import RULES
+
+PROG = "fruitarm"
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors (exit 2) instead of usage + message."""
+
+    def error(self, message):                      # noqa: D102 - argparse API
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``python -m fruitarm``."""
+    p = _Parser(prog=PROG, description="Executable companion to Zhang (2014), "
+                "Kinematics and Dynamics of Fruit Picking Robotic Manipulator.")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    d = sub.add_parser("design", help="design a fruit picking arm for five fruits (thesis Ch. 5)",
+                       description="Design a fruit picking arm (link length a, base height b, base "
+                       "distance d) for five fruits given in the tree frame (m), and report the "
+                       "peak joint torques of picking them.")
+    for name in FRUIT_NAMES:
+        d.add_argument(f"--{name}", nargs=3, metavar=("X", "Y", "Z"), help=f"{name} fruit (m)")
+    d.add_argument("--fruits", metavar="FILE", help="YAML file of the five fruits, or a bundled "
+                   f"tree: {', '.join(bundled_trees())}")
+    d.add_argument("--rule", choices=RULES, default="thesis", help="sizing rule (default: thesis)")
+    d.add_argument("--json", action="store_true", help="print the result as JSON")
+    d.add_argument("--report", metavar="DIR", help="write PNG plots and report.html into DIR")
+    return p
+
+
+def _fruits(args) -> dict:
+    given = {n: getattr(args, n) for n in FRUIT_NAMES if getattr(args, n) is not None}
+    base = load_fruits(args.fruits).as_dict() if args.fruits else {}
+    base.update(given)
+    return base
+
+
+def _design(args):
+    from .designer import design_arm
+    fr = fruit_set(_fruits(args))
+    return design_arm(fr, rule=args.rule)
+
+
+def main(argv=None) -> int:
+    """Run the command line; returns the exit status."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_usage(sys.stderr)
+        return 2
+    try:
+        design = _design(args)
+    except ValueError as exc:                     # FruitError and the sizing rule's errors
+        print(f"{PROG} design: error: {exc}", file=sys.stderr)
+        return 2
+    bad = design.unreachable()
+    if bad:
+        print(f"{PROG} design: warning: the arm cannot reach the {', '.join(bad)} fruit"
+              f"{'s' if len(bad) > 1 else ''} (outside the rule's reach cylinder)", file=sys.stderr)
+    if args.report:
+        from .designer.report import ReportError, write_report
+        try:
+            write_report(design, args.report)
+        except ReportError as exc:
+            print(f"{PROG} design: error: --report: {exc}", file=sys.stderr)
+            return exc.status
+    if args.json:
+        print(json.dumps(design.to_dict(), indent=2))
+    else:
+        print(design.summary())
+        if args.report:
+            print(f"report written to {args.report}")
+    return 0
