@@ -48,6 +48,25 @@ def _pick_figure(result) -> Figure:
     return fig
 
 
+@style.styled
+def fig_pick_angles(result) -> Figure:
+    """The GUI's "Inverse Kinematics" plot: joint angles (deg) of the pick cycle (one panel)."""
+    c = _cycle(result)
+    fig, (ax,) = style.figure(size=(5.6, 3.8))
+    _joint_lines(ax, c.t, c.q_ik, "Joint angle (deg)", "Inverse Kinematics", np.degrees(1.0),
+                 c.names, c.fruit)
+    return fig
+
+
+@style.styled
+def fig_pick_torques(result) -> Figure:
+    """The GUI's "Inverse Dynamics" plot: joint torques (N m) of the pick cycle (one panel)."""
+    c = _cycle(result)
+    fig, (ax,) = style.figure(size=(5.6, 3.8))
+    _joint_lines(ax, c.t, c.tau, "Joint torque (N m)", "Inverse Dynamics", 1.0, c.names, c.fruit)
+    return fig
+
+
 def fig_5_9(result) -> Figure:
     """Figure 5-9: the peach tree's pick cycle, joint angles (IK) and torques (ID) of joints 1-3.
 
