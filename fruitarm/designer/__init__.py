@@ -12,8 +12,11 @@ sizing (:mod:`.motors`) and the pick-duration trade-off (:mod:`.duration`).
 (0.869, 1.737, 1.298)
 """
 from .arm import QREADY3, base_pose, scaled_arm  # noqa: F401
+from .coverage import Coverage, ellipsoid, hedge_strip, read_fruits_csv, sphere  # noqa: F401
 from .cycle import PickCycle, peak_torques, pick_cycle, thesis_pause, thesis_time  # noqa: F401
 from .design import Design, design_arm  # noqa: F401
+from .duration import DurationTradeoff, duration_tradeoff  # noqa: F401
+from .motors import MotorSizing, motor_sizing  # noqa: F401
 from .fruits import FRUIT_NAMES, FruitError, FruitSet, bundled_trees, fruit_set, load_fruits  # noqa: F401
 from .reach import Reach, reach_angles  # noqa: F401
 from .sizing import READY_REACH, REACH_FACTOR, RULES, Sizing, size_arm  # noqa: F401

@@ -98,6 +98,21 @@ class Design:
         out[self.reach.reachable] = z
         return out
 
+    def coverage(self, points, **kw):
+        """Reach and peak torques over a canopy (N, 3) m; see :func:`.coverage.coverage`."""
+        from .coverage import coverage
+        return coverage(self, points, **kw)
+
+    def motor_sizing(self, gear=None):
+        """Per-joint motor ratings over the pick cycle; see :func:`.motors.motor_sizing`."""
+        from .motors import motor_sizing
+        return motor_sizing(self.pick_cycle(), gear=gear, robot=self.robot)
+
+    def duration_tradeoff(self, durations):
+        """Peak torques against the leg duration; see :func:`.duration.duration_tradeoff`."""
+        from .duration import duration_tradeoff
+        return duration_tradeoff(self, durations)
+
     def to_dict(self) -> dict:
         """``{"a", "b", "d", "max_torque": {fruit: [t1, t2, t3]}}`` (m, N m; None if unreachable)."""
         def num(x):

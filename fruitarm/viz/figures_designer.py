@@ -205,3 +205,28 @@ def fig_arm_3d(design, q=None) -> Figure:
     ax.set_zlabel("z (m)")
     ax.set_title("Designed arm and fruits (tree frame)")
     return fig
+
+
+@style.styled
+def fig_torque_map(cov, joints=(1, 2)) -> Figure:
+    """Torque map over a canopy (beyond the thesis): each fruit seen from the robot (y, z),
+    coloured by the peak torque of picking it, one panel per joint (default joints 2 and 3);
+    fruits out of reach or outside the joint limits are grey crosses.
+
+    cov: :class:`~fruitarm.designer.coverage.Coverage`.
+    """
+    fig, axes = style.figure(1, len(joints), size=(4.4 * len(joints), 4.0))
+    ok = cov.within_limits
+    P = cov.points
+    for ax, j in zip(axes, joints):
+        if np.any(~ok):
+            ax.scatter(P[~ok, 1], P[~ok, 2], s=6, marker="x", color="0.6", lw=0.6, label="not reached")
+        sc = ax.scatter(P[ok, 1], P[ok, 2], c=cov.peak[ok, j], s=6, cmap="viridis")
+        fig.colorbar(sc, ax=ax, label=f"peak joint {j + 1} torque (N m)")
+        ax.set_xlabel("y (m), to the right seen from the robot")
+        ax.set_ylabel("z (m)")
+        ax.set_title(f"Joint {j + 1}: {100 * cov.fraction:.1f} % of {len(P)} fruits reached")
+        ax.set_aspect("equal", adjustable="datalim")
+        if np.any(~ok):
+            ax.legend(loc="upper right")
+    return fig
