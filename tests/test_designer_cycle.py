@@ -171,3 +171,24 @@ def test_lowest_elbow():
     assert np.all(low <= elbow_end + 1e-12) and np.all(low <= elbow_ready + 1e-12)
     assert low[FRUIT_NAMES.index("lowest")] < 0 < low[FRUIT_NAMES.index("highest")]
     assert "below the ground" in d.summary()
+
+
+def test_peach_narrative(peach):
+    """What the text reads off Figure 5-9 (data/thesis/results.csv, ch5.peach.*)."""
+    from fruitarm.io import thesis_results
+    res = thesis_results()
+    d, c = peach
+    peak = np.abs(c.tau).max(axis=0)
+    for j in range(3):
+        ref = res[f"ch5.peach.taumax.{j + 1}"]
+        assert abs(peak[j] - ref["value"]) <= ref["tolerance"], (j, peak[j])
+    turn = np.degrees(np.abs(c.qreach - QREADY3))            # (fruit, joint) rotation from ready
+    side = [FRUIT_NAMES.index("left"), FRUIT_NAMES.index("right")]
+    axis = [FRUIT_NAMES.index("highest"), FRUIT_NAMES.index("lowest")]
+    ref = res["ch5.peach.q1.side"]
+    assert abs(turn[side, 0].max() - ref["value"]) <= ref["tolerance"]
+    assert turn[axis, 0].max() < 0.25 * turn[side, 0].min()   # "joint 1 does not rotate much"
+    others = [i for i in range(5) if i not in axis]
+    assert turn[axis, 1].min() > turn[others, 1].max()         # joint 2: highest and lowest
+    others = [i for i in range(5) if i not in side]
+    assert turn[side, 2].min() > turn[others, 2].max()         # joint 3: left and right

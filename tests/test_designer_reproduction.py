@@ -67,3 +67,14 @@ def test_chosen_model_is_the_best_supported():
     for name, e in ev.items():
         assert e.rms_j23 > best.rms_j23 or e.max_j1 > best.max_j1, name
         assert e.rms_j23 > 1.5 * best.rms_j23 or e.max_j1 > 5 * best.max_j1, name
+
+
+def test_compare_rules():
+    """The book's rule table: the thesis rule hits the reported arms, the text's formula does not."""
+    from fruitarm.designer.reproduction import ASSUMPTIONS, compare_rules
+    rows = compare_rules()
+    assert len(rows) == 6 and len(ASSUMPTIONS) >= 8
+    for r in rows:
+        hit = abs(r.a - r.thesis_a) < 5e-3 and abs(r.d - r.thesis_d) < 5e-4
+        assert hit == (r.rule == "thesis"), r
+        assert r.b == pytest.approx(r.thesis_b, abs=5e-4 if r.case != "hedge" else 5e-2)

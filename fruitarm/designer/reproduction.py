@@ -226,3 +226,61 @@ def variants() -> dict[str, dict]:
 def model_evidence() -> dict[str, Evidence]:
     """:class:`Evidence` for each of :func:`variants`: why the arm model and timing are chosen."""
     return {name: _evidence(comparison(**kw)) for name, kw in variants().items()}
+
+
+class RuleRow(NamedTuple):
+    """One tree under one sizing rule: reproduced ``a, b, d`` (m) and the thesis's (m)."""
+
+    case: str
+    rule: str
+    a: float
+    b: float
+    d: float
+    thesis_a: float
+    thesis_b: float
+    thesis_d: float
+
+
+def compare_rules(cases=("peach", "citrus", "hedge")) -> list[RuleRow]:
+    """Both sizing rules (the reproducing one and the text's literal formula) for the reported
+    cases, next to the thesis's a, b, d (``data/thesis/results.csv``)."""
+    from ..io import thesis_results
+    res = thesis_results()
+    rows = []
+    for case in cases:
+        f = load_fruits(case)
+        ref = [res[f"ch5.{case}.{k}"]["value"] for k in ("a", "b", "d")]
+        for rule in ("thesis", "text"):
+            s = size_arm(f, rule=rule)
+            rows.append(RuleRow(case, rule, s.a, s.b, s.d, *ref))
+    return rows
+
+
+#: What the reproduction had to infer, its value and the evidence (for the book's report; the
+#: numbers behind "fits better" are :func:`model_evidence` and :func:`comparison`).
+ASSUMPTIONS = (
+    ("sizing constant", "a = R / sqrt(5/2 - sqrt 2) = 0.959683 R",
+     "the fully extended arm 2a reaches R off-axis one link length deeper than the front fruit; "
+     "every printed three-decimal a and d of peach, citrus, hedge and rows 5-10 follows, "
+     "except row 9's d; the rounded 0.96 misses the peach's d and row 7's d"),
+    ("base distance", "d = x_front + a / sqrt 2",
+     "the ready pose's horizontal reach; holds for every reported case"),
+    ("typical-tree fruits", "highest (0, 0, 2R), lowest (0, 0, 0), sides (0, -/+R, R), front (x_front, 0, R)",
+     "zero joint-1 torque for highest and lowest needs y = 0; x = 0 is the depth the joint-2/3 "
+     "torques select (module docstring)"),
+    ("typical-tree sizes", "R and x_front of data/designer/typical_tree.csv (0.1 m steps)",
+     "R = a / 0.9597 and x_front = d - a / sqrt 2 of the printed rows, rounded"),
+    ("arm offsets", "none: no shoulder offset d2, no elbow offset a3, no lateral CoG of link 2",
+     "joint 1 prints 0 for the highest and lowest fruit; the Puma's offsets make it carry torque"),
+    ("inertia scaling", "k^3 about the axes across each link, k about its own long axis",
+     "the suspension model (eq. 5-1) with the cross-section kept; fits Table 5-1's joint-1 column, "
+     "k^3 about every axis over-predicts it"),
+    ("motors", "the Puma's rotor inertia Jm G^2 kept, no friction",
+     "without the rotor inertia the joint-2/3 cells fall systematically low"),
+    ("trajectory timing", "jtraj over the thesis's t = [0:0.056:2] (1.96 s per leg) from qready",
+     "2 s or 2.1 s per leg fit worse (joint 1 most of all)"),
+    ("pick cycle", "approach 36 samples, pause round(1 s / 0.056 s) = 18 samples, return 36 samples",
+     "'pauses for a second' (Ch. 3); 5.04 s per pick ('almost 5 seconds'), 25.2 s for five"),
+    ("hedge fruits", "on the hedge plane x = 0, y = 0, at the printed heights",
+     "Table 5-2's top and bottom rows repeat Table 5-1 row 5's highest and lowest cells"),
+)
