@@ -4,8 +4,11 @@ Every quantity of the Newton-Euler recursion of a D-H robot is a polynomial in `
 ``c_j = cos q_j`` (revolute joints), ``q_j`` (prismatic joints), the rates ``qd_j, qdd_j`` and the
 table's parameters. :class:`Algebra` holds that polynomial ring (sympy's sparse ``PolyRing`` over
 the rationals, far faster than expression trees) and keeps every polynomial in the canonical form
-modulo ``s_j^2 + c_j^2 = 1`` (no ``s_j`` above the first power). Two expressions are then equal
-exactly when their polynomials are, so the tests compare the two Newton-Euler forms exactly.
+modulo ``s_j^2 + c_j^2 = 1`` (no ``s_j`` above the first power). Constant angles (twists, offsets)
+that are multiples of pi/2 give exact 0, +-1; any other constant angle gets its own pair
+``cos, sin`` of ring variables with the same relation, its value substituted only at the end.
+Two expressions are then equal exactly when their polynomials are, so the tests compare the two
+Newton-Euler forms exactly.
 
 Floats of the table enter as the decimal fractions they print as (:func:`~.table.rational`); when
 the table held floats, results come back with ``Float`` coefficients, otherwise exact.
@@ -23,12 +26,19 @@ from .table import SymbolicDH, exact_trig, rational
 def _table_exprs(t: SymbolicDH) -> list:
     out = list(t.a) + list(t.d) + list(t.mass) + list(t.armature) + list(t.gravity)
     out += [v for row in t.com for v in row] + [v for T in t.inertia for row in T for v in row]
-    for j in range(t.n):
-        out += list(exact_trig(t.alpha[j]))
-        out += list(exact_trig(t.theta[j] if t.prismatic[j] else t.offset[j]))
-        if t.prismatic[j]:
-            out.append(t.offset[j])
+    out += [t.offset[j] for j in range(t.n) if t.prismatic[j]]
     return [rational(sp.sympify(e)) for e in out]
+
+
+def constant_angles(t: SymbolicDH) -> list:
+    """The table's constant angles that are not multiples of pi/2 (twists, revolute offsets,
+    prismatic joint angles), without repeats, in table order."""
+    out = []
+    for j in range(t.n):
+        for angle in (t.alpha[j], t.theta[j] if t.prismatic[j] else t.offset[j]):
+            if exact_trig(angle)[0] not in (-1, 0, 1) and not any(angle == a for a in out):
+                out.append(angle)
+    return out
 
 
 def _generators(exprs) -> list:
@@ -53,6 +63,7 @@ class Algebra:
         q, qd, qdd = joint_symbols(n)
         self.exact = not any(sp.sympify(e).atoms(sp.Float) for e in _flat(table))
         self.params = _generators(_table_exprs(table))
+        self.angles = constant_angles(table)
         names, images = [], []
         for j in range(n):
             if table.prismatic[j]:
@@ -62,6 +73,9 @@ class Algebra:
         if rates:
             names += [f"_qd{j}" for j in range(n)] + [f"_qdd{j}" for j in range(n)]
             images += list(qd) + list(qdd)
+        for k, angle in enumerate(self.angles):
+            names += [f"_sa{k}", f"_ca{k}"]
+            images += list(exact_trig(angle))[::-1]
         names += [f"_p{k}" for k in range(len(self.params))]
         images += self.params
         self.ring = PolyRing(names, QQ)
@@ -75,6 +89,8 @@ class Algebra:
         self.qdd = [gens[f"_qdd{j}"] for j in range(n)] if rates else None
         index = {g: k for k, g in enumerate(self.ring.gens)}
         self._pairs = [(index[self.s[j]], self.c[j]) for j in range(n) if not table.prismatic[j]]
+        self._angle_gens = [(gens[f"_ca{k}"], gens[f"_sa{k}"]) for k in range(len(self.angles))]
+        self._pairs += [(index[s], c) for c, s in self._angle_gens]
         self.zero, self.one = self.ring.zero, self.ring.one
         self.runs = parallel_runs(table)
         self.sum_images = list(images)
@@ -95,6 +111,25 @@ class Algebra:
             return self.ring(QQ(int(e.p), int(e.q)))
         return self.ring.from_expr(e.xreplace(self._psub))
 
+    def trig(self, angle) -> tuple[object, object]:
+        """``(cos, sin)`` of a constant angle of the table as ring elements."""
+        c, s = exact_trig(angle)
+        if c in (-1, 0, 1):
+            return self.const(c), self.const(s)
+        for a, gens in zip(self.angles, self._angle_gens):
+            if a == angle:
+                return gens
+        raise ValueError(f"angle {angle} is not one of the table's constant angles")
+
+    def numeric(self, p):
+        """``p`` with the cos/sin of numeric constant angles replaced by (decimal) numbers."""
+        subs = []
+        for a, (c, s) in zip(self.angles, self._angle_gens):
+            if a.is_number:
+                cv, sv = (rational(sp.Float(float(x))) for x in exact_trig(a))
+                subs += [(c, QQ(int(cv.p), int(cv.q))), (s, QQ(int(sv.p), int(sv.q)))]
+        return p.subs(subs) if subs and p else p
+
     def reduce(self, p):
         """Canonical form: every ``s_j^2`` replaced by ``1 - c_j^2`` until no power above 1 is left."""
         for k, c in self._pairs:
@@ -112,6 +147,11 @@ class Algebra:
         twist 0 between them (Puma joints 2, 3), the ring variables ``s_j, c_j`` of the later joints
         come to mean ``sin, cos(q_first + ... + q_j)`` (``s_23, c_23``); still canonical."""
         return self.reduce(p.compose(self._sum_subs)) if self._sum_subs and p else p
+
+    def shortest(self, p) -> tuple[object, bool]:
+        """``(p, False)`` or ``(sums(p), True)``, whichever has fewer terms (ties: ``p``)."""
+        ps = self.sums(p)
+        return (ps, True) if len(ps) < len(p) else (p, False)
 
     def expr(self, p, sums: bool = False) -> sp.Expr:
         """The sympy expression of ring element ``p`` in ``sin(q_j), cos(q_j), q_j, qd_j ...``;

@@ -62,23 +62,14 @@ class Armstrong(NamedTuple):
     B: list      # n x n(n-1)/2
     C: list      # n x n
     G: list      # n
-    sums: bool = False   # polynomials in the angle sums of parallel joints (Algebra.sums)
 
-    def with_sums(self) -> "Armstrong":
-        """The same model in the variables ``s_23, c_23 ...`` of parallel joints (fewer terms)."""
-        if self.sums:
-            return self
-        f = self.alg.sums
-        return Armstrong(self.alg, [[f(p) for p in row] for row in self.A],
-                         [[f(p) for p in row] for row in self.B], [[f(p) for p in row] for row in self.C],
-                         [f(p) for p in self.G], True)
-
-    def matrices(self) -> tuple[sp.Matrix, sp.Matrix, sp.Matrix, sp.Matrix]:
-        """``(A, B, C, G)`` as sympy Matrices; ``G`` is (n, 1)."""
+    def matrices(self, sums: bool = True) -> tuple[sp.Matrix, sp.Matrix, sp.Matrix, sp.Matrix]:
+        """``(A, B, C, G)`` as sympy Matrices (``G`` is (n, 1)); with ``sums``, each entry in
+        whichever of ``sin(q3)`` or ``sin(q2 + q3)`` (:meth:`~.algebra.Algebra.shortest`) is shorter."""
         n = self.alg.table.n
 
         def e(p):
-            return self.alg.expr(p, sums=self.sums)
+            return self.alg.expr(*self.alg.shortest(p)) if sums else self.alg.expr(p)
 
         A = sp.Matrix(n, n, lambda i, j: e(self.A[i][j]))
         B = sp.Matrix(n, len(pairs(n)), lambda i, k: e(self.B[i][k]))
@@ -124,15 +115,13 @@ def _diff(alg: Algebra, frame: str) -> Armstrong:
     return Armstrong(alg, A, B, C, G)
 
 
-def armstrong(robot, motor: bool = False, frame: str = "link", method: str = "special",
-              sums: bool = False) -> Armstrong:
+def armstrong(robot, motor: bool = False, frame: str = "link", method: str = "special") -> Armstrong:
     """Eq. 2-7 of a robot as ring polynomials; see :func:`armstrong_form` for the arguments."""
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     table = as_table(robot, motor=motor)
     alg = Algebra(table, rates=method == "diff")
-    arm = (_special if method == "special" else _diff)(alg, frame)
-    return arm.with_sums() if sums else arm
+    return (_special if method == "special" else _diff)(alg, frame)
 
 
 def armstrong_form(robot, motor: bool = False, frame: str = "link", method: str = "special",
@@ -143,8 +132,9 @@ def armstrong_form(robot, motor: bool = False, frame: str = "link", method: str 
     motor: add the motor (armature) inertia ``Jm G^2`` to the diagonal of ``A``.
     frame: the Newton-Euler form used, ``"link"`` or ``"base"`` (identical results).
     method: ``"special"`` (recursions with unit inputs) or ``"diff"`` (differentiate tau).
-    sums: write joints with parallel axes in angle sums, ``sin(q2 + q3)`` (Armstrong's and the
-        thesis's ``s_23``); ``False`` keeps ``sin(q2), sin(q3)``. Both are exact and equal.
+    sums: write an entry in the angle sums of joints with parallel axes, ``sin(q2 + q3)``
+        (Armstrong's ``s_23``), when that is shorter than in ``sin(q3)``; ``False``: always
+        ``sin(q_j), cos(q_j)``. Both are exact and equal.
 
     ``A`` is (n, n) symmetric, ``B`` (n, n(n-1)/2) with columns in the order of :func:`pairs`,
     ``C`` (n, n), ``G`` (n, 1). Units: N m per rad/s^2, per (rad/s)^2, N m.
@@ -153,14 +143,10 @@ def armstrong_form(robot, motor: bool = False, frame: str = "link", method: str 
     >>> L, m = sp.symbols("L m")
     >>> A, B, C, G = armstrong_form(dh_table([0, 0], [L, L], [0, 0], mass=[m, m],
     ...                                      gravity=(0, 0, 0)))
-    >>> sp.factor(A[0, 1]), B, C
-    (L**2*m*(cos(q2) + 1), Matrix([
-    [-2*L**2*m*sin(q2)],
-    [                0]]), Matrix([
-    [              0, -L**2*m*sin(q2)],
-    [L**2*m*sin(q2),               0]]))
+    >>> sp.factor(A[0, 1]), B.T, C[0, 1], C[1, 0]
+    (L**2*m*(cos(q2) + 1), Matrix([[-2*L**2*m*sin(q2), 0]]), -L**2*m*sin(q2), L**2*m*sin(q2))
     """
-    return armstrong(robot, motor=motor, frame=frame, method=method, sums=sums).matrices()
+    return armstrong(robot, motor=motor, frame=frame, method=method).matrices(sums=sums)
 
 
 def torque(A, B, C, G, qd=None, qdd=None) -> sp.Matrix:

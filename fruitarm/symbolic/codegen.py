@@ -2,7 +2,8 @@
 vectorised numpy module.
 
 The entries of ``A`` (upper triangle), ``B``, ``C`` and ``G`` are written in nested (Horner) form
-in ``s_j, c_j`` straight from their polynomials, then ``sympy.cse`` finds the sub-expressions they
+in ``s_j, c_j`` (``s_23, c_23`` for the later joints of a run with parallel axes) straight
+from their polynomials, then ``sympy.cse`` finds the sub-expressions they
 share. The emitted functions take ``q`` of shape ``(n,)`` (Python floats and ``math``, fast for
 one sample) or ``(N, n)`` (one numpy operation per sub-expression over all N samples).
 :func:`op_counts` reports ``sympy.count_ops`` before and after each step.
@@ -42,22 +43,33 @@ class _Printer(PythonCodePrinter):
         return out + "".join(" - " + self.parenthesize(t, 40) for t in neg)
 
 
-def angle_names(alg) -> list[str]:
-    """Index label of each joint's angle variable: ``"1", "2", "23"`` (angle sums of parallel joints,
-    see :meth:`~.algebra.Algebra.sums`)."""
-    labels = [str(j + 1) for j in range(alg.table.n)]
-    for run in alg.runs:
-        for k, j in enumerate(run[1:], start=2):
-            labels[j] = "".join(str(i + 1) for i in run[:k])
-    return labels
+FORMS = ("shortest", "sums", "plain")
 
 
-def code_symbols(alg) -> list[sp.Symbol]:
-    """One symbol per joint ring variable: ``s1, c1, s23, c23`` (revolute), ``q1`` (prismatic)."""
-    t = alg.table
+def _label(joints) -> str:
+    """``(1, 2)`` -> ``"23"`` (1-based digits; joined by ``_`` beyond joint 9)."""
+    parts = [str(j + 1) for j in joints]
+    return "".join(parts) if all(len(p) == 1 for p in parts) else "_".join(parts)
+
+
+def angle_joints(alg, sums: bool) -> list[tuple[int, ...]]:
+    """The joints summed in each joint's angle variable: ``(j,)``, or for a later joint of a run of
+    parallel joints with ``sums`` the run up to it, ``(1, 2)`` (see :meth:`~.algebra.Algebra.sums`)."""
+    out = [(j,) for j in range(alg.table.n)]
+    if sums:
+        for run in alg.runs:
+            for k, j in enumerate(run[1:], start=2):
+                out[j] = tuple(run[:k])
+    return out
+
+
+def code_symbols(alg, sums: bool = False) -> list[sp.Symbol]:
+    """One symbol per joint ring variable: ``s1, c1, ..., s23, c23`` (revolute; ``s23`` with
+    ``sums``), ``q1`` (prismatic)."""
     out = []
-    for j, lab in enumerate(angle_names(alg)):
-        out += [sp.Symbol(f"q{j + 1}")] if t.prismatic[j] else [sp.Symbol(f"s{lab}"), sp.Symbol(f"c{lab}")]
+    for j, js in enumerate(angle_joints(alg, sums)):
+        lab = _label(js)
+        out += [sp.Symbol(f"q{j + 1}")] if alg.table.prismatic[j] else [sp.Symbol(f"s{lab}"), sp.Symbol(f"c{lab}")]
     return out
 
 
@@ -105,27 +117,34 @@ def _count(exprs) -> int:
     return int(sum(sp.count_ops(e) for e in exprs))
 
 
-def optimise(arm: Armstrong, order=None):
+def optimise(arm: Armstrong, form: str = "sums", order=None):
     """``(names, replacements, reduced, counts)``: CSE of the nested non-zero entries.
 
-    The model is first written in angle sums (:meth:`~.armstrong.Armstrong.with_sums`).
+    form: each entry in ``sin(q3)`` (``"plain"``), in the angle sums ``sin(q2 + q3)`` of parallel
+        joints (``"sums"``, default: the fewest operations for the Puma), or in whichever has
+        fewer terms (``"shortest"``).
     ``counts`` gives ``sympy.count_ops`` of the entries expanded in ``sin(q_j), cos(q_j)``
-    (``"expanded"``), expanded in angle sums (``"sums"``), nested (``"nested"``) and after CSE
-    (``"cse"``: replacements plus reduced expressions).
+    (``"expanded"``), expanded in the chosen form (``"form"``), nested (Horner, ``"nested"``)
+    and after CSE (``"cse"``: replacements plus reduced expressions).
     """
+    if form not in FORMS:
+        raise ValueError(f"form must be one of {FORMS}, got {form!r}")
     alg = arm.alg
-    plain = None if arm.sums else arm
-    arm = arm.with_sums()
-    syms = code_symbols(alg)
-    ent = [(name, p) for name, p in entries(arm) if p]
-    expanded = [alg.expr(p) for _, p in entries(plain) if p] if plain else None
-    summed = [alg.expr(p, sums=True) for _, p in ent]
-    nest = [nested(alg, p, syms, order) for _, p in ent]
+    syms = {False: code_symbols(alg, False), True: code_symbols(alg, True)}
+    ent = []
+    for name, p in entries(arm):
+        if p:
+            q, summed = (p, False) if form == "plain" else (alg.sums(p), True) if form == "sums" \
+                else alg.shortest(p)
+            ent.append((name, q, summed))
+    expanded = [alg.expr(p) for _, p in entries(arm) if p]
+    chosen = [alg.expr(q, sums=summed) for _, q, summed in ent]
+    nest = [nested(alg, alg.numeric(q), syms[summed], order) for _, q, summed in ent]
     repl, red = _inline_negations(*sp.cse(nest, symbols=sp.numbered_symbols("x"), order="canonical",
                                           optimizations="basic"))
-    counts = {"expanded": _count(expanded) if plain else None, "sums": _count(summed),
-              "nested": _count(nest), "cse": _count([v for _, v in repl]) + _count(red)}
-    return [name for name, _ in ent], repl, red, counts
+    counts = {"expanded": _count(expanded), "form": _count(chosen), "nested": _count(nest),
+              "cse": _count([v for _, v in repl]) + _count(red)}
+    return [name for name, _, _ in ent], repl, red, counts
 
 
 def _inline_negations(repl, red):
@@ -247,22 +266,19 @@ def _tau_statements(repl, names, red, n):
     return stmts
 
 
-def module_source(arm: Armstrong, title: str, source: str) -> str:
+def module_source(arm: Armstrong, title: str, source: str, form: str = "sums") -> str:
     """The text of the generated module for ``arm`` (deterministic for the same input)."""
     alg = arm.alg
     n = alg.table.n
     if alg.params or any(alg.table.prismatic):
         raise ValueError("code generation needs a numeric table of revolute joints; "
                          f"free parameters: {alg.params}")
-    names, repl, red, counts = optimise(arm)
+    names, repl, red, counts = optimise(arm, form)
     used = set().union(*(v.free_symbols for _, v in repl), *(e.free_symbols for e in red))
-    labels = angle_names(alg)
-    angles, args = [], []
-    for j, lab in enumerate(labels):
-        s, c = sp.Symbol(f"s{lab}"), sp.Symbol(f"c{lab}")
-        if s in used or c in used:
-            angles.append(tuple(int(i) - 1 for i in lab) if len(lab) > 1 else (j,))
-            args += [s.name, c.name]
+    angles = sorted({js for summed in (False, True) for js, j in
+                     zip(angle_joints(alg, summed), range(n))
+                     if {sp.Symbol(f"s{_label(js)}"), sp.Symbol(f"c{_label(js)}")} & used})
+    args = [f"{f}{_label(js)}" for js in angles for f in "sc"]
     entry_stmts = [(x.name, v) for x, v in repl] + list(zip(names, red))
     tau_stmts = _tau_statements(repl, names, red, n)
     keep = set(names) | {f"tau{i}" for i in range(n)}

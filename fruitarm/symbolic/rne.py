@@ -17,7 +17,7 @@ from __future__ import annotations
 import sympy as sp
 
 from .algebra import Algebra
-from .table import as_table, exact_trig
+from .table import as_table
 
 FRAMES = ("link", "base")
 
@@ -56,15 +56,12 @@ class _Link:
 
     def __init__(self, alg: Algebra, j: int):
         t, k = alg.table, alg.const
-        ca, sa = exact_trig(t.alpha[j])
-        self.ca, self.sa = k(ca), k(sa)
+        self.ca, self.sa = alg.trig(t.alpha[j])
         if t.prismatic[j]:
-            co, so = exact_trig(t.theta[j])
-            self.ct, self.st = k(co), k(so)
+            self.ct, self.st = alg.trig(t.theta[j])
             d = alg.q[j] + k(t.offset[j])
         else:
-            co, so = exact_trig(t.offset[j])
-            co, so = k(co), k(so)                       # theta = q + offset
+            co, so = alg.trig(t.offset[j])              # theta = q + offset
             self.ct = alg.reduce(alg.c[j] * co - alg.s[j] * so)
             self.st = alg.reduce(alg.s[j] * co + alg.c[j] * so)
             d = k(t.d[j])

@@ -13,7 +13,7 @@ Every function takes q of shape (6,) or (N, 6) (rad) and returns arrays with a l
 when given one. Expressions are in s_j = sin(q_j), c_j = cos(q_j) and, for joints with parallel
 axes, s_23 = sin(q2 + q3) ... (see ANGLES).
 
-sympy.count_ops of the entries: expanded 7306, sums 3661, nested 1441, cse 455, tau 687.
+sympy.count_ops of the entries: expanded 7306, form 3661, nested 1441, cse 455, tau 687.
 """
 import math
 

@@ -1,0 +1,26 @@
+"""Symbolic derivations of thesis chapter 2, in sympy: the D-H transform, the recursive
+Newton-Euler equations in both frames and Armstrong's explicit model, with code generation.
+
+- :mod:`.table` — :class:`SymbolicDH` (numbers or sympy expressions), :func:`dh_table`,
+  :func:`from_robot`; twists near multiples of pi/2 made exact;
+- :mod:`.kinematics` — :func:`link_transform` (eq. 2-2), :func:`fkine` (2-1, 2-3) in readable
+  closed form, :func:`abbreviate` (``s_1, c_23`` ...);
+- :mod:`.rne` — :func:`rne` by the base-frame (2-8 ... 2-11, 2-22 ... 2-28) or link-frame
+  (2-12 ... 2-21, 2-29 ... 2-31) recursion, exact polynomial arithmetic (:mod:`.algebra`);
+- :mod:`.armstrong` — :func:`armstrong_form` ``(A, B, C, G)`` of eq. 2-7 in the thesis's
+  orderings of ``[qd qd]`` and ``[qd^2]`` (:func:`pairs`);
+- :mod:`.codegen`, :mod:`.generate` — Horner nesting, CSE and the generated numpy module
+  :mod:`fruitarm.symbolic.generated.puma560` (``python -m fruitarm.symbolic.generate``);
+- :mod:`.designer` — the chapter-5 arm with its link length ``L`` as a symbol.
+
+>>> from fruitarm import puma560
+>>> A, B, C, G = armstrong_form(puma560())
+>>> A.shape, B.shape, C.shape, G.shape, A.free_symbols == set(joint_symbols(6)[0][1:5])
+((6, 6), (6, 15), (6, 6), (6, 1), True)
+"""
+from .armstrong import Armstrong, armstrong, armstrong_form, pairs, torque, velocity_products  # noqa: F401
+from .codegen import op_counts  # noqa: F401
+from .designer import designer_arm_dynamics, designer_arm_table, length_symbol  # noqa: F401
+from .kinematics import abbreviate, fkine, joint_symbols, link_transform, link_transforms  # noqa: F401
+from .rne import rne  # noqa: F401
+from .table import SymbolicDH, dh_table, from_robot  # noqa: F401
