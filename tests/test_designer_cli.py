@@ -148,3 +148,14 @@ def test_cli_main_in_process(capsys):
     assert main(["design", "--fruits", "hedge", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
     assert np.isclose(doc["d"], RES["ch5.hedge.d"]["value"], atol=RES["ch5.hedge.d"]["tolerance"])
+
+
+def test_report_with_an_unreachable_fruit(tmp_path):
+    """The report is still written; the pick cycle covers the reachable fruits; a warning line."""
+    fr = {"highest": [0.0, 1.5, 3.0], "lowest": [0.0, 0.0, 0.0], "left": [0.0, -1.5, 1.5],
+          "right": [0.0, 1.5, 1.5], "front": [1.0, 0.0, 1.5]}
+    rc, out, err = run("design", *fruit_args(fr), "--report", tmp_path / "r", "--json")
+    assert rc == 0
+    assert "warning" in err and "highest" in err and len(err.strip().splitlines()) == 1
+    assert json.loads(out)["max_torque"]["highest"] == [None, None, None]
+    assert (tmp_path / "r" / "report.html").is_file()
