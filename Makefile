@@ -3,9 +3,13 @@ PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
+# MathJax 3 for the offline book, from npm, kept out of every _static folder (see _config.yml).
+MATHJAX_VERSION := 3.2.2
+MJ_SRC  := $(VENV)/mathjax/node_modules/mathjax/es5
+MATHJAX := $(VENV)/mathjax/extra/_mathjax/tex-chtml.js
 NOTEBOOKS := $(shell find book -name '*.ipynb' -not -path '*/.ipynb_checkpoints/*' -not -path '*/_build/*' 2>/dev/null | sort)
 
-.PHONY: test unit nbval book venv benchmarks clean
+.PHONY: test unit nbval book venv benchmarks clean mathjax browser
 
 venv: $(STAMP)
 
@@ -16,7 +20,7 @@ $(STAMP): requirements.txt pyproject.toml
 	$(PY) -m pip install --quiet --no-deps --no-build-isolation -e .
 	touch $(STAMP)
 
-test: unit nbval
+test: browser unit nbval
 
 unit: $(STAMP)
 	$(PY) -m pytest -q tests fruitarm
@@ -28,11 +32,29 @@ else
 	@echo "no notebooks yet: nbval skipped"
 endif
 
-book: $(STAMP)
+book: $(STAMP) $(MATHJAX)
 	$(VENV)/bin/jupyter-book build --all .
 
+mathjax: $(MATHJAX)
+
+$(MATHJAX):
+	mkdir -p $(VENV)/mathjax
+	cd $(VENV)/mathjax && npm install --no-audit --no-fund --no-save --silent mathjax@$(MATHJAX_VERSION)
+	rm -rf $(VENV)/mathjax/extra
+	mkdir -p $(VENV)/mathjax/extra/_mathjax/output/chtml/fonts $(VENV)/mathjax/extra/_mathjax/input/tex
+	cp -r $(MJ_SRC)/output/chtml/fonts/woff-v2 $(VENV)/mathjax/extra/_mathjax/output/chtml/fonts/
+	cp -r $(MJ_SRC)/input/tex/extensions $(VENV)/mathjax/extra/_mathjax/input/tex/
+	cp $(MJ_SRC)/tex-chtml.js $(MATHJAX)
+
+# The browser test's set-up: Debian's chromium (installed when missing and we are root) and MathJax.
+browser: $(STAMP) $(MATHJAX)
+	@if [ ! -x /usr/bin/chromium ]; then \
+	  if [ "$$(id -u)" = 0 ]; then apt-get update && apt-get install -y chromium; \
+	  else echo "browser: /usr/bin/chromium is missing and we are not root: tests/test_browser.py will skip"; fi; \
+	fi
+
 benchmarks: $(STAMP)
-	$(PY) benchmarks/dynamics.py
+	for b in benchmarks/*.py; do echo "== $$b"; $(PY) $$b; done
 
 clean:
 	rm -rf _build

@@ -94,7 +94,8 @@ def fk_example(robot=None, qreach=None) -> FKExample:
 class IKExample(NamedTuple):
     """``puma560InverK(preach)``: t (N,) s; T0, T1 (4, 4) ready and goal poses; path_reach,
     path_return (N, 4, 4); q_reach, q_return (N, 6) rad; t_cycle, q_cycle the pick cycle (reach,
-    pause, return) and p_cycle (2N, 3) m its end-effector path."""
+    pause, return), p_cycle (2N, 3) m its end-effector path and t_pause (start, end) s of the
+    pause at the goal."""
 
     t: np.ndarray
     T0: np.ndarray
@@ -106,6 +107,7 @@ class IKExample(NamedTuple):
     t_cycle: np.ndarray
     q_cycle: np.ndarray
     p_cycle: np.ndarray
+    t_pause: tuple
 
 
 def pick_cycle(t, q_reach, q_return, pause: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
@@ -149,7 +151,42 @@ def ik_example(robot=None, preach=None, pause: float = 1.0) -> IKExample:
     q_reach, q_return = ikine(robot, path_reach), ikine(robot, path_return)
     t_cycle, q_cycle = pick_cycle(t, q_reach, q_return, pause)
     p_cycle = np.concatenate([path_reach[:, :3, 3], path_return[:, :3, 3]])
-    return IKExample(t, T0, T1, path_reach, path_return, q_reach, q_return, t_cycle, q_cycle, p_cycle)
+    t_pause = (float(t_cycle[len(t) - 1]), float(t_cycle[len(t)]))
+    return IKExample(t, T0, T1, path_reach, path_return, q_reach, q_return, t_cycle, q_cycle,
+                     p_cycle, t_pause)
+
+
+def matching_branch(solutions, q, atol: float = 1e-6) -> int:
+    """Row of ``solutions`` (S, n) rad (e.g. :func:`fruitarm.ikine_all`) equal to ``q`` (n,) rad
+    up to multiples of 2 pi; -1 if none matches within ``atol`` rad.
+
+    >>> matching_branch([[0.0, 1.0], [0.5, -3.0]], [0.5, 2 * np.pi - 3.0])
+    1
+    """
+    S, q = np.asarray(solutions, dtype=float), np.asarray(q, dtype=float)
+    d = np.abs(np.angle(np.exp(1j * (S - q))))
+    ok = np.all(d <= atol, axis=1)
+    return int(np.argmax(ok)) if ok.any() else -1
+
+
+def fit_degree(t, y, max_degree: int = 9, rtol: float = 1e-9) -> int:
+    """Lowest polynomial degree that fits every column of ``y`` (N,) or (N, k) against ``t`` (N,)
+    to ``rtol`` of the column's range: 5 for the Toolbox's ``jtraj`` (a quintic).
+
+    >>> t = np.linspace(0, 1, 20)
+    >>> fit_degree(t, 3 * t**5 - t**2)
+    5
+    """
+    t = np.asarray(t, dtype=float)
+    Y = np.asarray(y, dtype=float).reshape(len(t), -1)
+    scale = np.maximum(np.maximum(np.ptp(Y, axis=0), np.abs(Y).max(axis=0)), 1e-300)
+    x = (t - t.mean()) / max(np.ptp(t), 1e-300)
+    for deg in range(min(max_degree, len(t) - 1) + 1):
+        V = np.vander(x, deg + 1)
+        res = Y - V @ np.linalg.lstsq(V, Y, rcond=None)[0]
+        if np.all(np.abs(res).max(axis=0) <= rtol * scale):
+            return deg
+    raise ValueError(f"y is not a polynomial of degree <= {max_degree} in t (rtol={rtol})")
 
 
 # ----------------------------------------------------------------------------- chapter 4
@@ -207,6 +244,21 @@ def id_example(robot=None, preach=None, duration: float | None = None, qreach=No
     tau_g = robot.gravload(q)
     return IDExample(t, qreach, q, qd, qdd, tau, tau_nf, tau_g,
                      np.abs(tau[:, :3]).max(axis=0), np.abs(tau_nf[:, :3]).max(axis=0))
+
+
+def gravity_share(tau, tau_g) -> np.ndarray:
+    """Share of the torque that gravity causes, per joint: ``sum |tau_g| / sum |tau|`` over the
+    trajectory. tau, tau_g: (N, n) N*m -> (n,) (NaN for a joint with no torque).
+
+    >>> gravity_share([[2.0, 0.0], [4.0, 0.0]], [[1.0, 0.0], [2.0, 0.0]])
+    array([0.5, nan])
+    """
+    tau, tau_g = np.abs(np.asarray(tau, dtype=float)), np.abs(np.asarray(tau_g, dtype=float))
+    if tau.shape != tau_g.shape or tau.ndim != 2:
+        raise ValueError(f"tau and tau_g must both be (N, n), got {tau.shape} and {tau_g.shape}")
+    total = tau.sum(axis=0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(total > 0, tau_g.sum(axis=0) / total, np.nan)
 
 
 def max_torque_vs_duration(durations, robot=None, preach=None) -> tuple[np.ndarray, np.ndarray]:

@@ -14,6 +14,7 @@ import os
 import select
 import shutil
 import subprocess
+import sys
 import tempfile
 import time
 
@@ -31,6 +32,10 @@ FLAGS = [
 ]
 
 
+_TRAMPOLINE = ("import os, sys; os.dup2(int(sys.argv[1]), 3); os.dup2(int(sys.argv[2]), 4); "
+               "os.execv(sys.argv[3], sys.argv[3:])")
+
+
 class Browser:
     """Headless Chromium driven over a pipe. Use as a context manager."""
 
@@ -39,11 +44,10 @@ class Browser:
         self.profile = tempfile.mkdtemp(prefix="fruitarm-chromium-")
         to_chrome_r, self._to_chrome = os.pipe()
         self._from_chrome, from_chrome_w = os.pipe()
-        args = " ".join(f"'{a}'" for a in [exe, *FLAGS, f"--user-data-dir={self.profile}",
-                                             f"--window-size={width},{height}", "about:blank"])
-        # the shell only moves the pipe ends to fds 3 and 4, then becomes chromium (exec)
+        argv = [exe, *FLAGS, f"--user-data-dir={self.profile}", f"--window-size={width},{height}", "about:blank"]
+        # a tiny trampoline moves the pipe ends to fds 3 and 4, then becomes chromium (execv)
         self.proc = subprocess.Popen(
-            ["/bin/sh", "-c", f"exec {args} 3<&{to_chrome_r} 4>&{from_chrome_w}"],
+            [sys.executable, "-c", _TRAMPOLINE, str(to_chrome_r), str(from_chrome_w), *argv],
             pass_fds=(to_chrome_r, from_chrome_w), stdin=subprocess.DEVNULL,
             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
         os.close(to_chrome_r)

@@ -7,9 +7,9 @@ global viewer):
 - :func:`recorder` - no server and no socket at all: its window records the commands into a scene
   tree, and :func:`static_html` turns the tree into one self-contained HTML page (three.js and the
   scene inlined, about 0.9 MB) that plays offline. This is what the book embeds.
-- :func:`live_viewer` - the meshcat server for live use in JupyterLab, with both its ZeroMQ
-  socket and its web server bound to 127.0.0.1 only (the stock ``meshcat.Visualizer()`` serves
-  on all interfaces; never start it that way).
+- :func:`live_viewer` (from :mod:`fruitarm.viz.live`) - the meshcat server for live use in
+  JupyterLab, with both its ZeroMQ socket and its web server bound to 127.0.0.1 only (the stock
+  ``meshcat.Visualizer()`` serves on all interfaces; never start it that way).
 
 Recorded pages are reproducible: meshcat's random object ids are replaced by ids numbered in the
 order objects are created, and floats are rounded to 1e-6 (m, rad), so the same scene gives the
@@ -18,23 +18,22 @@ same bytes. Coordinates are the robot's base frame (z up), in metres.
 from __future__ import annotations
 
 import base64
-import os
 import re
-import select
-import subprocess
-import sys
-import time
-from dataclasses import dataclass
+import warnings
 from pathlib import Path
 
-import meshcat
-import meshcat.geometry as g
 import numpy as np
 import umsgpack
-from meshcat.animation import Animation
-from meshcat.servers.tree import SceneTree, find_node, walk
+
+with warnings.catch_warnings():   # meshcat imports pyzmq's deprecated zmq.eventloop.ioloop
+    warnings.simplefilter("ignore", DeprecationWarning)
+    import meshcat
+    import meshcat.geometry as g
+    from meshcat.animation import Animation
+    from meshcat.servers.tree import SceneTree, find_node, walk
 
 from ..checks import joints
+from .live import LiveViewer, live_viewer  # noqa: F401  (re-exported: the live viewer)
 from .skeleton import link_corners, link_frames
 
 #: Colours (0xRRGGBB) of the scene elements.
@@ -157,11 +156,29 @@ def write_page(vis: meshcat.Visualizer, path: str | Path, title: str = "fruitarm
     return path
 
 
-def iframe(src: str, height: int = 480, title: str = "3-D animation"):
-    """An IPython HTML object showing the page ``src`` (a relative URL) in an iframe."""
+#: Where :func:`book_animation` writes pages, relative to the notebook's folder (``book/``);
+#: ``_config.yml`` copies ``book/_extra`` to the root of ``_build/html`` (``html_extra_path``).
+BOOK_PAGES = Path("_extra") / "_animations"
+#: The same folder seen from a chapter page ``_build/html/book/<chapter>.html``.
+BOOK_PAGES_URL = "../_animations"
+
+
+def book_animation(vis, name: str, caption: str, height: int = 480):
+    """Write the recorded scene as the book page ``_animations/{name}.html`` and return an
+    IPython HTML figure that shows it in an iframe with ``caption`` below.
+
+    The page lands in ``_extra/_animations/`` under the current folder (the notebook's, ``book/``),
+    which the book build copies to ``_build/html/_animations/``; the iframe points there from a
+    chapter page. In JupyterLab the iframe cannot reach that URL: use :func:`live_viewer` there.
+    """
+    if not re.fullmatch(r"[A-Za-z0-9_-]+", name):
+        raise ValueError(f"name must be letters, digits, '_' or '-', got {name!r}")
     from IPython.display import HTML
-    return HTML(f'<iframe src="{src}" title="{title}" width="100%" height="{int(height)}" '
-                'style="border: 1px solid #ccc" loading="lazy"></iframe>')
+    write_page(vis, BOOK_PAGES / f"{name}.html", title=caption)
+    cap = caption.replace("&", "&amp;").replace("<", "&lt;")
+    return HTML(f'<figure class="fruitarm-animation">\n<iframe src="{BOOK_PAGES_URL}/{name}.html" '
+                f'title="{cap}" width="100%" height="{int(height)}" style="border: 1px solid #ccc">'
+                f'</iframe>\n<figcaption>{cap}</figcaption>\n</figure>')
 
 
 # ----------------------------------------------------------------------------- geometry
@@ -315,74 +332,3 @@ def set_camera(vis, eye, target=(0.0, 0.0, 0.0)) -> None:
         vis[path].set_transform(shift)
     x, y, z = e - c
     vis["/Cameras/default/rotated/<object>"].set_property("position", [float(x), float(z), float(-y)])
-
-
-# ----------------------------------------------------------------------------- live viewer
-@dataclass
-class LiveViewer:
-    """A running meshcat server on 127.0.0.1 and a Visualizer connected to it.
-
-    ``vis`` is the Visualizer, ``web_url`` the page to open (``vis.jupyter_cell()`` shows it in
-    JupyterLab), ``process`` the server process. Close it with :meth:`close` (or use ``with``).
-    """
-
-    vis: meshcat.Visualizer
-    web_url: str
-    zmq_url: str
-    process: subprocess.Popen
-
-    def close(self) -> None:
-        """Stop the server process."""
-        if self.process.poll() is None:
-            self.process.terminate()
-            try:
-                self.process.wait(timeout=5)
-            except subprocess.TimeoutExpired:
-                self.process.kill()
-                self.process.wait()
-        for stream in (self.process.stdout, self.process.stderr):
-            if stream is not None:
-                stream.close()
-
-    def __enter__(self) -> "LiveViewer":
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.close()
-
-
-def _read_urls(proc: subprocess.Popen, timeout: float) -> dict[str, str]:
-    """Read the server's ``zmq_url=...`` and ``web_url=...`` lines within ``timeout`` s."""
-    fd, buf, urls = proc.stdout.fileno(), b"", {}
-    deadline = time.monotonic() + timeout
-    while len(urls) < 2:
-        left = deadline - time.monotonic()
-        if left <= 0 or not select.select([fd], [], [], left)[0]:
-            raise RuntimeError(f"meshcat server gave no URLs within {timeout} s")
-        chunk = os.read(fd, 4096)
-        if not chunk:
-            err = proc.stderr.read().decode(errors="replace") if proc.poll() is not None else ""
-            raise RuntimeError(f"meshcat server exited before giving its URLs: {err.strip()[-500:]}")
-        buf += chunk
-        for line in buf.decode(errors="replace").splitlines():
-            key, _, value = line.strip().partition("=")
-            if key in ("zmq_url", "web_url"):
-                urls[key] = value
-    return urls
-
-
-def live_viewer(timeout: float = 20.0) -> LiveViewer:
-    """Start a meshcat server bound to 127.0.0.1 only (``python -m fruitarm.viz.meshcat_server``)
-    and connect a Visualizer to it. Raises RuntimeError if it is not up within ``timeout`` s."""
-    env = dict(os.environ, PYTHONUNBUFFERED="1")
-    proc = subprocess.Popen([sys.executable, "-m", "fruitarm.viz.meshcat_server"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env,
-                            start_new_session=True, bufsize=0)
-    try:
-        urls = _read_urls(proc, timeout)
-        vis = meshcat.Visualizer(zmq_url=urls["zmq_url"])
-    except BaseException:
-        proc.kill()
-        proc.wait()
-        raise
-    return LiveViewer(vis=vis, web_url=urls["web_url"], zmq_url=urls["zmq_url"], process=proc)

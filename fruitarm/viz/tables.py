@@ -120,7 +120,7 @@ def comparison(caption: str, labels, ours, thesis, tolerance, digits: int = 4) -
         raise ValueError(f"labels, ours, thesis and tolerance must have the same length, got "
                          f"{len(labels)}, {ours.size}, {thesis.size}, {tol.size}")
     diff = np.abs(ours - thesis)
-    rows = tuple((str(lab), fmt(th, digits), fmt(o, digits), f"{d:.1e}", f"{tl:g}", "yes" if d <= tl else "NO")
+    rows = tuple((str(lab), fmt(th, digits), fmt(o, digits), fmt(d, digits + 2), f"{tl:g}", "yes" if d <= tl else "NO")
                  for lab, th, o, d, tl in zip(labels, thesis, ours, diff, tol))
     return Table(caption, ("", "thesis", "fruitarm", "|difference|", "tolerance", "agrees"), rows)
 

@@ -1,0 +1,177 @@
+"""The built book in a real browser: headless Chromium (Debian's ``chromium``) over the DevTools
+protocol (tests/cdp.py), the book served from 127.0.0.1 by an in-process HTTP server.
+
+Every page of ``_toc.yml`` must load with no console error, no failed or non-local request and no
+broken image; the chapters must show the captions with the thesis's figure and table numbers; the
+meshcat animation pages must render a WebGL canvas that shows the robot. Screenshots of chapters 3
+and 5 (when it exists) and of each animation go to tests/artifacts/ (gitignored).
+
+If ``_build/html`` is missing, the book is built first with notebook execution off, so that it
+renders the committed notebook outputs (nbval checks those outputs against fresh execution).
+Chromium is installed by ``make browser``; without it the test fails, unless we are not root and
+cannot install it, in which case it is skipped with that reason.
+"""
+from __future__ import annotations
+
+import functools
+import http.server
+import io
+import os
+import subprocess
+import sys
+import tempfile
+import threading
+from pathlib import Path
+
+import pytest
+import yaml
+
+from cdp import CHROMIUM, Browser
+
+ROOT = Path(__file__).resolve().parent.parent
+HTML = ROOT / "_build" / "html"
+ARTIFACTS = Path(__file__).resolve().parent / "artifacts"
+
+#: Captions each chapter page must show, with the thesis's numbers (chapters not listed here are
+#: only checked for a clean load).
+EXPECTED = {
+    "book/ch3_kinematics": ["Table 3-1.", "Figure 3-4.", "Figure 3-5.", "Figure 3-6.", "Figure 3-7.",
+                            "Figure 3-8.", "Figure 3-9.", "Figure 3-10."],
+    "book/ch4_dynamics": ["Table 4-1.", "Table 4-2.", "Table 4-3.", "Figure 4-1.", "Figure 4-2.",
+                          "Figure 4-3.", "Figure 4-4.", "Figure 4-5."],
+}
+#: Pages whose full-page screenshot is kept.
+SCREENSHOTS = ("book/ch3_kinematics", "book/ch5_designer")
+
+_CAPTIONS_JS = ("Array.from(document.querySelectorAll('figcaption, caption'))"
+                ".map(e => e.textContent.replace(/\\s+/g, ' ').trim())")
+_BROKEN_IMAGES_JS = ("Array.from(document.images).filter(i => !(i.complete && i.naturalWidth > 0))"
+                     ".map(i => i.src)")
+_CANVAS_JS = ("(() => { const c = document.querySelector('canvas'); if (!c) return null;"
+              " return {w: c.width, h: c.height,"
+              " webgl: !!(c.getContext('webgl2') || c.getContext('webgl'))}; })()")
+
+
+def _toc_pages() -> list[str]:
+    toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
+    pages = [toc["root"]]
+
+    def walk(entries):
+        for e in entries or []:
+            if "file" in e:
+                pages.append(e["file"])
+            walk(e.get("sections"))
+            walk(e.get("chapters"))
+    walk(toc.get("chapters"))
+    for part in toc.get("parts") or []:
+        walk(part.get("chapters"))
+    return [str(Path(p).with_suffix("")) for p in pages]
+
+
+def _build_without_execution() -> None:
+    """``jupyter-book build .`` with execution off (renders the committed outputs)."""
+    config = yaml.safe_load((ROOT / "_config.yml").read_text())
+    config.setdefault("execute", {})["execute_notebooks"] = "off"
+    with tempfile.NamedTemporaryFile("w", suffix=".yml", delete=False) as fh:
+        yaml.safe_dump(config, fh)
+    try:
+        jb = Path(sys.executable).parent / "jupyter-book"
+        subprocess.run([str(jb), "build", "--all", str(ROOT), "--config", fh.name],
+                       check=True, cwd=ROOT, stdout=subprocess.DEVNULL, timeout=900)
+    finally:
+        os.unlink(fh.name)
+
+
+@pytest.fixture(scope="module")
+def site():
+    """Base URL of the built book served on 127.0.0.1 (ephemeral port)."""
+    if not os.access(CHROMIUM, os.X_OK):
+        if os.geteuid() != 0:
+            pytest.skip(f"{CHROMIUM} is missing and we are not root, so `make browser` cannot install it")
+        pytest.fail(f"{CHROMIUM} is missing: `make browser` (apt-get install chromium) should have installed it")
+    if not (HTML / "index.html").is_file():
+        if not (ROOT / ".venv" / "mathjax" / "extra" / "_mathjax" / "tex-chtml.js").is_file():
+            pytest.fail("the local MathJax copy is missing: run `make mathjax` (part of `make browser`)")
+        _build_without_execution()
+
+    class Quiet(http.server.SimpleHTTPRequestHandler):
+        def log_message(self, *args):
+            pass
+
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(Quiet, directory=str(HTML)))
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    try:
+        yield f"http://127.0.0.1:{server.server_address[1]}/"
+    finally:
+        server.shutdown()
+        server.server_close()
+        thread.join(5)
+
+
+@pytest.fixture(scope="module")
+def browser(site):
+    with Browser() as b:
+        yield b
+
+
+def _check_clean(page, base: str) -> None:
+    assert page.console_errors() == []
+    assert page.failed_requests() == []
+    foreign = [u for u in page.requests() if not u.startswith((base, "data:", "blob:", "about:"))]
+    assert foreign == [], f"requests leaving the local server: {foreign}"
+
+
+@pytest.mark.parametrize("page_name", _toc_pages())
+def test_page_loads_cleanly(site, browser, page_name):
+    page = browser.open(site + page_name + ".html")
+    try:
+        _check_clean(page, site)
+        assert page.evaluate(_BROKEN_IMAGES_JS) == []
+        assert page.evaluate("document.title")
+        captions = page.evaluate(_CAPTIONS_JS)
+        missing = [c for c in EXPECTED.get(page_name, []) if not any(x.startswith(c) for x in captions)]
+        assert missing == [], f"captions missing on {page_name}: {missing}; found {captions}"
+        if page_name in EXPECTED:
+            assert page.evaluate("document.querySelectorAll('mjx-container').length") > 0, "MathJax did not render"
+        if page_name in SCREENSHOTS:
+            ARTIFACTS.mkdir(exist_ok=True)
+            (ARTIFACTS / (Path(page_name).name + ".png")).write_bytes(page.screenshot(full_page=True))
+    finally:
+        page.close()
+
+
+def test_index_redirects_to_the_introduction(site, browser):
+    page = browser.open(site + "index.html")
+    try:
+        _check_clean(page, site)
+        assert page.evaluate("location.pathname").endswith("/book/intro.html")
+    finally:
+        page.close()
+
+
+def _animations() -> list[str]:
+    folder = ROOT / "book" / "_extra" / "_animations"
+    return sorted(p.name for p in folder.glob("*.html"))
+
+
+@pytest.mark.parametrize("name", _animations())
+def test_animation_renders_webgl(site, browser, name):
+    from PIL import Image
+
+    page = browser.open(site + "_animations/" + name, settle=3.0)
+    try:
+        _check_clean(page, site)
+        canvas = page.evaluate(_CANVAS_JS)
+        assert canvas is not None and canvas["webgl"] and canvas["w"] > 100 and canvas["h"] > 100, canvas
+        png = page.screenshot()
+        ARTIFACTS.mkdir(exist_ok=True)
+        (ARTIFACTS / (Path(name).stem + ".png")).write_bytes(png)
+        img = Image.open(io.BytesIO(png)).convert("RGB")
+        colours = img.getcolors(1 << 24)
+        assert len(colours) > 200, "the canvas looks blank"
+        # the links are orange (0xE69F00 under Lambert shading): red well above blue
+        orange = sum(n for n, (r, g, b) in colours if r > 120 and r - b > 100 and g > 0.3 * r and g < 0.9 * r)
+        assert orange > 100, f"no robot drawn: {orange} orange pixels"
+    finally:
+        page.close()
