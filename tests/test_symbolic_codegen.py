@@ -64,6 +64,8 @@ def test_single_sample_and_broadcasting(batch):
         np.testing.assert_allclose(f(q[0]), f(q)[0], rtol=0, atol=1e-13)
     assert gen.tau(q[0], qd[0], qdd[0]).shape == (6,)
     np.testing.assert_allclose(gen.tau(q[0], qd, qdd), gen.tau(np.tile(q[0], (5, 1)), qd, qdd), atol=1e-13)
+    np.testing.assert_allclose(gen.tau(q, qd[0], qdd[:1]), RIGID.rne(q, np.tile(qd[0], (5, 1)),
+                                                                   np.tile(qdd[0], (5, 1))), atol=1e-9)
     np.testing.assert_allclose(gen.tau(q[0], qd[0], qdd[0]), RIGID.rne(q[0], qd[0], qdd[0]), atol=1e-9)
 
 
@@ -118,6 +120,18 @@ def test_codegen_for_a_general_arm(tmp_path):
     np.testing.assert_allclose(mod.tau(q, qd, qdd), r.rne(q, qd, qdd), rtol=0, atol=1e-9)
     np.testing.assert_allclose(mod.A(q), r.inertia(q), rtol=0, atol=1e-9)
     assert mod.ANGLES[:3] == ((0,), (1,), (1, 2))          # joints 2 and 3 are parallel (alpha2 = 0)
+
+
+def test_codegen_for_a_constant_inertia_arm(tmp_path):
+    """One joint about the vertical: constant A, no gravity torque, no angle used at all."""
+    r = fa.dh_robot(alpha=[0.0], a=[0.5], d=[0.0], mass=[2.0], inertia=[[0, 0, 0.1, 0, 0, 0]])
+    path = tmp_path / "arm1.py"
+    path.write_text(codegen.module_source(sy.armstrong(r), title="one joint", source="test"))
+    mod = _load(path)
+    assert mod.ANGLES == () and mod.A([0.3]).tolist() == [[2.0 * 0.25 + 0.1]]
+    q, qd, qdd = states(1, 10, seed=23)
+    np.testing.assert_allclose(mod.tau(q, qd, qdd), r.rne(q, qd, qdd), atol=1e-12)
+    np.testing.assert_allclose(mod.G(q), 0.0)
 
 
 def test_codegen_needs_a_numeric_revolute_table():

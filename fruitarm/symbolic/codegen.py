@@ -10,6 +10,9 @@ one sample) or ``(N, n)`` (one numpy operation per sub-expression over all N sam
 """
 from __future__ import annotations
 
+import ast
+from typing import NamedTuple
+
 import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
@@ -117,8 +120,18 @@ def _count(exprs) -> int:
     return int(sum(sp.count_ops(e) for e in exprs))
 
 
-def optimise(arm: Armstrong, form: str = "sums", order=None):
-    """``(names, replacements, reduced, counts)``: CSE of the nested non-zero entries.
+class Optimised(NamedTuple):
+    """The non-zero entries: names, nested expressions, their CSE (replacements, reduced), counts."""
+
+    names: list
+    nested: list
+    repl: list
+    red: list
+    counts: dict
+
+
+def optimise(arm: Armstrong, form: str = "sums", order=None) -> Optimised:
+    """CSE of the nested non-zero entries (see :class:`Optimised`).
 
     form: each entry in ``sin(q3)`` (``"plain"``), in the angle sums ``sin(q2 + q3)`` of parallel
         joints (``"sums"``, default: the fewest operations for the Puma), or in whichever has
@@ -144,7 +157,7 @@ def optimise(arm: Armstrong, form: str = "sums", order=None):
                                           optimizations="basic"))
     counts = {"expanded": _count(expanded), "form": _count(chosen), "nested": _count(nest),
               "cse": _count([v for _, v in repl]) + _count(red)}
-    return [name for name, _, _ in ent], repl, red, counts
+    return Optimised([name for name, _, _ in ent], nest, repl, red, counts)
 
 
 def _inline_negations(repl, red):
@@ -163,9 +176,18 @@ def _inline_negations(repl, red):
     return out, [e.xreplace(sub) for e in red]
 
 
-def op_counts(arm: Armstrong) -> dict[str, int]:
-    """``sympy.count_ops`` of all entries: expanded, nested, and after CSE (see :func:`optimise`)."""
-    return optimise(arm)[3]
+def op_counts(arm: Armstrong, form: str = "sums") -> dict[str, int]:
+    """``sympy.count_ops`` of all entries: expanded, in the chosen form, nested, after CSE (see
+    :func:`optimise`); and ``"tau"``: the arithmetic operations of the generated torque code
+    (entries and contraction, after its own CSE)."""
+    opt = optimise(arm, form)
+    return {**opt.counts, "tau": _tau_count(_tau_statements(opt.names, opt.nested, arm.alg.table.n))}
+
+
+def _tau_count(stmts) -> int:
+    """Arithmetic operations (``+ - * **`` and unary minus) of the printed ``_tau`` statements."""
+    tree = ast.parse("\n".join(line.strip() for line in _with_dels(stmts, set())))
+    return sum(isinstance(node, (ast.BinOp, ast.UnaryOp, ast.AugAssign)) for node in ast.walk(tree))
 
 
 def _contraction(names, red, n):
@@ -226,42 +248,42 @@ def _with_dels(stmts, keep) -> list[str]:
     return lines
 
 
-def _tau_statements(repl, names, red, n):
-    """Statements of the fused ``_tau``: CSE temporaries, each torque accumulated as soon as the
-    entries it needs exist, shared entries computed once."""
-    rows = _contraction(names, red, n)
-    index = {x: k for k, (x, _) in enumerate(repl)}
-    uses = {}
-    for row in rows:
-        for e in row:
-            uses[e] = uses.get(e, 0) + 1
-    shared = {e: sp.Symbol(f"e{k}") for k, e in enumerate(e for e in uses if uses[e] > 1
-                                                           and not (e.is_Symbol or e.is_Number))}
-
-    def ready(e):
-        return max((index[s] for s in e.free_symbols if s in index), default=-1)
-
-    events = {}
-    for e, sym in shared.items():
-        events.setdefault(ready(e), [[], {}])[0].append((sym.name, e))
-    for i, row in enumerate(rows):
-        for e, ms in row.items():
-            term = shared.get(e, e) * sp.Add(*ms)
-            events.setdefault(ready(e), [[], {}])[1].setdefault(i, []).append(term)
-    started, stmts = set(), []
-    monomials = sorted({m.name for row in rows for ms in row.values() for t in ms
-                        for m in t.free_symbols if m.name.startswith("u")}, key=lambda v: (len(v), v))
-    for m in monomials:
+def _tau_statements(names, nested, n):
+    """Statements of the fused ``_tau``: the rows ``tau_i = sum of entry * rate monomials``, built
+    from the nested entries, get one CSE of their own (it also finds ``A_ij = A_ji`` and factors
+    shared across rows); every temporary is defined in order, and every term of a row accumulated
+    as soon as the temporaries it needs exist, so that dead ones can be deleted early."""
+    rows = _contraction(names, nested, n)
+    taus = [sp.Add(*[e * sp.Add(*ms) for e, ms in row.items()]) for row in rows]
+    repl, taus = _inline_negations(*sp.cse(taus, symbols=sp.numbered_symbols("x"), order="canonical",
+                                           optimizations="basic"))
+    temps = {x for x, _ in repl}
+    rates = {m.name for e in taus + [v for _, v in repl] for m in e.free_symbols if m.name[0] == "u"}
+    stmts = []
+    for m in sorted(rates, key=lambda v: (len(v), v)):
         j, l = m[1:].split("_")
         stmts.append((m, sp.Symbol(f"u{j}") * sp.Symbol(f"u{l}")))
-    for k in range(-1, len(repl)):
-        if k >= 0:
-            stmts.append((repl[k][0].name, repl[k][1]))
-        temps, acc = events.get(k, [[], {}])
-        stmts += temps
-        for i, terms in sorted(acc.items()):
+    defined, started = set(), set()
+    pending = [(i, t) for i, tau in enumerate(taus) for t in sp.Add.make_args(tau) if t != 0]
+
+    def flush():
+        nonlocal pending
+        now, later = {}, []
+        for i, t in pending:
+            if all(s in defined for s in t.free_symbols if s in temps):
+                now.setdefault(i, []).append(t)
+            else:
+                later.append((i, t))
+        pending = later
+        for i, terms in sorted(now.items()):
             stmts.append((f"tau{i}", sp.Add(*terms)) + (("+=",) if i in started else ()))
             started.add(i)
+
+    flush()
+    for x, v in repl:
+        stmts.append((x.name, v))
+        defined.add(x)
+        flush()
     stmts += [(f"tau{i}", sp.Float(0.0)) for i in range(n) if i not in started]
     return stmts
 
@@ -273,24 +295,26 @@ def module_source(arm: Armstrong, title: str, source: str, form: str = "sums") -
     if alg.params or any(alg.table.prismatic):
         raise ValueError("code generation needs a numeric table of revolute joints; "
                          f"free parameters: {alg.params}")
-    names, repl, red, counts = optimise(arm, form)
+    names, nest, repl, red, counts = optimise(arm, form)
     used = set().union(*(v.free_symbols for _, v in repl), *(e.free_symbols for e in red))
     angles = sorted({js for summed in (False, True) for js, j in
                      zip(angle_joints(alg, summed), range(n))
                      if {sp.Symbol(f"s{_label(js)}"), sp.Symbol(f"c{_label(js)}")} & used})
     args = [f"{f}{_label(js)}" for js in angles for f in "sc"]
     entry_stmts = [(x.name, v) for x, v in repl] + list(zip(names, red))
-    tau_stmts = _tau_statements(repl, names, red, n)
+    tau_stmts = _tau_statements(names, nest, n)
+    counts["tau"] = _tau_count(tau_stmts)
     keep = set(names) | {f"tau{i}" for i in range(n)}
     grav = tuple(float(g) for g in alg.table.gravity)
-    counts["tau"] = _count([st[1] for st in tau_stmts]) + sum(len(st) == 3 for st in tau_stmts)
-    rates = ", ".join(f"u{j}" for j in range(n)) + " = u\n    " + ", ".join(f"w{j}" for j in range(n)) + " = w"
+    comma = "," if n == 1 else ""
+    rates = "\n    ".join(", ".join(f"{v}{j}" for j in range(n)) + f"{comma} = {v}" for v in "uw")
     return MODULE.format(
         title=title, source=source, n=n, nm1=n - 1, npairs=len(pairs(n)),
         counts=", ".join(f"{k} {v}" for k, v in counts.items() if v is not None),
         pairs=repr(tuple(pairs(n))), gravity=repr(grav), angles=repr(tuple(angles)),
-        names=_wrap_tuple(names), args=", ".join(args),
-        entries_body="\n".join(_with_dels(entry_stmts, keep)), entry_names=", ".join(names),
+        names=_wrap_tuple(names), args=", ".join(args), tau_args=", ".join(args + ["u", "w"]),
+        entries_body="\n".join(_with_dels(entry_stmts, keep)) or "    pass",
+        entry_tuple="(" + ", ".join(names) + ("," if len(names) == 1 else "") + ")",
         unpack=rates, tau_body="\n".join(_with_dels(tau_stmts, keep)),
         taus=", ".join(f"tau{i}" for i in range(n)),
     )

@@ -16,7 +16,7 @@ Every function takes q of shape ({n},) or (N, {n}) (rad) and returns arrays with
 when given one. Expressions are in s_j = sin(q_j), c_j = cos(q_j) and, for joints with parallel
 axes, s_23 = sin(q2 + q3) ... (see ANGLES).
 
-sympy.count_ops of the entries: {counts}.
+sympy.count_ops of the entries: {counts} (tau: arithmetic operations of _tau).
 """
 import math
 
@@ -50,7 +50,7 @@ def _trig(q, single):
 
 def _entries({args}):
 {entries_body}
-    return ({entry_names},)
+    return {entry_tuple}
 
 
 def _fill(values, which, shape, single, N):
@@ -89,7 +89,7 @@ def G(q):
     return _matrix(q, "G", ({n},))
 
 
-def _tau({args}, u, w):
+def _tau({tau_args}):
     """A w + B [u u] + C [u^2] + G, the entries multiplied in as soon as they are computed."""
     {unpack}
 {tau_body}
@@ -112,6 +112,7 @@ def tau(q, qd, qdd):
     if single:
         u, w = [float(v) for v in qd[0]], [float(v) for v in qdd[0]]
         return np.array(_tau(*_trig(q, True), u, w))
+    q, qd, qdd = (np.broadcast_to(a, (N, N_JOINTS)) for a in (q, qd, qdd))   # in-place sums need it
     u, w = list(np.ascontiguousarray(qd.T)), list(np.ascontiguousarray(qdd.T))
     out = np.empty((N, N_JOINTS))
     for j, t in enumerate(_tau(*_trig(q, False), u, w)):
