@@ -33,7 +33,7 @@ else
 endif
 
 book: $(STAMP) $(MATHJAX)
-	$(VENV)/bin/jupyter-book build --all .
+	$(VENV)/bin/jupyter-book build --all -W -n --keep-going .
 
 mathjax: $(MATHJAX)
 

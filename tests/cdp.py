@@ -9,6 +9,7 @@ are off, and the profile is a fresh temporary folder. WebGL runs on SwiftShader.
 from __future__ import annotations
 
 import base64
+import io
 import json
 import os
 import select
@@ -201,15 +202,45 @@ class Page:
             raise RuntimeError(f"JavaScript error: {res['exceptionDetails']}")
         return res["result"].get("value")
 
-    def screenshot(self, full_page: bool = False) -> bytes:
-        """PNG bytes of the viewport (or of the whole page)."""
-        params = {"format": "png"}
-        if full_page:
-            size = self.browser.send("Page.getLayoutMetrics", session=self.session)["cssContentSize"]
-            params["clip"] = {"x": 0, "y": 0, "width": size["width"], "height": min(size["height"], 16000), "scale": 1}
-            params["captureBeyondViewport"] = True
-        data = self.browser.send("Page.captureScreenshot", params, session=self.session)["data"]
+    def _capture(self) -> bytes:
+        data = self.browser.send("Page.captureScreenshot", {"format": "png"}, session=self.session)["data"]
         return base64.b64decode(data)
+
+    def _viewport(self, height: int) -> None:
+        b = self.browser
+        b.send("Emulation.setDeviceMetricsOverride", {"width": b.width, "height": int(height),
+               "deviceScaleFactor": 1, "mobile": False}, session=self.session)
+
+    def screenshot(self, full_page: bool = False, chunk: int = 8000) -> bytes:
+        """PNG bytes of the viewport, or of the whole page. A whole page is captured with the
+        viewport stretched to at most ``chunk`` px (the software renderer wraps taller surfaces)
+        and scrolled chunk by chunk; the pieces are stitched with Pillow."""
+        if not full_page:
+            return self._capture()
+        from PIL import Image
+        b = self.browser
+        total = int(b.send("Page.getLayoutMetrics", session=self.session)["cssContentSize"]["height"])
+        view = min(max(total, b.height), chunk)
+        self._viewport(view)
+        pieces = []
+        try:
+            for top in range(0, max(total, 1), view):
+                self.evaluate(f"window.scrollTo(0, {top})")
+                b.pump(0.5)
+                shown = int(self.evaluate("window.scrollY"))
+                img = Image.open(io.BytesIO(self._capture()))
+                pieces.append(img.crop((0, top - shown, img.width, min(img.height, total - shown))))
+        finally:
+            self.evaluate("window.scrollTo(0, 0)")
+            self._viewport(b.height)
+        out = Image.new("RGB", (pieces[0].width, sum(p.height for p in pieces)), "white")
+        y = 0
+        for piece in pieces:
+            out.paste(piece, (0, y))
+            y += piece.height
+        buf = io.BytesIO()
+        out.save(buf, format="PNG")
+        return buf.getvalue()
 
     def close(self) -> None:
         self.browser.send("Target.closeTarget", {"targetId": self.target})

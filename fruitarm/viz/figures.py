@@ -184,9 +184,12 @@ def fig_ikine_all(points, titles, target=None) -> Figure:
         if target is not None:
             ax.scatter(*np.asarray(target, dtype=float), color=style.COLORS[1], s=18)
         _axes3d(ax, title, lim)
-        ax.tick_params(labelsize=6)
+        ax.set_xticklabels([])
+        ax.set_yticklabels([])
+        ax.set_zticklabels([])
         for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
             axis.label.set_size(7)
+            axis.labelpad = -8
     for ax in axes[pts.shape[0]:]:
         ax.set_visible(False)
     return fig
