@@ -71,7 +71,8 @@ def main():
     model = to_pinocchio(rigid, armature=False)
     rng = np.random.default_rng(0)
     print("\nPer-sample inverse dynamics, us/sample (best of interleaved runs)")
-    print(f"{'N':>7s} {'generated':>10s} {'rne batch':>10s} {'pin loop':>10s} {'rne/gen':>8s} {'pin/gen':>8s}")
+    heads = ("generated", "rne batch", "pin loop", "rne/gen", "pin/gen")
+    print(f"{'N':>7s} " + " ".join(f"{h:>10s}" for h in heads))
     for N, repeat in ((1, 2000), (10_000, 30)):
         q, qd, qdd = (rng.uniform(-np.pi, np.pi, (N, 6)) for _ in range(3))
         if N == 1:
@@ -83,7 +84,7 @@ def main():
                         "pin": lambda: pin_loop(model, q, qd, qdd)}, repeat)
         us = {k: v / N * 1e6 for k, v in best.items()}
         print(f"{N:7d} {us['gen']:10.2f} {us['rne']:10.2f} {us['pin']:10.2f} "
-              f"{us['rne'] / us['gen']:8.2f} {us['pin'] / us['gen']:8.2f}   max |gen - rne| = {err:.1e} N m")
+              f"{us['rne'] / us['gen']:10.2f} {us['pin'] / us['gen']:10.2f}   max |gen - rne| = {err:.1e} N m")
     print("ratios > 1: the generated closed form is faster")
 
 

@@ -135,8 +135,9 @@ def test_planar_two_link_textbook_closed_form():
     A, B, C, G = sy.armstrong_form(t, sums=False)
     q1, q2 = sy.joint_symbols(2)[0]
     c2, s2 = sp.cos(q2), sp.sin(q2)
-    expected_A = sp.Matrix([[m1 * L1**2 + m2 * (L1**2 + L2**2 + 2 * L1 * L2 * c2), m2 * (L2**2 + L1 * L2 * c2)],
-                            [m2 * (L2**2 + L1 * L2 * c2), m2 * L2**2]])
+    a12 = m2 * (L2**2 + L1 * L2 * c2)
+    expected_A = sp.Matrix([[m1 * L1**2 + m2 * (L1**2 + L2**2 + 2 * L1 * L2 * c2), a12],
+                            [a12, m2 * L2**2]])
     h = m2 * L1 * L2 * s2
     assert sp.expand(A - expected_A).is_zero_matrix
     assert sp.expand(B - sp.Matrix([[-2 * h], [0]])).is_zero_matrix

@@ -20,14 +20,14 @@ from sympy.polys.domains import QQ
 from sympy.polys.rings import PolyRing
 
 from .kinematics import joint_symbols
-from .table import SymbolicDH, exact_trig, rational
+from .table import SymbolicDH, entry, exact_trig, rational
 
 
 def _table_exprs(t: SymbolicDH) -> list:
     out = list(t.a) + list(t.d) + list(t.mass) + list(t.armature) + list(t.gravity)
     out += [v for row in t.com for v in row] + [v for T in t.inertia for row in T for v in row]
     out += [t.offset[j] for j in range(t.n) if t.prismatic[j]]
-    return [rational(sp.sympify(e)) for e in out]
+    return [rational(e) for e in out]            # entries are sympy values (SymbolicDH checks them)
 
 
 def constant_angles(t: SymbolicDH) -> list:
@@ -61,7 +61,7 @@ class Algebra:
         self.table = table
         n = table.n
         q, qd, qdd = joint_symbols(n)
-        self.exact = not any(sp.sympify(e).atoms(sp.Float) for e in _flat(table))
+        self.exact = not any(e.atoms(sp.Float) for e in _flat(table))
         self.params = _generators(_table_exprs(table))
         self.angles = constant_angles(table)
         names, images = [], []
@@ -106,7 +106,7 @@ class Algebra:
     # ------------------------------------------------------------------ conversion
     def const(self, x) -> object:
         """A table entry (number or expression in the parameters) as a ring element."""
-        e = rational(sp.sympify(x))
+        e = rational(entry(x, "value"))          # numbers and sympy values only, never text
         if e.is_Rational:
             return self.ring(QQ(int(e.p), int(e.q)))
         return self.ring.from_expr(e.xreplace(self._psub))

@@ -72,7 +72,10 @@ def code_symbols(alg, sums: bool = False) -> list[sp.Symbol]:
     out = []
     for j, js in enumerate(angle_joints(alg, sums)):
         lab = _label(js)
-        out += [sp.Symbol(f"q{j + 1}")] if alg.table.prismatic[j] else [sp.Symbol(f"s{lab}"), sp.Symbol(f"c{lab}")]
+        if alg.table.prismatic[j]:
+            out.append(sp.Symbol(f"q{j + 1}"))
+        else:
+            out += [sp.Symbol(f"s{lab}"), sp.Symbol(f"c{lab}")]
     return out
 
 

@@ -27,7 +27,8 @@ def source() -> str:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m fruitarm.symbolic.generate", description=__doc__.split("\n")[0])
+    ap = argparse.ArgumentParser(prog="python -m fruitarm.symbolic.generate",
+                                 description=__doc__.split("\n")[0])
     ap.add_argument("--check", action="store_true", help="only check that the committed file is current")
     args = ap.parse_args(argv)
     text = source()

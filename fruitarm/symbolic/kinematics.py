@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from .table import SymbolicDH, as_table, dh_table, entry, exact_trig
+from .table import SymbolicDH, as_table, dh_table, entry, exact_trig  # noqa: F401 (dh_table: doctest)
 
 
 def joint_symbols(n: int) -> tuple[tuple, tuple, tuple]:
