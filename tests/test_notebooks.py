@@ -1,0 +1,66 @@
+"""House rules of the book's notebooks (book/*.ipynb), checked statically: notebooks call the
+library and show (no def/class/lambda), are committed executed, tag meshcat cells
+``nbval-ignore-output``, caption every figure with the thesis's number, and are all in _toc.yml."""
+from __future__ import annotations
+
+import ast
+import re
+from pathlib import Path
+
+import nbformat
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parent.parent
+NOTEBOOKS = sorted((ROOT / "book").glob("*.ipynb"))
+CAPTION = re.compile(r"^(Figure|Table) \d-\d+\b")
+
+
+def _code_cells(path):
+    return [c for c in nbformat.read(path, as_version=4).cells if c.cell_type == "code"]
+
+
+def _python(src: str) -> str:
+    return "\n".join(line for line in src.splitlines() if not line.lstrip().startswith(("%", "!")))
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_notebook_holds_no_logic_of_its_own(path):
+    for cell in _code_cells(path):
+        for node in ast.walk(ast.parse(_python(cell.source))):
+            assert not isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef, ast.Lambda)), \
+                f"{path.name}: define functions in the library, not in the notebook:\n{cell.source}"
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_notebook_is_committed_executed_in_order(path):
+    cells = _code_cells(path)
+    counts = [c.execution_count for c in cells]
+    assert None not in counts, f"{path.name} has unexecuted cells"
+    assert counts == sorted(counts) and len(set(counts)) == len(counts), f"{path.name}: run top to bottom"
+    for c in cells:
+        assert not [o for o in c.outputs if o.output_type == "error"], f"{path.name}: error output"
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_meshcat_cells_are_not_compared_by_nbval(path):
+    for c in _code_cells(path):
+        if re.search(r"\bmc\.(recorder|live_viewer|book_animation)\(", c.source):
+            assert "nbval-ignore-output" in c.metadata.get("tags", []), f"{path.name}: tag\n{c.source}"
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_every_figure_output_has_a_numbered_caption(path):
+    for c in _code_cells(path):
+        if any("image/png" in o.get("data", {}) for o in c.outputs):
+            caption = c.metadata.get("mystnb", {}).get("figure", {}).get("caption", "")
+            assert CAPTION.match(caption), f"{path.name}: figure without a 'Figure N-M' caption:\n{c.source}"
+
+
+def test_every_notebook_is_in_the_toc():
+    toc = (ROOT / "_toc.yml").read_text()
+    files = set(re.findall(r"file:\s*(\S+)", toc)) | {yaml.safe_load(toc)["root"]}
+    for path in NOTEBOOKS:
+        assert f"book/{path.stem}" in files, f"{path.name} is not in _toc.yml"
+    for f in files:
+        assert any((ROOT / f).with_suffix(s).is_file() for s in (".ipynb", ".md")), f"_toc.yml lists missing {f}"
