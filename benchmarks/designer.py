@@ -16,16 +16,7 @@ from fruitarm.designer.coverage import coverage, ellipsoid
 from fruitarm.designer.cycle import approach
 from fruitarm.designer.reproduction import comparison, table_5_1, table_5_2
 from fruitarm.pinocchio import to_pinocchio
-
-
-def best(fn, repeat=5):
-    """Best wall time of ``repeat`` calls (s) and the last result."""
-    out, times = None, []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return min(times), out
+from timing import best
 
 
 def main():

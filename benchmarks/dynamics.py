@@ -12,29 +12,12 @@ measured twice: "cold" (fresh process) and "warm" (after one 16 MB temporary).
 """
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pinocchio as pin
 
 import fruitarm as fa
 from fruitarm.pinocchio import to_pinocchio
-
-
-def best_of(fun, repeat=5):
-    """Best wall time of ``repeat`` calls, s."""
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fun()
-        times.append(time.perf_counter() - t0)
-    return min(times)
-
-
-def pin_loop(model, fun, *arrays):
-    data = model.createData()
-    for row in zip(*arrays):
-        fun(model, data, *row)
+from timing import best_of, pin_loop, warm_allocator
 
 
 def rne_rows(robot, model, rng, label):
@@ -52,9 +35,7 @@ def main():
     model = to_pinocchio(robot)
     print(f"{'what':34s} {'N':>6s} {'ours us/sample':>15s} {'pin loop us/sample':>19s} {'pin/ours':>9s}")
     rne_rows(robot, model, rng, "cold")
-    big = np.ones(1 << 21)
-    big[:] = 0.0
-    del big                                   # glibc now keeps freed memory for reuse
+    warm_allocator()
     rne_rows(robot, model, rng, "warm")
     N = 10_000
     q = rng.uniform(-np.pi, np.pi, (N, 6))

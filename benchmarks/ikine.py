@@ -18,16 +18,7 @@ import fruitarm as fa
 from fruitarm.io import thesis_results, thesis_vector
 from fruitarm.kinematics import fkine
 from fruitarm.pinocchio import to_pinocchio
-
-
-def best_of(fun, repeat=5):
-    """Best wall time of ``repeat`` calls, s."""
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fun()
-        times.append(time.perf_counter() - t0)
-    return min(times)
+from timing import best_of
 
 
 def pin_ik(model, poses, q0, tol=1e-10, damp=1e-12, itmax=500):

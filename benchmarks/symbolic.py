@@ -19,29 +19,13 @@ from fruitarm import symbolic as sy
 from fruitarm.pinocchio import to_pinocchio
 from fruitarm.symbolic import codegen, generate
 from fruitarm.symbolic.generated import puma560 as gen
+from timing import best_interleaved, pin_loop, warm_allocator
 
 
 def timed(fun):
     t0 = time.perf_counter()
     out = fun()
     return out, time.perf_counter() - t0
-
-
-def best_of(funs: dict, repeat: int) -> dict:
-    """Best wall time (s) of each function, calls interleaved so that load changes hit all alike."""
-    best = {k: np.inf for k in funs}
-    for _ in range(repeat):
-        for k, f in funs.items():
-            t0 = time.perf_counter()
-            f()
-            best[k] = min(best[k], time.perf_counter() - t0)
-    return best
-
-
-def pin_loop(model, q, qd, qdd):
-    data = model.createData()
-    for row in zip(q, qd, qdd):
-        pin.rnea(model, data, *row)
 
 
 def main():
@@ -73,17 +57,22 @@ def main():
     print("\nPer-sample inverse dynamics, us/sample (best of interleaved runs)")
     heads = ("generated", "rne batch", "pin loop", "rne/gen", "pin/gen")
     print(f"{'N':>7s} " + " ".join(f"{h:>10s}" for h in heads))
-    for N, repeat in ((1, 2000), (10_000, 30)):
+    for N, repeat in ((1, 2000), (10_000, 30), ("10,000 warm", 30)):
+        if isinstance(N, str):          # the same after glibc keeps freed memory (see dynamics.py)
+            warm_allocator()
+            label, N = N, 10_000
+        else:
+            label = f"{N:7d}"
         q, qd, qdd = (rng.uniform(-np.pi, np.pi, (N, 6)) for _ in range(3))
         if N == 1:
             args = (q[0], qd[0], qdd[0])
         else:
             args = (q, qd, qdd)
         err = np.abs(gen.tau(*args) - rigid.rne(*args)).max()
-        best = best_of({"gen": lambda: gen.tau(*args), "rne": lambda: rigid.rne(*args),
-                        "pin": lambda: pin_loop(model, q, qd, qdd)}, repeat)
+        best = best_interleaved({"gen": lambda: gen.tau(*args), "rne": lambda: rigid.rne(*args),
+                                 "pin": lambda: pin_loop(model, pin.rnea, q, qd, qdd)}, repeat)
         us = {k: v / N * 1e6 for k, v in best.items()}
-        print(f"{N:7d} {us['gen']:10.2f} {us['rne']:10.2f} {us['pin']:10.2f} "
+        print(f"{label:>7s} {us['gen']:10.2f} {us['rne']:10.2f} {us['pin']:10.2f} "
               f"{us['rne'] / us['gen']:10.2f} {us['pin'] / us['gen']:10.2f}   max |gen - rne| = {err:.1e} N m")
     print("ratios > 1: the generated closed form is faster")
 

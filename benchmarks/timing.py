@@ -1,0 +1,47 @@
+"""Timing helpers shared by the benchmark scripts (``python benchmarks/NAME.py``)."""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+
+def best(fn, repeat: int = 5):
+    """Best wall time of ``repeat`` calls (s) and the last result."""
+    out, times = None, []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        out = fn()
+        times.append(time.perf_counter() - t0)
+    return min(times), out
+
+
+def best_of(fn, repeat: int = 5) -> float:
+    """Best wall time of ``repeat`` calls, s."""
+    return best(fn, repeat)[0]
+
+
+def best_interleaved(funs: dict, repeat: int) -> dict:
+    """Best wall time (s) of each function, calls interleaved so that load changes hit all alike."""
+    out = {k: np.inf for k in funs}
+    for _ in range(repeat):
+        for k, f in funs.items():
+            t0 = time.perf_counter()
+            f()
+            out[k] = min(out[k], time.perf_counter() - t0)
+    return out
+
+
+def pin_loop(model, fun, *arrays) -> None:
+    """Call a Pinocchio algorithm ``fun(model, data, *row)`` for every sample (a Python loop)."""
+    data = model.createData()
+    for row in zip(*arrays):
+        fun(model, data, *row)
+
+
+def warm_allocator() -> None:
+    """Allocate and free one 16 MB array: glibc then keeps freed memory for reuse (its dynamic
+    mmap/trim thresholds rise), as in any numpy session that has made a large array."""
+    big = np.ones(1 << 21)
+    big[:] = 0.0
+    del big
