@@ -40,6 +40,7 @@ def test_notebook_is_committed_executed_in_order(path):
     assert counts == sorted(counts) and len(set(counts)) == len(counts), f"{path.name}: run top to bottom"
     for c in cells:
         assert not [o for o in c.outputs if o.output_type == "error"], f"{path.name}: error output"
+        assert "execution" not in c.metadata, f"{path.name}: stored execution timings (strip them)"
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)

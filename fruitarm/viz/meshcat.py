@@ -18,6 +18,7 @@ same bytes. Coordinates are the robot's base frame (z up), in metres.
 from __future__ import annotations
 
 import base64
+import html
 import re
 import warnings
 from pathlib import Path
@@ -112,7 +113,8 @@ class RecordingWindow:
             'fetch("data:application/octet-binary;base64,%s").then(r => r.arrayBuffer())'
             ".then(b => viewer.handle_command_bytearray(new Uint8Array(b)));\n"
             % base64.b64encode(b).decode("ascii") for b in self.blobs())
-        return _PAGE.format(title=title, js=_VIEWER_JS.read_text(encoding="utf-8"), commands=commands)
+        return _PAGE.format(title=html.escape(title), js=_VIEWER_JS.read_text(encoding="utf-8"),
+                            commands=commands)
 
     def close(self) -> None:
         """Nothing to close (for symmetry with meshcat's window)."""
@@ -175,7 +177,7 @@ def book_animation(vis, name: str, caption: str, height: int = 480):
         raise ValueError(f"name must be letters, digits, '_' or '-', got {name!r}")
     from IPython.display import HTML
     write_page(vis, BOOK_PAGES / f"{name}.html", title=caption)
-    cap = caption.replace("&", "&amp;").replace("<", "&lt;")
+    cap = html.escape(caption, quote=True)
     return HTML(f'<figure class="fruitarm-animation">\n<iframe src="{BOOK_PAGES_URL}/{name}.html" '
                 f'title="{cap}" width="100%" height="{int(height)}" style="border: 1px solid #ccc">'
                 f'</iframe>\n<figcaption>{cap}</figcaption>\n</figure>')
