@@ -202,6 +202,16 @@ class Page:
             raise RuntimeError(f"JavaScript error: {res['exceptionDetails']}")
         return res["result"].get("value")
 
+    def wait_for(self, expression: str, timeout: float = 15.0, poll: float = 0.25):
+        """Poll a JavaScript expression until it is truthy; return its value (or the last falsy
+        value after ``timeout`` s)."""
+        deadline = time.monotonic() + timeout
+        while True:
+            value = self.evaluate(expression)
+            if value or time.monotonic() > deadline:
+                return value
+            self.browser.pump(poll)
+
     def _capture(self) -> bytes:
         data = self.browser.send("Page.captureScreenshot", {"format": "png"}, session=self.session)["data"]
         return base64.b64decode(data)

@@ -21,6 +21,7 @@ import subprocess
 import sys
 import tempfile
 import threading
+import time
 from pathlib import Path
 
 import pytest
@@ -133,7 +134,7 @@ def test_page_loads_cleanly(site, browser, page_name):
         missing = [c for c in EXPECTED.get(page_name, []) if not any(x.startswith(c) for x in captions)]
         assert missing == [], f"captions missing on {page_name}: {missing}; found {captions}"
         if page_name in EXPECTED:
-            assert page.evaluate("document.querySelectorAll('mjx-container').length") > 0, "MathJax did not render"
+            assert page.wait_for("document.querySelectorAll('mjx-container').length") > 0, "MathJax did not render"
         if page_name in SCREENSHOTS:
             ARTIFACTS.mkdir(exist_ok=True)
             (ARTIFACTS / (Path(page_name).name + ".png")).write_bytes(page.screenshot(full_page=True))
@@ -159,19 +160,23 @@ def _animations() -> list[str]:
 def test_animation_renders_webgl(site, browser, name):
     from PIL import Image
 
-    page = browser.open(site + "_animations/" + name, settle=3.0)
+    page = browser.open(site + "_animations/" + name, settle=1.0)
     try:
-        _check_clean(page, site)
         canvas = page.evaluate(_CANVAS_JS)
         assert canvas is not None and canvas["webgl"] and canvas["w"] > 100 and canvas["h"] > 100, canvas
-        png = page.screenshot()
+        deadline = time.monotonic() + 20
+        while True:                       # the scene arrives by promises: wait until it is drawn
+            png = page.screenshot()
+            colours = Image.open(io.BytesIO(png)).convert("RGB").getcolors(1 << 24)
+            # the links are orange (0xE69F00 under Lambert shading): red well above blue
+            orange = sum(n for n, (r, g, b) in colours if r > 120 and r - b > 100 and 0.3 * r < g < 0.9 * r)
+            if orange > 100 or time.monotonic() > deadline:
+                break
+            browser.pump(0.5)
         ARTIFACTS.mkdir(exist_ok=True)
         (ARTIFACTS / (Path(name).stem + ".png")).write_bytes(png)
-        img = Image.open(io.BytesIO(png)).convert("RGB")
-        colours = img.getcolors(1 << 24)
         assert len(colours) > 200, "the canvas looks blank"
-        # the links are orange (0xE69F00 under Lambert shading): red well above blue
-        orange = sum(n for n, (r, g, b) in colours if r > 120 and r - b > 100 and g > 0.3 * r and g < 0.9 * r)
         assert orange > 100, f"no robot drawn: {orange} orange pixels"
+        _check_clean(page, site)
     finally:
         page.close()
