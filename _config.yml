@@ -88,4 +88,3 @@ sphinx:
     html_context:
       default_mode: light          # without it the theme logs "Got invalid theme mode" as an error
     nb_merge_streams: true
-    suppress_warnings: []
