@@ -1,0 +1,100 @@
+"""Recorded meshcat scenes of the designed arm (thesis chapter 5) for the book: the arm on its
+pedestal, its forearm, the fruits, a trunk and a translucent canopy, animated along a pick cycle.
+
+Built on :mod:`fruitarm.viz.meshcat` (links as cylinders from the D-H frames, joints and fruits as
+spheres); the designed arm's forearm is its tool transform ``Tz(a)``, which
+:func:`~fruitarm.viz.meshcat.add_robot` does not draw, so :func:`add_forearm` adds it. Everything
+is in the tree frame of Figure 5-5 (x towards the robot, z up), in metres.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from . import meshcat as mc
+
+#: Colour of the trunk (0xRRGGBB).
+TRUNK = 0x8B5A2B
+
+
+def _along(p1) -> np.ndarray:
+    """Pose of a meshcat cylinder (axis: local y, centred) spanning the origin -> ``p1``."""
+    p1 = np.asarray(p1, dtype=float)
+    u = p1 / np.linalg.norm(p1)
+    y = np.array([0.0, 1.0, 0.0])
+    c = float(y @ u)
+    if c < -1 + 1e-12:
+        R = np.diag([1.0, -1.0, -1.0])
+    else:
+        k = np.cross(y, u)
+        K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+        R = np.eye(3) + K + K @ K / (1 + c)
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = R, p1 / 2
+    return T
+
+
+def add_forearm(vis, robot, name: str = "robot", radius: float = 0.03) -> None:
+    """A cylinder from the last link's origin to its tool point (the designed arm's forearm),
+    under ``{name}/link{n}/forearm`` so that it moves with the link."""
+    import meshcat.geometry as g
+
+    p = robot.tool[:3, 3]
+    if np.linalg.norm(p) < 1e-9:
+        raise ValueError("robot.tool has no translation: there is no forearm to draw")
+    node = vis[name][f"link{robot.n}"]["forearm"]
+    node.set_object(g.Cylinder(float(np.linalg.norm(p)), radius), mc._material(mc.COLORS["link"]))
+    node.set_transform(_along(p))
+
+
+def add_trunk(vis, height: float, radius: float = 0.08, name: str = "trunk") -> None:
+    """The tree's trunk: a cylinder on the tree frame's z axis from the ground to ``height`` m."""
+    import meshcat.geometry as g
+
+    if not (np.isfinite(height) and height > 0):
+        raise ValueError(f"height must be > 0 m, got {height!r}")
+    vis[name].set_object(g.Cylinder(float(height), radius), mc._material(TRUNK))
+    vis[name].set_transform(_along([0.0, 0.0, float(height)]))
+
+
+def crown(points, margin: float = 0.25) -> tuple[np.ndarray, np.ndarray]:
+    """Centre and full size (3,), (3,) m of an ellipsoidal crown around the trunk that holds
+    ``points`` (K, 3) m: centred on the trunk (x = 0) and on the fruits' span in y and z."""
+    P = np.atleast_2d(np.asarray(points, dtype=float))
+    lo, hi = P.min(axis=0), P.max(axis=0)
+    center = np.array([0.0, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2])
+    size = np.array([2 * np.abs(P[:, 0]).max(), hi[1] - lo[1], hi[2] - lo[2]]) + 2 * margin
+    return center, size
+
+
+def pick_scene(design, cycle, canopy: str = "crown", points=None, hedge=None, camera=None):
+    """A recorder (:func:`fruitarm.viz.meshcat.recorder`) holding ``design``'s arm animated along
+    ``cycle`` (a :class:`~fruitarm.designer.PickCycle`), the fruits ``points`` (default the
+    design's five), a trunk and a canopy: ``"crown"`` (an ellipsoid around the fruits), ``"hedge"``
+    (a box: ``hedge = (depth, width, height)`` m behind the plane x = 0) or ``"none"``.
+    camera: ``(eye, target)`` (3,) m each; default looks at the arm and the tree from the side.
+    """
+    robot = design.robot
+    P = design.points() if points is None else np.atleast_2d(np.asarray(points, dtype=float))
+    radius = 0.03 * max(design.a / 0.4318, 1.0) ** 0.5
+    vis = mc.recorder()
+    mc.add_robot(vis, robot, cycle.q[0], ground=0.0, radius=radius)
+    add_forearm(vis, robot, radius=radius)
+    mc.add_fruits(vis, P, radius=0.06)
+    if canopy == "crown":
+        center, size = crown(P)
+        add_trunk(vis, max(center[2] - size[2] / 2, 0.3))
+        mc.add_canopy(vis, center, size, shape="ellipsoid", opacity=0.18)
+    elif canopy == "hedge":
+        if hedge is None:
+            raise ValueError("canopy='hedge' needs hedge=(depth, width, height) in m")
+        depth, width, height = (float(x) for x in hedge)
+        mc.add_canopy(vis, [-depth / 2, 0.0, height / 2], [depth, width, height], shape="box", opacity=0.18)
+    elif canopy != "none":
+        raise ValueError(f"canopy must be 'crown', 'hedge' or 'none', got {canopy!r}")
+    mc.animate(vis, robot, cycle.t, cycle.q)
+    if camera is None:
+        mid = np.array([design.d / 2, 0.0, design.b * 0.8])
+        span = max(design.d, 2 * design.a, 1.0)
+        camera = (mid + np.array([0.45 * span, -0.95 * span, 0.3 * span]), mid)
+    mc.set_camera(vis, eye=camera[0], target=camera[1])
+    return vis

@@ -1,0 +1,63 @@
+"""Tables of the book's review, reproduction report and validation appendix, without pandas: each
+builder returns a :class:`fruitarm.viz.tables.Table` (HTML with its caption, aligned plain text
+for nbval). Numbers are rounded here, once, so stored outputs are deterministic.
+"""
+from __future__ import annotations
+
+import math
+
+from .tables import Table, fmt
+
+
+def harvesting_table(t: dict, caption: str) -> Table:
+    """The reviewed harvesting manipulators, from ``read_table(data/thesis/harvesting_manipulators.csv)``."""
+    rows = tuple((m, dev, crop, j, str(int(dof)), act, fig) for m, dev, crop, j, dof, act, fig in
+                 zip(t["manipulator"], t["developer"], t["crop"], t["joints"], t["dof"], t["actuation"], t["figure"]))
+    return Table(caption, ("manipulator", "developed by", "crop", "joints", "DOF", "actuation", "thesis figure"), rows)
+
+
+def _digits(printed: str) -> int:
+    text = printed.strip().lstrip("+-")
+    return len(text.split(".", 1)[1]) if "." in text else 0
+
+
+def reproduction_table(rows, caption: str) -> Table:
+    """One line per reported number (:func:`fruitarm.report.reproduction_rows`): the thesis's
+    value as printed, ours to one more digit than printed (at least one decimal), the deviation,
+    the tolerance, the status and its explanation (for differing cells and inputs)."""
+    out = []
+    for r in rows:
+        d = _digits(r["printed"])
+        shown = max(d + 1, 1)
+        computed = "-" if math.isnan(r["computed"]) else fmt(r["computed"], shown)
+        dev = "-" if math.isnan(r["deviation"]) else fmt(r["deviation"], shown + 1)
+        tol = "given" if r["status"] == "input" else f"{r['tolerance']:g}"
+        note = r["explanation"] if r["status"] != "reproduced" else ""
+        out.append((r["id"], r["quantity"], r["unit"], r["printed"], computed, dev, tol, r["status"], note))
+    return Table(caption, ("id", "quantity", "unit", "thesis", "this book", "deviation", "tolerance",
+                           "status", "explanation"), tuple(out))
+
+
+def counts_table(by_group: dict, caption: str, statuses=None) -> Table:
+    """Rows per status for each group (:func:`fruitarm.report.counts_by_group`) and in total."""
+    from ..report import STATUSES
+
+    statuses = STATUSES if statuses is None else statuses
+    total = {s: sum(c[s] for c in by_group.values()) for s in statuses}
+    rows = [(g, *(str(c[s]) for s in statuses), str(sum(c[s] for s in statuses))) for g, c in by_group.items()]
+    rows.append(("all", *(str(total[s]) for s in statuses), str(sum(total.values()))))
+    return Table(caption, ("group", *statuses, "rows"), tuple(rows))
+
+
+def agreement_table(results: dict, caption: str, units: dict | None = None) -> Table:
+    """Max |difference| per quantity (rows) and model (columns): ``{model: {quantity: float}}``."""
+    models = list(results)
+    quantities = list(results[models[0]])
+    rows = tuple((q, *(([units[q]] if units else [])), *(f"{results[m][q]:.1e}" for m in models)) for q in quantities)
+    return Table(caption, ("quantity", *(["unit"] if units else []), *models), rows)
+
+
+def timing_table(timing: dict, caption: str, names=("fruitarm", "Pinocchio loop")) -> Table:
+    """``{name: (ours s, reference s)}`` -> ms each and the ratio reference / ours."""
+    rows = tuple((k, f"{1e3 * a:.2f}", f"{1e3 * b:.2f}", f"{b / a:.1f}") for k, (a, b) in timing.items())
+    return Table(caption, ("", f"{names[0]} (ms)", f"{names[1]} (ms)", f"ratio {names[1]} / {names[0]}"), rows)

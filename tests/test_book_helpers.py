@@ -1,0 +1,126 @@
+"""The helpers the book's chapters 2, 5, 6, the reproduction report and the validation appendix
+call: equations, tables, designer scenes and the review data."""
+import numpy as np
+import pytest
+import sympy as sp
+
+from fruitarm import report
+from fruitarm.designer import design_arm, load_fruits
+from fruitarm.designer import reproduction as rp
+from fruitarm.designer.motors import motor_sizing
+from fruitarm.io import data_path, read_table
+from fruitarm.viz import meshcat as mc
+from fruitarm.viz import scenes, tables_designer as td, tables_report as tr
+from fruitarm.viz.latex import Equations
+
+
+@pytest.fixture(scope="module")
+def peach():
+    d = design_arm(load_fruits("peach"))
+    return d, d.pick_cycle()
+
+
+# ----------------------------------------------------------------------------- review data
+def test_harvesting_manipulators_data():
+    t = read_table(data_path("thesis", "harvesting_manipulators.csv"), {"dof": "1"})
+    names = list(t["manipulator"])
+    assert names[:5] == ["MAGALI", "Harrell citrus robot", "Sivaraman citrus manipulator",
+                         "Kubota orange harvester", "Okayama tomato harvester"]
+    for joints, dof, src in zip(t["joints"], t["dof"], t["source"]):
+        assert src.startswith(("Ch. 2:", "Ch. 3:"))
+        if "R" in joints and "(" not in joints:          # "2 R + 1 P": the counts add up to the DOF
+            assert sum(int(p.split()[0]) for p in joints.split("+")) == dof, joints
+        else:
+            assert joints.startswith(str(int(dof))), joints
+    table = tr.harvesting_table(t, "Review of harvesting manipulators (thesis chapter 2).")
+    assert len(table.rows) == len(names) and table.rows[4][4] == "7"
+
+
+# ----------------------------------------------------------------------------- equations
+def test_equations_latex_and_text():
+    q = sp.Symbol("q1")
+    e = Equations((r"\tau_1", 0.123456789 * sp.cos(q), "2-7"), ("x", r"\alpha", None), digits=3)
+    assert e._repr_latex_() == r"$$\begin{aligned}\tau_1 &= 0.123 \cos{\left(q_{1} \right)} && \text{(2-7)} \\ x &= \alpha\end{aligned}$$"
+    assert repr(e) == "tau1 = 0.123*cos(q1)   (2-7)\nx = \\alpha"
+    with pytest.raises(ValueError, match="at least one"):
+        Equations()
+    with pytest.raises(ValueError, match="row 0 must be a tuple"):
+        Equations(("x", 1))
+    with pytest.raises(ValueError, match="digits must be"):
+        Equations(("x", 1, None), digits=0)
+
+
+# ----------------------------------------------------------------------------- tables
+def test_designer_tables(peach):
+    d, c = peach
+    t = td.design_table(d, "Peach.")
+    assert [r[0] for r in t.rows] == list(d.names)
+    assert t.rows[1][5] == f"{d.max_torque_array()[1, 1]:.1f}"
+    assert float(t.rows[1][-1]) < 0                        # the lowest peach: elbow below ground
+    m = td.motor_table(motor_sizing(c, robot=d.robot), "Motors.")
+    assert m.rows[1][1] == f"{np.abs(c.tau[:, 1]).max():.1f}"
+    rules = td.rules_table(rp.compare_rules(), "Rules.")
+    assert [r[:2] for r in rules.rows[:2]] == [("peach", "thesis"), ("peach", "text")]
+    assert rules.rows[0][2] == rules.rows[0][5] == "1.651"
+
+
+def test_table_5_1_and_5_2_builders():
+    cells = rp.comparison()
+    t51, p51 = rp.table_5_1(), rp.thesis_table_5_1()
+    ours, theirs = td.table_5_1(t51, "Table 5-1."), td.thesis_table_5_1(p51, "Table 5-1 printed.")
+    assert len(ours.rows) == len(theirs.rows) == 10 and len(ours.header) == 11
+    assert theirs.rows[1][-1] == "235" and ours.rows[1][-1] == f"{t51.torque[1, 2, 2]:.1f}"
+    dev = td.deviation_table_5_1(cells, "Deviations.")
+    starred = sum(cell.endswith("*") for row in dev.rows for cell in row)
+    assert starred == len(rp.documented_deviations())
+    assert dev.rows[1][-1].startswith("+12.6 %")
+    t52 = td.table_5_2(rp.table_5_2(), rp.thesis_table_5_2(), cells, "Table 5-2.")
+    assert [r[0] for r in t52.rows] == ["3.0", "2.5", "2.0", "1.5", "1.0", "0.5", "0.0"]
+    assert t52.rows[0][2] == "509"
+
+
+def test_report_tables():
+    rows = report.reproduction_rows()
+    t = tr.reproduction_table(rows, "Reproduction report.")
+    assert len(t.rows) == len(rows)
+    fk = next(r for r in t.rows if r[0] == "ch3.fk.p.x")
+    assert fk[3] == "0.5000" and fk[4] == "0.49999" and fk[7] == "reproduced"
+    side = next(r for r in t.rows if r[0] == "T5-1.r2.side_j3")
+    assert side[7] == "differs: explained" and "one-digit slip" in side[8]
+    c = tr.counts_table(report.counts_by_group(rows), "Counts.")
+    assert c.rows[-1][0] == "all" and c.rows[-1][-1] == str(len(rows))
+    a = tr.agreement_table({"thesis": {"fkine": 1.23e-16}}, "Agreement.", units={"fkine": "m"})
+    assert a.rows == (("fkine", "m", "1.2e-16"),)
+    tm = tr.timing_table({"rne": (0.001, 0.004)}, "Timing.")
+    assert tm.rows == (("rne", "1.00", "4.00", "4.0"),)
+
+
+# ----------------------------------------------------------------------------- scenes
+def test_pick_scene_records_arm_forearm_fruits_canopy(peach):
+    d, c = peach
+    vis = scenes.pick_scene(d, c)
+    html = mc.static_html(vis, title="peach")
+    assert html.count("data:application/octet-binary") > 20
+    tree = vis.window.tree
+    assert "forearm" in tree["meshcat"]["robot"]["link3"]
+    assert {"fruits", "canopy", "trunk"} <= set(tree["meshcat"])
+    assert set(tree["meshcat"]["fruits"]) == {f"fruit{k}" for k in range(5)}
+
+
+def test_pick_scene_hedge_and_errors(peach):
+    d, c = peach
+    vis = scenes.pick_scene(d, c, canopy="hedge", hedge=(0.6, 3.0, 3.0))
+    assert "canopy" in vis.window.tree["meshcat"] and "trunk" not in vis.window.tree["meshcat"]
+    with pytest.raises(ValueError, match="needs hedge="):
+        scenes.pick_scene(d, c, canopy="hedge")
+    with pytest.raises(ValueError, match="canopy must be"):
+        scenes.pick_scene(d, c, canopy="sphere")
+    with pytest.raises(ValueError, match="height must be"):
+        scenes.add_trunk(mc.recorder(), 0.0)
+
+
+def test_crown_holds_the_fruits():
+    P = load_fruits("citrus").array()
+    center, size = scenes.crown(P)
+    assert center[0] == 0.0
+    assert np.all(np.abs(P - center) <= size / 2)
