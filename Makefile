@@ -9,7 +9,7 @@ MJ_SRC  := $(VENV)/mathjax/node_modules/mathjax/es5
 MATHJAX := $(VENV)/mathjax/extra/_mathjax/tex-chtml.js
 NOTEBOOKS := $(shell find book -name '*.ipynb' -not -path '*/.ipynb_checkpoints/*' -not -path '*/_build/*' 2>/dev/null | sort)
 
-.PHONY: test unit nbval book venv benchmarks clean mathjax browser
+.PHONY: test unit nbval book venv benchmarks clean mathjax browser notebooks
 
 venv: $(STAMP)
 
@@ -52,6 +52,10 @@ browser: $(STAMP) $(MATHJAX)
 	  if [ "$$(id -u)" = 0 ]; then apt-get update && apt-get install -y chromium; \
 	  else echo "browser: /usr/bin/chromium is missing and we are not root: tests/test_browser.py will skip"; fi; \
 	fi
+
+# Re-execute the notebooks in place (commit them with their outputs; nbval checks they reproduce).
+notebooks: $(STAMP)
+	$(PY) tools/run_notebooks.py
 
 benchmarks: $(STAMP)
 	for b in benchmarks/*.py; do echo "== $$b"; $(PY) $$b; done

@@ -111,6 +111,11 @@ def quintic(s0, s1, t, sd0=0.0, sd1=0.0) -> tuple[np.ndarray, np.ndarray, np.nda
         C = 10 D - (6 sd0 + 4 sd1) tscal     E = sd0 tscal,  F = s0
         s = A tau^5 + B tau^4 + C tau^3 + E tau + F,  sd = ds/dtau / tscal,  sdd = d2s/dtau2 / tscal^2
 
+    At ``tau = 1`` the outputs are set to the end conditions exactly (``s1, sd1, 0``): evaluating
+    the polynomial there leaves residues of ~1e-16 rad/s, and the Toolbox's friction model (no dead
+    band) would read them as motion and add the full Coulomb torque at rest; the thesis describes
+    the friction torque dropping back at the stop (Ch. 4, Figure 4-3).
+
     >>> s, sd, sdd = quintic(0, 1, 5)
     >>> s * 1024
     array([   0.,  106.,  512.,  918., 1024.])
@@ -131,6 +136,8 @@ def quintic(s0, s1, t, sd0=0.0, sd1=0.0) -> tuple[np.ndarray, np.ndarray, np.nda
     s = (((A * x + B) * x + C) * x * x + E) * x + q0
     sd = (((5 * A * x + 4 * B) * x + 3 * C) * x * x + E) / tscal
     sdd = ((20 * A * x + 12 * B) * x + 6 * C) * x / tscal**2
+    end = tau == 1.0       # the polynomial meets the end conditions exactly; floating point leaves
+    s[end], sd[end], sdd[end] = q1, v1, 0.0   # ~1e-16 residues that would switch Coulomb friction on
     return s, sd, sdd
 
 

@@ -452,3 +452,19 @@ Q6 = np.zeros(6)
 def test_bad_input_raises_value_error(call, match):
     with pytest.raises(ValueError, match=match):
         call()
+
+
+def test_jtraj_end_samples_are_exact_boundary_values():
+    """No 1e-16 residue at the stop (it would switch the Toolbox's Coulomb friction on at rest)."""
+    from fruitarm import QREADY
+    from fruitarm.io import thesis_vector
+
+    t = matlab_range(0, 0.056, 2)
+    q1 = thesis_vector("ch3.fk.qreach")
+    q, qd, qdd = jtraj(QREADY, q1, t)
+    assert q[-1].tolist() == q1.tolist()
+    assert qd[-1].tolist() == [0.0] * 6 and qdd[-1].tolist() == [0.0] * 6
+    assert qd[0].tolist() == [0.0] * 6
+    v1 = np.linspace(-1, 1, 6)
+    _, qd, _ = jtraj(QREADY, q1, t, qd1=v1)
+    assert qd[-1].tolist() == v1.tolist()
