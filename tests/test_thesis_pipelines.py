@@ -131,12 +131,11 @@ def test_id_example_chain():
     # at rest (first sample, qd = 0 exactly) Coulomb friction is zero: all three torques agree
     np.testing.assert_allclose(ID.tau[0], ID.tau_g[0], atol=1e-9)
     np.testing.assert_allclose(ID.tau_nf[0], ID.tau_g[0], atol=1e-9)
-    # at the stop the velocities are zero only to rounding; the Toolbox's Coulomb model has no dead
-    # band, so exactly the joints with a non-zero residue keep their Coulomb torque (Figure 4-3)
-    assert np.abs(ID.qd[-1]).max() < 1e-12
+    # at the stop jtraj's velocities are exactly zero, so the Toolbox's Coulomb model (no dead band)
+    # adds nothing: the friction torque drops back to the gravity load, as the thesis says (Fig. 4-3)
+    assert ID.qd[-1].tolist() == [0.0] * 6
     np.testing.assert_allclose(ID.tau_nf[-1], ID.tau_g[-1], atol=1e-9)
-    still = np.abs(ID.tau[-1] - ID.tau_g[-1]) > 1e-9
-    np.testing.assert_array_equal(still, ID.qd[-1] != 0)
+    np.testing.assert_allclose(ID.tau[-1], ID.tau_g[-1], atol=1e-9)
     # in motion, nofriction removes the Coulomb part only: the difference is G * Tc (per sign)
     moving = np.abs(ID.qd[:, :3]).min(axis=1) > 1e-6
     assert np.all(np.abs(ID.tau - ID.tau_nf)[moving][:, :3] > 0.1)
