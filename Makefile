@@ -9,7 +9,7 @@ MJ_SRC  := $(VENV)/mathjax/node_modules/mathjax/es5
 MATHJAX := $(VENV)/mathjax/extra/_mathjax/tex-chtml.js
 NOTEBOOKS := $(shell find book -name '*.ipynb' -not -path '*/.ipynb_checkpoints/*' -not -path '*/_build/*' 2>/dev/null | sort)
 
-.PHONY: test unit nbval book venv benchmarks clean mathjax browser notebooks
+.PHONY: test unit nbval book venv benchmarks clean mathjax browser notebooks html
 
 venv: $(STAMP)
 
@@ -20,7 +20,11 @@ $(STAMP): requirements.txt pyproject.toml
 	$(PY) -m pip install --quiet --no-deps --no-build-isolation -e .
 	touch $(STAMP)
 
-test: browser unit nbval
+test: browser html unit nbval
+
+# The book's HTML from the committed notebook outputs, for the tests of the built book.
+html: $(STAMP) $(MATHJAX)
+	$(PY) tools/build_html.py
 
 unit: $(STAMP)
 	$(PY) -m pytest -q tests fruitarm

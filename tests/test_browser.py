@@ -19,7 +19,6 @@ import io
 import os
 import subprocess
 import sys
-import tempfile
 import threading
 import time
 from pathlib import Path
@@ -70,17 +69,8 @@ def _toc_pages() -> list[str]:
 
 
 def _build_without_execution() -> None:
-    """``jupyter-book build .`` with execution off (renders the committed outputs)."""
-    config = yaml.safe_load((ROOT / "_config.yml").read_text())
-    config.setdefault("execute", {})["execute_notebooks"] = "off"
-    with tempfile.NamedTemporaryFile("w", suffix=".yml", delete=False) as fh:
-        yaml.safe_dump(config, fh)
-    try:
-        jb = Path(sys.executable).parent / "jupyter-book"
-        subprocess.run([str(jb), "build", "--all", str(ROOT), "--config", fh.name],
-                       check=True, cwd=ROOT, stdout=subprocess.DEVNULL, timeout=900)
-    finally:
-        os.unlink(fh.name)
+    """``tools/build_html.py``: the book from the committed outputs (``make test`` runs it first)."""
+    subprocess.run([sys.executable, str(ROOT / "tools" / "build_html.py")], check=True, cwd=ROOT, timeout=900)
 
 
 @pytest.fixture(scope="module")
