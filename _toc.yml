@@ -5,5 +5,7 @@
 format: jb-book
 root: book/intro
 chapters:
+  - file: book/ch2_background
   - file: book/ch3_kinematics
   - file: book/ch4_dynamics
+  - file: book/ch5_designer

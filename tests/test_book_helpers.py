@@ -124,3 +124,15 @@ def test_crown_holds_the_fruits():
     center, size = scenes.crown(P)
     assert center[0] == 0.0
     assert np.all(np.abs(P - center) <= size / 2)
+
+
+def test_documented_and_maxima_tables():
+    cells = rp.comparison()
+    doc = td.documented_table(cells, "Documented.")
+    assert len(doc.rows) == len(rp.documented_deviations())
+    assert ("5-1", "2", "side_j3") == doc.rows[-1][:3] and doc.rows[-1][4] == "235.0"
+    t51, printed = rp.table_5_1(), rp.thesis_table_5_1()
+    m = td.maxima_table(t51, printed, "Maxima.")
+    assert all(r[1] == r[2] == "side" and r[5] == r[6] == "lowest" for r in m.rows)
+    assert [r[3] for r in m.rows] == [r[4] for r in m.rows]          # joint 2: reproduced = printed
+    assert m.rows[0][3] == "highest" and m.rows[-1][3] == "side"

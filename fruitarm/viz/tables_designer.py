@@ -120,3 +120,30 @@ def coverage_table(named: dict, caption: str) -> Table:
                      *(_torque(p, 0) for p in peak)))
     return Table(caption, ("canopy", "fruits", "reached (%)", "reached, elbow above ground (%)",
                            "peak J1 (N m)", "peak J2 (N m)", "peak J3 (N m)"), tuple(rows))
+
+
+def documented_table(cells, caption: str) -> Table:
+    """The cells outside the default tolerance with their documented reason
+    (``data/designer/deviations.csv``): table, row, column, reproduced, thesis, reason."""
+    rows = []
+    for c in cells:
+        if c.reason:
+            d = 3 if c.unit == "m" else 1
+            rows.append((c.table, str(c.row), c.column, fmt(c.reproduced, d + 1), fmt(c.thesis, d),
+                         f"{c.tolerance:g}", c.reason))
+    return Table(caption, ("table", "row", "column", "reproduced", "thesis", "documented tolerance", "reason"), tuple(rows))
+
+
+def maxima_table(t51, printed: dict, caption: str) -> Table:
+    """For each arm of Table 5-1, the fruit whose pick needs the largest torque of each joint,
+    reproduced and printed (the thesis sets these cells in italics); joint-1 ties at 0 excluded."""
+    rows = []
+    for i, a in enumerate(printed["a"]):
+        cells = [fmt(a, 3)]
+        for j in range(3):
+            ours = _T51_FRUITS[int(np.argmax(t51.torque[i, :, j]))]
+            theirs = _T51_FRUITS[int(np.argmax([printed[f"{f}_j{j + 1}"][i] for f in _T51_FRUITS]))]
+            cells += [ours, theirs]
+        rows.append(tuple(cells))
+    return Table(caption, ("a (m)", "J1 reproduced", "J1 thesis", "J2 reproduced", "J2 thesis",
+                           "J3 reproduced", "J3 thesis"), tuple(rows))
