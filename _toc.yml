@@ -1,7 +1,5 @@
 # Table of contents: one page per thesis chapter. jupyter-book fails on entries whose file does not
-# exist, so a chapter is added here when its file is committed:
-#   book/ch2_background.ipynb, book/ch5_designer.ipynb, book/ch6_summary.md,
-#   book/reproduction_report.ipynb, book/appendix_validation.ipynb   (to come)
+# exist, so a chapter is added here when its file is committed.
 format: jb-book
 root: book/intro
 chapters:
@@ -9,3 +7,6 @@ chapters:
   - file: book/ch3_kinematics
   - file: book/ch4_dynamics
   - file: book/ch5_designer
+  - file: book/ch6_summary
+  - file: book/reproduction_report
+  - file: book/appendix_validation

@@ -91,6 +91,8 @@ def test_report_tables():
     assert c.rows[-1][0] == "all" and c.rows[-1][-1] == str(len(rows))
     a = tr.agreement_table({"thesis": {"fkine": 1.23e-16}}, "Agreement.", units={"fkine": "m"})
     assert a.rows == (("fkine", "m", "1.2e-16"),)
+    b = tr.agreement_table({"x": {"fkine": 1.23e-16, "rne": 3e-3}}, "Agreement.", floor=1e-12)
+    assert b.rows == (("fkine", "< 1e-12"), ("rne", "3.0e-03"))
     tm = tr.timing_table({"rne": (0.001, 0.004)}, "Timing.")
     assert tm.rows == (("rne", "1.00", "4.00", "4.0"),)
 

@@ -23,12 +23,12 @@ def _digits(printed: str) -> int:
 
 def reproduction_table(rows, caption: str) -> Table:
     """One line per reported number (:func:`fruitarm.report.reproduction_rows`): the thesis's
-    value as printed, ours to one more digit than printed (at least one decimal), the deviation,
+    value as printed, ours to one more digit than printed (at least one decimal, at most six), the deviation,
     the tolerance, the status and its explanation (for differing cells and inputs)."""
     out = []
     for r in rows:
         d = _digits(r["printed"])
-        shown = max(d + 1, 1)
+        shown = min(max(d + 1, 1), 6)
         computed = "-" if math.isnan(r["computed"]) else fmt(r["computed"], shown)
         dev = "-" if math.isnan(r["deviation"]) else fmt(r["deviation"], shown + 1)
         tol = "given" if r["status"] == "input" else f"{r['tolerance']:g}"
@@ -49,11 +49,19 @@ def counts_table(by_group: dict, caption: str, statuses=None) -> Table:
     return Table(caption, ("group", *statuses, "rows"), tuple(rows))
 
 
-def agreement_table(results: dict, caption: str, units: dict | None = None) -> Table:
-    """Max |difference| per quantity (rows) and model (columns): ``{model: {quantity: float}}``."""
+def _bounded(x: float, floor: float | None) -> str:
+    return f"< {floor:g}" if floor is not None and x < floor else f"{x:.1e}"
+
+
+def agreement_table(results: dict, caption: str, units: dict | None = None, floor: float | None = None) -> Table:
+    """Max |difference| per quantity (rows) and model (columns): ``{model: {quantity: float}}``.
+
+    floor: values below it show as ``< floor`` (round-off differs between machines; the exact
+    values belong in an output that nbval ignores)."""
     models = list(results)
     quantities = list(results[models[0]])
-    rows = tuple((q, *(([units[q]] if units else [])), *(f"{results[m][q]:.1e}" for m in models)) for q in quantities)
+    rows = tuple((q, *(([units[q]] if units else [])), *(_bounded(results[m][q], floor) for m in models))
+                 for q in quantities)
     return Table(caption, ("quantity", *(["unit"] if units else []), *models), rows)
 
 
