@@ -18,19 +18,7 @@ TRUNK = 0x8B5A2B
 
 def _along(p1) -> np.ndarray:
     """Pose of a meshcat cylinder (axis: local y, centred) spanning the origin -> ``p1``."""
-    p1 = np.asarray(p1, dtype=float)
-    u = p1 / np.linalg.norm(p1)
-    y = np.array([0.0, 1.0, 0.0])
-    c = float(y @ u)
-    if c < -1 + 1e-12:
-        R = np.diag([1.0, -1.0, -1.0])
-    else:
-        k = np.cross(y, u)
-        K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
-        R = np.eye(3) + K + K @ K / (1 + c)
-    T = np.eye(4)
-    T[:3, :3], T[:3, 3] = R, p1 / 2
-    return T
+    return mc._segment_transform(np.zeros(3), np.asarray(p1, dtype=float))
 
 
 def add_forearm(vis, robot, name: str = "robot", radius: float = 0.03) -> None:
