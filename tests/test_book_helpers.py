@@ -48,6 +48,23 @@ def test_equations_latex_and_text():
         Equations(("x", 1))
     with pytest.raises(ValueError, match="digits must be"):
         Equations(("x", 1, None), digits=0)
+    with pytest.raises(ValueError, match="split must be"):
+        Equations(("x", 1, None), split="rows")
+    with pytest.raises(ValueError, match="wrap must be"):
+        Equations(("x", 1, None), wrap=0)
+
+
+def test_equations_collect_split_wrap():
+    x, y, qd1, qdd2 = sp.symbols("x y qd1 qdd2")
+    e = Equations((r"\tau", sp.Matrix([x * qdd2 + y * qdd2 + qd1 ** 2 * x, 2 * qd1]), "2-7"),
+                  collect=[qdd2, qd1 ** 2], split="joints", wrap=1)
+    assert repr(e) == "(tau)1 = qd1**2*x + qdd2*(x + y)   (2-7)\n(tau)2 = 2*qd1"
+    tex = e._repr_latex_()
+    assert r"\left(\tau\right)_1 &= \dot{q}_{1}^{2} x && \text{(2-7)} \\ &\quad + \ddot{q}_{2} \left(x + y\right)" in tex
+    v = Equations(("v", sp.Matrix([x, 0, y]), None), split="xyz")
+    assert [r[0] for r in v.rows] == [r"\left(v\right)_x", r"\left(v\right)_y", r"\left(v\right)_z"]
+    f = Equations(("G", 224.86 * x + 0.5 * x * y, None), collect=[x])
+    assert repr(f) == "G = x*(0.5*y + 224.86)"
 
 
 # ----------------------------------------------------------------------------- tables
@@ -82,11 +99,17 @@ def test_table_5_1_and_5_2_builders():
 def test_report_tables():
     rows = report.reproduction_rows()
     t = tr.reproduction_table(rows, "Reproduction report.")
-    assert len(t.rows) == len(rows)
+    assert len(t.rows) == len(rows) and len(t.header) == 7
     fk = next(r for r in t.rows if r[0] == "ch3.fk.p.x")
-    assert fk[3] == "0.5000" and fk[4] == "0.49999" and fk[7] == "reproduced"
-    side = next(r for r in t.rows if r[0] == "T5-1.r2.side_j3")
-    assert side[7] == "differs: explained" and "one-digit slip" in side[8]
+    assert fk[1].endswith("[m]") and fk[2] == "0.5000" and fk[3] == "0.49999" and fk[6] == "reproduced"
+    ready = next(r for r in t.rows if r[0] == "ch3.qready.2")
+    assert ready[2] == "-0.785398" and ready[5] == "given" and ready[6] == "input"
+    noted = tr.reproduction_table(rows, "Reproduction report.", notes=True)
+    side = next(r for r in noted.rows if r[0] == "T5-1.r2.side_j3")
+    assert side[6] == "differs: explained" and "one-digit slip" in side[7]
+    diff = tr.differences_table(rows, "Differences.")
+    assert len(diff.rows) == report.counts(rows)["differs: explained"]
+    assert diff.rows[-1][:3] == ("T5-1.r2.side_j3", "235", "264.6") and "one-digit slip" in diff.rows[-1][5]
     c = tr.counts_table(report.counts_by_group(rows), "Counts.")
     assert c.rows[-1][0] == "all" and c.rows[-1][-1] == str(len(rows))
     a = tr.agreement_table({"thesis": {"fkine": 1.23e-16}}, "Agreement.", units={"fkine": "m"})

@@ -21,21 +21,42 @@ def _digits(printed: str) -> int:
     return len(text.split(".", 1)[1]) if "." in text else 0
 
 
-def reproduction_table(rows, caption: str) -> Table:
-    """One line per reported number (:func:`fruitarm.report.reproduction_rows`): the thesis's
-    value as printed, ours to one more digit than printed (at least one decimal, at most six), the deviation,
-    the tolerance, the status and its explanation (for differing cells and inputs)."""
+def _shown(r) -> tuple[str, str]:
+    """(ours, deviation) of a report row, ours to one more digit than printed (1 to 6 decimals)."""
+    shown = min(max(_digits(r["printed"]) + 1, 1), 6)
+    computed = "-" if math.isnan(r["computed"]) else fmt(r["computed"], shown)
+    dev = "-" if math.isnan(r["deviation"]) else fmt(r["deviation"], shown + 1)
+    return computed, dev
+
+
+def _printed(r) -> str:
+    """The thesis's value as printed, cut to six decimals (``-0.7853981633974483`` of qready)."""
+    return r["printed"] if _digits(r["printed"]) <= 6 else fmt(r["thesis"], 6)
+
+
+def reproduction_table(rows, caption: str, notes: bool = False) -> Table:
+    """One line per reported number (:func:`fruitarm.report.reproduction_rows`): the quantity
+    and its unit, the thesis's value as printed, ours to one more digit than printed (at least
+    one decimal, at most six), the deviation, the tolerance and the status; ``notes`` adds the
+    explanation of every row that is not simply reproduced (long: the documented evidence)."""
     out = []
     for r in rows:
-        d = _digits(r["printed"])
-        shown = min(max(d + 1, 1), 6)
-        computed = "-" if math.isnan(r["computed"]) else fmt(r["computed"], shown)
-        dev = "-" if math.isnan(r["deviation"]) else fmt(r["deviation"], shown + 1)
+        computed, dev = _shown(r)
         tol = "given" if r["status"] == "input" else f"{r['tolerance']:g}"
-        note = r["explanation"] if r["status"] != "reproduced" else ""
-        out.append((r["id"], r["quantity"], r["unit"], r["printed"], computed, dev, tol, r["status"], note))
-    return Table(caption, ("id", "quantity", "unit", "thesis", "this book", "deviation", "tolerance",
-                           "status", "explanation"), tuple(out))
+        line = (r["id"], f"{r['quantity']} [{r['unit']}]", _printed(r), computed, dev, tol, r["status"])
+        out.append(line + ((r["explanation"] if r["status"] != "reproduced" else "",) if notes else ()))
+    head = ("id", "quantity [unit]", "thesis", "this book", "deviation", "tolerance", "status")
+    return Table(caption, head + (("explanation",) if notes else ()), tuple(out))
+
+
+def differences_table(rows, caption: str) -> Table:
+    """The rows that differ from the thesis, each with its documented explanation."""
+    out = []
+    for r in rows:
+        if r["status"].startswith("differs"):
+            computed, dev = _shown(r)
+            out.append((r["id"], r["printed"], computed, dev, f"{r['tolerance']:g}", r["explanation"]))
+    return Table(caption, ("id", "thesis", "this book", "deviation", "tolerance", "explanation"), tuple(out))
 
 
 def counts_table(by_group: dict, caption: str, statuses=None) -> Table:
