@@ -128,7 +128,7 @@ class _Simplifier:
         return sp.Add(*[c * sp.Mul(*[g ** e for g, e in zip(gens, m)]) for m, c in terms.items()])
 
     def __call__(self, e):
-        if any(f.args[0].is_Add for f in sp.sympify(e).atoms(sp.sin, sp.cos)):
+        if any(f.args[0].is_Add for f in sp.sympify(e, strict=True).atoms(sp.sin, sp.cos)):
             e = sp.expand_trig(e)                    # sin(q1 + q2) -> products of sin q_j, cos q_j
         e = sp.expand(e).xreplace(self.to_poly)
         pairs, back = self.plain

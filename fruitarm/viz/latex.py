@@ -29,7 +29,7 @@ _AXES = "xyz"
 def _round(x, digits: int | None):
     if digits is None or isinstance(x, str):
         return x
-    x = sp.sympify(x)
+    x = sp.sympify(x, strict=True)   # numbers and expressions only, never text
     floats = x.atoms(sp.Float)
     return x.xreplace({f: sp.Float(f, digits) for f in floats}) if floats else x
 
