@@ -1,7 +1,25 @@
-"""``python -m fruitarm``: see :mod:`fruitarm.cli`."""
+"""``python -m fruitarm``: see :mod:`fruitarm.cli`. Never a traceback: an unexpected error is one
+line on stderr (exit 1), a closed pipe (``| head``) ends quietly, Ctrl-C exits 130."""
+import os
 import sys
 
-from .cli import main
+from .cli import PROG, main
+
+
+def run() -> int:
+    try:
+        status = main()
+        sys.stdout.flush()
+        return status
+    except BrokenPipeError:                       # the reader went away: stop without a message
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
+    except KeyboardInterrupt:
+        return 130
+    except Exception as exc:                      # pragma: no cover - a bug; still no traceback
+        print(f"{PROG}: internal error: {type(exc).__name__}: {exc}", file=sys.stderr)
+        return 1
+
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run())

@@ -159,3 +159,14 @@ def test_report_with_an_unreachable_fruit(tmp_path):
     assert "warning" in err and "highest" in err and len(err.strip().splitlines()) == 1
     assert json.loads(out)["max_torque"]["highest"] == [None, None, None]
     assert (tmp_path / "r" / "report.html").is_file()
+
+
+def test_closed_pipe_ends_quietly():
+    """``python -m fruitarm design ... | head -1``: no BrokenPipeError traceback."""
+    proc = subprocess.Popen([sys.executable, "-m", "fruitarm", "design", "--fruits",
+                             str(data_path("trees", "peach.yaml")), "--json"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    proc.stdout.close()                           # the reader goes away before the output comes
+    err = proc.stderr.read().decode()
+    proc.wait(timeout=60)
+    assert "Traceback" not in err and proc.returncode == 0
