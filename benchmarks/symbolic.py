@@ -50,7 +50,7 @@ def main():
     print(f"  expanded, angle sums s_23, c_23         {counts['form']:6d}")
     print(f"  nested (Horner)                         {counts['nested']:6d}")
     print(f"  after CSE                               {counts['cse']:6d}")
-    print(f"  generated tau code: arithmetic operations (own CSE, contraction included)  {counts['tau']:6d}")
+    print(f"  generated tau code: arithmetic operations (straight-line link-frame recursion)  {counts['tau']:6d}")
 
     model = to_pinocchio(rigid, armature=False)
     rng = np.random.default_rng(0)

@@ -11,8 +11,9 @@ import sympy as sp
 
 import fruitarm as fa
 from fruitarm import symbolic as sy
-from fruitarm.symbolic import codegen, generate
+from fruitarm.symbolic import codegen, generate, straight
 from fruitarm.symbolic.generated import puma560 as gen
+from fruitarm.symbolic.table import as_table
 from symbolic_helpers import evaluate, states
 
 PUMA = fa.puma560()
@@ -96,6 +97,29 @@ def test_operation_counts_fall_at_each_step():
     assert counts["cse"] < counts["nested"] < counts["form"] < counts["expanded"]
     header = generate.TARGET.read_text().split('"""')[1]
     assert f"cse {counts['cse']}" in header and f"expanded {counts['expanded']}" in header
+    assert f"tau {counts['tau']}" in header
+
+
+def test_straight_line_tau_drops_what_the_torques_do_not_need():
+    """Joint 1 (vertical axis) and the symmetric wrist link 6 need no sine or cosine; a wrist
+    link that is not symmetric keeps its angle, and the code still equals rne."""
+    assert gen.TAU_ANGLES == ((1,), (2,), (3,), (4,))
+    assert straight.symmetric_last(as_table(RIGID))
+    I = RIGID.link_inertia.copy()
+    I[5, 0, 0] *= 2.0
+    lop = RIGID.replace(link_inertia=I)
+    stmts, joints = straight.tau_statements(as_table(lop))
+    assert not straight.symmetric_last(as_table(lop)) and joints == [1, 2, 3, 4, 5]
+    ns = {}
+    exec("def f(" + ", ".join(f"{x}{j + 1}" for j in joints for x in "sc") + ", u, w):\n"
+         + "    u0, u1, u2, u3, u4, u5 = u\n    w0, w1, w2, w3, w4, w5 = w\n"
+         + "\n".join(straight.print_lines(stmts, {f"tau{j}" for j in range(6)}))
+         + "\n    return [tau0, tau1, tau2, tau3, tau4, tau5]\n", ns)
+    q, qd, qdd = states(6, 50, seed=24)
+    trig = [f(q[:, j]) for j in joints for f in (np.sin, np.cos)]
+    got = np.stack(ns["f"](*trig, list(qd.T.copy()), list(qdd.T.copy())), axis=1)
+    np.testing.assert_allclose(got, lop.rne(q, qd, qdd), rtol=0, atol=1e-9)
+    assert straight.op_count(stmts) < codegen.op_counts(sy.armstrong(PUMA))["cse"]
 
 
 def _load(path):

@@ -6,16 +6,18 @@ in ``s_j, c_j`` (``s_23, c_23`` for the later joints of a run with parallel axes
 from their polynomials, then ``sympy.cse`` finds the sub-expressions they
 share. The emitted functions take ``q`` of shape ``(n,)`` (Python floats and ``math``, fast for
 one sample) or ``(N, n)`` (one numpy operation per sub-expression over all N samples).
-:func:`op_counts` reports ``sympy.count_ops`` before and after each step.
+:func:`op_counts` reports ``sympy.count_ops`` before and after each step. The torque function
+``tau`` is not assembled from these entries: it is the Newton-Euler recursion written out by
+:mod:`.straight` (fewer operations than ``A qdd + B [qd qd] + C [qd^2] + G``).
 """
 from __future__ import annotations
 
-import ast
 from typing import NamedTuple
 
 import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
+from . import straight
 from .armstrong import Armstrong, pairs
 from .template import MODULE
 
@@ -181,114 +183,28 @@ def _inline_negations(repl, red):
 
 def op_counts(arm: Armstrong, form: str = "sums") -> dict[str, int]:
     """``sympy.count_ops`` of all entries: expanded, in the chosen form, nested, after CSE (see
-    :func:`optimise`); and ``"tau"``: the arithmetic operations of the generated torque code
-    (entries and contraction, after its own CSE)."""
-    opt = optimise(arm, form)
-    return {**opt.counts, "tau": _tau_count(_tau_statements(opt.names, opt.nested, arm.alg.table.n))}
-
-
-def _tau_count(stmts) -> int:
-    """Arithmetic operations (``+ - * **`` and unary minus) of the printed ``_tau`` statements."""
-    tree = ast.parse("\n".join(line.strip() for line in _with_dels(stmts, set())))
-    return sum(isinstance(node, (ast.BinOp, ast.UnaryOp, ast.AugAssign)) for node in ast.walk(tree))
-
-
-def _contraction(names, red, n):
-    """Per row ``i`` of tau: ``{entry expression: [+-rate monomial, ...]}``, equal entries merged."""
-    entry = dict(zip(names, red))
-    rows = [dict() for _ in range(n)]
-
-    def add(i, name, m):
-        if name not in entry:
-            return
-        e, sign = entry[name], 1
-        if e.could_extract_minus_sign():
-            e, sign = -e, -1
-        rows[i].setdefault(e, []).append(sign * m)
-
-    for i in range(n):
-        for j in range(n):
-            add(i, f"A_{min(i, j)}_{max(i, j)}", sp.Symbol(f"w{j}"))
-        for k, (j, l) in enumerate(pairs(n)):
-            add(i, f"B_{i}_{k}", sp.Symbol(f"u{j}_{l}"))
-        for j in range(n):
-            add(i, f"C_{i}_{j}", sp.Symbol(f"u{j}_{j}"))
-        add(i, f"G_{i}", sp.Integer(1))
-    return rows
+    :func:`optimise`); and ``"tau"``: the arithmetic operations of the generated torque code (the
+    straight-line link-frame recursion of :mod:`.straight`)."""
+    return {**optimise(arm, form).counts, "tau": straight.op_count(straight.tau_statements(arm.alg.table)[0])}
 
 
 def _with_dels(stmts, keep) -> list[str]:
-    """Print ``(target, expr[, "+="])`` statements, deleting each temporary after its last use so
-    that numpy reuses the memory of dead arrays (much faster than keeping hundreds alive).
-
-    An accumulation ``t += expr`` is done in place only when ``t`` holds an array of its own
-    (not an alias of another variable); otherwise it is printed as ``t = t + expr``."""
+    """Print ``(target, expr)`` statements, deleting each temporary after its last use so that
+    numpy reuses the memory of dead arrays (much faster than keeping hundreds alive)."""
     printer = _Printer()
     last = {}
-    for k, st in enumerate(stmts):
-        for sym in st[1].free_symbols:
+    for k, (_, e) in enumerate(stmts):
+        for sym in e.free_symbols:
             last[sym.name] = k
-    defined = {st[0] for st in stmts}
-    own, lines = set(), []
-    for k, st in enumerate(stmts):
-        t, e = st[0], st[1]
-        if len(st) == 3 and t in own:
-            neg = e.could_extract_minus_sign()
-            lines.append(f"    {t} {'-=' if neg else '+='} {printer.doprint(-e if neg else e)}")
-        elif len(st) == 3:
-            lines.append(f"    {t} = {printer.doprint(sp.Add(sp.Symbol(t), e))}")
-            own.add(t)
-        else:
-            lines.append(f"    {t} = {printer.doprint(e)}")
-            if e.is_Symbol:
-                own.discard(t)
-            else:
-                own.add(t)
+    defined = {t for t, _ in stmts}
+    lines = []
+    for k, (t, e) in enumerate(stmts):
+        lines.append(f"    {t} = {printer.doprint(e)}")
         dead = sorted((v for v, kk in last.items() if kk == k and v in defined and v not in keep),
                       key=lambda v: (v[0], len(v), v))
         if dead:
             lines.append(f"    del {', '.join(dead)}")
     return lines
-
-
-def _tau_statements(names, nested, n):
-    """Statements of the fused ``_tau``: the rows ``tau_i = sum of entry * rate monomials``, built
-    from the nested entries, get one CSE of their own (it also finds ``A_ij = A_ji`` and factors
-    shared across rows); every temporary is defined in order, and every term of a row accumulated
-    as soon as the temporaries it needs exist, so that dead ones can be deleted early."""
-    rows = _contraction(names, nested, n)
-    taus = [sp.Add(*[e * sp.Add(*ms) for e, ms in row.items()]) for row in rows]
-    repl, taus = _inline_negations(*sp.cse(taus, symbols=sp.numbered_symbols("x"), order="canonical",
-                                           optimizations="basic"))
-    temps = {x for x, _ in repl}
-    rates = {m.name for e in taus + [v for _, v in repl] for m in e.free_symbols if m.name[0] == "u"}
-    stmts = []
-    for m in sorted(rates, key=lambda v: (len(v), v)):
-        j, l = m[1:].split("_")
-        stmts.append((m, sp.Symbol(f"u{j}") * sp.Symbol(f"u{l}")))
-    defined, started = set(), set()
-    pending = [(i, t) for i, tau in enumerate(taus) for t in sp.Add.make_args(tau) if t != 0]
-
-    def flush():
-        nonlocal pending
-        now, later = {}, []
-        for i, t in pending:
-            if all(s in defined for s in t.free_symbols if s in temps):
-                now.setdefault(i, []).append(t)
-            else:
-                later.append((i, t))
-        pending = later
-        for i, terms in sorted(now.items()):
-            stmts.append((f"tau{i}", sp.Add(*terms)) + (("+=",) if i in started else ()))
-            started.add(i)
-
-    flush()
-    for x, v in repl:
-        stmts.append((x.name, v))
-        defined.add(x)
-        flush()
-    stmts += [(f"tau{i}", sp.Float(0.0)) for i in range(n) if i not in started]
-    return stmts
 
 
 def module_source(arm: Armstrong, title: str, source: str, form: str = "sums") -> str:
@@ -305,9 +221,11 @@ def module_source(arm: Armstrong, title: str, source: str, form: str = "sums") -
                      if {sp.Symbol(f"s{_label(js)}"), sp.Symbol(f"c{_label(js)}")} & used})
     args = [f"{f}{_label(js)}" for js in angles for f in "sc"]
     entry_stmts = [(x.name, v) for x, v in repl] + list(zip(names, red))
-    tau_stmts = _tau_statements(names, nest, n)
-    counts["tau"] = _tau_count(tau_stmts)
-    keep = set(names) | {f"tau{i}" for i in range(n)}
+    tau_stmts, tau_joints = straight.tau_statements(alg.table)
+    counts["tau"] = straight.op_count(tau_stmts)
+    taus = [f"tau{i}" for i in range(n)]
+    tau_args = [f"{f}{j + 1}" for j in tau_joints for f in "sc"]
+    keep = set(names)
     grav = tuple(float(g) for g in alg.table.gravity)
     comma = "," if n == 1 else ""
     rates = "\n    ".join(", ".join(f"{v}{j}" for j in range(n)) + f"{comma} = {v}" for v in "uw")
@@ -315,11 +233,12 @@ def module_source(arm: Armstrong, title: str, source: str, form: str = "sums") -
         title=title, source=source, n=n, nm1=n - 1, npairs=len(pairs(n)),
         counts=", ".join(f"{k} {v}" for k, v in counts.items() if v is not None),
         pairs=repr(tuple(pairs(n))), gravity=repr(grav), angles=repr(tuple(angles)),
-        names=_wrap_tuple(names), args=", ".join(args), tau_args=", ".join(args + ["u", "w"]),
+        tau_angles=repr(tuple((j,) for j in tau_joints)),
+        names=_wrap_tuple(names), args=", ".join(args), tau_args=", ".join(tau_args + ["u", "w"]),
         entries_body="\n".join(_with_dels(entry_stmts, keep)) or "    pass",
         entry_tuple="(" + ", ".join(names) + ("," if len(names) == 1 else "") + ")",
-        unpack=rates, tau_body="\n".join(_with_dels(tau_stmts, keep)),
-        taus=", ".join(f"tau{i}" for i in range(n)),
+        unpack=rates, tau_body="\n".join(straight.print_lines(tau_stmts, set(taus))),
+        taus=", ".join(taus),
     )
 
 

@@ -14,7 +14,10 @@ Armstrong's model (thesis eq. 2-7), tau = A(q) qdd + B(q) [qd qd] + C(q) [qd^2] 
 [qd qd] = (qd1 qd2, qd1 qd3, ..., qd{nm1} qd{n}) (see PAIRS) and [qd^2] = (qd1^2, ..., qd{n}^2).
 Every function takes q of shape ({n},) or (N, {n}) (rad) and returns arrays with a leading N axis
 when given one. Expressions are in s_j = sin(q_j), c_j = cos(q_j) and, for joints with parallel
-axes, s_23 = sin(q2 + q3) ... (see ANGLES).
+axes, s_23 = sin(q2 + q3) ... (see ANGLES). tau itself is the link-frame Newton-Euler recursion
+(eqs. 2-12 ... 2-31) unrolled at generation time into straight-line code in s_j, c_j of TAU_ANGLES
+(constant zeros and ones pruned, sub-expressions shared; see fruitarm.symbolic.straight): the same
+torques with fewer operations than A qdd + B [qd qd] + C [qd^2] + G.
 
 sympy.count_ops of the entries: {counts} (tau: arithmetic operations of _tau).
 """
@@ -31,18 +34,20 @@ PAIRS = {pairs}
 GRAVITY = {gravity}
 #: The angles the expressions use, as the 0-based joints summed: (1, 2) is q2 + q3.
 ANGLES = {angles}
+#: The angles _tau uses (one joint each).
+TAU_ANGLES = {tau_angles}
 #: Non-zero entries returned by _entries: A_i_j (i <= j), B_i_k (k indexes PAIRS), C_i_j, G_i.
 NAMES = {names}
 
 
-def _trig(q, single):
-    """sin and cos of ANGLES for checked q (N, {n}): Python floats for one sample, else arrays."""
+def _trig(q, single, angles=ANGLES):
+    """sin and cos of angles for checked q (N, {n}): Python floats for one sample, else arrays."""
     if single:
         x = [float(v) for v in q[0]]
-        return [f(sum(x[k] for k in idx)) for idx in ANGLES for f in (math.sin, math.cos)]
+        return [f(sum(x[k] for k in idx)) for idx in angles for f in (math.sin, math.cos)]
     cols = np.ascontiguousarray(q.T)
     out = []
-    for idx in ANGLES:
+    for idx in angles:
         s, c = sincos(cols[idx[0]] if len(idx) == 1 else cols[list(idx)].sum(axis=0))
         out += [s, c]
     return out
@@ -90,14 +95,14 @@ def G(q):
 
 
 def _tau({tau_args}):
-    """A w + B [u u] + C [u^2] + G, the entries multiplied in as soon as they are computed."""
+    """The link-frame recursion for rates u = qd, w = qdd; dead temporaries reused in place."""
     {unpack}
 {tau_body}
     return ({taus},)
 
 
 def tau(q, qd, qdd):
-    """Joint torques A qdd + B [qd qd] + C [qd^2] + G: ({n},) or (N, {n}), N m.
+    """Joint torques A qdd + B [qd qd] + C [qd^2] + G (by the recursion): ({n},) or (N, {n}), N m.
 
     q, qd, qdd: ({n},) or (N, {n}) each (rad, rad/s, rad/s^2); a single sample broadcasts.
     """
@@ -111,11 +116,11 @@ def tau(q, qd, qdd):
     single = s0 and s1 and s2
     if single:
         u, w = [float(v) for v in qd[0]], [float(v) for v in qdd[0]]
-        return np.array(_tau(*_trig(q, True), u, w))
+        return np.array(_tau(*_trig(q, True, TAU_ANGLES), u, w))
     q, qd, qdd = (np.broadcast_to(a, (N, N_JOINTS)) for a in (q, qd, qdd))   # in-place sums need it
     u, w = list(np.ascontiguousarray(qd.T)), list(np.ascontiguousarray(qdd.T))
     out = np.empty((N, N_JOINTS))
-    for j, t in enumerate(_tau(*_trig(q, False), u, w)):
+    for j, t in enumerate(_tau(*_trig(q, False, TAU_ANGLES), u, w)):
         out[:, j] = t
     return out
 '''

@@ -11,9 +11,12 @@ Armstrong's model (thesis eq. 2-7), tau = A(q) qdd + B(q) [qd qd] + C(q) [qd^2] 
 [qd qd] = (qd1 qd2, qd1 qd3, ..., qd5 qd6) (see PAIRS) and [qd^2] = (qd1^2, ..., qd6^2).
 Every function takes q of shape (6,) or (N, 6) (rad) and returns arrays with a leading N axis
 when given one. Expressions are in s_j = sin(q_j), c_j = cos(q_j) and, for joints with parallel
-axes, s_23 = sin(q2 + q3) ... (see ANGLES).
+axes, s_23 = sin(q2 + q3) ... (see ANGLES). tau itself is the link-frame Newton-Euler recursion
+(eqs. 2-12 ... 2-31) unrolled at generation time into straight-line code in s_j, c_j of TAU_ANGLES
+(constant zeros and ones pruned, sub-expressions shared; see fruitarm.symbolic.straight): the same
+torques with fewer operations than A qdd + B [qd qd] + C [qd^2] + G.
 
-sympy.count_ops of the entries: expanded 7306, form 3661, nested 1441, cse 455, tau 637 (tau: arithmetic operations of _tau).
+sympy.count_ops of the entries: expanded 7306, form 3661, nested 1441, cse 455, tau 377 (tau: arithmetic operations of _tau).
 """
 import math
 
@@ -28,6 +31,8 @@ PAIRS = ((0, 1), (0, 2), (0, 3), (0, 4), (0, 5), (1, 2), (1, 3), (1, 4), (1, 5),
 GRAVITY = (0.0, 0.0, -9.81)
 #: The angles the expressions use, as the 0-based joints summed: (1, 2) is q2 + q3.
 ANGLES = ((1,), (1, 2), (3,), (4,))
+#: The angles _tau uses (one joint each).
+TAU_ANGLES = ((1,), (2,), (3,), (4,))
 #: Non-zero entries returned by _entries: A_i_j (i <= j), B_i_k (k indexes PAIRS), C_i_j, G_i.
 NAMES = ('A_0_0', 'A_0_1', 'A_0_2', 'A_0_3', 'A_0_4', 'A_0_5', 'A_1_1', 'A_1_2', 'A_1_3', 'A_1_4',
     'A_1_5', 'A_2_2', 'A_2_3', 'A_2_4', 'A_2_5', 'A_3_3', 'A_3_5', 'A_4_4', 'A_5_5', 'B_0_0',
@@ -42,14 +47,14 @@ NAMES = ('A_0_0', 'A_0_1', 'A_0_2', 'A_0_3', 'A_0_4', 'A_0_5', 'A_1_1', 'A_1_2',
     'C_3_0', 'C_3_1', 'C_3_2', 'C_4_0', 'C_4_1', 'C_4_2', 'C_4_3', 'G_1', 'G_2', 'G_3', 'G_4',)
 
 
-def _trig(q, single):
-    """sin and cos of ANGLES for checked q (N, 6): Python floats for one sample, else arrays."""
+def _trig(q, single, angles=ANGLES):
+    """sin and cos of angles for checked q (N, 6): Python floats for one sample, else arrays."""
     if single:
         x = [float(v) for v in q[0]]
-        return [f(sum(x[k] for k in idx)) for idx in ANGLES for f in (math.sin, math.cos)]
+        return [f(sum(x[k] for k in idx)) for idx in angles for f in (math.sin, math.cos)]
     cols = np.ascontiguousarray(q.T)
     out = []
-    for idx in ANGLES:
+    for idx in angles:
         s, c = sincos(cols[idx[0]] if len(idx) == 1 else cols[list(idx)].sum(axis=0))
         out += [s, c]
     return out
@@ -405,356 +410,516 @@ def G(q):
     return _matrix(q, "G", (6,))
 
 
-def _tau(s2, c2, s23, c23, s4, c4, s5, c5, u, w):
-    """A w + B [u u] + C [u^2] + G, the entries multiplied in as soon as they are computed."""
+def _tau(s2, c2, s3, c3, s4, c4, s5, c5, u, w):
+    """The link-frame recursion for rates u = qd, w = qdd; dead temporaries reused in place."""
     u0, u1, u2, u3, u4, u5 = u
     w0, w1, w2, w3, w4, w5 = w
-    u0_0 = u0**2
-    u0_1 = u0*u1
-    u0_2 = u0*u2
-    u0_3 = u0*u3
-    u0_4 = u0*u4
-    u0_5 = u0*u5
-    u1_1 = u1**2
-    u1_2 = u1*u2
-    u1_3 = u1*u3
-    u1_4 = u1*u4
-    u1_5 = u1*u5
-    u2_2 = u2**2
-    u2_3 = u2*u3
-    u2_4 = u2*u4
-    u2_5 = u2*u5
-    u3_3 = u3**2
-    u3_4 = u3*u4
-    u3_5 = u3*u5
-    u4_4 = u4**2
-    u4_5 = u4*u5
-    tau1 = 48.83058954*c2
-    tau3 = 1.3e-05*c5*w5 + 0.00061*c5*s5*u3_4 + 0.012753*s23*s4*s5
-    tau4 = 0.000666*w4 + 1.3e-05*s5*u3_5
-    tau5 = 1.3e-05*w5 + 1.3e-05*c5*w3 - 1.3e-05*s5*u3_4
-    x0 = 1.3e-05*u3_5
-    del u3_5
-    x1 = s23*s5
-    x2 = s4*x1
-    tau0 = x0*x2
-    tau3 -= 1.3e-05*u0_5*x2
-    tau5 += 1.3e-05*u0_3*x2
-    del x2
-    x3 = c23*s5
-    tau4 -= 0.012753*x3
-    x4 = c5*s23
-    x5 = c4*x4
-    tau4 -= 0.012753*x5
-    x6 = x3 + x5
-    del x5
-    tau4 += 1.3e-05*u0_5*x6
-    tau5 -= 1.3e-05*u0_4*x6
-    x7 = 1.3e-05*u4_5
-    del u4_5
-    tau0 -= x6*x7
-    tau3 -= s5*x7
-    x8 = c23*c5
-    x9 = c4*x1
-    x10 = x8 - x9
-    tau5 += 1.3e-05*w0*x10
-    x11 = 1.3e-05*w5
-    tau0 += x10*x11
-    x12 = u1_5 + u2_5
-    del u1_5, u2_5
-    x13 = x4 + c4*x3
-    del x4
-    tau5 -= 1.3e-05*x13*(u0_1 + u0_2)
-    x14 = 1.3e-05*x13
-    tau0 -= x12*x14
-    x15 = 0.00056134*c2
-    x16 = s4*x15
-    x17 = 0.000195065*c4
-    x18 = 2.639e-05*s4 + x17
-    x19 = 0.000305*c5
-    x20 = 0.00056134 + x19
-    x21 = s5*u3_3
-    tau0 += x21*(x16 + c23*x18 - s23*s4*x20)
-    tau4 -= x19*x21
-    del x21
-    x22 = u1_3 + u2_3
-    del u1_3, u2_3
-    x23 = 0.00039013*s4
-    x24 = s5*x23
-    x25 = c5**2
-    x26 = 0.00061*x25
-    x27 = x25 - 1
-    x28 = c4**2
-    x29 = x27*x28
-    tau0 -= s23*x22*(0.003471 + x24 + 0.00061*x29 - x26)
-    x30 = 0.00056134*s5
-    x31 = s4*x30
-    x32 = 0.000195065*c5
-    tau0 += u4_4*(c2*x31 + s23*(x32 - x31) + x18*x3)
-    x33 = u1_4 + u2_4
-    del u1_4, u2_4
-    x34 = 0.00061*s5
-    x35 = 0.00039013*s5
-    x36 = x26 - 0.000971
-    del x26
-    tau4 += s4*x22*x36
-    x37 = s4*x36
-    tau0 += x33*(c4*c5*s23*(0.00039013 + s4*x34) - c23*(x37 - x35))
-    tau3 -= x33*x37
-    del x37
-    x38 = 0.00112268*c5
-    x39 = 0.00061*c5
-    x40 = 0.00112268 + x39
-    x41 = 0.000361 + c5*x40
-    x42 = c4*s23
-    tau0 += u3_4*(x41*x42 + x8*(x23 + x34 - 5.278e-05*c4) - c2*c4*x38)
-    del x23
-    x43 = 0.00056134*c5
-    x44 = c2*s4
-    x45 = 0.000195065*s5
-    x46 = 0.000666 + x43
-    x47 = x18*x8 + x43*x44 - s23*(x45 + s4*x46)
-    del x18
-    tau0 -= w4*x47
-    tau4 -= w0*x47
-    del x47
-    x48 = c4*x30
-    x49 = 2.639e-05*s5
-    x50 = 0.000305*x25 - 0.003166
-    del x25
-    tau3 -= w3*x50
-    x51 = c2*x48 + c23*(x50 + c4*x49 - s4*x45) - x20*x9
-    del x9, x45, x50
-    tau0 -= w3*x51
-    tau3 -= w0*x51
-    del x51
-    x52 = 0.00039013*c5
-    x53 = s5*x40
-    del x40
-    x54 = s4*x53
-    x55 = 5.278e-05*s5
-    x56 = c4*x27
-    x57 = 0.00061*x56
-    x58 = x55 + x57
-    x59 = s4*x58
-    tau0 += u1_2*(c23*(0.00039013*c4*s5 - 0.0391717529 - x59) + s23*(0.5294466234 + x52 + x54))
-    tau2 = x22*x59
-    tau3 -= u1_2*x59
-    x60 = s5*x20
-    x61 = s4*x60
-    tau2 -= w3*x61
-    tau3 -= w2*x61
-    x62 = 0.2647233117 + x32 + x61
-    del x61
-    x63 = s5*x17
-    del x17
-    x64 = 0.000305*x56
-    del x56
-    x65 = x49 + x64
-    x66 = s4*x65
-    tau3 -= u2_2*x66
-    x67 = 0.01958587645 + x66 - x63
-    x68 = c23*x67 - s23*x62
-    tau0 -= u2_2*x68
-    x69 = c23*x62 + s23*x67
-    del x62, x67
-    tau0 -= w2*x69
-    tau2 -= w0*x69
-    x70 = 0.8041241417 + x31
-    del x31
-    tau0 += u1_1*(-(x68 + c2*x70))
-    del x68
-    x71 = x69 + s2*x70
-    del x69, x70
-    tau0 -= w1*x71
-    tau1 -= w0*x71
-    del x71
-    x72 = 0.00112268*s5
-    x73 = c23*x72
-    tau1 += s4*x22*(x58 + c2*x73 + s2*s23*x72)
-    x74 = c23*s23
-    x75 = c23**2
-    tau0 += u0_3*(c4*x35 + x44*x73 + x59*x75 - s4*x57 - x54*x74)
-    del x35, x44, x54, x59, x73
-    tau3 += u0_0*(0.000305*c4*s4*x27 + c23*s23*s4*s5*x20 - x63 - x16*x3 - x66*x75)
-    del x16, x27, x63, x66
-    x76 = s5*x28
-    del x28
-    x77 = c4*x8 - x1
-    del x8
-    x78 = c2*x77
-    x79 = 0.00112268*x78
-    x80 = 0.00122*c5
-    x81 = c4*x34 - 5.278e-05
-    del x34
-    x82 = c4*c5
-    x83 = x81*x82
-    tau0 -= u0_4*(x72 + x79 + x39*x76 - s4*x52 - x74*(x55 + c4*(c5*(0.00112268 + x80) - 0.00061)) - x75*(x53 + x83))
-    del x52
-    tau1 -= x33*(x53 + x79 + 0.00112268*s2*x6 - x83)
-    del x79
-    x84 = c4*x53
-    x85 = c4*s5
-    tau5 += 1.3e-05*x22*x85
-    del x22
-    x86 = x75*(0.1432558008 + 0.00010556*c5 - x85*(0.00224536 + x80))
-    del x80
-    x87 = 1.5235924824 + x38
-    x88 = c4*x72
-    del x72
-    x89 = x88 - 0.1127248444
-    x90 = c23*x87 - s23*x89
-    x91 = c2*x90
-    x92 = 1.708795085 + c4*(0.00010556*s5 + x57) + c5*(0.00224536 + x39)
-    del x57
-    tau0 += u0_2*(0.0716279004 + 5.278e-05*c5 + c23*s23*x92 - x84 - x86 - x91)
-    x93 = 0.0716279004 + 5.278e-05*c5 - x84
-    x94 = 2.9718918012*c2
-    x95 = c23*x89 + s23*x87
-    del x87, x89
-    tau0 += u0_1*(x93 + s2*(x95 - 5.9437836024*c2) + x74*x92 - x86 - x91)
-    del x86, x92
-    tau1 -= u1_2*(x91 + s2*x95)
-    del x91
-    x96 = c5*(0.00112268 + x19)
-    x97 = c4*(x55 + x64)
-    del x55, x64
-    x98 = 0.8543975425 + x96 + x97
-    tau0 += w0*(2.149471492775 + x24 + 0.000305*x29 + x38 - c2*(x95 - x94) - x74*x93 - x75*x98)
-    del x24, x29
-    x99 = 2.639e-05*c5
-    x100 = 0.7617962412 + x43
-    del x43
-    x101 = x48 - 0.0563624222
-    x102 = c23*x100 - s23*x101
-    x103 = c23*x101 + s23*x100
-    del x100, x101
-    x104 = x74*x98
-    del x98
-    tau1 += u0_0*(c2*x102 + x75*x93 + c4*s5*x20 - 0.0358139502 - x104 - x99 - s2*(x103 - x94))
-    del x94
-    x105 = x96 - x97
-    del x96, x97
-    tau1 += w1*(4.0234498211 + x105 + s2*x90 - c2*x95)
-    del x90, x95
-    x106 = 0.8795580199 + x105
-    del x105
-    tau2 += w2*x106
-    x107 = x106 + s2*x102 - c2*x103
-    del x106
-    tau1 += w2*x107
-    tau2 += w1*x107
-    del x107
-    x108 = s2*x88
-    del x88
-    x109 = c23*x84
-    del x84
-    x110 = c4*x58 - 0.002861
-    del x58
-    x111 = x109 + s23*x110
-    tau1 -= u0_3*(x108 + x111)
-    tau2 -= u0_3*x111
-    del x111
-    x112 = c2*x102
-    del x102
-    x113 = x112 + s2*x103
-    del x103
-    tau1 -= u2_2*x113
-    tau2 += u1_1*x113
-    del x113
-    x114 = 0.00056134*s2
-    tau3 -= s4*u1_1*(x65 + x1*x114 + x15*x3)
-    del x1, x65
-    x115 = x48 + x99
-    del x48
-    tau1 -= u4_4*(x115 + x10*x15 + x114*x13)
-    del x10, x13
-    tau2 -= u4_4*x115
-    del u4_4, x115
-    x116 = c4*x46
-    del x46
-    x117 = x116 + x114*x77 - x49 - x15*x6
-    del x77
-    tau1 += w4*x117
-    tau4 += w1*x117
-    del x117
-    x118 = s2*x38
-    del x38
-    x119 = c23*x41 - c5*s23*x81
-    del x81
-    tau4 += s4*u0_2*x119
-    x120 = x118 + x119
-    tau4 += s4*u0_1*x120
-    x121 = s4*u0_4
-    tau1 -= x120*x121
-    del x120
-    tau2 -= x119*x121
-    del x119, x121
-    x122 = s4*u3_4
-    del u3_4
-    tau1 += x122*(0.00112268*c2*c5*s23 - x41 - c23*x118)
-    del x118
-    tau2 -= x122*x41
-    del x41, x122
-    x123 = x20 + c23*x114 - s23*x15
-    del x15, x20
-    tau1 -= u3_3*x123*x85
-    x124 = s4*s5
-    tau5 += 1.3e-05*x124*(w1 + w2)
-    x125 = x123*x124
-    del x123
-    tau1 -= w3*x125
-    tau3 -= w1*x125
-    del x125
-    x126 = c5*s4
-    tau5 += 1.3e-05*x126*x33
-    x127 = u0_5*x14 + x0*x85 + x11*x124 + x126*x7 - c23*(0.012753*x85 - 1.28048949) - s23*(17.30713554 + 0.012753*c5)
-    del u0_5, x0, x7, x11, x14, x124
-    tau1 += x127
-    tau2 += x127
-    del x127
-    x128 = c4*x60
-    tau2 += u0_0*(x112 + x128 + x75*x93 - 0.0358139502 - x104 - x99) - u3_3*x128
-    del u3_3, x93, x99, x104, x112, x128
-    x129 = x116 - x49
-    del x116
-    tau2 += w4*x129
-    tau4 += w2*x129
-    del x129
-    x130 = x53 - x83
-    del x53, x83
-    tau2 -= x130*x33
-    del x33
-    tau4 += u1_2*x130
-    del u1_2, x130
-    x131 = 1.3e-05*x12
-    del x12
-    tau3 -= x131*x85
-    tau4 -= x126*x131
-    del x126, x131
-    x132 = x3*x39 + x36*x42
-    del x3, x36, x42
-    tau3 += u0_4*x132
-    del u0_4
-    tau4 -= u0_3*x132
-    del u0_3, x132
-    x133 = x109 + s23*x110
-    del x109, x110
-    tau3 += u0_1*(x108 + x133) + u0_2*x133
-    del u0_1, u0_2, x108, x133
-    x134 = x82*(0.000305*x85 - 2.639e-05)
-    del x82, x85
-    tau4 -= u2_2*(x134 - x60)
-    del u2_2
-    x135 = 0.00056134*x78
-    del x78
-    tau4 += u0_0*(x135 + x30 + x19*x76 - s4*x32 - x74*(x49 + c4*(c5*(0.00056134 + x39) - 0.000305)) - x75*(x134 + x60)) + u1_1*(x135 + x60 + x114*x6 - x134)
-    del u0_0, u1_1, x6, x19, x30, x32, x39, x49, x60, x74, x75, x76, x114, x134, x135
+    t1 = u0 * u1
+    t2 = c2 * t1
+    t3 = s2 * w0
+    t2 += t3
+    del t3
+    t5 = c2 * w0
+    t1 *= s2
+    t5 -= t1
+    del t1
+    t8 = s2 * u0
+    t9 = c2 * u0
+    t10 = t2 * -0.3474988420565076
+    t10 += w1
+    t12 = t8 * -0.3474988420565076
+    t12 += u1
+    t14 = t9 * t9
+    t15 = t12 * u1
+    t15 += t14
+    t17 = t9 * u1
+    t18 = t8 * t9
+    t19 = t18 * 2.8777074308563817
+    t19 += t17
+    t12 *= t8
+    t22 = t14 * -0.3474988420565076
+    t12 += t22
+    del t22
+    t15 *= -2.8777074308563817
+    t15 += t5
+    t26 = s2 * 65.37820726424526
+    t15 += t26
+    del t26
+    t19 *= 0.3474988420565076
+    t10 += t19
+    del t19
+    t30 = c2 * 22.71885132005558
+    t10 += t30
+    del t30
+    t32 = t5 - t12
+    del t12
+    t33 = t2 * 0.12037037037037036
+    t33 += w1
+    t35 = t8 * 0.12037037037037036
+    t35 += u1
+    t37 = t35 * u1
+    t37 += t14
+    t39 = t18 * -8.307692307692308
+    t39 += t17
+    t35 *= t8
+    t14 *= 0.12037037037037036
+    t35 += t14
+    del t14
+    t37 *= 8.307692307692308
+    t37 += t5
+    t46 = t15 * 5.771153846153846
+    t37 += t46
+    del t46
+    t39 *= -0.12037037037037036
+    t33 += t39
+    del t39
+    t50 = t10 * -1.9990740740740742
+    t33 += t50
+    del t50
+    t52 = t5 - t35
+    del t35
+    t53 = t32 * -1.9990740740740742
+    t52 += t53
+    del t53
+    t55 = t17 * -1.2829931972789115
+    t17 += t55
+    del t55
+    t57 = t8 * u1
+    t58 = t57 * -2.5
+    t57 += t58
+    del t58
+    t60 = t18 * -0.3117709437963945
+    t18 += t60
+    del t60
+    t17 *= 2.5
+    t17 += t2
+    t57 *= 0.3117709437963945
+    t57 += t5
+    t18 *= 1.2829931972789115
+    t18 += w1
+    t68 = t9 * u2
+    t2 += t68
+    del t68
+    t70 = t8 * u2
+    t5 -= t70
+    del t70
+    t72 = w1 + w2
+    t73 = c3 * t2
+    t74 = s3 * t5
+    t73 += t74
+    del t74
+    t5 *= c3
+    t2 *= s3
+    t5 -= t2
+    del t2
+    t79 = u1 + u2
+    t80 = c3 * t8
+    t81 = s3 * t9
+    t80 += t81
+    del t81
+    t9 *= c3
+    t8 *= s3
+    t9 -= t8
+    del t8
+    t86 = t79 * t79
+    t87 = t9 * t9
+    t87 += t86
+    t89 = t79 * t80
+    t90 = t80 * t9
+    t91 = c3 * t15
+    t92 = s3 * t10
+    t92 *= 2.8777074308563817
+    t91 += t92
+    del t92
+    t10 *= c3
+    t15 *= s3
+    t15 *= -0.3474988420565076
+    t10 += t15
+    del t15
+    t91 *= -7.391625615763547
+    t87 += t91
+    del t91
+    t101 = t5 - t89
+    t32 *= 21.270935960591135
+    t101 += t32
+    del t32
+    t104 = t72 + t90
+    t10 *= 21.270935960591135
+    t104 += t10
+    del t10
+    t107 = t79 * t9
+    t108 = t80 * t80
+    t108 += t86
+    del t86
+    t110 = t72 - t90
+    t111 = t87 * 0.09398148148148147
+    t110 += t111
+    del t111
+    t113 = t107 + t73
+    t114 = t101 * -0.09398148148148147
+    t113 += t114
+    del t114
+    t116 = t104 * -0.09398148148148147
+    t108 += t116
+    del t116
+    t118 = t107 * -19.058823529411764
+    t107 += t118
+    del t118
+    t120 = t90 * -0.05246913580246914
+    t120 += t90
+    del t90
+    t89 -= t89
+    t107 *= -0.05246913580246914
+    t107 += t73
+    t125 = t72 - t120
+    del t120
+    t89 *= -19.058823529411764
+    t89 += t5
+    t128 = t79 * u3
+    t73 -= t128
+    del t128
+    t130 = t80 * u3
+    t130 += t72
+    del t72
+    t5 += w3
+    t133 = c4 * t73
+    t134 = s4 * t130
+    t133 -= t134
+    del t134
+    t130 *= c4
+    t73 *= s4
+    t130 += t73
+    del t73
+    t9 += u3
+    t140 = c4 * t80
+    t141 = s4 * t79
+    t140 -= t141
+    del t141
+    t79 *= c4
+    t80 *= s4
+    t79 += t80
+    del t80
+    t146 = t9 * t140
+    t147 = t79 * t79
+    t148 = t140 * t140
+    t147 += t148
+    del t148
+    t150 = t9 * t79
+    t151 = c4 * t87
+    t152 = s4 * t101
+    t151 -= t152
+    del t152
+    t101 *= c4
+    t87 *= s4
+    t101 += t87
+    del t87
+    t157 = t130 - t146
+    t151 *= 0.047012505789717454
+    t151 += t157
+    t104 *= -0.047012505789717454
+    t104 += t147
+    t162 = t133 + t150
+    t101 *= -0.047012505789717454
+    t101 += t162
+    t165 = t151 * 21.59
+    t157 += t165
+    del t165
+    t167 = t104 * 21.59
+    t147 += t167
+    del t167
+    t169 = t101 * 21.59
+    t162 += t169
+    del t169
+    t171 = t150 * -0.6527415143603134
+    t150 += t171
+    del t171
+    t173 = t140 * t79
+    t173 -= t173
+    t175 = t146 * -1.532
+    t146 += t175
+    del t175
+    t150 += t133
+    t173 *= 1.532
+    t173 += t5
+    t146 *= 0.6527415143603134
+    t146 += t130
+    t182 = t9 * u4
+    t133 += t182
+    del t182
+    t184 = t140 * u4
+    t5 -= t184
+    del t184
+    t130 += w4
+    t187 = c5 * t133
+    t188 = s5 * t5
+    t187 += t188
+    del t188
+    t5 *= c5
+    t133 *= s5
+    t5 -= t133
+    del t133
+    t79 += u4
+    t194 = c5 * t140
+    t195 = s5 * t9
+    t194 += t195
+    del t195
+    t9 *= c5
+    t140 *= s5
+    t9 -= t140
+    del t140
+    t200 = c5 * t151
+    t201 = s5 * t104
+    t200 += t201
+    del t201
+    t104 *= c5
+    t151 *= s5
+    t104 -= t151
+    del t151
+    t206 = t79 * t9
+    t207 = t206 * -0.6206896551724138
+    t206 += t207
+    del t207
+    t209 = t194 * t9
+    t210 = t209 * -1.6111111111111112
+    t209 += t210
+    del t210
+    t212 = t79 * t194
+    t212 -= t212
+    t206 *= -1.6111111111111112
+    t206 += t187
+    t216 = t130 - t209
+    del t209
+    t217 = t212 * -0.6206896551724138
+    t217 += t5
+    t219 = t79 * u5
+    t187 -= t219
+    del t219
+    t221 = t194 * u5
+    t130 += t221
+    del t221
+    t5 += w5
+    t9 += u5
+    t225 = t194 * t9
+    t9 *= t79
+    t194 *= t194
+    t79 *= t79
+    t194 += t79
+    del t79
+    t230 = t130 - t225
+    t231 = t200 * 43.18
+    t230 += t231
+    del t231
+    t233 = t187 + t9
+    t234 = t101 * 43.18
+    t233 += t234
+    del t234
+    t236 = t104 * 43.18
+    t194 += t236
+    del t236
+    t238 = t9 * -33.61538461538462
+    t9 += t238
+    del t238
+    t240 = t225 * -0.02974828375286041
+    t225 += t240
+    del t240
+    t9 *= -0.02974828375286041
+    t187 += t9
+    del t9
+    t130 -= t225
+    del t225
+    t212 *= -33.61538461538462
+    t5 += t212
+    del t212
+    t187 *= 33.615384615384606
+    t187 += t233
+    t130 *= 33.615384615384606
+    t130 += t230
+    tau5 = t5 * 1.3e-05
+    t206 *= 16.615384615384613
+    t187 += t206
+    del t206
+    t216 *= 16.615384615384613
+    t130 += t216
+    del t216
+    t217 *= 26.76923076923077
+    t5 += t217
+    del t217
+    t200 *= 106.28923076923077
+    t230 += t200
+    del t200
+    t101 *= 106.28923076923077
+    t233 += t101
+    del t101
+    t104 *= 106.28923076923077
+    t194 += t104
+    del t104
+    tau4 = t130 * 1.3000000000000003e-05
+    t263 = c5 * t230
+    t264 = s5 * t194
+    t263 -= t264
+    del t264
+    t230 *= s5
+    t194 *= c5
+    t230 += t194
+    del t194
+    t269 = c5 * t187
+    t270 = s5 * t5
+    t270 *= -0.9999999999999998
+    t269 += t270
+    del t270
+    t187 *= s5
+    t5 *= c5
+    t5 *= 0.9999999999999998
+    t187 += t5
+    del t5
+    t277 = t233 * 43.18
+    t269 += t277
+    del t277
+    t279 = t263 * 43.18
+    t130 += t279
+    del t279
+    t281 = t162 * 820.1907692307691
+    t269 += t281
+    del t281
+    t150 *= 294.6153846153846
+    t269 += t150
+    del t150
+    t173 *= 192.30769230769226
+    t187 += t173
+    del t173
+    t287 = t157 * 820.1907692307691
+    t130 += t287
+    del t287
+    t146 *= 294.6153846153846
+    t130 += t146
+    del t146
+    t157 *= 18.15384615384615
+    t263 += t157
+    del t157
+    t147 *= 18.15384615384615
+    t230 += t147
+    del t147
+    t162 *= 18.15384615384615
+    t233 += t162
+    del t162
+    tau3 = t187 * 1.3000000000000003e-05
+    t297 = c4 * t263
+    t298 = s4 * t233
+    t297 -= t298
+    del t298
+    t263 *= s4
+    t233 *= c4
+    t263 += t233
+    del t233
+    t303 = c4 * t269
+    t304 = s4 * t130
+    t303 += t304
+    del t304
+    t269 *= s4
+    t130 *= c4
+    t269 -= t130
+    del t130
+    t309 = t230 * 2.0299999999999994
+    t269 += t309
+    del t309
+    t311 = t263 * -2.0299999999999994
+    t187 += t311
+    del t311
+    t313 = t108 * -0.09398148148148147
+    t313 += t110
+    t315 = t113 * 17226.830769230764
+    t303 += t315
+    del t315
+    t107 *= 24923.07692307692
+    t303 += t107
+    del t107
+    t313 *= -17226.830769230764
+    t269 += t313
+    del t313
+    t125 *= -24923.07692307692
+    t269 += t125
+    del t125
+    t323 = t113 * -1619.0030769230764
+    t187 += t323
+    del t323
+    t89 *= 1307.6923076923076
+    t187 += t89
+    del t89
+    t110 *= 797.5384615384614
+    t297 += t110
+    del t110
+    t113 *= 797.5384615384614
+    t263 += t113
+    del t113
+    t108 *= 797.5384615384614
+    t230 += t108
+    del t108
+    tau2 = t269 * -1.3000000000000003e-05
+    t333 = c3 * t297
+    t334 = s3 * t230
+    t333 -= t334
+    del t334
+    t297 *= s3
+    t230 *= c3
+    t297 += t230
+    del t230
+    t339 = c3 * t303
+    t340 = s3 * t187
+    t339 -= t340
+    del t340
+    t303 *= s3
+    t187 *= c3
+    t303 += t187
+    del t187
+    t263 *= 2.8777074308563817
+    t333 += t263
+    del t263
+    t347 = t297 * 15.004999999999999
+    t339 += t347
+    del t347
+    t333 *= -15.004999999999999
+    t303 += t333
+    del t333
+    t297 *= 43.18
+    t269 += t297
+    del t297
+    t52 *= -10.18347060494178
+    t52 += t37
+    del t37
+    t355 = t33 * 29836.4123076923
+    t339 += t355
+    del t355
+    t17 *= 45230.76923076922
+    t339 += t17
+    del t17
+    t52 *= 3591.4199999999987
+    t303 += t52
+    del t52
+    t57 *= 145076.92307692303
+    t303 += t57
+    del t57
+    t33 *= 36573.119999999995
+    t269 += t33
+    del t33
+    t18 *= -113076.92307692305
+    t269 += t18
+    del t18
+    tau1 = t269 * -1.3000000000000003e-05
+    del t269
+    t339 *= s2
+    t303 *= c2
+    t339 += t303
+    del t303
+    t386 = w0 * 17180.923076923074
+    t339 += t386
+    del t386
+    tau0 = t339 * 1.3000000000000003e-05
+    del t339
     return (tau0, tau1, tau2, tau3, tau4, tau5,)
 
 
 def tau(q, qd, qdd):
-    """Joint torques A qdd + B [qd qd] + C [qd^2] + G: (6,) or (N, 6), N m.
+    """Joint torques A qdd + B [qd qd] + C [qd^2] + G (by the recursion): (6,) or (N, 6), N m.
 
     q, qd, qdd: (6,) or (N, 6) each (rad, rad/s, rad/s^2); a single sample broadcasts.
     """
@@ -768,10 +933,10 @@ def tau(q, qd, qdd):
     single = s0 and s1 and s2
     if single:
         u, w = [float(v) for v in qd[0]], [float(v) for v in qdd[0]]
-        return np.array(_tau(*_trig(q, True), u, w))
+        return np.array(_tau(*_trig(q, True, TAU_ANGLES), u, w))
     q, qd, qdd = (np.broadcast_to(a, (N, N_JOINTS)) for a in (q, qd, qdd))   # in-place sums need it
     u, w = list(np.ascontiguousarray(qd.T)), list(np.ascontiguousarray(qdd.T))
     out = np.empty((N, N_JOINTS))
-    for j, t in enumerate(_tau(*_trig(q, False), u, w)):
+    for j, t in enumerate(_tau(*_trig(q, False, TAU_ANGLES), u, w)):
         out[:, j] = t
     return out
