@@ -19,8 +19,6 @@ first operand is a dead temporary of our own, and ``del`` after each temporary's
 """
 from __future__ import annotations
 
-import math
-
 from .table import exact_trig
 
 _ZERO = (0.0, None)
@@ -215,10 +213,6 @@ def _live(stmts, outputs):
 def op_count(stmts) -> int:
     """Arithmetic operations of the statements (copies are free)."""
     return sum(st[1] != "=" for st in stmts)
-
-
-def _operand(x):
-    return x if isinstance(x, str) else repr(float(x))
 
 
 def print_lines(stmts, outputs, indent="    ") -> list[str]:
