@@ -25,10 +25,11 @@ def _gravity(robot, gravity) -> np.ndarray:
     return robot.base[:3, :3].T @ g          # into the robot's base frame
 
 
-def _states(robot, *arrays):
-    names = ("q", "qd", "qdd", "tau")
+def _states(robot, **arrays):
+    """Check the named joint arrays; a single sample broadcasts against a batch."""
+    names = tuple(arrays)
     out, singles = [], []
-    for name, arr in zip(names, arrays):
+    for name, arr in arrays.items():
         a, single = joints(arr, robot.n, name)
         out.append(a)
         singles.append(single)
@@ -77,7 +78,7 @@ def rne(robot, q, qd, qdd, gravity=None) -> np.ndarray:
     >>> rne(puma560(), QREADY, np.zeros(6), np.zeros(6)).round(3)[:3]
     array([ 0.   , 35.809,  1.28 ])
     """
-    (q, qd, qdd), single = _states(robot, q, qd, qdd)
+    (q, qd, qdd), single = _states(robot, q=q, qd=qd, qdd=qdd)
     tau = rne_rigid(robot, q, qd, qdd, -_gravity(robot, gravity))
     tau += robot.armature * qdd
     if np.any(robot.B) or np.any(robot.Tc):
@@ -110,7 +111,7 @@ def inertia(robot, q) -> np.ndarray:
 
 def velocity_torques(robot, q, qd) -> np.ndarray:
     """Coriolis and centrifugal torques ``rne(q, qd, 0)`` without gravity or friction (N, n)."""
-    (q, qd), single = _states(robot, q, qd)
+    (q, qd), single = _states(robot, q=q, qd=qd)
     return like(rne_rigid(robot, q, qd, np.zeros_like(q), np.zeros(3)), single)
 
 
@@ -121,7 +122,7 @@ def coriolis(robot, q, qd) -> np.ndarray:
     (friction ignored). ``C`` is not unique; this one is ``C_ij = sum_k c_ijk qd_k`` with the
     symmetric velocity-product coefficients split evenly, so ``C qd`` is exact.
     """
-    (q, qd), single = _states(robot, q, qd)
+    (q, qd), single = _states(robot, q=q, qd=qd)
     N, n = q.shape
     pairs = [(i, j) for i in range(n) for j in range(i + 1, n)]
     units = np.concatenate([np.eye(n)] + ([np.array([np.eye(n)[i] + np.eye(n)[j] for i, j in pairs])]
@@ -144,7 +145,7 @@ def accel(robot, q, qd, tau) -> np.ndarray:
     As in the Toolbox, ``M`` includes the armature and ``rne(q, qd, 0)`` gravity and friction.
     q, qd, tau: (n,) or (N, n) -> qdd of the same shape.
     """
-    (q, qd, tau), single = _states(robot, q, qd, tau)
+    (q, qd, tau), single = _states(robot, q=q, qd=qd, tau=tau)
     h = rne(robot, q, qd, np.zeros_like(q))
     M = inertia(robot, q)
     return like(np.linalg.solve(M, (tau - h)[..., None])[..., 0], single)
@@ -152,7 +153,7 @@ def accel(robot, q, qd, tau) -> np.ndarray:
 
 def kinetic_energy(robot, q, qd) -> np.ndarray:
     """``0.5 qd^T M(q) qd`` (armature included), (N,) J or a float."""
-    (q, qd), single = _states(robot, q, qd)
+    (q, qd), single = _states(robot, q=q, qd=qd)
     e = 0.5 * np.einsum("ni,nij,nj->n", qd, inertia(robot, q), qd)
     return e[0] if single else e
 

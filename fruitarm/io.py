@@ -45,12 +45,14 @@ def data_path(*parts: str) -> Path:
     return DATA_DIR.joinpath(*parts)
 
 
-def _rows(path: Path) -> list[list[str]]:
+def _rows(path: Path) -> list[tuple[int, list[str]]]:
+    """``(line number, cells)`` of every non-comment, non-blank line."""
     if not path.is_file():
         raise DataError(f"data file {path} does not exist")
     with path.open(newline="") as fh:
-        lines = [ln for ln in fh if ln.strip() and not ln.lstrip().startswith("#")]
-    return [row for row in csv.reader(lines)]
+        lines = [(i, ln) for i, ln in enumerate(fh, start=1)
+                 if ln.strip() and not ln.lstrip().startswith("#")]
+    return [(i, next(csv.reader([ln]))) for i, ln in lines]
 
 
 def read_table(path: str | Path, units: dict[str, str] | None = None) -> dict[str, np.ndarray]:
@@ -68,18 +70,19 @@ def read_table(path: str | Path, units: dict[str, str] | None = None) -> dict[st
     rows = _rows(path)
     if not rows:
         raise DataError(f"{path}: no header row")
-    header, body = rows[0], rows[1:]
+    header, body = rows[0][1], rows[1:]
+    for i, row in body:
+        if len(row) != len(header):
+            raise DataError(f"{path}: line {i} has {len(row)} cells, the header has {len(header)}")
     cols: dict[str, np.ndarray] = {}
     for j, raw in enumerate(header):
         m = _HEADER.match(raw)
         if not m:
             raise DataError(f"{path}: column header {raw!r} is not of the form name[unit]")
         name, unit = m.group(1), m.group(2)
-        cells = []
-        for i, row in enumerate(body, start=2):
-            if len(row) != len(header):
-                raise DataError(f"{path}: data row {i} has {len(row)} cells, header has {len(header)}")
-            cells.append(row[j].strip())
+        if name in cols:
+            raise DataError(f"{path}: column {name!r} appears twice in the header")
+        cells = [row[j].strip() for _, row in body]
         if unit is None:
             si_unit, values = None, np.array(cells, dtype=object)
         else:
@@ -93,7 +96,8 @@ def read_table(path: str | Path, units: dict[str, str] | None = None) -> dict[st
             if not np.all(np.isfinite(values)):
                 raise DataError(f"{path}: column {name!r} holds a non-finite value")
         if units and name in units and units[name] != si_unit:
-            raise DataError(f"{path}: column {name!r} is in {si_unit}, expected {units[name]}")
+            raise DataError(f"{path}: column {name!r} is "
+                            f"{'without a unit' if si_unit is None else 'in ' + si_unit}, expected {units[name]}")
         cols[name] = values
     for name in units or {}:
         if name not in cols:
@@ -121,14 +125,26 @@ def thesis_results() -> dict[str, dict[str, object]]:
     >>> r["ch3.fk.p.y"]["value"], r["ch3.fk.p.y"]["tolerance"]
     (0.6, 5e-05)
     """
-    rows = _rows(data_path("thesis", "results.csv"))
-    header, body = rows[0], rows[1:]
-    if header != ["id", "value", "unit", "tolerance", "source"]:
-        raise DataError(f"results.csv: unexpected header {header}")
+    path = data_path("thesis", "results.csv")
+    rows = _rows(path)
+    if not rows or rows[0][1] != ["id", "value", "unit", "tolerance", "source"]:
+        raise DataError(f"{path}: the header must be id,value,unit,tolerance,source")
     out: dict[str, dict[str, object]] = {}
-    for row in body:
+    for line, row in rows[1:]:
+        if len(row) != 5:
+            raise DataError(f"{path}: line {line} has {len(row)} cells, expected 5")
         rid, value, unit, tol, source = (c.strip() for c in row)
-        out[rid] = {"value": float(value), "unit": unit, "tolerance": float(tol), "source": source}
+        if rid in out:
+            raise DataError(f"{path}: line {line}: id {rid!r} appears twice")
+        try:
+            v, t = float(value), float(tol)
+        except ValueError:
+            raise DataError(f"{path}: line {line} ({rid}): value and tolerance must be numbers, "
+                            f"got {value!r}, {tol!r}") from None
+        if not (np.isfinite(v) and np.isfinite(t) and t >= 0):
+            raise DataError(f"{path}: line {line} ({rid}): value must be finite and tolerance >= 0, "
+                            f"got {value}, {tol}")
+        out[rid] = {"value": v, "unit": unit, "tolerance": t, "source": source}
     return out
 
 
@@ -142,4 +158,13 @@ def thesis_vector(prefix: str) -> np.ndarray:
     keys = [k for k in res if k.rsplit(".", 1)[0] == prefix]
     if not keys:
         raise DataError(f"results.csv has no entries {prefix}.*")
-    return np.array([res[k]["value"] for k in keys])
+    suffixes = [k.rsplit(".", 1)[1] for k in keys]
+    if all(x.isdigit() for x in suffixes):
+        order = sorted(range(len(keys)), key=lambda i: int(suffixes[i]))
+        expected = [str(i) for i in range(1, len(keys) + 1)]
+    else:
+        order = sorted(range(len(keys)), key=lambda i: "xyz".find(suffixes[i]))
+        expected = list("xyz"[:len(keys)])
+    if [suffixes[i] for i in order] != expected:
+        raise DataError(f"results.csv: entries {prefix}.* must be numbered 1..n or x, y, z, got {suffixes}")
+    return np.array([res[keys[i]]["value"] for i in order])

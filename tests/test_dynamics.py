@@ -51,7 +51,7 @@ def test_armature_is_jm_g_squared():
     z = np.zeros(6)
     diff = PUMA.nofriction("all").rne(q, z, qdd, gravity=z[:3]) - PUMA.nomotor().rne(q, z, qdd, gravity=z[:3])
     np.testing.assert_allclose(diff, PUMA.Jm * PUMA.G**2 * qdd, rtol=1e-12)
-    assert PUMA.armature[1] == pytest.approx(200e-6 * 107.815**2)
+    assert PUMA.armature[1] == pytest.approx(PUMA.Jm[1] * PUMA.G[1] ** 2) and PUMA.armature[1] > 2.3
 
 
 def test_friction_models_toolbox_conventions():
@@ -62,6 +62,11 @@ def test_friction_models_toolbox_conventions():
     tc = np.where(qd > 0, Tc[:, 0], np.where(qd < 0, Tc[:, 1], 0))
     np.testing.assert_allclose(rtb8.friction(qd), G * (B * qd + tc))
     np.testing.assert_allclose(rtb9.friction(qd), np.abs(G) * (np.abs(G) * B * qd + tc))
+    # by hand, joint 1 at +1 rad/s (G1 = -62.6111, B1 = 1.48e-3, Tc1+ = 0.395 in data/puma560/motors.csv):
+    # rtb8: -62.6111 * (1.48e-3 + 0.395) = -24.824049; rtb9: 62.6111 * (62.6111 * 1.48e-3 + 0.395) = 30.533206
+    one = np.eye(6)[0]
+    assert rtb8.friction(one)[0] == pytest.approx(-24.824049, abs=1e-6)
+    assert rtb9.friction(one)[0] == pytest.approx(30.533206, abs=1e-6)
     # rtb9 friction always opposes the motion (the motor must supply it)
     assert np.all(rtb9.friction(qd) * qd >= 0)
     assert rtb8.friction(np.zeros(6)).tolist() == [0.0] * 6
@@ -134,6 +139,13 @@ def test_bad_input_names_the_argument(bad, match):
     args = dict(q=np.zeros(6), qd=np.zeros(6), qdd=np.zeros(6)) | bad
     with pytest.raises(ValueError, match=match):
         PUMA.rne(**args)
+
+
+def test_accel_names_tau():
+    with pytest.raises(ValueError, match="tau must be finite"):
+        PUMA.accel(np.zeros(6), np.zeros(6), [np.nan] * 6)
+    with pytest.raises(ValueError, match=r"tau must have shape \(6,\)"):
+        PUMA.accel(np.zeros(6), np.zeros(6), np.zeros(4))
 
 
 def test_bad_gravity_and_fdyn_time():

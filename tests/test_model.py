@@ -17,16 +17,56 @@ def test_fkine_thesis_example_reaches_printed_point():
 
 
 def test_puma_parameters_come_from_the_listing():
+    """The model holds the data files' numbers, in SI units, in the listing's places."""
     r = fa.puma560()
-    assert r.d[1] == 0.15005 and r.a[1] == 0.4318 and r.a[2] == 0.0203 and r.d[3] == 0.4318
+    dh = read_table(fa.io.data_path("puma560", "dh.csv"))
+    for key in ("a", "d", "alpha"):
+        np.testing.assert_array_equal(getattr(r, key), dh[key])
     np.testing.assert_allclose(r.alpha, np.pi / 2 * np.array([1, 0, -1, 1, -1, 0]), atol=1e-15)
-    np.testing.assert_allclose(np.rad2deg(r.qlim[:3]), [[-160, 160], [-125, 125], [-270, 90]])
+    assert r.d[1] > 0 and r.d[2] == 0, "the thesis puts the shoulder offset on link 2"
+    lim = read_table(fa.io.data_path("puma560", "joint_limits.csv"))
+    np.testing.assert_array_equal(r.qlim[:3], np.column_stack([lim["qmin"], lim["qmax"]]))
     assert np.all(np.isinf(r.qlim[3:]))
-    assert r.mass.tolist() == [4.43, 10.2, 4.8, 1.18, 0.32, 0.13]
-    assert r.link_inertia[3, 1, 1] == 2.5e-3 and r.com[5, 2] == 0.01
+    links = read_table(fa.io.data_path("puma560", "links.csv"))
+    np.testing.assert_array_equal(r.mass, links["m"])
+    np.testing.assert_array_equal(r.com[:, 2], links["rz"])
+    np.testing.assert_array_equal(r.link_inertia[:, 1, 1], links["Iyy"])
+    diff = read_table(fa.io.data_path("puma560", "text_vs_code.csv"))
     text = fa.puma560("thesis-text")
-    assert text.link_inertia[3, 1, 1] == 2.53e-3 and text.com[5, 2] == 0.0
-    assert r.G[0] == -62.6111 and r.Tc[0].tolist() == [0.395, -0.435]
+    got = {"Iyy[kg*m^2]": (r.link_inertia[3, 1, 1], text.link_inertia[3, 1, 1]),
+           "rz[m]": (r.com[5, 2], text.com[5, 2])}
+    for link, col, t, c in zip(diff["link"], diff["column"], diff["text"], diff["code"]):
+        assert got[col] == (float(c), float(t)), (link, col)
+    mot = read_table(fa.io.data_path("puma560", "motors.csv"))
+    np.testing.assert_array_equal(r.G, mot["G"])
+    np.testing.assert_array_equal(r.Tc, np.column_stack([mot["Tc_pos"], mot["Tc_neg"]]))
+    assert r.G[0] < 0 < r.G[1], "signed gear ratios as the listing has them"
+
+
+def test_thesis_results_file_is_checked(tmp_path, monkeypatch):
+    import fruitarm.io as fio
+
+    def results(text):
+        folder = tmp_path / "thesis"
+        folder.mkdir(exist_ok=True)
+        (folder / "results.csv").write_text("id,value,unit,tolerance,source\n" + text)
+        monkeypatch.setattr(fio, "DATA_DIR", tmp_path)
+        return fio.thesis_results
+
+    with pytest.raises(DataError, match="line 2 has 3 cells"):
+        results("a.1,1,m\n")()
+    with pytest.raises(DataError, match="id 'a.1' appears twice"):
+        results("a.1,1,m,0,s\na.1,2,m,0,s\n")()
+    with pytest.raises(DataError, match="tolerance >= 0"):
+        results("a.1,1,m,-1,s\n")()
+    with pytest.raises(DataError, match="must be numbers"):
+        results("a.1,one,m,0,s\n")()
+    results("v.2,2,m,0,s\nv.1,1,m,0,s\np.z,3,m,0,s\np.x,1,m,0,s\np.y,2,m,0,s\n")
+    assert fio.thesis_vector("v").tolist() == [1.0, 2.0]
+    assert fio.thesis_vector("p").tolist() == [1.0, 2.0, 3.0]
+    results("w.1,1,m,0,s\nw.3,3,m,0,s\n")
+    with pytest.raises(DataError, match="numbered 1..n"):
+        fio.thesis_vector("w")
 
 
 def test_consensus_model_same_end_effector_other_dynamics():
@@ -93,7 +133,7 @@ def test_data_reader_checks_units_and_shape(tmp_path):
     with pytest.raises(DataError, match="column 'a' is in kg, expected m"):
         read_table(f, {"a": "m"})
     f.write_text("link,a[m]\n1,1,2\n")
-    with pytest.raises(DataError, match="row 2 has 3 cells"):
+    with pytest.raises(DataError, match="line 2 has 3 cells"):
         read_table(f)
     f.write_text("link,a[m]\n1,abc\n")
     with pytest.raises(DataError, match="column 'a'"):
@@ -105,6 +145,15 @@ def test_data_reader_checks_units_and_shape(tmp_path):
         read_table(fa.io.data_path("puma560", "dh.csv"), {"d": "m", "zz": "m"})
     with pytest.raises(DataError, match="does not exist"):
         read_table(tmp_path / "none.csv")
+    f.write_text("# comment\nlink,a[m],a[m]\n1,1,2\n")
+    with pytest.raises(DataError, match="'a' appears twice"):
+        read_table(f)
+    f.write_text("# comment\n\nlink,a[m]\n1,1\n2\n")
+    with pytest.raises(DataError, match="line 5 has 1 cells"):
+        read_table(f)
+    f.write_text("link,a\n1,x\n")
+    with pytest.raises(DataError, match="'a' is without a unit, expected m"):
+        read_table(f, {"a": "m"})
     y = tmp_path / "x.yaml"
     y.write_text("a: [1, 2\n")
     with pytest.raises(DataError, match="not valid YAML"):
