@@ -87,7 +87,8 @@ class Robot:
         for key, shape in shapes.items():
             arr = _ro(getattr(self, key), shape, key)
             if key != "qlim" and not np.all(np.isfinite(arr)):
-                raise ValueError(f"{key} must be finite, got {arr}")
+                bad = tuple(int(i) for i in np.argwhere(~np.isfinite(arr))[0])
+                raise ValueError(f"{key} must be finite, got {arr[bad]} at index {bad}")
             object.__setattr__(self, key, arr)
         pr = np.array(self.prismatic, dtype=bool)
         if pr.shape != (n,):

@@ -170,3 +170,16 @@ def test_closed_pipe_ends_quietly():
     err = proc.stderr.read().decode()
     proc.wait(timeout=60)
     assert "Traceback" not in err and proc.returncode == 0
+
+
+@pytest.mark.parametrize("value", ["1e4", "1e120", "-60"])
+def test_coordinates_beyond_the_designers_range(value, tmp_path):
+    from fruitarm.designer.fruits import MAX_COORDINATE
+
+    args = ["--highest", "0", "0", value, "--lowest", "0", "0", "0", "--left", "0", "-1", "1",
+            "--right", "0", "1", "1", "--front", "0.5", "0", "1"]
+    if value.startswith("-"):
+        args[1:4] = ["0", value, "3"]                   # a y of -60 m
+    rc, out, err = run("design", *args, "--report", tmp_path / "r")
+    assert rc == 2 and out == "" and not (tmp_path / "r").exists()
+    assert err.count("\n") == 1 and f"+-{MAX_COORDINATE:g} m" in err and "highest." in err

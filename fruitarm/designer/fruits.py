@@ -92,6 +92,10 @@ def _extreme(pos: dict[str, np.ndarray], name: str, axis: int, sign: int, what: 
                                    f"fruit has {ax}={p[axis]:g} m")
 
 
+#: Largest fruit coordinate (m) the designer accepts.
+MAX_COORDINATE = 50.0
+
+
 def fruit_set(fruits) -> FruitSet:
     """Check a mapping ``{name: (x, y, z)}`` of the five fruits and return a :class:`FruitSet`.
 
@@ -99,7 +103,8 @@ def fruit_set(fruits) -> FruitSet:
     :class:`FruitSet` is accepted as is. Rules (each broken rule raises :class:`FruitError`):
 
     - exactly the five names of :data:`FRUIT_NAMES` (plus the text keys name/source/notes);
-    - finite numbers (m);
+    - finite numbers (m), each at most :data:`MAX_COORDINATE` in size (the chapter's scaling of
+      the Puma's inertias "is only valid for limited link length"; a tree is not 50 m tall);
     - every fruit on the robot's side of the trunk, ``x >= 0`` (the sizing rule puts the base on
       +x in front of the front-most fruit: a fruit behind the tree frame's origin is out of its
       scope) and above the ground, ``z >= 0``;
@@ -129,6 +134,10 @@ def fruit_set(fruits) -> FruitSet:
             raise FruitError(name, f"{name}: fruit is missing (need {', '.join(FRUIT_NAMES)})")
     pos = {name: _position(fruits[name], name) for name in FRUIT_NAMES}
     for name, p in pos.items():
+        for ax, v in zip("xyz", p):
+            if abs(v) > MAX_COORDINATE:
+                raise FruitError(f"{name}.{ax}", f"{name}.{ax}: {v:g} m is beyond the designer's "
+                                                 f"range of +-{MAX_COORDINATE:g} m")
         if p[0] < 0:
             raise FruitError(f"{name}.x", f"{name} fruit x={p[0]:g} m is behind the tree frame's "
                                           "origin: the designer needs x >= 0 (the robot's side)")

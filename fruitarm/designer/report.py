@@ -103,8 +103,11 @@ def write_report(design, directory) -> list[Path]:
     if not parent.is_dir():
         raise ReportError(f"parent directory {parent} does not exist", status=2)
     ok = design.reach.reachable
-    cycle = pick_cycle(design.robot, design.points()[ok], np.array(FRUIT_NAMES)[ok].tolist(),
-                       t=design.t, pause=design.pause, qready=design.qready)
+    try:
+        cycle = pick_cycle(design.robot, design.points()[ok], np.array(FRUIT_NAMES)[ok].tolist(),
+                           t=design.t, pause=design.pause, qready=design.qready)
+    except ValueError as exc:                       # e.g. a fruit the pick cycle cannot reach
+        raise ReportError(str(exc), status=2) from None
     figs = _figures(design, cycle)
     animation = _animation(design, cycle)
     try:
