@@ -28,17 +28,12 @@ import numpy as np
 from ..dynamics import gravload, rne
 from ..ikine import ikine
 from ..io import thesis_results
-from ..trajectory import ctraj, jtraj, matlab_range, transl
+from ..thesis import thesis_time  # noqa: F401 - the listings' t = [0:0.056:2], re-exported
+from ..trajectory import ctraj, jtraj, transl
 from .arm import QREADY3
 from .reach import Reach, reach_angles
 
 PHASES = ("approach", "pause", "return")
-
-
-def thesis_time() -> np.ndarray:
-    """The thesis's time vector ``t = [0:0.056:2]`` (36,) s, read from ``data/thesis``."""
-    r = thesis_results()
-    return matlab_range(0.0, r["ch3.t.step"]["value"], r["ch3.t.end"]["value"])
 
 
 def thesis_pause() -> float:

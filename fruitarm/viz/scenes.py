@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..models import puma560
 from . import meshcat as mc
 
 #: Colour of the trunk (0xRRGGBB).
@@ -63,7 +64,7 @@ def pick_scene(design, cycle, canopy: str = "crown", points=None, hedge=None, ca
     """
     robot = design.robot
     P = design.points() if points is None else np.atleast_2d(np.asarray(points, dtype=float))
-    radius = 0.03 * max(design.a / 0.4318, 1.0) ** 0.5
+    radius = 0.03 * max(design.a / puma560().a[1], 1.0) ** 0.5      # thicker than the Puma's
     vis = mc.recorder()
     mc.add_robot(vis, robot, cycle.q[0], ground=0.0, radius=radius)
     add_forearm(vis, robot, radius=radius)
