@@ -33,6 +33,10 @@ COLUMNS = ("id", "group", "quantity", "unit", "thesis", "printed", "computed", "
 _GROUPS = {"ch3.fk": "Ch. 3 forward kinematics", "ch3.ik": "Ch. 3 inverse kinematics",
            "ch3.t": "Ch. 3-4 listings", "ch3.qready": "Ch. 3-4 listings",
            "ch4.id": "Ch. 4 inverse dynamics", "ch5": "Ch. 5 designer"}
+#: Why a reproduced arm size of Table 5-1 is a check of the sizing rule, not of free inputs.
+INFERRED = ("the typical tree's R and x_front are inferred from this row's printed a and d, "
+            "rounded to 0.1 m (data/designer/typical_tree.csv): the cell checks the sizing "
+            "rule's constant on round inputs, not independent inputs")
 _T51_FRUIT = {"highest": "highest fruit", "lowest": "lowest fruit", "side": "side-most fruit"}
 
 
@@ -172,7 +176,8 @@ def table_rows(cells=None) -> list[dict]:
                      "computed": c.reproduced, "deviation": c.deviation, "tolerance": default,
                      "status": status,
                      "explanation": (f"{c.reason} (documented tolerance {c.tolerance:g} {c.unit})"
-                                     if status == "differs: explained" else ""),
+                                     if status == "differs: explained" else
+                                     INFERRED if c.table == "5-1" and c.column in ("a", "d") else ""),
                      "source": f"data/thesis/table_{c.table.replace('-', '_')}.csv"})
     return rows
 

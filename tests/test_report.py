@@ -82,3 +82,11 @@ def test_reach_pose_rows_use_the_printed_precision():
 @pytest.mark.parametrize("text, half", [("1.0694", 5e-5), ("600", 0.5), ("-0.0000", 5e-5), ("2.018", 5e-4)])
 def test_half_unit(text, half):
     assert report.half_unit(text) == pytest.approx(half, rel=1e-12)
+
+
+def test_inferred_arm_sizes_say_so(rows):
+    """Table 5-1's a and d cells come from inputs inferred from them: the report must say so."""
+    sizes = [r for r in rows if r["group"] == "Table 5-1" and r["id"].rsplit(".", 1)[1] in ("a", "d")]
+    assert len(sizes) == 20
+    for r in sizes:
+        assert (report.INFERRED in r["explanation"]) == (r["status"] == "reproduced"), r["id"]

@@ -38,13 +38,14 @@ def reproduction_table(rows, caption: str, notes: bool = False) -> Table:
     """One line per reported number (:func:`fruitarm.report.reproduction_rows`): the quantity
     and its unit, the thesis's value as printed, ours to one more digit than printed (at least
     one decimal, at most six), the deviation, the tolerance and the status; ``notes`` adds the
-    explanation of every row that is not simply reproduced (long: the documented evidence)."""
+    explanation of every row (long: the documented evidence, and for the arm sizes of Table 5-1
+    that their inputs were inferred from them)."""
     out = []
     for r in rows:
         computed, dev = _shown(r)
         tol = "given" if r["status"] == "input" else f"{r['tolerance']:g}"
         line = (r["id"], f"{r['quantity']} [{r['unit']}]", _printed(r), computed, dev, tol, r["status"])
-        out.append(line + ((r["explanation"] if r["status"] != "reproduced" else "",) if notes else ()))
+        out.append(line + ((r["explanation"],) if notes else ()))
     head = ("id", "quantity [unit]", "thesis", "this book", "deviation", "tolerance", "status")
     return Table(caption, head + (("explanation",) if notes else ()), tuple(out))
 
