@@ -161,6 +161,24 @@ def _error(Tt: np.ndarray, T: np.ndarray, W: np.ndarray) -> np.ndarray:
     return W * np.concatenate([Tt[:3, 3] - T[:3, 3], rot])
 
 
+def max_reach(robot) -> float:
+    """Upper bound (m) of the distance from the base origin to the tool point: the sum of the
+    links' constant offsets ``sqrt(a^2 + d^2)`` plus the tool's (prismatic strokes not counted)."""
+    seg = np.hypot(robot.a, np.where(robot.prismatic, 0.0, robot.d))
+    return float(seg.sum() + np.linalg.norm(robot.tool[:3, 3]))
+
+
+def _reach_note(robot, Tt: np.ndarray) -> str:
+    """Why ikine may have failed: the target's distance against :func:`max_reach`."""
+    if np.any(robot.prismatic):
+        return " (target out of reach?)"
+    p = np.linalg.solve(robot.base, Tt[:, 3])[:3]
+    dist, reach = float(np.linalg.norm(p)), max_reach(robot)
+    if dist > reach:
+        return f": the target is {dist:.3f} m from the base, beyond the arm's reach of {reach:.3f} m"
+    return f" (the target is {dist:.3f} m from the base, within the arm's reach of {reach:.3f} m)"
+
+
 def _solve(robot, Tt, q, W, tol, ilimit, lam, lo, hi):
     """LM iterations for one pose; returns (q, residual, converged, damping, iterations)."""
     eye = np.eye(robot.n)
@@ -256,6 +274,6 @@ def ikine(robot, T, q0=None, *, mask=None, position_only: bool = False, tol: flo
             lim = " within the joint limits" if qlim else ""
             why = "the damping grew without a better step" if its < ilimit else f"{int(ilimit)} iterations"
             raise IKError(f"ikine did not converge{where}{lim}: residual |e| = {res:.3g} > tol = {tol:g} "
-                          f"after {why} (target out of reach?)", res, None if single else i, q)
+                          f"after {why}{_reach_note(robot, Tt[i])}", res, None if single else i, q)
         out[i] = q
     return like(out, single)

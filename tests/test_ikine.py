@@ -449,3 +449,15 @@ def test_config_selection_and_unknown_configuration():
     far = transl(5.0, 0.0, 0.0)
     with pytest.raises(ValueError, match="out of reach"):
         ikine_config(r, far, "lun")
+
+
+def test_out_of_reach_error_names_distance_and_reach():
+    from fruitarm.ikine import max_reach
+
+    r = puma560()
+    reach = max_reach(r)
+    rng = np.random.default_rng(3)
+    q = rng.uniform(-np.pi, np.pi, (200, 6))
+    assert np.linalg.norm(fkine(r, q)[:, :3, 3], axis=1).max() <= reach    # a true upper bound
+    with pytest.raises(IKError, match=rf"5\.000 m from the base, beyond the arm's reach of {reach:.3f} m"):
+        ikine(r, transl(5.0, 0.0, 0.0))
