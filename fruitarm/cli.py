@@ -22,6 +22,8 @@ import argparse
 import json
 import sys
 
+import numpy as np
+
 from .designer.fruits import FRUIT_NAMES, bundled_trees, fruit_set, load_fruits
 from .designer.sizing import RULES
 
@@ -61,6 +63,19 @@ def _fruits(args) -> dict:
     return base
 
 
+def _why_unreachable(design, names) -> str:
+    """``"left (2.31 m from the shoulder, beyond its reach of 1.74 m), ..."``, or the joint limits."""
+    shoulder = design.robot.base[:3, 3]
+    reach = float(design.robot.a[1] + np.linalg.norm(design.robot.tool[:3, 3]))
+    parts = []
+    for name, p in zip(design.names, design.points()):
+        if name in names:
+            dist = float(np.linalg.norm(p - shoulder))
+            parts.append(f"{name} ({dist:.2f} m from the shoulder, beyond its reach of {reach:.2f} m)"
+                         if dist > reach else f"{name} (within {reach:.2f} m, outside the joint limits)")
+    return ", ".join(parts)
+
+
 def _design(args):
     from .designer import design_arm
     fr = fruit_set(_fruits(args))
@@ -81,8 +96,8 @@ def main(argv=None) -> int:
         return 2
     bad = design.unreachable()
     if bad:
-        print(f"{PROG} design: warning: the arm cannot reach the {', '.join(bad)} fruit"
-              f"{'s' if len(bad) > 1 else ''} (outside the rule's reach cylinder)", file=sys.stderr)
+        print(f"{PROG} design: warning: the arm cannot reach {_why_unreachable(design, bad)}",
+              file=sys.stderr)
     if args.report:
         from .designer.report import ReportError, write_report
         try:

@@ -157,6 +157,9 @@ def test_report_with_an_unreachable_fruit(tmp_path):
     rc, out, err = run("design", *fruit_args(fr), "--report", tmp_path / "r", "--json")
     assert rc == 0
     assert "warning" in err and "highest" in err and len(err.strip().splitlines()) == 1
+    d = design_arm(fr)
+    dist = np.linalg.norm(np.array(fr["highest"]) - d.robot.base[:3, 3])
+    assert f"highest ({dist:.2f} m from the shoulder, beyond its reach of {2 * d.a:.2f} m)" in err
     assert json.loads(out)["max_torque"]["highest"] == [None, None, None]
     assert (tmp_path / "r" / "report.html").is_file()
 
