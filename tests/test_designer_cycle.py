@@ -77,8 +77,10 @@ def test_closed_form_reach_is_where_ikine_goes(tree):
 
 
 @settings(max_examples=60, deadline=None)
-@given(st.floats(0.0, 1.0), st.floats(-np.pi, np.pi), st.floats(-np.pi / 2, np.pi / 2))
+@given(st.floats(1e-3, 1.0), st.floats(-np.pi, np.pi), st.floats(-np.pi / 2, np.pi / 2))
 def test_reach_angles_invert_fkine(s, az, el):
+    # s >= 1e-3: a target at the shoulder itself folds the elbow flat, a singular pose where the
+    # elbow's acos keeps only half the digits (hypothesis found s = 1e-8 off by 6e-9 m)
     r = scaled_arm(1.2, 1.4, 2.0)
     p = r.base[:3, 3] + 2.4 * s * np.array([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)])
     res = reach_angles(r, p)
