@@ -194,3 +194,12 @@ def test_peach_narrative(peach):
     assert turn[axis, 1].min() > turn[others, 1].max()         # joint 2: highest and lowest
     others = [i for i in range(5) if i not in side]
     assert turn[side, 2].min() > turn[others, 2].max()         # joint 3: left and right
+
+
+def test_solve_reach_rejects_bad_points():
+    from fruitarm.designer.cycle import solve_reach
+
+    r = scaled_arm(1.2, 1.4, 2.0)
+    for bad in ([[np.nan, 0.0, 1.0]], np.zeros((2, 4))):
+        with pytest.raises(ValueError, match=r"points must be finite \(N, 3\)"):
+            solve_reach(r, bad)

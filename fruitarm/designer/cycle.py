@@ -26,7 +26,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..dynamics import gravload, rne
-from ..ikine import ikine
+from ..ikine import IKError, ikine
 from ..io import thesis_results
 from ..thesis import thesis_time  # noqa: F401 - the listings' t = [0:0.056:2], re-exported
 from ..trajectory import ctraj, jtraj, transl
@@ -91,16 +91,18 @@ def ik_path(robot, p, q0, t=None) -> np.ndarray:
 def solve_reach(robot, points, qready=QREADY3, t=None) -> Reach:
     """Joint angles at points (N, 3) m: closed form (:func:`.reach.reach_angles`) for the
     offset-free arm, else the end of the warm-started ``ikine`` path (NaN where it fails)."""
-    try:
-        return reach_angles(robot, points)
-    except ValueError:
-        pass
     P = np.atleast_2d(np.asarray(points, dtype=float))
+    if P.ndim != 2 or P.shape[1] != 3 or not np.all(np.isfinite(P)):
+        raise ValueError(f"points must be finite (N, 3) positions in m, got shape {np.shape(points)}")
+    try:
+        return reach_angles(robot, P)
+    except ValueError:                           # an arm with offsets: no closed form, use ikine
+        pass
     q = np.full((len(P), robot.n), np.nan)
     for i, p in enumerate(P):
         try:
             q[i] = ik_path(robot, p, qready, t)[-1]
-        except ValueError:
+        except IKError:                          # this fruit is out of reach: a NaN row
             pass
     ok = np.all(np.isfinite(q), axis=1)
     lo, hi = robot.qlim[:, 0], robot.qlim[:, 1]
