@@ -8,7 +8,7 @@ from fruitarm import report
 from fruitarm.designer import design_arm, load_fruits
 from fruitarm.designer import reproduction as rp
 from fruitarm.designer.motors import motor_sizing
-from fruitarm.io import data_path, read_table
+from fruitarm.io import data_path, read_table, thesis_results
 from fruitarm.viz import meshcat as mc
 from fruitarm.viz import scenes, tables_designer as td, tables_report as tr
 from fruitarm.viz.latex import Equations
@@ -78,7 +78,8 @@ def test_designer_tables(peach):
     assert m.rows[1][1] == f"{np.abs(c.tau[:, 1]).max():.1f}"
     rules = td.rules_table(rp.compare_rules(), "Rules.")
     assert [r[:2] for r in rules.rows[:2]] == [("peach", "thesis"), ("peach", "text")]
-    assert rules.rows[0][2] == rules.rows[0][5] == "1.651"
+    peach_a = f"{thesis_results()['ch5.peach.a']['value']:.3f}"              # printed 1.651
+    assert rules.rows[0][2] == rules.rows[0][5] == peach_a
 
 
 def test_table_5_1_and_5_2_builders():
@@ -86,14 +87,14 @@ def test_table_5_1_and_5_2_builders():
     t51, p51 = rp.table_5_1(), rp.thesis_table_5_1()
     ours, theirs = td.table_5_1(t51, "Table 5-1."), td.thesis_table_5_1(p51, "Table 5-1 printed.")
     assert len(ours.rows) == len(theirs.rows) == 10 and len(ours.header) == 11
-    assert theirs.rows[1][-1] == "235" and ours.rows[1][-1] == f"{t51.torque[1, 2, 2]:.1f}"
+    assert theirs.rows[1][-1] == f"{p51['side_j3'][1]:.0f}" and ours.rows[1][-1] == f"{t51.torque[1, 2, 2]:.1f}"
     dev = td.deviation_table_5_1(cells, "Deviations.")
     starred = sum(cell.endswith("*") for row in dev.rows for cell in row)
     assert starred == len(rp.documented_deviations())
     assert dev.rows[1][-1].startswith("+12.6 %")
     t52 = td.table_5_2(rp.table_5_2(), rp.thesis_table_5_2(), cells, "Table 5-2.")
     assert [r[0] for r in t52.rows] == ["3.0", "2.5", "2.0", "1.5", "1.0", "0.5", "0.0"]
-    assert t52.rows[0][2] == "509"
+    assert t52.rows[0][2] == f"{rp.thesis_table_5_2()['j2'][0]:.0f}"
 
 
 def test_report_tables():
@@ -101,7 +102,8 @@ def test_report_tables():
     t = tr.reproduction_table(rows, "Reproduction report.")
     assert len(t.rows) == len(rows) and len(t.header) == 7
     fk = next(r for r in t.rows if r[0] == "ch3.fk.p.x")
-    assert fk[1].endswith("[m]") and fk[2] == "0.5000" and fk[3] == "0.49999" and fk[6] == "reproduced"
+    assert fk[1].endswith("[m]") and fk[2] == report.printed_values()["ch3.fk.p.x"] and fk[6] == "reproduced"
+    assert fk[3] == "0.49999"                                # ours, one digit more than printed
     ready = next(r for r in t.rows if r[0] == "ch3.qready.2")
     assert ready[2] == "-0.785398" and ready[5] == "given" and ready[6] == "input"
     noted = tr.reproduction_table(rows, "Reproduction report.", notes=True)

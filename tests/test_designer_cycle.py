@@ -48,7 +48,9 @@ def test_unit_scale_is_the_puma_forearm_geometry():
 @pytest.mark.parametrize("offsets, zero", [("none", True), ("puma", False)])
 def test_joint1_torque_on_the_axis(offsets, zero):
     """A fruit straight ahead (y = 0): joint 1 carries no torque only without Puma offsets."""
-    r = scaled_arm(1.44, 1.5, 2.018, offsets=offsets)
+    from fruitarm.io import thesis_results
+    res = thesis_results()
+    r = scaled_arm(*(res[f"ch5.hedge.{k}"]["value"] for k in "abd"), offsets=offsets)
     d = design_arm(load_fruits("hedge"), offsets=offsets)
     tau = approach_torques(r, d.reach.q[[0]])[0]
     assert (np.abs(tau[:, 0]).max() < 1e-9) == zero
@@ -148,7 +150,8 @@ def test_design_outputs_are_json(peach):
     doc = json.loads(json.dumps(d.to_dict()))
     assert list(doc["max_torque"]) == list(FRUIT_NAMES)
     assert doc["max_torque"]["right"] == pytest.approx(list(d.max_torques()["right"]))
-    assert "a = 1.651 m" in d.summary()
+    from fruitarm.io import thesis_results
+    assert f"a = {thesis_results()['ch5.peach.a']['value']:.3f} m" in d.summary()
 
 
 def test_unreachable_fruit_is_reported():

@@ -225,7 +225,7 @@ def test_dh_table_shows_table_3_1_from_data():
     t = tables.dh_table(dh)
     assert t.caption.startswith("Table 3-1.")
     assert [r[1] for r in t.rows] == [("0" if a == 0 else f"{a:.6f}") for a in dh["alpha"]]
-    assert t.rows[1][3] == "0.15005" and t.rows[0][1] == "1.570796"
+    assert t.rows[1][3] == f"{dh['d'][1]:g}" and t.rows[0][1] == f"{dh['alpha'][0]:.6f}"   # Table 3-1's print
     html = t._repr_html_()
     assert "<caption>Table 3-1. D-H parameters of Puma 560.</caption>" in html
     assert html.count("<tr>") == 7
@@ -243,7 +243,7 @@ def test_link_tables_list_every_link_value():
     links = read_table(data_path("puma560", "links.csv"))
     assert [r[1] for r in tables.mass_table(links).rows] == [f"{m:.6g}" for m in links["m"]]
     cog = tables.cog_table(links)
-    assert len(cog.rows) == 18 and cog.rows[2] == ("1", "Z1", "-0.08")
+    assert len(cog.rows) == 18 and cog.rows[2] == ("1", "Z1", f"{links['rz'][0]:g}")
     inertia = tables.inertia_table(links)
     assert inertia.rows[10] == ("4", "Iyy4", f"{links['Iyy'][3]:.6g}")
 
