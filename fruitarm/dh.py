@@ -181,8 +181,6 @@ class Robot:
         from .dynamics import inertia
         return inertia(self, q)
 
-    inertia_matrix = inertia
-
     def coriolis(self, q, qd):
         """Velocity-torque matrix ``C(q, qd)``; see :func:`fruitarm.dynamics.coriolis`."""
         from .dynamics import coriolis

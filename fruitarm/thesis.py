@@ -58,6 +58,11 @@ def thesis_time() -> np.ndarray:
     return matlab_range(0.0, r["ch3.t.step"]["value"], r["ch3.t.end"]["value"])
 
 
+def thesis_pause() -> float:
+    """The pause at the fruit (s): "it pauses for a second" (Ch. 3), from ``data/thesis``."""
+    return float(thesis_results()["ch3.ik.pause"]["value"])
+
+
 # ----------------------------------------------------------------------------- chapter 3
 class FKExample(NamedTuple):
     """``puma560ForwK(qreach)``: t (N,) s; q, qd, qdd (N, 6) rad, rad/s, rad/s^2; T (N, 4, 4);
@@ -130,13 +135,21 @@ def pick_cycle(t, q_reach, q_return, pause: float = 1.0) -> tuple[np.ndarray, np
     return np.concatenate([t, t[-1] + pause + t - t[0]]), np.concatenate([qa, qb])
 
 
-def ik_example(robot=None, preach=None, pause: float = 1.0) -> IKExample:
+def _reach_path(robot, preach, n: int):
+    """``T0 = fkine(qready)``, ``T1 = transl(preach)``, ``ctraj(T0, T1, n)`` (constant speed, as
+    Toolbox 7/8) and its warm-started ikine: the reach half of ``puma560InverK``."""
+    T0, T1 = robot.fkine(QREADY), transl(*np.asarray(preach, dtype=float))
+    path = ctraj(T0, T1, n, s="linear")
+    return T0, T1, path, ikine(robot, path)
+
+
+def ik_example(robot=None, preach=None, pause: float | None = None) -> IKExample:
     """The inverse-kinematics example, as ``puma560InverK``: ``T0 = fkine(qready)``,
     ``T1 = transl(preach)``, ``TR01 = ctraj(T0, T1, length(t))``, ``TR10 = ctraj(T1, T0, ...)``,
     ``q = ikine(puma560, TR01)``, ``qq = ikine(puma560, TR10)``; the thesis reports ``q(36, :)``.
 
     ``preach`` defaults to the thesis's [0.414, -0.203, 0.597] m. The pick cycle pauses ``pause``
-    s at the goal, as the thesis's text describes (Figure 3-9).
+    s at the goal (default :func:`thesis_pause`), as the thesis's text describes (Figure 3-9).
 
     >>> ex = ik_example()
     >>> ex.q_reach[-1].round(4) + 0.0
@@ -145,11 +158,10 @@ def ik_example(robot=None, preach=None, pause: float = 1.0) -> IKExample:
     robot = puma560() if robot is None else robot
     preach = thesis_vector("ch3.ik.p") if preach is None else np.asarray(preach, dtype=float)
     t = thesis_time()
-    T0, T1 = robot.fkine(QREADY), transl(*preach)
-    path_reach = ctraj(T0, T1, len(t), s="linear")
+    T0, T1, path_reach, q_reach = _reach_path(robot, preach, len(t))
     path_return = ctraj(T1, T0, len(t), s="linear")
-    q_reach, q_return = ikine(robot, path_reach), ikine(robot, path_return)
-    t_cycle, q_cycle = pick_cycle(t, q_reach, q_return, pause)
+    q_return = ikine(robot, path_return)
+    t_cycle, q_cycle = pick_cycle(t, q_reach, q_return, thesis_pause() if pause is None else pause)
     p_cycle = np.concatenate([path_reach[:, :3, 3], path_return[:, :3, 3]])
     t_pause = (float(t_cycle[len(t) - 1]), float(t_cycle[len(t)]))
     return IKExample(t, T0, T1, path_reach, path_return, q_reach, q_return, t_cycle, q_cycle,
@@ -194,9 +206,7 @@ def reach_pose(robot, preach) -> np.ndarray:
     """``qreach = puma560InverK(preach)``: the last ikine solution along the straight line from
     the ready pose to ``transl(preach)`` (36 steps, whatever the later motion's duration). (6,) rad.
     """
-    T0 = robot.fkine(QREADY)
-    path = ctraj(T0, transl(*np.asarray(preach, dtype=float)), len(thesis_time()), s="linear")
-    return ikine(robot, path)[-1]
+    return _reach_path(robot, preach, len(thesis_time()))[3][-1]
 
 
 class IDExample(NamedTuple):

@@ -27,18 +27,12 @@ import numpy as np
 
 from ..dynamics import gravload, rne
 from ..ikine import IKError, ikine
-from ..io import thesis_results
-from ..thesis import thesis_time  # noqa: F401 - the listings' t = [0:0.056:2], re-exported
+from ..thesis import thesis_pause, thesis_time  # noqa: F401 - the listings' t and pause, re-exported
 from ..trajectory import ctraj, jtraj, transl
 from .arm import QREADY3
 from .reach import Reach, reach_angles
 
 PHASES = ("approach", "pause", "return")
-
-
-def thesis_pause() -> float:
-    """The pause at the fruit (s): "it pauses for a second" (Ch. 3), from ``data/thesis``."""
-    return float(thesis_results()["ch3.ik.pause"]["value"])
 
 
 def _time(t) -> np.ndarray:
