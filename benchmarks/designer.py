@@ -14,16 +14,16 @@ import pinocchio as pin
 from fruitarm.designer import design_arm, load_fruits
 from fruitarm.designer.coverage import coverage, ellipsoid
 from fruitarm.designer.cycle import approach
-from fruitarm.designer.reproduction import comparison, table_5_1, table_5_2
+from fruitarm.thesis.ch5 import compare_tables, reproduce_table_5_1, reproduce_table_5_2
 from fruitarm.pinocchio import to_pinocchio
 from timing import best
 
 
 def main():
-    t_tables, _ = best(lambda: (table_5_1(), table_5_2()))
-    t_cmp, _ = best(comparison)
+    t_tables, _ = best(lambda: (reproduce_table_5_1(), reproduce_table_5_2()))
+    t_cmp, _ = best(compare_tables)
     print(f"Tables 5-1 + 5-2 regenerated      {1e3 * t_tables:8.1f} ms   (target < 1000 ms)")
-    print(f"  with the cell-by-cell comparison {1e3 * t_cmp:8.1f} ms")
+    print(f"  with the cell-by-cell compare_tables {1e3 * t_cmp:8.1f} ms")
 
     peach = load_fruits("peach")
     t_design, d = best(lambda: design_arm(peach))

@@ -1,9 +1,9 @@
-"""``python -m fruitarm``: see :mod:`fruitarm.cli`. Never a traceback: an unexpected error is one
+"""``python -m fruitarm``: see :mod:`fruitarm.app.cli`. Never a traceback: an unexpected error is one
 line on stderr (exit 1), a closed pipe (``| head``) ends quietly, Ctrl-C exits 130."""
 import os
 import sys
 
-from .cli import PROG, main
+from .app.cli import PROG, main
 
 
 def run() -> int:

@@ -24,6 +24,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import dynamics, ikine, kinematics
+
 FRICTION_MODELS = ("rtb8", "rtb9")
 
 
@@ -143,63 +145,51 @@ class Robot:
     # -------------------------------------------------------- thin algorithms
     def fkine(self, q):
         """End-effector pose ``(4, 4)`` or ``(N, 4, 4)``; see :func:`fruitarm.kinematics.fkine`."""
-        from .kinematics import fkine
-        return fkine(self, q)
+        return kinematics.fkine(self, q)
 
     def fkine_all(self, q):
         """Frames of base and every link ``(n+1, 4, 4)`` or ``(N, n+1, 4, 4)``."""
-        from .kinematics import fkine_all
-        return fkine_all(self, q)
+        return kinematics.fkine_all(self, q)
 
     def jacob0(self, q):
         """Geometric Jacobian in the base frame ``(6, n)`` or ``(N, 6, n)``."""
-        from .kinematics import jacob0
-        return jacob0(self, q)
+        return kinematics.jacob0(self, q)
 
     def ikine_all(self, T):
         """All analytic solutions of a Puma-geometry arm; see :func:`fruitarm.ikine.ikine_all`."""
-        from .ikine import ikine_all
-        return ikine_all(self, T)
+        return ikine.ikine_all(self, T)
 
     def ikine(self, T, q0=None, **kw):
         """Numerical inverse kinematics; see :func:`fruitarm.ikine.ikine`."""
-        from .ikine import ikine
-        return ikine(self, T, q0=q0, **kw)
+        return ikine.ikine(self, T, q0=q0, **kw)
 
     def rne(self, q, qd, qdd, gravity=None):
         """Inverse dynamics torques; see :func:`fruitarm.dynamics.rne`."""
-        from .dynamics import rne
-        return rne(self, q, qd, qdd, gravity=gravity)
+        return dynamics.rne(self, q, qd, qdd, gravity=gravity)
 
     def gravload(self, q, gravity=None):
         """Gravity torques; see :func:`fruitarm.dynamics.gravload`."""
-        from .dynamics import gravload
-        return gravload(self, q, gravity=gravity)
+        return dynamics.gravload(self, q, gravity=gravity)
 
     def inertia(self, q):
         """Joint-space inertia ``M(q)``; see :func:`fruitarm.dynamics.inertia`."""
-        from .dynamics import inertia
-        return inertia(self, q)
+        return dynamics.inertia(self, q)
 
     def coriolis(self, q, qd):
         """Velocity-torque matrix ``C(q, qd)``; see :func:`fruitarm.dynamics.coriolis`."""
-        from .dynamics import coriolis
-        return coriolis(self, q, qd)
+        return dynamics.coriolis(self, q, qd)
 
     def friction(self, qd):
         """Joint friction torques; see :func:`fruitarm.dynamics.friction`."""
-        from .dynamics import friction
-        return friction(self, qd)
+        return dynamics.friction(self, qd)
 
     def accel(self, q, qd, tau):
         """Forward dynamics (Walker-Orin method 1); see :func:`fruitarm.dynamics.accel`."""
-        from .dynamics import accel
-        return accel(self, q, qd, tau)
+        return dynamics.accel(self, q, qd, tau)
 
     def fdyn(self, t, q0, qd0, torque=None, **kw):
         """Integrate forward dynamics; see :func:`fruitarm.dynamics.fdyn`."""
-        from .dynamics import fdyn
-        return fdyn(self, t, q0, qd0, torque=torque, **kw)
+        return dynamics.fdyn(self, t, q0, qd0, torque=torque, **kw)
 
 
 def dh_robot(alpha, a, d, offset=None, joint=None, *, theta=None, qlim=None, mass=None, com=None, inertia=None,

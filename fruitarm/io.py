@@ -12,13 +12,15 @@ from __future__ import annotations
 import csv
 import math
 import re
+from importlib import resources
 from pathlib import Path
 
 import numpy as np
 import yaml
 
-#: The repository's data folder.
-DATA_DIR = Path(__file__).resolve().parent.parent / "data"
+#: The package's data folder, ``fruitarm/data`` (package data: it ships in the wheel; the
+#: repository's top-level ``data`` is a symbolic link to it, where readers look for it).
+DATA_DIR = Path(str(resources.files("fruitarm") / "data"))
 
 # unit -> factor to SI, and the SI unit it becomes
 _UNITS = {
@@ -148,6 +150,32 @@ def thesis_results() -> dict[str, dict[str, object]]:
     return out
 
 
+def thesis_ids(prefix: str) -> tuple[str, ...]:
+    """The ids ``prefix.<suffix>`` of ``results.csv``, ordered: numbered suffixes ``1..n`` by
+    number, ``x, y, z`` in that order, any other suffixes in file order. The one ordering that
+    :func:`thesis_vector` and :func:`fruitarm.thesis.reported` share.
+
+    >>> thesis_ids("ch5.peach")
+    ('ch5.peach.a', 'ch5.peach.b', 'ch5.peach.d')
+    """
+    keys = [k for k in thesis_results() if k.rsplit(".", 1)[0] == prefix]
+    if not keys:
+        raise DataError(f"results.csv has no entries {prefix}.*")
+    suffixes = [k.rsplit(".", 1)[1] for k in keys]
+    if all(x.isdigit() for x in suffixes):
+        order = sorted(range(len(keys)), key=lambda i: int(suffixes[i]))
+        expected = [str(i) for i in range(1, len(keys) + 1)]
+    elif all(x in "xyz" for x in suffixes):
+        order = sorted(range(len(keys)), key=lambda i: "xyz".find(suffixes[i]))
+        expected = list("xyz"[:len(keys)])
+    else:
+        return tuple(keys)
+    if [suffixes[i] for i in order] != expected:
+        raise DataError(f"results.csv: entries {prefix}.* must be numbered 1..n or x, y, z, "
+                        f"got {suffixes}")
+    return tuple(keys[i] for i in order)
+
+
 def thesis_vector(prefix: str) -> np.ndarray:
     """The thesis values ``prefix.1, prefix.2, ...`` (or ``.x .y .z``) as one array.
 
@@ -155,16 +183,4 @@ def thesis_vector(prefix: str) -> np.ndarray:
     array([ 0.414, -0.203,  0.597])
     """
     res = thesis_results()
-    keys = [k for k in res if k.rsplit(".", 1)[0] == prefix]
-    if not keys:
-        raise DataError(f"results.csv has no entries {prefix}.*")
-    suffixes = [k.rsplit(".", 1)[1] for k in keys]
-    if all(x.isdigit() for x in suffixes):
-        order = sorted(range(len(keys)), key=lambda i: int(suffixes[i]))
-        expected = [str(i) for i in range(1, len(keys) + 1)]
-    else:
-        order = sorted(range(len(keys)), key=lambda i: "xyz".find(suffixes[i]))
-        expected = list("xyz"[:len(keys)])
-    if [suffixes[i] for i in order] != expected:
-        raise DataError(f"results.csv: entries {prefix}.* must be numbered 1..n or x, y, z, got {suffixes}")
-    return np.array([res[keys[i]]["value"] for i in order])
+    return np.array([res[k]["value"] for k in thesis_ids(prefix)])

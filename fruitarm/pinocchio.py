@@ -13,9 +13,10 @@ from __future__ import annotations
 import numpy as np
 
 
-def _pin():
+def load_pinocchio():
+    """The ``pinocchio`` module, imported on first use (a heavy optional dependency)."""
     try:
-        import pinocchio as pin
+        import pinocchio as pin     # deferred: heavy optional dependency, only for checks
     except ImportError as exc:  # pragma: no cover - pin is in requirements.txt
         raise ImportError("fruitarm.pinocchio needs Pinocchio: pip install pin") from exc
     return pin
@@ -40,7 +41,7 @@ def to_pinocchio(robot, armature: bool = True):
 
     ``armature=False`` leaves ``model.armature`` zero (rigid links only).
     """
-    pin = _pin()
+    pin = load_pinocchio()
     model = pin.Model()
     model.name = robot.name
     parent, placement = 0, pin.SE3(robot.base)
@@ -78,7 +79,7 @@ def pin_batch(fun, model, *arrays) -> np.ndarray:
 
 def fkine_pin(model, q: np.ndarray) -> np.ndarray:
     """Tool pose from Pinocchio for q (N, n) -> (N, 4, 4)."""
-    pin = _pin()
+    pin = load_pinocchio()
     data = model.createData()
     fid = model.getFrameId("tool")
     out = np.empty((len(q), 4, 4))

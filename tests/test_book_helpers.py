@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from fruitarm import report
+from fruitarm.thesis import report_rows
 from fruitarm.designer import design_arm, load_fruits
-from fruitarm.designer import reproduction as rp
+from fruitarm.thesis import ch5 as rp
 from fruitarm.designer.motors import motor_sizing
 from fruitarm.io import data_path, read_table, thesis_results
 from fruitarm.viz import meshcat as mc
@@ -74,7 +74,7 @@ def test_designer_tables(peach):
     assert [r[0] for r in t.rows] == list(d.names)
     assert t.rows[1][5] == f"{d.max_torque_array()[1, 1]:.1f}"
     assert float(t.rows[1][-1]) < 0                        # the lowest peach: elbow below ground
-    m = td.motor_table(motor_sizing(c, robot=d.robot), "Motors.")
+    m = td.motor_sizing_table(motor_sizing(c, robot=d.robot), "Motors.")
     assert m.rows[1][1] == f"{np.abs(c.tau[:, 1]).max():.1f}"
     rules = td.rules_table(rp.compare_rules(), "Rules.")
     assert [r[:2] for r in rules.rows[:2]] == [("peach", "thesis"), ("peach", "text")]
@@ -83,26 +83,26 @@ def test_designer_tables(peach):
 
 
 def test_table_5_1_and_5_2_builders():
-    cells = rp.comparison()
-    t51, p51 = rp.table_5_1(), rp.thesis_table_5_1()
-    ours, theirs = td.table_5_1(t51, "Table 5-1."), td.thesis_table_5_1(p51, "Table 5-1 printed.")
+    cells = rp.compare_tables()
+    t51, p51 = rp.reproduce_table_5_1(), rp.thesis_table_5_1()
+    ours, theirs = td.table_5_1(t51, "Table 5-1."), td.printed_table_5_1(p51, "Table 5-1 printed.")
     assert len(ours.rows) == len(theirs.rows) == 10 and len(ours.header) == 11
     assert theirs.rows[1][-1] == f"{p51['side_j3'][1]:.0f}" and ours.rows[1][-1] == f"{t51.torque[1, 2, 2]:.1f}"
     dev = td.deviation_table_5_1(cells, "Deviations.")
     starred = sum(cell.endswith("*") for row in dev.rows for cell in row)
     assert starred == len(rp.documented_deviations())
     assert dev.rows[1][-1].startswith("+12.6 %")
-    t52 = td.table_5_2(rp.table_5_2(), rp.thesis_table_5_2(), cells, "Table 5-2.")
+    t52 = td.table_5_2(rp.reproduce_table_5_2(), rp.thesis_table_5_2(), cells, "Table 5-2.")
     assert [r[0] for r in t52.rows] == ["3.0", "2.5", "2.0", "1.5", "1.0", "0.5", "0.0"]
     assert t52.rows[0][2] == f"{rp.thesis_table_5_2()['j2'][0]:.0f}"
 
 
 def test_report_tables():
-    rows = report.reproduction_rows()
+    rows = report_rows.reproduction_rows()
     t = tr.reproduction_table(rows, "Reproduction report.")
     assert len(t.rows) == len(rows) and len(t.header) == 7
     fk = next(r for r in t.rows if r[0] == "ch3.fk.p.x")
-    assert fk[1].endswith("[m]") and fk[2] == report.printed_values()["ch3.fk.p.x"] and fk[6] == "reproduced"
+    assert fk[1].endswith("[m]") and fk[2] == report_rows.printed_values()["ch3.fk.p.x"] and fk[6] == "reproduced"
     assert fk[3] == "0.49999"                                # ours, one digit more than printed
     ready = next(r for r in t.rows if r[0] == "ch3.qready.2")
     assert ready[2] == "-0.785398" and ready[5] == "given" and ready[6] == "input"
@@ -110,9 +110,9 @@ def test_report_tables():
     side = next(r for r in noted.rows if r[0] == "T5-1.r2.side_j3")
     assert side[6] == "differs: explained" and "one-digit slip" in side[7]
     diff = tr.differences_table(rows, "Differences.")
-    assert len(diff.rows) == report.counts(rows)["differs: explained"]
+    assert len(diff.rows) == report_rows.counts(rows)["differs: explained"]
     assert diff.rows[-1][:3] == ("T5-1.r2.side_j3", "235", "264.6") and "one-digit slip" in diff.rows[-1][5]
-    c = tr.counts_table(report.counts_by_group(rows), "Counts.")
+    c = tr.counts_table(report_rows.counts_by_group(rows), "Counts.")
     assert c.rows[-1][0] == "all" and c.rows[-1][-1] == str(len(rows))
     a = tr.agreement_table({"thesis": {"fkine": 1.23e-16}}, "Agreement.", units={"fkine": "m"})
     assert a.rows == (("fkine", "m", "1.2e-16"),)
@@ -154,11 +154,11 @@ def test_crown_holds_the_fruits():
 
 
 def test_documented_and_maxima_tables():
-    cells = rp.comparison()
+    cells = rp.compare_tables()
     doc = td.documented_table(cells, "Documented.")
     assert len(doc.rows) == len(rp.documented_deviations())
     assert ("5-1", "2", "side_j3") == doc.rows[-1][:3] and doc.rows[-1][4] == "235.0"
-    t51, printed = rp.table_5_1(), rp.thesis_table_5_1()
+    t51, printed = rp.reproduce_table_5_1(), rp.thesis_table_5_1()
     m = td.maxima_table(t51, printed, "Maxima.")
     assert all(r[1] == r[2] == "side" and r[5] == r[6] == "lowest" for r in m.rows)
     assert [r[3] for r in m.rows] == [r[4] for r in m.rows]          # joint 2: reproduced = printed

@@ -144,7 +144,7 @@ def test_no_command():
 
 
 def test_cli_main_in_process(capsys):
-    from fruitarm.cli import main
+    from fruitarm.app.cli import main
     assert main(["design", "--fruits", "hedge", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
     assert np.isclose(doc["d"], RES["ch5.hedge.d"]["value"], atol=RES["ch5.hedge.d"]["tolerance"])

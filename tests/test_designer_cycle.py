@@ -9,7 +9,8 @@ from hypothesis import strategies as st
 
 from fruitarm import puma560
 from fruitarm.designer import (FRUIT_NAMES, QREADY3, bundled_trees, design_arm, load_fruits,
-                               peak_torques, reach_angles, scaled_arm, thesis_pause, thesis_time)
+                               peak_torques, reach_angles, scaled_arm)
+from fruitarm.models import thesis_pause, thesis_time
 from fruitarm.designer.arm import LONG_AXIS
 from fruitarm.designer.cycle import approach_torques, ik_path
 from fruitarm.dynamics import gravload

@@ -4,7 +4,7 @@ import pytest
 from matplotlib.figure import Figure
 
 from fruitarm.designer import design_arm, load_fruits
-from fruitarm.designer.reproduction import table_5_1, table_5_2, thesis_table_5_1, thesis_table_5_2
+from fruitarm.thesis.ch5 import reproduce_table_5_1, reproduce_table_5_2, thesis_table_5_1, thesis_table_5_2
 from fruitarm.viz import figures_designer as F
 from fruitarm.viz import style
 
@@ -31,7 +31,7 @@ def test_pick_figures_plot_the_cycle(citrus, fig):
 
 
 def test_fig_5_13_and_5_15_draw_tables():
-    t1, t2 = table_5_1(), table_5_2()
+    t1, t2 = reproduce_table_5_1(), reproduce_table_5_2()
     f = F.fig_5_13(t1, thesis_table_5_1())
     line = f.axes[0].lines[2]                     # joint 2 (joint 1 and its thesis markers first)
     order = np.argsort(t1.a)
@@ -43,7 +43,7 @@ def test_fig_5_13_and_5_15_draw_tables():
 
 def test_fig_5_6_extended_arm_has_length_2a():
     d = design_arm(load_fruits("hedge"))
-    f = F.fig_5_6(d)
+    f = F.fig_5_6(d, d.extended_poses())
     ext = [ln for ln in f.axes[0].lines if ln.get_linestyle() == "--"]
     assert len(ext) == 2
     for ln in ext:

@@ -83,9 +83,9 @@ def test_ik_pick_cycle_reach_pause_return():
 
 def test_pick_cycle_checks_shapes():
     with pytest.raises(ValueError, match="q_reach and q_return"):
-        thesis.pick_cycle([0, 1], np.zeros((2, 3)), np.zeros((3, 3)))
+        thesis.reach_pause_return([0, 1], np.zeros((2, 3)), np.zeros((3, 3)))
     with pytest.raises(ValueError, match="pause"):
-        thesis.pick_cycle([0, 1], np.zeros((2, 3)), np.zeros((2, 3)), pause=-1)
+        thesis.reach_pause_return([0, 1], np.zeros((2, 3)), np.zeros((2, 3)), pause=-1)
 
 
 @settings(max_examples=50, deadline=None)
@@ -93,7 +93,7 @@ def test_pick_cycle_checks_shapes():
 def test_pick_cycle_properties(n, pause, k):
     t = np.linspace(0, 1.5, n)
     a, b = np.arange(n * k).reshape(n, k), -np.arange(n * k).reshape(n, k)
-    tc, qc = thesis.pick_cycle(t, a, b, pause)
+    tc, qc = thesis.reach_pause_return(t, a, b, pause)
     np.testing.assert_array_equal(qc, np.vstack([a, b]))
     assert tc[n] - tc[n - 1] == pytest.approx(pause)
     np.testing.assert_allclose(tc[n:] - tc[n], t)

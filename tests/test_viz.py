@@ -222,7 +222,7 @@ def test_skeleton_rejects_prismatic_joints():
 # ----------------------------------------------------------------------------- tables
 def test_dh_table_shows_table_3_1_from_data():
     dh = read_table(data_path("puma560", "dh.csv"))
-    t = tables.dh_table(dh)
+    t = tables.dh_parameter_table(dh)
     assert t.caption.startswith("Table 3-1.")
     assert [r[1] for r in t.rows] == [("0" if a == 0 else f"{a:.6f}") for a in dh["alpha"]]
     assert t.rows[1][3] == f"{dh['d'][1]:g}" and t.rows[0][1] == f"{dh['alpha'][0]:.6f}"   # Table 3-1's print
@@ -249,11 +249,11 @@ def test_link_tables_list_every_link_value():
 
 
 def test_comparison_flags_numbers_outside_the_tolerance():
-    t = tables.comparison("c", ["a", "b"], [1.00004, 2.0001], [1.0, 2.0], [5e-5, 5e-5])
+    t = tables.comparison_table("c", ["a", "b"], [1.00004, 2.0001], [1.0, 2.0], [5e-5, 5e-5])
     assert [r[-1] for r in t.rows] == ["yes", "NO"]
     assert t.rows[0][3] == "0.000040"
     with pytest.raises(ValueError, match="same length"):
-        tables.comparison("c", ["a"], [1, 2], [1, 2], [0, 0])
+        tables.comparison_table("c", ["a"], [1, 2], [1, 2], [0, 0])
 
 
 def test_fmt_never_shows_negative_zero():
@@ -349,14 +349,15 @@ def test_bad_scene_input_is_rejected():
 
 
 def test_book_animation_writes_the_page_and_an_iframe(tmp_path, monkeypatch):
-    monkeypatch.chdir(tmp_path)
-    out = mc.book_animation(_scene(), "demo", "Figure 0-0. A demo & more.")
-    page = tmp_path / "_extra" / "_animations" / "demo.html"
+    monkeypatch.chdir(tmp_path / "..")                  # the page goes where the caller says
+    out = mc.book_animation(_scene(), tmp_path / "pages", "demo", "Figure 0-0. A demo & more.")
+    assert not (tmp_path / ".." / "_extra").exists()
+    page = tmp_path / "pages" / "demo.html"
     assert page.read_text() == mc.static_html(_scene(), title="Figure 0-0. A demo & more.")
     assert 'src="../_animations/demo.html"' in out.data
     assert "<figcaption>Figure 0-0. A demo &amp; more.</figcaption>" in out.data
     with pytest.raises(ValueError, match="name"):
-        mc.book_animation(_scene(), "../evil", "x")
+        mc.book_animation(_scene(), tmp_path, "../evil", "x")
 
 
 def test_static_html_needs_a_recorder():

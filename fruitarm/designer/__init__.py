@@ -2,8 +2,7 @@
 
 Five fruit positions in (tree frame of Figure 5-5), an arm out: link length ``a``, base height
 ``b``, base distance ``d`` (:mod:`.sizing`), the scaled Puma arm (:mod:`.arm`), its pick cycle
-with inverse kinematics and inverse dynamics (:mod:`.cycle`), the reproduction of Tables 5-1 and
-5-2 (:mod:`.reproduction`) and, beyond the thesis, canopy coverage (:mod:`.coverage`), motor
+with inverse kinematics and inverse dynamics (:mod:`.cycle`) and, beyond the thesis, canopy coverage (:mod:`.coverage`), motor
 sizing (:mod:`.motors`) and the pick-duration trade-off (:mod:`.duration`).
 
 >>> from fruitarm.designer import design_arm, load_fruits
@@ -11,12 +10,24 @@ sizing (:mod:`.motors`) and the pick-duration trade-off (:mod:`.duration`).
 >>> round(d.a, 3), round(d.b, 3), round(d.d, 3)
 (0.869, 1.737, 1.298)
 """
-from .arm import QREADY3, base_pose, scaled_arm  # noqa: F401
+from .arm import base_pose, qready3, scaled_arm  # noqa: F401
 from .coverage import Coverage, ellipsoid, hedge_strip, read_fruits_csv, sphere  # noqa: F401
-from .cycle import PickCycle, peak_torques, pick_cycle, thesis_pause, thesis_time  # noqa: F401
+from .cycle import PickCycle, peak_torques, pick_cycle  # noqa: F401
 from .design import Design, design_arm  # noqa: F401
 from .duration import DurationTradeoff, duration_tradeoff  # noqa: F401
+from .fruits import (FRUIT_NAMES, FruitError, FruitSet, bundled_trees, fruit_set,  # noqa: F401
+                     load_fruits)
 from .motors import MotorSizing, motor_sizing  # noqa: F401
-from .fruits import FRUIT_NAMES, FruitError, FruitSet, bundled_trees, fruit_set, load_fruits  # noqa: F401
 from .reach import Reach, reach_angles  # noqa: F401
-from .sizing import READY_REACH, REACH_FACTOR, RULES, Sizing, size_arm  # noqa: F401
+from .sizing import RULES, Sizing, reach_factor, ready_reach, size_arm  # noqa: F401
+
+
+def __getattr__(name: str):
+    # lazy constants, read from data/ on first access (nothing is read at import time)
+    if name == "QREADY3":
+        return qready3()
+    if name == "READY_REACH":
+        return ready_reach()
+    if name == "REACH_FACTOR":
+        return reach_factor()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

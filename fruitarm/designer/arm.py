@@ -34,16 +34,26 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..dh import Robot
-from ..models import QREADY, puma560
+import functools
 
-OFFSETS = ("none", "puma")
-INERTIA = ("suspension", "cube")
-#: Index of each link's own long axis in its frame (link 1: none, link 2: x2, link 3: z3).
-LONG_AXIS = (None, 0, 2)
-#: The ready pose of the designed arm: the thesis's qready, joints 1-3 (rad).
-QREADY3 = np.array(QREADY[:3])
-QREADY3.setflags(write=False)
+from ..dh import Robot
+from ..models import INERTIA, LONG_AXIS, OFFSETS, puma560, qready  # noqa: F401 (re-exported)
+from ..models.scaling import reference_lengths, scaled_parameters
+
+
+@functools.cache
+def qready3() -> np.ndarray:
+    """The ready pose of the designed arm: the thesis's qready, joints 1-3, (3,) rad (read-only;
+    ``QREADY3`` is the same array as a lazy module attribute)."""
+    q = np.array(qready()[:3])
+    q.setflags(write=False)
+    return q
+
+
+def __getattr__(name: str):
+    if name == "QREADY3":           # a lazy constant: read from data/ on first access
+        return qready3()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def _rotz_pi() -> np.ndarray:
@@ -78,31 +88,18 @@ def scaled_arm(a: float, b: float = 0.0, d: float = 0.0, *, offsets: str = "none
     in the tree frame.
 
     >>> r = scaled_arm(0.4318)                      # k = 1: the Puma's own links 1-3
-    >>> r.n, r.mass.tolist(), r.fkine(QREADY3)[:3, 3].round(4).tolist()
+    >>> r.n, r.mass.tolist(), r.fkine(qready3())[:3, 3].round(4).tolist()
     (3, [4.43, 10.2, 4.8], [-0.3053, 0.0, 0.1265])
     """
     a = _check_length("a", a, positive=True)
     b, d = _check_length("b", b, False), _check_length("d", d, False)
-    if offsets not in OFFSETS:
-        raise ValueError(f"offsets must be one of {OFFSETS}, got {offsets!r}")
-    if inertia not in INERTIA:
-        raise ValueError(f"inertia must be one of {INERTIA}, got {inertia!r}")
     p = puma560("thesis") if puma is None else puma
-    k = np.array([1.0, a / p.a[1], a / p.d[3]])           # link 1: no length, kept as is
-    mass = p.mass[:3] * k
-    com = p.com[:3] * k[:, None]
-    I = p.link_inertia[:3] * (k**3)[:, None, None]
-    if inertia == "suspension":
-        for j, ax in enumerate(LONG_AXIS):
-            if ax is not None:                              # about the long axis: I ∝ k
-                I[j, ax, ax] = p.link_inertia[j, ax, ax] * k[j]
-    alink = np.array([0.0, a, 0.0])
-    dlink = np.zeros(3)
-    if offsets == "puma":
-        alink[2] = p.a[2] * k[1]
-        dlink[1] = p.d[1] * k[1]
-    else:
-        com[1, 2] = 0.0                                     # no lateral offset of link 2's CoG
+    k = a / np.array(reference_lengths(p))
+    k[0] = 1.0                                            # link 1: no length, kept as is
+    par = scaled_parameters(p, lambda v, pw, j: v * k[j] ** pw, a, offsets=offsets,
+                            inertia=inertia)
+    mass, com, I = (np.array(par[f], dtype=float) for f in ("mass", "com", "inertia"))
+    alink, dlink = np.array(par["a"], dtype=float), np.array(par["d"], dtype=float)
     tool = np.eye(4)
     tool[2, 3] = a
     zeros = np.zeros(3)

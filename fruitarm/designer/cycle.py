@@ -27,9 +27,9 @@ import numpy as np
 
 from ..dynamics import gravload, rne
 from ..ikine import IKError, ikine
-from ..thesis import thesis_pause, thesis_time  # noqa: F401 - the listings' t and pause, re-exported
+from ..models import thesis_pause, thesis_time
 from ..trajectory import ctraj, jtraj, transl
-from .arm import QREADY3
+from .arm import qready3
 from .reach import Reach, reach_angles
 
 PHASES = ("approach", "pause", "return")
@@ -42,7 +42,12 @@ def _time(t) -> np.ndarray:
     return t
 
 
-def approach(qreach, t=None, qready=QREADY3) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _ready(qready) -> np.ndarray:
+    """``qready`` (n,) rad, default the designed arm's ready pose :func:`.arm.qready3`."""
+    return qready3() if qready is None else np.asarray(qready, dtype=float)
+
+
+def approach(qreach, t=None, qready=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Quintic ``jtraj(qready, qreach, t)`` to F targets at once.
 
     qreach: (F, n) rad -> q, qd, qdd each (F, M, n) (rad, rad/s, rad/s^2), M = len(t).
@@ -50,13 +55,13 @@ def approach(qreach, t=None, qready=QREADY3) -> tuple[np.ndarray, np.ndarray, np
     t = _time(t)
     Q = np.atleast_2d(np.asarray(qreach, dtype=float))
     F, n = Q.shape
-    q0 = np.broadcast_to(np.asarray(qready, dtype=float), (F, n))
+    q0 = np.broadcast_to(_ready(qready), (F, n))
     q, qd, qdd = jtraj(q0.ravel(), Q.ravel(), t)              # one call: F*n independent joints
     shape = (t.size, F, n)
     return tuple(x.reshape(shape).transpose(1, 0, 2) for x in (q, qd, qdd))
 
 
-def approach_torques(robot, qreach, t=None, qready=QREADY3) -> np.ndarray:
+def approach_torques(robot, qreach, t=None, qready=None) -> np.ndarray:
     """Joint torques of the approach legs (F, M, n) N m; NaN rows for NaN targets."""
     Q = np.atleast_2d(np.asarray(qreach, dtype=float))
     ok = np.all(np.isfinite(Q), axis=1)
@@ -70,7 +75,7 @@ def approach_torques(robot, qreach, t=None, qready=QREADY3) -> np.ndarray:
     return out
 
 
-def peak_torques(robot, qreach, t=None, qready=QREADY3) -> np.ndarray:
+def peak_torques(robot, qreach, t=None, qready=None) -> np.ndarray:
     """Peak ``|tau|`` of picking each target, (F, n) N m (the thesis's ``max(abs(tau))``)."""
     return np.abs(approach_torques(robot, qreach, t, qready)).max(axis=1)
 
@@ -82,7 +87,7 @@ def ik_path(robot, p, q0, t=None) -> np.ndarray:
     return ikine(robot, T[:, :3, 3], q0=q0, position_only=True)
 
 
-def solve_reach(robot, points, qready=QREADY3, t=None) -> Reach:
+def solve_reach(robot, points, qready=None, t=None) -> Reach:
     """Joint angles at points (N, 3) m: closed form (:func:`.reach.reach_angles`) for the
     offset-free arm, else the end of the warm-started ``ikine`` path (NaN where it fails)."""
     P = np.atleast_2d(np.asarray(points, dtype=float))
@@ -95,7 +100,7 @@ def solve_reach(robot, points, qready=QREADY3, t=None) -> Reach:
     q = np.full((len(P), robot.n), np.nan)
     for i, p in enumerate(P):
         try:
-            q[i] = ik_path(robot, p, qready, t)[-1]
+            q[i] = ik_path(robot, p, _ready(qready), t)[-1]
         except IKError:                          # this fruit is out of reach: a NaN row
             pass
     ok = np.all(np.isfinite(q), axis=1)
@@ -135,7 +140,7 @@ def _leg(robot, q0, q1, t):
     return q, qd, qdd, rne(robot, q, qd, qdd)
 
 
-def pick_cycle(robot, points, names=None, *, t=None, pause=None, qready=QREADY3) -> PickCycle:
+def pick_cycle(robot, points, names=None, *, t=None, pause=None, qready=None) -> PickCycle:
     """The Figure 5-9 sequence for fruits ``points`` (F, 3) m in the world frame (see module doc).
 
     Raises ValueError naming the fruit if the numerical ikine cannot reach it.
@@ -150,7 +155,7 @@ def pick_cycle(robot, points, names=None, *, t=None, pause=None, qready=QREADY3)
         raise ValueError(f"pause must be a finite time >= 0 s, got {pause!r}")
     dt = float(t[1] - t[0])
     n_p = int(round(pause / dt))
-    qready = np.asarray(qready, dtype=float)
+    qready = _ready(qready)
     p_ready = robot.fkine(qready)[:3, 3]
     seg_t = np.concatenate([t, t[-1] + dt * np.arange(1, n_p + 1), t[-1] + dt * (n_p + 1) + t])
     period = seg_t[-1] + dt
@@ -178,4 +183,4 @@ def pick_cycle(robot, points, names=None, *, t=None, pause=None, qready=QREADY3)
 
 
 __all__ = ["PHASES", "PickCycle", "approach", "approach_torques", "ik_path", "peak_torques",
-           "pick_cycle", "solve_reach", "thesis_pause", "thesis_time"]
+           "pick_cycle", "solve_reach"]

@@ -14,10 +14,14 @@ import numpy as np
 
 from ..dh import Robot
 from ..kinematics import fkine_all
-from .arm import QREADY3, scaled_arm
-from .cycle import PickCycle, approach, peak_torques, pick_cycle, solve_reach, thesis_pause, thesis_time
+from ..models import thesis_pause, thesis_time
+from .arm import qready3, scaled_arm
+from .coverage import coverage
+from .cycle import PickCycle, approach, peak_torques, pick_cycle, solve_reach
+from .duration import duration_tradeoff
+from .motors import motor_sizing
 from .fruits import FRUIT_NAMES, FruitSet, fruit_set
-from .reach import Reach
+from .reach import Reach, reach_angles
 from .sizing import Sizing, size_arm
 
 
@@ -35,7 +39,7 @@ class Design:
     robot: Robot
     t: np.ndarray = field(default_factory=thesis_time)
     pause: float = field(default_factory=thesis_pause)
-    qready: np.ndarray = field(default_factory=lambda: QREADY3.copy())
+    qready: np.ndarray = field(default_factory=lambda: qready3().copy())
 
     @property
     def a(self) -> float:
@@ -98,19 +102,25 @@ class Design:
         out[self.reach.reachable] = z
         return out
 
+    def extended_poses(self) -> np.ndarray:
+        """The two fully extended poses the sizing rule is built on (Figure 5-6), (2, 3) rad:
+        ``2a`` reaching ``R`` above and below the base, one link length deeper than the front
+        fruit (``x = x_front - a``); first the upper, then the lower."""
+        depth = float(self.fruits.front[0]) - self.a
+        R = self.sizing.radius
+        targets = np.array([[depth, 0.0, self.b + R], [depth, 0.0, self.b - R]])
+        return reach_angles(self.robot, targets).q
+
     def coverage(self, points, **kw):
         """Reach and peak torques over a canopy (N, 3) m; see :func:`.coverage.coverage`."""
-        from .coverage import coverage
         return coverage(self, points, **kw)
 
     def motor_sizing(self, gear=None):
         """Per-joint motor ratings over the pick cycle; see :func:`.motors.motor_sizing`."""
-        from .motors import motor_sizing
         return motor_sizing(self.pick_cycle(), gear=gear, robot=self.robot)
 
     def duration_tradeoff(self, durations):
         """Peak torques against the leg duration; see :func:`.duration.duration_tradeoff`."""
-        from .duration import duration_tradeoff
         return duration_tradeoff(self, durations)
 
     def to_dict(self) -> dict:

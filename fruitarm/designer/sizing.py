@@ -39,16 +39,17 @@ solved together with relation 1, ``d = x_front + a / sqrt 2``.
 """
 from __future__ import annotations
 
+import functools
 import math
 from typing import NamedTuple
 
-from ..models import QREADY
+from ..models import qready
 from .fruits import FruitSet, fruit_set
 
 RULES = ("thesis", "text")
 
 
-def ready_reach(qready=QREADY) -> float:
+def ready_reach(q=None) -> float:
     """Horizontal reach of the ready pose per unit link length, ``cos q2 - sin(q2 + q3)``.
 
     For the thesis's ``qready = [0, -pi/4, pi/4]`` (forearm vertical) it is ``1/sqrt(2)``.
@@ -56,14 +57,30 @@ def ready_reach(qready=QREADY) -> float:
     >>> round(ready_reach(), 6)
     0.707107
     """
-    q2, q3 = float(qready[1]), float(qready[2])
+    q = qready() if q is None else q
+    q2, q3 = float(q[1]), float(q[2])
     return math.cos(q2) - math.sin(q2 + q3)
 
 
-#: ``(d - x_front) / a``: the ready pose's horizontal reach (1/sqrt 2).
-READY_REACH = ready_reach()
-#: ``a / R`` of the sizing rule: ``1 / sqrt(4 - (1 + READY_REACH)^2)`` = 0.959683.
-REACH_FACTOR = 1.0 / math.sqrt(4.0 - (1.0 + READY_REACH) ** 2)
+@functools.cache
+def reach_factor() -> float:
+    """``a / R`` of the sizing rule: ``1 / sqrt(4 - (1 + r)^2)`` = 0.959683 with ``r`` the
+    ready pose's horizontal reach :func:`ready_reach` (``1/sqrt 2``).
+
+    >>> round(reach_factor(), 6)
+    0.959683
+    """
+    return 1.0 / math.sqrt(4.0 - (1.0 + ready_reach()) ** 2)
+
+
+def __getattr__(name: str):
+    # lazy constants (read from data/ on first access): READY_REACH = (d - x_front) / a, the
+    # ready pose's horizontal reach; REACH_FACTOR = a / R of the sizing rule
+    if name == "READY_REACH":
+        return ready_reach()
+    if name == "REACH_FACTOR":
+        return reach_factor()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 class Sizing(NamedTuple):
@@ -104,13 +121,13 @@ def size_arm(fruits, rule: str = "thesis") -> Sizing:
     half_w = max(abs(float(f.left[1])), abs(float(f.right[1])))
     b = half_h + z2
     xf = float(f.front[0])
-    r = READY_REACH
+    r = ready_reach()
     if rule == "thesis":
         R = max(half_h, half_w)
         if R <= 0:
             raise ValueError("fruits span no height or width: (z_high - z_low)/2 = 0 m and "
                              "|y_left| = |y_right| = 0 m, so the arm length would be 0 m")
-        a = REACH_FACTOR * R
+        a = reach_factor() * R
     else:
         if half_h <= 0 and xf <= 0:
             raise ValueError("fruits span no height and the front fruit is at x = 0 m: the text's "

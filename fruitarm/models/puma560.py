@@ -5,6 +5,8 @@ inertials (Tables 4-1 ... 4-3 as typed in the chapter-4 listing) and motor data 
 """
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from ..dh import Robot, inertia_tensor
@@ -17,12 +19,29 @@ _LINK_UNITS = {"m": "kg", "rx": "m", "ry": "m", "rz": "m", **{k: "kg*m^2" for k 
                ("Ixx", "Iyy", "Izz", "Ixy", "Iyz", "Ixz")}}
 _MOTOR_UNITS = {"Jm": "kg*m^2", "G": "1", "B": "N*m*s/rad", "Tc_pos": "N*m", "Tc_neg": "N*m"}
 
-#: The thesis's ready pose ``qready = [0 -pi/4 pi/4 0 0 0]`` (rad).
-QREADY = thesis_vector("ch3.qready")
-QREADY.setflags(write=False)
 #: The zero pose.
 QZERO = np.zeros(6)
 QZERO.setflags(write=False)
+
+
+@functools.cache
+def qready() -> np.ndarray:
+    """The thesis's ready pose ``qready = [0 -pi/4 pi/4 0 0 0]`` (6,) rad, read-only, read from
+    ``data/thesis/results.csv`` on first use (nothing is read at import time). ``QREADY`` is the
+    same array as a module attribute.
+
+    >>> qready().round(4)
+    array([ 0.    , -0.7854,  0.7854,  0.    ,  0.    ,  0.    ])
+    """
+    q = thesis_vector("ch3.qready")
+    q.setflags(write=False)
+    return q
+
+
+def __getattr__(name: str):
+    if name == "QREADY":            # a lazy constant: read from data/ on first access
+        return qready()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def _links(folder: str, text: bool):

@@ -20,7 +20,7 @@ Newton-Euler equations in both frames and Armstrong's explicit model, with code 
 """
 from .armstrong import Armstrong, armstrong, armstrong_form, pairs, torque, velocity_products  # noqa: F401
 from .codegen import op_counts  # noqa: F401
-from .designer import designer_arm_dynamics, designer_arm_table, length_symbol  # noqa: F401
+from .designed_arm import designer_arm_dynamics, designer_arm_table, length_symbol  # noqa: F401
 from .kinematics import abbreviate, fkine, joint_symbols, link_transform, link_transforms  # noqa: F401
 from .rne import rne  # noqa: F401
 from .table import SymbolicDH, dh_table, from_robot  # noqa: F401

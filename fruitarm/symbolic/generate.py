@@ -10,6 +10,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from ..models import puma560
 from .armstrong import armstrong
 from .codegen import module_source
 
@@ -19,7 +20,6 @@ TARGET = Path(__file__).resolve().parent / "generated" / "puma560.py"
 
 def source() -> str:
     """The text of ``generated/puma560.py`` as the generator makes it now."""
-    from ..models import puma560
     arm = armstrong(puma560("thesis").nomotor(), motor=False)
     return module_source(
         arm, title="Closed-form dynamics of the thesis's Puma 560 (Armstrong's form, eq. 2-7).",

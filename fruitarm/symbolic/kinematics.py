@@ -14,7 +14,7 @@ from .table import SymbolicDH, as_table, dh_table, entry, exact_trig  # noqa: F4
 
 
 def joint_symbols(n: int) -> tuple[tuple, tuple, tuple]:
-    """The symbols ``(q1..qn), (qd1..qdn), (qdd1..qddn)`` used by every derivation.
+    """The symbols ``(q1..qn), (qd1..qdn), (qdd1..qddn)`` used by every steps.
 
     >>> joint_symbols(2)
     ((q1, q2), (qd1, qd2), (qdd1, qdd2))

@@ -1,6 +1,6 @@
 """Straight-line torque code from the link-frame Newton-Euler recursion (thesis eqs. 2-12 ... 2-31).
 
-:func:`tau_statements` walks the recursion of :func:`~.rne.rne_link` once, at generation time, on a
+:func:`tau_statements` walks the recursion of :func:`~.recursion.link_frame` once, at generation time, on a
 small tape instead of on numbers: every value is ``k * x``, a float ``k`` times a named temporary
 ``x`` (or a plain constant), so that
 
@@ -19,6 +19,7 @@ first operand is a dead temporary of our own, and ``del`` after each temporary's
 """
 from __future__ import annotations
 
+from .recursion import Link, link_frame
 from .table import exact_trig
 
 _ZERO = (0.0, None)
@@ -105,18 +106,16 @@ class Tape:
             self.stmts.append((target, "*", n, k))
 
 
-def _v(tape, *vs):
-    return [tape.sum(*(v[k] for v in vs)) for k in range(3)]
+class _TapeArith:
+    """The arithmetic of :mod:`.recursion` on tape values (``tidy`` does nothing)."""
 
+    def __init__(self, tape: Tape):
+        self.zero = _ZERO
+        self.add, self.sub, self.mul, self.sum = tape.add, tape.sub, tape.mul, tape.sum
 
-def _cross(tp, a, b):
-    m = tp.mul
-    return [tp.sub(m(a[1], b[2]), m(a[2], b[1])), tp.sub(m(a[2], b[0]), m(a[0], b[2])),
-            tp.sub(m(a[0], b[1]), m(a[1], b[0]))]
-
-
-def _matvec(tp, M, v):
-    return [tp.sum(*(tp.mul(M[i][k], v[k]) for k in range(3))) for i in range(3)]
+    @staticmethod
+    def tidy(x):
+        return x
 
 
 def _c(x):
@@ -132,68 +131,37 @@ def symmetric_last(t) -> bool:
             and I[0][1] == I[0][2] == I[1][2] == I[1][0] == I[2][0] == I[2][1] == 0.0)
 
 
-class _Rot:
-    """``{j-1}R_j`` (eq. 2-16) with tape values ``ct, st`` and constant ``ca, sa``."""
-
-    def __init__(self, tp, ct, st, alpha):
-        ca, sa = exact_trig(alpha)
-        self.tp, self.ct, self.st, self.ca, self.sa = tp, ct, st, _c(ca), _c(sa)
-
-    def apply(self, v):
-        tp, m = self.tp, self.tp.mul
-        y = tp.sub(m(self.ca, v[1]), m(self.sa, v[2]))
-        return [tp.sub(m(self.ct, v[0]), m(self.st, y)), tp.add(m(self.st, v[0]), m(self.ct, y)),
-                tp.add(m(self.sa, v[1]), m(self.ca, v[2]))]
-
-    def apply_t(self, v):
-        tp, m = self.tp, self.tp.mul
-        x = tp.add(m(self.ct, v[0]), m(self.st, v[1]))
-        y = tp.sub(m(self.ct, v[1]), m(self.st, v[0]))
-        return [x, tp.add(m(self.ca, y), m(self.sa, v[2])), tp.sub(m(self.ca, v[2]), m(self.sa, y))]
+def _links(tp: Tape, t) -> list[Link]:
+    """The table's links on the tape: ``c{j+1}, s{j+1}`` the inputs cos, sin ``q_j``, the
+    offset folded in; constants as ``(k, None)``."""
+    skip = t.n - 1 if symmetric_last(t) else None
+    out = []
+    for j in range(t.n):
+        co, so = (_c(x) for x in exact_trig(t.offset[j]))
+        c, s = ((1.0, None), _ZERO) if j == skip else ((1.0, f"c{j + 1}"), (1.0, f"s{j + 1}"))
+        ca, sa = (_c(x) for x in exact_trig(t.alpha[j]))
+        d = _c(t.d[j])
+        out.append(Link(tp.sub(tp.mul(c, co), tp.mul(s, so)), tp.add(tp.mul(s, co), tp.mul(c, so)),
+                        ca, sa, [_c(t.a[j]), tp.mul(d, sa), tp.mul(d, ca)],
+                        [_c(x) for x in t.com[j]], [[_c(x) for x in row] for row in t.inertia[j]],
+                        _c(t.mass[j]), False, _c(t.armature[j])))
+    return out
 
 
 def tau_statements(table):
     """``(statements, joints)``: the straight-line torques ``tau0 ... tau{n-1}`` (plus the table's
-    armature ``* qdd``, as :func:`~.rne.rne_link`) of a numeric revolute table (inputs ``s{j+1}, c{j+1}`` = sin, cos of ``q_j`` for ``j`` in ``joints``,
-    ``u{j}, w{j}`` = ``qd_j, qdd_j``; 0-based ``j``), gravity as the base acceleration ``-g``."""
+    armature ``* qdd``) of a numeric revolute table, recorded from the link-frame recursion of
+    :func:`~.recursion.link_frame` (inputs ``s{j+1}, c{j+1}`` = sin, cos of ``q_j`` for ``j`` in
+    ``joints``, ``u{j}, w{j}`` = ``qd_j, qdd_j``; 0-based ``j``), gravity as the base
+    acceleration ``-g``."""
     t, tp = table, Tape()
+    if any(t.prismatic):
+        raise ValueError("tau_statements needs a revolute-only table")
     n = t.n
-    skip = n - 1 if symmetric_last(t) else None
-    rots, pst = [], []
-    w = wd = [_ZERO] * 3
-    vd = [_c(-g) for g in t.gravity]
-    F, N = [], []
+    qd, qdd = [(1.0, f"u{j}") for j in range(n)], [(1.0, f"w{j}") for j in range(n)]
+    tau = link_frame(_TapeArith(tp), _links(tp, t), qd, qdd, [_c(-g) for g in t.gravity])
     for j in range(n):
-        qd, qdd = (1.0, f"u{j}"), (1.0, f"w{j}")
-        co, so = (_c(x) for x in exact_trig(t.offset[j]))
-        c, s = ((1.0, None), _ZERO) if j == skip else ((1.0, f"c{j + 1}"), (1.0, f"s{j + 1}"))
-        R = _Rot(tp, tp.sub(tp.mul(c, co), tp.mul(s, so)), tp.add(tp.mul(s, co), tp.mul(c, so)),
-                 t.alpha[j])
-        ps = [_c(t.a[j]), tp.mul(_c(t.d[j]), R.sa), tp.mul(_c(t.d[j]), R.ca)]
-        wd = R.apply_t([tp.add(wd[0], tp.mul(w[1], qd)), tp.sub(wd[1], tp.mul(w[0], qd)),
-                        tp.add(wd[2], qdd)])
-        w = R.apply_t([w[0], w[1], tp.add(w[2], qd)])
-        vd = _v(tp, _cross(tp, wd, ps), _cross(tp, w, _cross(tp, w, ps)), R.apply_t(vd))
-        r = [_c(x) for x in t.com[j]]
-        m = _c(t.mass[j])
-        vhat = _v(tp, _cross(tp, wd, r), _cross(tp, w, _cross(tp, w, r)), vd)
-        F.append([tp.mul(m, x) for x in vhat])
-        I = [[_c(x) for x in row] for row in t.inertia[j]]
-        N.append(_v(tp, _matvec(tp, I, wd), _cross(tp, w, _matvec(tp, I, w))))
-        rots.append(R)
-        pst.append(ps)
-    f = nn = [_ZERO] * 3
-    for j in range(n - 1, -1, -1):
-        if j < n - 1:
-            fR = rots[j + 1].apply(f)
-            nn = _v(tp, rots[j + 1].apply(nn), _cross(tp, pst[j], fR))
-        else:
-            fR = [_ZERO] * 3
-        arm = _v(tp, pst[j], [_c(x) for x in t.com[j]])
-        nn = _v(tp, nn, _cross(tp, arm, F[j]), N[j])
-        f = _v(tp, fR, F[j])
-        tp.value(tp.sum(tp.mul(rots[j].sa, nn[1]), tp.mul(rots[j].ca, nn[2]),
-                        tp.mul(_c(t.armature[j]), (1.0, f"w{j}"))), f"tau{j}")
+        tp.value(tau[j], f"tau{j}")
     stmts = _live(tp.stmts, {f"tau{j}" for j in range(n)})
     used = {x for st in stmts for x in st[2:] if isinstance(x, str)}
     joints = [j for j in range(n) if f"s{j + 1}" in used or f"c{j + 1}" in used]

@@ -12,6 +12,8 @@ Twists (and offsets) that are within 1e-12 rad of a multiple of pi/2 are made ex
 """
 from __future__ import annotations
 
+import dataclasses
+
 import math
 import numbers
 from dataclasses import dataclass, field
@@ -177,7 +179,6 @@ class SymbolicDH:
 
     def nomotor(self) -> "SymbolicDH":
         """The same table without motor inertia (rigid links only)."""
-        import dataclasses
         return dataclasses.replace(self, armature=(0,) * self.n)
 
 

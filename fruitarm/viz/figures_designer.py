@@ -3,7 +3,7 @@ own plots beyond the thesis: ``fig_5_9(result) -> Figure``.
 
 Inputs are the designer's results (:class:`fruitarm.designer.Design`, its
 :class:`~fruitarm.designer.PickCycle`, the regenerated tables of
-:mod:`fruitarm.designer.reproduction`, coverage / duration results); the functions only draw
+:mod:`fruitarm.thesis.ch5`, coverage / duration results); the functions only draw
 (rad -> deg is the only arithmetic, plus the poses drawn by Figure 5-6). Style: :mod:`.style`.
 """
 from __future__ import annotations
@@ -81,16 +81,15 @@ def fig_5_11(result) -> Figure:
 
 
 @style.styled
-def fig_5_6(design) -> Figure:
+def fig_5_6(design, extended) -> Figure:
     """Figure 5-6: the fully extended arm reaching the top and bottom of the sized span.
 
     Side view (tree frame x-z plane): trunk, fruits (numbered 1-5 as in Figure 5-5), the base on
     its pedestal, the ready pose (its tip at the front fruit's depth), and the two fully extended
     poses that the sizing rule is built on: ``2a`` reaching ``R`` above and below the base at one
-    link length deeper than the front fruit.
+    link length deeper than the front fruit. ``extended``: those two poses (2, 3) rad, as
+    :meth:`fruitarm.designer.Design.extended_poses` computes them.
     """
-    from ..designer.reach import reach_angles
-
     r, s = design.robot, design.sizing
     R, xf = s.radius, float(design.fruits.front[0])
     fig, (ax,) = style.figure(size=(6.4, 4.6))
@@ -102,9 +101,7 @@ def fig_5_6(design) -> Figure:
     ready = skeleton(r, design.qready)
     ax.plot(ready[:, 0], ready[:, 2], "-o", color=_ARM, ms=3, lw=2, label="ready pose")
     depth = xf - design.a
-    for sign in (1, -1):
-        target = np.array([depth, 0.0, design.b + sign * R])
-        q = reach_angles(r, target[None]).q[0]
+    for sign, q in zip((1, -1), np.asarray(extended, dtype=float)):
         sk = skeleton(r, q)
         ax.plot(sk[:, 0], sk[:, 2], "--o", color="black", ms=3, lw=1.4,
                 label="fully extended, 2a" if sign > 0 else None)
@@ -133,8 +130,8 @@ def _thesis_markers(ax, x, y, color, label):
 @style.styled
 def fig_5_13(table, thesis=None) -> Figure:
     """Figure 5-13: the maximum torque of each joint (over the three fruits) against the arm
-    length a. table: :class:`~fruitarm.designer.reproduction.Table51`; thesis: the printed table
-    (:func:`~fruitarm.designer.reproduction.thesis_table_5_1`) drawn as open circles, optional.
+    length a. table: :class:`~fruitarm.thesis.ch5.Table51`; thesis: the printed table
+    (:func:`~fruitarm.thesis.ch5.thesis_table_5_1`) drawn as open circles, optional.
     """
     fig, (ax,) = style.figure()
     order = np.argsort(table.a)
@@ -157,7 +154,7 @@ def fig_5_13(table, thesis=None) -> Figure:
 def fig_5_15(table, thesis=None) -> Figure:
     """Figure 5-15: torques of joints 2 and 3 against the fruit height on the hedge.
 
-    table: :class:`~fruitarm.designer.reproduction.Table52`; thesis: the printed Table 5-2
+    table: :class:`~fruitarm.thesis.ch5.Table52`; thesis: the printed Table 5-2
     (open circles), optional.
     """
     fig, (ax,) = style.figure()

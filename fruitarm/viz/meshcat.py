@@ -158,25 +158,25 @@ def write_page(vis: meshcat.Visualizer, path: str | Path, title: str = "fruitarm
     return path
 
 
-#: Where :func:`book_animation` writes pages, relative to the notebook's folder (``book/``);
+#: Where the book's notebooks (run from ``book/``) have :func:`book_animation` write pages;
 #: ``_config.yml`` copies ``book/_extra`` to the root of ``_build/html`` (``html_extra_path``).
 BOOK_PAGES = Path("_extra") / "_animations"
 #: The same folder seen from a chapter page ``_build/html/book/<chapter>.html``.
 BOOK_PAGES_URL = "../_animations"
 
 
-def book_animation(vis, name: str, caption: str, height: int = 480):
-    """Write the recorded scene as the book page ``_animations/{name}.html`` and return an
-    IPython HTML figure that shows it in an iframe with ``caption`` below.
+def book_animation(vis, folder: str | Path, name: str, caption: str, height: int = 480):
+    """Write the recorded scene as the page ``{folder}/{name}.html`` and return an IPython HTML
+    figure that shows it in an iframe (``../_animations/{name}.html``) with ``caption`` below.
 
-    The page lands in ``_extra/_animations/`` under the current folder (the notebook's, ``book/``),
-    which the book build copies to ``_build/html/_animations/``; the iframe points there from a
+    The book's notebooks pass ``folder=BOOK_PAGES`` (``_extra/_animations`` of ``book/``), which
+    the book build copies to ``_build/html/_animations/``, where the iframe finds it from a
     chapter page. In JupyterLab the iframe cannot reach that URL: use :func:`live_viewer` there.
     """
     if not re.fullmatch(r"[A-Za-z0-9_-]+", name):
         raise ValueError(f"name must be letters, digits, '_' or '-', got {name!r}")
-    from IPython.display import HTML
-    write_page(vis, BOOK_PAGES / f"{name}.html", title=caption)
+    from IPython.display import HTML  # deferred: IPython only in a notebook
+    write_page(vis, Path(folder) / f"{name}.html", title=caption)
     cap = html.escape(caption, quote=True)
     return HTML(f'<figure class="fruitarm-animation">\n<iframe src="{BOOK_PAGES_URL}/{name}.html" '
                 f'title="{cap}" width="100%" height="{int(height)}" style="border: 1px solid #ccc">'

@@ -12,6 +12,7 @@ import numpy as np
 
 from ..models import puma560
 from . import meshcat as mc
+from .meshcat import g  # meshcat.geometry, imported there with pyzmq's warning silenced
 
 #: Colour of the trunk (0xRRGGBB).
 TRUNK = 0x8B5A2B
@@ -25,8 +26,6 @@ def _along(p1) -> np.ndarray:
 def add_forearm(vis, robot, name: str = "robot", radius: float = 0.03) -> None:
     """A cylinder from the last link's origin to its tool point (the designed arm's forearm),
     under ``{name}/link{n}/forearm`` so that it moves with the link."""
-    import meshcat.geometry as g
-
     p = robot.tool[:3, 3]
     if np.linalg.norm(p) < 1e-9:
         raise ValueError("robot.tool has no translation: there is no forearm to draw")
@@ -37,8 +36,6 @@ def add_forearm(vis, robot, name: str = "robot", radius: float = 0.03) -> None:
 
 def add_trunk(vis, height: float, radius: float = 0.08, name: str = "trunk") -> None:
     """The tree's trunk: a cylinder on the tree frame's z axis from the ground to ``height`` m."""
-    import meshcat.geometry as g
-
     if not (np.isfinite(height) and height > 0):
         raise ValueError(f"height must be > 0 m, got {height!r}")
     vis[name].set_object(g.Cylinder(float(height), radius), mc._material(TRUNK))

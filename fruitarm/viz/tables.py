@@ -65,7 +65,7 @@ def num(x) -> str:
 
 
 # ----------------------------------------------------------------------------- data tables
-def dh_table(dh: dict, caption: str = "Table 3-1. D-H parameters of Puma 560.") -> Table:
+def dh_parameter_table(dh: dict, caption: str = "Table 3-1. D-H parameters of Puma 560.") -> Table:
     """Table 3-1 from ``read_table(data/puma560/dh.csv)`` (alpha in rad to 6 decimals)."""
     rows = tuple((f"Link {int(i)}", fmt(al, 6) if al else "0", num(a), num(d), f"Variable θ{int(i)}",
                   "Revolute" if j.strip() == "R" else "Prismatic")
@@ -109,7 +109,7 @@ def text_vs_code_table(diff: dict, caption: str) -> Table:
 
 
 # ----------------------------------------------------------------------------- comparisons
-def comparison(caption: str, labels, ours, thesis, tolerance, digits: int = 4) -> Table:
+def comparison_table(caption: str, labels, ours, thesis, tolerance, digits: int = 4) -> Table:
     """Our numbers next to the thesis's: label, thesis, ours, |difference|, tolerance, agrees.
 
     "agrees" is ``|ours - thesis| <= tolerance`` (the tolerance of ``data/thesis/results.csv``:

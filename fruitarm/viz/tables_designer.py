@@ -28,7 +28,7 @@ def design_table(design, caption: str) -> Table:
 
 def rules_table(rows, caption: str) -> Table:
     """a, b, d (m) of each case under each sizing rule
-    (:func:`fruitarm.designer.reproduction.compare_rules`) next to the thesis's."""
+    (:func:`fruitarm.thesis.ch5.compare_rules`) next to the thesis's."""
     out = tuple((r.case, r.rule, fmt(r.a, 3), fmt(r.b, 3), fmt(r.d, 3),
                  fmt(r.thesis_a, 3), fmt(r.thesis_b, 3), fmt(r.thesis_d, 3)) for r in rows)
     return Table(caption, ("case", "rule", "a (m)", "b (m)", "d (m)", "thesis a", "thesis b", "thesis d"), out)
@@ -36,27 +36,27 @@ def rules_table(rows, caption: str) -> Table:
 
 def assumptions_table(assumptions, caption: str) -> Table:
     """What the reproduction infers: (topic, choice, evidence) triples
-    (:data:`fruitarm.designer.reproduction.ASSUMPTIONS`)."""
+    (:data:`fruitarm.thesis.ch5.ASSUMPTIONS`)."""
     return Table(caption, ("assumption", "choice", "evidence"), tuple(tuple(map(str, a)) for a in assumptions))
 
 
 def evidence_table(evidence: dict, caption: str) -> Table:
     """How each model variant reproduces the tables
-    (:func:`fruitarm.designer.reproduction.model_evidence`)."""
+    (:func:`fruitarm.thesis.ch5.model_evidence`)."""
     rows = tuple((name, f"{100 * e.rms_j23:.1f}", fmt(e.max_j1, 1), str(e.outside)) for name, e in evidence.items())
     return Table(caption, ("model", "RMS deviation, joints 2-3 (%)", "max |deviation|, joint 1 (N m)",
                            "torque cells outside 3 % / 3 N m"), rows)
 
 
 def table_5_1(t51, caption: str) -> Table:
-    """Table 5-1 as regenerated (:class:`~fruitarm.designer.reproduction.Table51`): a, d (m),
+    """Table 5-1 as regenerated (:class:`~fruitarm.thesis.ch5.Table51`): a, d (m),
     peak torques (N m, one decimal) per fruit and joint."""
     rows = tuple((fmt(a, 3), fmt(d, 3), *(_torque(x) for x in T.ravel()))
                  for a, d, T in zip(t51.a, t51.d, t51.torque))
     return Table(caption, ("a (m)", "d (m)", *_T51_HEAD), rows)
 
 
-def thesis_table_5_1(printed: dict, caption: str) -> Table:
+def printed_table_5_1(printed: dict, caption: str) -> Table:
     """Table 5-1 as printed (``data/thesis/table_5_1.csv``, torques in whole N m)."""
     cols = [f"{f}_j{j}" for f in _T51_FRUITS for j in (1, 2, 3)]
     rows = tuple((fmt(a, 3), fmt(d, 3), *(fmt(printed[c][i], 0) for c in cols))
@@ -99,7 +99,7 @@ def table_5_2(t52, printed: dict, cells, caption: str) -> Table:
                            "J3 reproduced", "J3 thesis", "J3 deviation"), tuple(rows))
 
 
-def motor_table(ms, caption: str) -> Table:
+def motor_sizing_table(ms, caption: str) -> Table:
     """Motor sizing per joint (:class:`~fruitarm.designer.motors.MotorSizing`): joint side and
     motor side through the gear ratio."""
     rows = tuple((f"Joint {j + 1}", fmt(ms.peak_torque[j], 1), fmt(ms.rms_torque[j], 1),

@@ -16,8 +16,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .cycle import pick_cycle
-from .fruits import FRUIT_NAMES
+from ..designer.cycle import pick_cycle
+from ..designer.fruits import FRUIT_NAMES
+from ..viz import figures_designer as F
+from ..viz import style
 
 #: The PNG files of a report, in page order, with their captions.
 PLOTS = (
@@ -36,14 +38,14 @@ class ReportError(Exception):
 
 
 def _figures(design, cycle) -> dict:
-    from ..viz import figures_designer as F
-    return {"pick_cycle.png": F.fig_5_9(cycle), "extended_arm.png": F.fig_5_6(design),
+    return {"pick_cycle.png": F.fig_5_9(cycle),
+            "extended_arm.png": F.fig_5_6(design, design.extended_poses()),
             "arm_3d.png": F.fig_arm_3d(design, design.reach.q)}
 
 
 def _animation(design, cycle) -> str | None:
     try:
-        from ..viz import meshcat as mc
+        from ..viz import meshcat as mc     # deferred: meshcat is heavy, only for the animation
     except ImportError:                                   # pragma: no cover - optional helper
         return None
     vis = mc.recorder()
@@ -94,8 +96,6 @@ def write_report(design, directory) -> list[Path]:
 
     Returns the written paths. Raises :class:`ReportError` (nothing written) on failure.
     """
-    from ..viz import style
-
     target = Path(directory)
     if target.exists() and not target.is_dir():
         raise ReportError(f"{target} exists and is not a directory", status=2)

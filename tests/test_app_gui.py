@@ -3,7 +3,7 @@ import ipywidgets as w
 import pytest
 
 from fruitarm.designer import FRUIT_NAMES, design_arm, load_fruits
-from fruitarm.designer.gui import DesignerGUI
+from fruitarm.app.gui import DesignerGUI
 from fruitarm.io import thesis_results
 
 RES = thesis_results()

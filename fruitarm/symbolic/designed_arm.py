@@ -12,21 +12,19 @@ The first three links of the Puma 560, scaled to two equal links of length ``L``
 - link 1 (no D-H length) keeps the Puma's values; the Puma's offsets ``d2, a3`` and the lateral
   centre-of-gravity offset of link 2 are dropped (``offsets="none"``) or scaled (``"puma"``).
 
-These are the assumptions of :func:`fruitarm.designer.scaled_arm` (which builds the numeric arm);
-this module does not import it. The forearm length ``d4 = L`` is the tool offset of link 3 and
-does not enter the dynamics except through link 3's centre of gravity.
+The rule is :func:`fruitarm.models.scaling.scaled_parameters`, the one that
+:func:`fruitarm.designer.scaled_arm` applies to numbers; here it is applied to the symbol ``L``.
+The forearm length ``d4 = L`` is the tool offset of link 3 and does not enter the dynamics except
+through link 3's centre of gravity.
 """
 from __future__ import annotations
 
 import sympy as sp
 
+from ..models import puma560
+from ..models.scaling import INERTIA, OFFSETS, reference_lengths, scaled_parameters  # noqa: F401
 from .armstrong import armstrong_form
 from .table import SymbolicDH, dh_table
-
-OFFSETS = ("none", "puma")
-INERTIA = ("suspension", "cube")
-#: Index of each link's own long axis in its frame (link 1: none, link 2: x2, link 3: z3).
-LONG_AXIS = (None, 0, 2)
 
 
 def length_symbol() -> sp.Symbol:
@@ -53,36 +51,15 @@ def designer_arm_table(L=None, *, offsets: str = "none", inertia: str = "suspens
     >>> t.a, t.mass[1], t.com[2]
     ((0, L, 0), 23.6220472440945*L, (0, 0, 0.500231588698472*L))
     """
-    if offsets not in OFFSETS:
-        raise ValueError(f"offsets must be one of {OFFSETS}, got {offsets!r}")
-    if inertia not in INERTIA:
-        raise ValueError(f"inertia must be one of {INERTIA}, got {inertia!r}")
-    if puma is None:
-        from ..models import puma560
-        puma = puma560("thesis")
-    if puma.n < 4:
-        raise ValueError(f"puma must have at least 4 links (a2 and d4 are scaled), got n={puma.n}")
+    puma = puma560("thesis") if puma is None else puma
     L = length_symbol() if L is None else L
-    L0 = (1.0, puma.a[1], puma.d[3])                 # the Puma's length behind each link's scale
-    scale = [0, 1, 1]                                # link 1 has no D-H length: kept as is
-    mass, com, inert = [], [], []
-    for j in range(3):
-        p = scale[j]
-        mass.append(_scaled(puma.mass[j], p, L, L0[j]))
-        r = [_scaled(x, p, L, L0[j]) for x in puma.com[j]]
-        if offsets == "none" and j == 1:
-            r[2] = sp.Integer(0)                        # no lateral offset of link 2's CoG
-        com.append(r)
-        I = [[_scaled(x, 3 * p, L, L0[j]) for x in row] for row in puma.link_inertia[j]]
-        ax = LONG_AXIS[j]
-        if inertia == "suspension" and ax is not None:
-            I[ax][ax] = _scaled(puma.link_inertia[j][ax][ax], p, L, L0[j])
-        inert.append(I)
-    a = [0, L, _scaled(puma.a[2], 1, L, L0[1]) if offsets == "puma" else 0]
-    d = [0, _scaled(puma.d[1], 1, L, L0[1]) if offsets == "puma" else 0, 0]
+    L0 = reference_lengths(puma)                     # the Puma's length behind each link's scale
+    par = scaled_parameters(puma, lambda v, pw, j: _scaled(v, pw, L, L0[j]), L,
+                            offsets=offsets, inertia=inertia)
     return dh_table(
-        alpha=[float(x) for x in puma.alpha[:3]], a=a, d=d, offset=[float(x) for x in puma.offset[:3]],
-        mass=mass, com=com, inertia=inert,
+        alpha=[float(x) for x in puma.alpha[:3]], a=par["a"], d=par["d"],
+        offset=[float(x) for x in puma.offset[:3]], mass=par["mass"], com=par["com"],
+        inertia=par["inertia"],
         armature=[float(x) for x in puma.armature[:3]] if motor else None,
         gravity=[float(x) for x in puma.gravity], name="designed arm (symbolic L)",
     )

@@ -3,11 +3,11 @@ import numpy as np
 import pytest
 
 from fruitarm.designer import design_arm, load_fruits, size_arm
-from fruitarm.designer.reproduction import (ABS_TORQUE, REL, comparison, documented_deviations,
-                                            model_evidence, table_5_1, table_5_2,
+from fruitarm.thesis.ch5 import (ABS_TORQUE, REL, compare_tables, documented_deviations,
+                                            model_evidence, reproduce_table_5_1, reproduce_table_5_2,
                                             thesis_table_5_1, typical_trees)
 
-CELLS = comparison()
+CELLS = compare_tables()
 
 
 @pytest.mark.parametrize("cell", CELLS, ids=[f"{c.table}:{c.row}:{c.column}" for c in CELLS])
@@ -36,7 +36,7 @@ def test_joint_2_and_3_target():
 
 def test_hedge_is_row_5():
     """Table 5-2's top and bottom rows repeat row 5's highest/lowest cells, in the reproduction too."""
-    t1, t2 = table_5_1(), table_5_2()
+    t1, t2 = reproduce_table_5_1(), reproduce_table_5_2()
     hedge = size_arm(load_fruits("hedge"))
     assert (hedge.a, hedge.d) == pytest.approx((t1.a[4], t1.d[4]), abs=1e-12)
     i_top, i_bottom = np.argmax(t2.height), np.argmin(t2.height)
@@ -71,7 +71,7 @@ def test_chosen_model_is_the_best_supported():
 
 def test_compare_rules():
     """The book's rule table: the thesis rule hits the reported arms, the text's formula does not."""
-    from fruitarm.designer.reproduction import ASSUMPTIONS, compare_rules
+    from fruitarm.thesis.ch5 import ASSUMPTIONS, compare_rules
     rows = compare_rules()
     assert len(rows) == 6 and len(ASSUMPTIONS) >= 8
     for r in rows:

@@ -1,10 +1,10 @@
-"""fruitarm.validation: the appendix's agreement numbers are small for the right reference and
+"""fruitarm.thesis.agreement: the appendix's agreement numbers are small for the right reference and
 large for a wrong one; the timing helpers measure what they claim."""
 import numpy as np
 import pytest
 
 import fruitarm as fa
-from fruitarm import validation as v
+from fruitarm.thesis import agreement as v
 
 
 @pytest.mark.parametrize("params", ["thesis", "consensus"])

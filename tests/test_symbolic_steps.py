@@ -1,11 +1,11 @@
-"""fruitarm.derivation: the step-by-step Newton-Euler recursions of thesis chapter 2 against the
+"""fruitarm.symbolic.steps: the step-by-step Newton-Euler recursions of thesis chapter 2 against the
 exact-arithmetic fruitarm.symbolic.rne and the numeric rne, in both frames."""
 import numpy as np
 import pytest
 import sympy as sp
 
 import fruitarm as fa
-from fruitarm import derivation as dv
+from fruitarm.symbolic import steps as dv
 from fruitarm import symbolic as sy
 from fruitarm.symbolic.table import dh_table
 

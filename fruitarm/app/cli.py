@@ -24,8 +24,9 @@ import sys
 
 import numpy as np
 
-from .designer.fruits import FRUIT_NAMES, bundled_trees, fruit_set, load_fruits
-from .designer.sizing import RULES
+from ..designer import design_arm
+from ..designer.fruits import FRUIT_NAMES, bundled_trees, fruit_set, load_fruits
+from ..designer.sizing import RULES
 
 PROG = "fruitarm"
 
@@ -77,7 +78,6 @@ def _why_unreachable(design, names) -> str:
 
 
 def _design(args):
-    from .designer import design_arm
     fr = fruit_set(_fruits(args))
     return design_arm(fr, rule=args.rule)
 
@@ -99,7 +99,8 @@ def main(argv=None) -> int:
         print(f"{PROG} design: warning: the arm cannot reach {_why_unreachable(design, bad)}",
               file=sys.stderr)
     if args.report:
-        from .designer.report import ReportError, write_report
+        # deferred: the report writer imports matplotlib, too slow to load for every command
+        from .html_report import ReportError, write_report
         try:
             write_report(design, args.report)
         except ReportError as exc:

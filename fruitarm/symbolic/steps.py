@@ -1,8 +1,8 @@
 r"""The recursive Newton-Euler equations of thesis chapter 2, step by step, in plain sympy.
 
 :mod:`fruitarm.symbolic.rne` computes the joint torques fast, in exact polynomial arithmetic, and
-returns only the torques. This module runs the same two recursions with ordinary sympy matrices and
-keeps every intermediate quantity, so the book can print each equation of the chapter for a small
+returns only the torques. This module runs the same two recursions (:mod:`.recursion`, written
+once) on plain sympy expressions and keeps every intermediate quantity, so the book can print each equation of the chapter for a small
 arm (one link after the other) and the tests can check the two implementations against each other.
 It is meant for arms of two or three links; for the Puma use :mod:`fruitarm.symbolic`.
 
@@ -29,8 +29,9 @@ from typing import NamedTuple
 
 import sympy as sp
 
-from .symbolic.kinematics import joint_symbols, link_transforms
-from .symbolic.table import SymbolicDH, as_table, exact_trig
+from . import recursion as rec
+from .kinematics import joint_symbols, link_transforms
+from .table import SymbolicDH, as_table, dh_table, exact_trig
 
 _Z0 = sp.Matrix([0, 0, 1])
 
@@ -156,17 +157,20 @@ class _Simplifier:
 
 
 def _setup(robot):
+    """The table, its rates, and its links as plain sympy values (:class:`~.recursion.Link`):
+    ``cos, sin theta`` read off the link transforms of eq. 2-2, ``p* = [a, d sin alpha,
+    d cos alpha]`` in frame ``i``."""
     t: SymbolicDH = as_table(robot, motor=True) if isinstance(robot, SymbolicDH) else as_table(robot)
     q, qd, qdd = joint_symbols(t.n)
-    A = link_transforms(t, q)
-    R = [Ai[:3, :3] for Ai in A]
-    # p*_i in frame i: R^T times the translation of A_i (which is p*_i in frame i-1)
-    simp = _Simplifier(t)
-    pstar_local = [(Ri.T * Ai[:3, 3]).applyfunc(simp) for Ri, Ai in zip(R, A)]
-    r_local = [sp.Matrix(t.com[j]) for j in range(t.n)]
-    I_local = [sp.Matrix(t.inertia[j]) for j in range(t.n)]
-    g0 = -sp.Matrix(t.gravity)                       # boundary condition: base accelerates by -g
-    return t, (qd, qdd), R, pstar_local, r_local, I_local, g0
+    links = []
+    for j, A in enumerate(link_transforms(t, q)):
+        ct, st, ca, sa = A[0, 0], A[1, 0], A[2, 2], A[2, 1]
+        d = A[2, 3]                                  # d (revolute) or q + offset (prismatic)
+        links.append(rec.Link(ct, st, ca, sa, [t.a[j], d * sa, d * ca], list(t.com[j]),
+                              [list(row) for row in t.inertia[j]], t.mass[j],
+                              bool(t.prismatic[j]), t.armature[j]))
+    g0 = [-x for x in t.gravity]                     # boundary condition: base accelerates by -g
+    return t, (qd, qdd), links, g0
 
 
 def link_frame(robot, simplify: bool = True) -> Steps:
@@ -177,94 +181,40 @@ def link_frame(robot, simplify: bool = True) -> Steps:
     ``sin^2 + cos^2 = 1`` and write it in angle sums where shorter (readable; fine for two or three
     links); ``False`` leaves the raw products.
     """
-    t, (qd, qdd), R, ps, rs, Is, vd = _setup(robot)
+    t, (qd, qdd), links, g0 = _setup(robot)
     keep = _Keeper(t, simplify)
-    w, wd = sp.zeros(3, 1), sp.zeros(3, 1)
-    F, N = [], []
-    for j in range(t.n):
-        Rt = R[j].T                                                # {i}R_{i-1}, eq. 2-17
-        if t.prismatic[j]:                                         # eqs. 2-18 ... 2-21
-            w_new, wd_new = Rt * w, Rt * wd
-            vd = (Rt * (vd + _Z0 * qdd[j]) + wd_new.cross(ps[j]) + w_new.cross(w_new.cross(ps[j]))
-                  + 2 * w_new.cross(Rt * _Z0 * qd[j]))
-        else:                                                      # eqs. 2-12 ... 2-15
-            w_new = Rt * (w + _Z0 * qd[j])
-            wd_new = Rt * (wd + _Z0 * qdd[j] + w.cross(_Z0 * qd[j]))
-            vd = wd_new.cross(ps[j]) + w_new.cross(w_new.cross(ps[j])) + Rt * vd
-        w, wd = w_new, wd_new
-        rdd = wd.cross(rs[j]) + w.cross(w.cross(rs[j])) + vd       # eq. 2-22
-        F.append(t.mass[j] * rdd)                                  # eq. 2-23
-        N.append(Is[j] * wd + w.cross(Is[j] * w))                  # eq. 2-24
-        keep(z=_Z0, pstar=ps[j], r=rs[j], w=w, wd=wd, vd=vd, rdd=rdd, F=F[j], N=N[j])
-    tau, fn = [None] * t.n, [None] * t.n
-    f, nn = sp.zeros(3, 1), sp.zeros(3, 1)
-    for j in range(t.n - 1, -1, -1):                               # eqs. 2-29 ... 2-31
-        fR = R[j + 1] * f if j < t.n - 1 else sp.zeros(3, 1)       # {i}R_{i+1} {i+1}f_{i+1}
-        nn = (R[j + 1] * nn if j < t.n - 1 else nn) + ps[j].cross(fR)
-        nn = nn + (ps[j] + rs[j]).cross(F[j]) + N[j]
-        f = fR + F[j]
-        axis = R[j].T * _Z0                                        # {i}R_{i-1} z_0
-        tau[j] = (f if t.prismatic[j] else nn).dot(axis) + t.armature[j] * qdd[j]
-        fn[j] = (f, nn)
-    return keep.steps("link", fn, tau)
+    tau = rec.link_frame(rec.Plain(sp.Integer(0)), links, qd, qdd, g0, keep.record)
+    keep.out["z"] = [_Z0] * t.n
+    return keep.steps("link", tau)
 
 
 def base_frame(robot, simplify: bool = True) -> Steps:
     """The base-frame recursion (eqs. 2-8 ... 2-11, 2-22 ... 2-28) with all intermediates, every
     vector in frame 0; arguments as :func:`link_frame`."""
-    t, (qd, qdd), R, ps_loc, rs_loc, Is_loc, pdd = _setup(robot)
+    t, (qd, qdd), links, g0 = _setup(robot)
     keep = _Keeper(t, simplify)
-    R0 = sp.eye(3)
-    w, wd = sp.zeros(3, 1), sp.zeros(3, 1)
-    z, ps, rs, F, N = [], [], [], [], []
-    for j in range(t.n):
-        z.append(R0[:, 2])                                         # z_{i-1} in frame 0
-        R0 = R0 * R[j]
-        ps.append(R0 * ps_loc[j])
-        rs.append(R0 * rs_loc[j])
-        p = ps[j]
-        if t.prismatic[j]:
-            pdd = pdd + z[j] * qdd[j] + wd.cross(p) + 2 * w.cross(z[j] * qd[j]) + w.cross(w.cross(p))
-        else:
-            wd = wd + z[j] * qdd[j] + w.cross(z[j] * qd[j])        # eq. 2-9
-            w = w + z[j] * qd[j]                                   # eq. 2-8
-            pdd = pdd + wd.cross(p) + w.cross(w.cross(p))          # eq. 2-11
-        rdd = wd.cross(rs[j]) + w.cross(w.cross(rs[j])) + pdd      # eq. 2-22
-        I0 = R0 * Is_loc[j] * R0.T
-        F.append(t.mass[j] * rdd)                                  # eq. 2-23
-        N.append(I0 * wd + w.cross(I0 * w))                        # eq. 2-24
-        keep(z=z[j], pstar=p, r=rs[j], w=w, wd=wd, vd=pdd, rdd=rdd, F=F[j], N=N[j])
-    tau, fn = [None] * t.n, [None] * t.n
-    f, nn = sp.zeros(3, 1), sp.zeros(3, 1)
-    for j in range(t.n - 1, -1, -1):
-        nn = nn + N[j] + (ps[j] + rs[j]).cross(F[j]) + ps[j].cross(f)   # eq. 2-27
-        f = f + F[j]                                                    # eq. 2-26
-        tau[j] = z[j].dot(f if t.prismatic[j] else nn) + t.armature[j] * qdd[j]   # eq. 2-28
-        fn[j] = (f, nn)
-    return keep.steps("base", fn, tau)
+    tau = rec.base_frame(rec.Plain(sp.Integer(0)), links, qd, qdd, g0, sp.Integer(1), keep.record)
+    return keep.steps("base", tau)
 
 
 class _Keeper:
     """Collects the (simplified) quantities of a recursion; the recursion itself runs on the raw
     products, so that every stored quantity is simplified from polynomials in sin, cos q_j."""
 
-    KEYS = ("z", "pstar", "r", "w", "wd", "vd", "rdd", "F", "N")
+    KEYS = ("z", "pstar", "r", "w", "wd", "vd", "rdd", "F", "N", "f", "n")
 
     def __init__(self, table, simplify: bool):
         self.simp = _Simplifier(table) if simplify else None
-        self.out = {k: [] for k in self.KEYS}
+        self.out = {k: [None] * table.n for k in self.KEYS}
 
     def tidy(self, v):
         return v if self.simp is None else v.applyfunc(self.simp)
 
-    def __call__(self, **vectors):
-        for k, v in vectors.items():
-            self.out[k].append(self.tidy(v))
+    def record(self, j: int, name: str, vector) -> None:
+        self.out[name][j] = self.tidy(sp.Matrix(vector))
 
-    def steps(self, frame, fn, tau) -> Steps:
-        f = [self.tidy(x) for x, _ in fn]
-        n = [self.tidy(x) for _, x in fn]
-        return Steps(frame, *(self.out[k] for k in self.KEYS), f, n, self.tidy(sp.Matrix(tau)))
+    def steps(self, frame, tau) -> Steps:
+        return Steps(frame, *(self.out[k] for k in self.KEYS), self.tidy(sp.Matrix(tau)))
 
 
 def planar_arm(n: int = 2, gravity: str = "y"):
@@ -279,8 +229,6 @@ def planar_arm(n: int = 2, gravity: str = "y"):
     >>> planar_arm(2).a
     (L1, L2)
     """
-    from .symbolic.table import dh_table
-
     if not isinstance(n, int) or n < 1:
         raise ValueError(f"n must be a positive number of links, got {n!r}")
     if gravity not in ("y", "none"):

@@ -1,24 +1,24 @@
-"""fruitarm.report: the reproduction report lists every reported number exactly once, with a
+"""fruitarm.thesis.report_rows: the reproduction report lists every reported number exactly once, with a
 status that follows from its deviation and tolerance."""
 import math
 from collections import Counter
 
 import pytest
 
-from fruitarm import report
-from fruitarm.designer import reproduction as rp
+from fruitarm.thesis import report_rows
+from fruitarm.thesis import ch5 as rp
 from fruitarm.io import read_table, data_path, thesis_results
 
 
 @pytest.fixture(scope="module")
 def rows():
-    return report.reproduction_rows()
+    return report_rows.reproduction_rows()
 
 
 def test_every_results_id_exactly_once(rows):
     ids = [r["id"] for r in rows if r["source"] == "data/thesis/results.csv"]
     assert ids == list(thesis_results())          # all of them, in file order, once each
-    assert not set(report.computed_values()) - set(thesis_results()), "computations for unknown ids"
+    assert not set(report_rows.computed_values()) - set(thesis_results()), "computations for unknown ids"
 
 
 def test_every_table_cell_exactly_once(rows):
@@ -31,8 +31,8 @@ def test_every_table_cell_exactly_once(rows):
 
 def test_rows_have_the_columns(rows):
     for r in rows:
-        assert tuple(r) == report.COLUMNS
-        assert r["status"] in report.STATUSES
+        assert tuple(r) == report_rows.COLUMNS
+        assert r["status"] in report_rows.STATUSES
 
 
 def test_status_follows_deviation_and_tolerance(rows):
@@ -53,27 +53,27 @@ def test_status_follows_deviation_and_tolerance(rows):
 
 
 def test_counts(rows):
-    c = report.counts(rows)
+    c = report_rows.counts(rows)
     res = thesis_results()
     assert sum(c.values()) == len(rows) == len(res) + 6 + 124
     assert c["input"] == sum(v["tolerance"] == 0 for v in res.values())
     assert c["differs: explained"] == len(read_table(data_path("designer", "deviations.csv"))["row"])
     assert c["differs: unexplained"] == c["not computed"] == 0
     assert c["reproduced"] == len(rows) - c["input"] - c["differs: explained"]
-    by = report.counts_by_group(rows)
+    by = report_rows.counts_by_group(rows)
     assert {g: sum(v.values()) for g, v in by.items()} == Counter(r["group"] for r in rows)
 
 
 def test_a_cell_outside_tolerance_without_reason_is_unexplained():
-    good = rp.comparison()[0]
+    good = rp.compare_tables()[0]
     bad = good._replace(reproduced=good.thesis + 1.0, deviation=1.0, ok=False, default_ok=False)
     worse = good._replace(table="5-1", column="side_j3", unit="N*m", thesis=100.0, reproduced=120.0,
                           deviation=20.0, relative=0.2, tolerance=3.0, ok=False, default_ok=False)
-    assert [r["status"] for r in report.table_rows([bad, worse])] == ["differs: unexplained"] * 2
+    assert [r["status"] for r in report_rows.table_rows([bad, worse])] == ["differs: unexplained"] * 2
 
 
 def test_reach_pose_rows_use_the_printed_precision():
-    rows = report.reach_pose_rows()
+    rows = report_rows.reach_pose_rows()
     assert [r["tolerance"] for r in rows] == [5e-5] * 6
     assert all(r["status"] == "reproduced" for r in rows)
     assert all(not math.isnan(r["computed"]) for r in rows)
@@ -81,7 +81,7 @@ def test_reach_pose_rows_use_the_printed_precision():
 
 @pytest.mark.parametrize("text, half", [("1.0694", 5e-5), ("600", 0.5), ("-0.0000", 5e-5), ("2.018", 5e-4)])
 def test_half_unit(text, half):
-    assert report.half_unit(text) == pytest.approx(half, rel=1e-12)
+    assert report_rows.half_unit(text) == pytest.approx(half, rel=1e-12)
 
 
 def test_inferred_arm_sizes_say_so(rows):
@@ -89,4 +89,4 @@ def test_inferred_arm_sizes_say_so(rows):
     sizes = [r for r in rows if r["group"] == "Table 5-1" and r["id"].rsplit(".", 1)[1] in ("a", "d")]
     assert len(sizes) == 20
     for r in sizes:
-        assert (report.INFERRED in r["explanation"]) == (r["status"] == "reproduced"), r["id"]
+        assert (report_rows.INFERRED in r["explanation"]) == (r["status"] == "reproduced"), r["id"]

@@ -8,7 +8,7 @@ Rows come from three sources:
   tolerance 0 are the listings' *inputs*: the row shows the value the library uses;
 - the chapter-4 reach pose, ``puma560InverK([0.5 0.6 0.3])``, against the chapter-3 joint vector
   whose forward kinematics gives that point (printed to 4 decimals);
-- every cell of Tables 5-1 and 5-2 (:func:`fruitarm.designer.reproduction.comparison`).
+- every cell of Tables 5-1 and 5-2 (:func:`fruitarm.thesis.ch5.compare_tables`).
 
 Status (:data:`STATUSES`): ``reproduced`` when ``|deviation| <= tolerance`` (the tolerance of
 ``results.csv``, half a unit of the last printed digit, or the designer's default tolerance for
@@ -23,7 +23,12 @@ import csv
 
 import numpy as np
 
-from .io import data_path, thesis_results
+from ..designer import design_arm, load_fruits, qready3
+from ..io import data_path, thesis_results
+from ..models import puma560, qready, thesis_pause, thesis_time
+from . import ch5
+from .ch3 import fk_example, ik_example, reach_pose
+from .params import reported
 
 STATUSES = ("reproduced", "differs: explained", "differs: unexplained", "input", "not computed")
 #: Columns of a row (the keys of every dict :func:`reproduction_rows` returns).
@@ -68,13 +73,9 @@ def _group(rid: str) -> str:
 
 def computed_values() -> dict[str, tuple[float, str]]:
     """``{results.csv id: (value computed or used by the library, note)}`` in the csv's units."""
-    from . import thesis
-    from .designer import QREADY3, design_arm, load_fruits, thesis_pause
-    from .models import QREADY
-
     out: dict[str, tuple[float, str]] = {}
-    fk, ik = thesis.fk_example(), thesis.ik_example()
-    t = thesis.thesis_time()
+    fk, ik = fk_example(), ik_example()
+    t, QREADY, QREADY3 = thesis_time(), qready(), qready3()
     for j in range(6):
         out[f"ch3.fk.qreach.{j + 1}"] = (fk.qreach[j], "input of puma560ForwK")
         out[f"ch3.ik.q.{j + 1}"] = (ik.q_reach[-1, j], "q(36) of ikine along ctraj (Toolbox 7/8: constant speed)")
@@ -82,9 +83,9 @@ def computed_values() -> dict[str, tuple[float, str]]:
     for k, ax in enumerate("xyz"):
         out[f"ch3.fk.p.{ax}"] = (fk.p[-1, k], "T(1:3, 4, 36) of fkine(jtraj(qready, qreach, t))")
         out[f"ch3.ik.p.{ax}"] = (ik.T1[k, 3], "goal of puma560InverK")
-        out[f"ch4.id.p.{ax}"] = (thesis.reported("ch4.id.p").value[k], "goal of puma560InverD")
+        out[f"ch4.id.p.{ax}"] = (reported("ch4.id.p").value[k], "goal of puma560InverD")
     out["ch3.t.step"] = (t[1] - t[0], f"t = [0:0.056:2] has {t.size} samples")
-    out["ch3.t.end"] = (thesis.reported("ch3.t").value[1],
+    out["ch3.t.end"] = (reported("ch3.t").value[1],
                         f"upper bound of the vector; its last sample is {t[-1]:.2f} s, so each motion lasts {t[-1]:.2f} s")
     out["ch3.ik.pause"] = (thesis_pause(), "pause at the fruit in the pick cycle")
     for case in ("peach", "citrus", "hedge"):
@@ -130,11 +131,8 @@ def results_rows() -> list[dict]:
 def reach_pose_rows() -> list[dict]:
     """The chapter-4 reach pose ``puma560InverK([0.5 0.6 0.3])`` against the chapter-3 ``qreach``
     (whose forward kinematics the thesis prints as that point), to the 4 printed decimals."""
-    from . import thesis
-    from .models import puma560
-
-    q = thesis.reach_pose(puma560(), thesis.reported("ch4.id.p").value)
-    ref, printed = thesis.reported("ch3.fk.qreach"), printed_values()
+    q = reach_pose(puma560(), reported("ch4.id.p").value)
+    ref, printed = reported("ch3.fk.qreach"), printed_values()
     rows = []
     for j, (rid, value) in enumerate(zip(ref.ids, ref.value)):
         tol = half_unit(printed[rid])
@@ -158,10 +156,9 @@ def _cell_quantity(c, a_printed) -> str:
 
 
 def table_rows(cells=None) -> list[dict]:
-    """One row per cell of Tables 5-1 and 5-2 (default: :func:`~fruitarm.designer.reproduction.comparison`)."""
-    from .designer import reproduction as rp
-
-    cells = rp.comparison() if cells is None else cells
+    """One row per cell of Tables 5-1 and 5-2 (default: :func:`fruitarm.thesis.ch5.compare_tables`)."""
+    rp = ch5
+    cells = rp.compare_tables() if cells is None else cells
     a_printed = rp.thesis_table_5_1()["a"]
     unit_name = {"m": "m", "N*m": "N*m"}
     rows = []

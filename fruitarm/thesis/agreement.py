@@ -18,6 +18,10 @@ import time
 
 import numpy as np
 
+from ..models import puma560
+from ..pinocchio import fkine_pin, load_pinocchio, pin_batch, to_pinocchio
+from ..symbolic.generated import puma560 as gen
+
 #: The quantities :func:`pinocchio_agreement` compares, in display order, with their units.
 QUANTITIES = {
     "fkine": "m (pose entries)",
@@ -44,13 +48,7 @@ def random_states(n: int, N: int, rng=None) -> tuple[np.ndarray, np.ndarray, np.
     return g.uniform(-np.pi, np.pi, (N, n)), g.normal(0, 2, (N, n)), g.normal(0, 5, (N, n))
 
 
-def _pin():
-    import pinocchio as pin
-    return pin
-
-
 def _pin_inertia(pin, model, q):
-    from .pinocchio import pin_batch
     M = pin_batch(pin.crba, model, q)
     return np.triu(M) + np.triu(M, 1).transpose(0, 2, 1)       # crba fills the upper triangle
 
@@ -69,9 +67,7 @@ def pinocchio_agreement(robot, N: int = 1000, rng=None, reference=None) -> dict[
     Pinocchio's model is built from (default ``robot``; another one shows that the comparison
     can fail). rng: a Generator or a seed.
     """
-    from .pinocchio import fkine_pin, pin_batch, to_pinocchio
-
-    pin = _pin()
+    pin = load_pinocchio()
     ref = robot if reference is None else reference
     if ref.n != robot.n:
         raise ValueError(f"reference must have {robot.n} joints like robot, got {ref.n}")
@@ -103,11 +99,9 @@ def pinocchio_timing(robot, N: int = 1000, rng=None, repeat: int = 3) -> dict[st
     """``{name: (ours s, Pinocchio s)}``: best of ``repeat`` wall times for ``N`` samples, our
     vectorised call against a Python loop over Pinocchio's algorithm (fkine, rne, gravload,
     inertia, accel). Machine- and load-dependent: for display, never for assertions."""
-    from .pinocchio import fkine_pin, pin_batch, to_pinocchio
-
     if int(repeat) != repeat or repeat < 1:
         raise ValueError(f"repeat must be a positive number of runs, got {repeat!r}")
-    pin = _pin()
+    pin = load_pinocchio()
     model = to_pinocchio(robot)
     q, qd, qdd = random_states(robot.n, N, rng)
     drive = robot.nofriction("all")
@@ -126,9 +120,6 @@ def symbolic_agreement(N: int = 1000, rng=None, robot=None) -> dict[str, float]:
     ``rne``, ``A`` against ``inertia``, ``G`` against ``gravload`` (rigid links, the generated
     module's model). robot: the numeric model compared (default ``puma560()``, the one the module
     was generated from)."""
-    from .models import puma560
-    from .symbolic.generated import puma560 as gen
-
     rigid = (puma560() if robot is None else robot).nomotor()
     if rigid.n != gen.N_JOINTS:
         raise ValueError(f"robot must have {gen.N_JOINTS} joints like the generated module, got {rigid.n}")
@@ -141,9 +132,6 @@ def symbolic_agreement(N: int = 1000, rng=None, robot=None) -> dict[str, float]:
 def closed_form_timing(N: int = 1000, rng=None, repeat: int = 3) -> dict[str, tuple[float, float]]:
     """``{"tau": (generated s, rne s), "A": (generated s, inertia s)}`` for ``N`` states of the
     thesis's Puma 560 (rigid links): best of ``repeat`` wall times. For display only."""
-    from .models import puma560
-    from .symbolic.generated import puma560 as gen
-
     rigid = puma560().nomotor()
     q, qd, qdd = random_states(rigid.n, N, rng)
     return {"tau": (_best(lambda: gen.tau(q, qd, qdd), repeat), _best(lambda: rigid.rne(q, qd, qdd), repeat)),

@@ -7,7 +7,7 @@ arm and the fruits, and below the **Inverse Kinematics** (joint angles) and **In
 
 Usage in JupyterLab or the book's chapter-5 notebook::
 
-    from fruitarm.designer.gui import DesignerGUI
+    from fruitarm.app.gui import DesignerGUI
     DesignerGUI("peach")            # displays itself; or DesignerGUI().widget
 
 Plots are PNG images (:class:`ipywidgets.Image`), so nothing depends on a matplotlib backend or a
@@ -22,8 +22,9 @@ import io
 
 import ipywidgets as w
 
-from .design import Design, design_arm
-from .fruits import FRUIT_NAMES, FruitSet, load_fruits
+from ..designer.design import Design, design_arm
+from ..designer.fruits import FRUIT_NAMES, FruitSet, load_fruits
+from ..viz import figures_designer as F
 
 _LABELS = {"highest": "1. Highest", "lowest": "2. Lowest", "left": "3. Left most",
            "right": "4. Right most", "front": "5. Front most"}
@@ -108,7 +109,6 @@ class DesignerGUI:
     # ------------------------------------------------------------------ handlers
     def on_generate(self, _button=None) -> None:
         """Generate: size the arm, show a, b, d and the 3-D view; clear the old plots."""
-        from ..viz.figures_designer import fig_arm_3d
         self._clear()
         try:
             design = design_arm(self.fruits())
@@ -118,7 +118,7 @@ class DesignerGUI:
         self.design = design
         for k in ("a", "b", "d"):
             self.outputs[k].value = round(getattr(design, k), 3)
-        self.view3d.value = _png(fig_arm_3d(design, design.reach.q))
+        self.view3d.value = _png(F.fig_arm_3d(design, design.reach.q))
         bad = design.unreachable()
         self._say("out of reach: " + ", ".join(bad) if bad else "arm generated", error=bool(bad))
 
@@ -136,14 +136,12 @@ class DesignerGUI:
 
     def on_ik(self, _button=None) -> None:
         """Inverse Kinematics: joint angles of joints 1-3 over the pick cycle."""
-        from ..viz import figures_designer as F
         c = self._cycle_or_none()
         if c is not None:
             self.ik_image.value = _png(F.fig_pick_angles(c))
 
     def on_id(self, _button=None) -> None:
         """Inverse Dynamics: joint torques of joints 1-3 over the pick cycle."""
-        from ..viz import figures_designer as F
         c = self._cycle_or_none()
         if c is not None:
             self.id_image.value = _png(F.fig_pick_torques(c))

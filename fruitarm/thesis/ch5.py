@@ -15,7 +15,7 @@
 - the trajectory timing: the thesis's ``t = [0:0.056:2]`` (1.96 s per leg), not 2 s (peak
   torques ~1 % lower) nor 2.1 s (~5 %); the ready pose: the thesis's ``qready``.
 
-The arm model is :func:`fruitarm.designer.arm.scaled_arm`'s default. :func:`comparison` lists
+The arm model is :func:`fruitarm.designer.arm.scaled_arm`'s default. :func:`compare_tables` lists
 every cell with the reproduced value, the thesis's, the deviation and the tolerance that applies:
 3 % or 3 N m (the larger) for torques, half a unit of the last printed digit (5e-4 m) for a and
 d, unless ``data/designer/deviations.csv`` documents the cell with a wider tolerance and the
@@ -27,11 +27,12 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..io import data_path, read_table
-from .arm import scaled_arm
-from .cycle import peak_torques, solve_reach, thesis_time
-from .fruits import FruitSet, load_fruits
-from .sizing import size_arm
+from ..designer.arm import scaled_arm
+from ..designer.cycle import peak_torques, solve_reach
+from ..designer.fruits import FruitSet, load_fruits
+from ..designer.sizing import size_arm
+from ..io import data_path, read_table, thesis_results
+from ..models import thesis_time
 
 #: Fruits of Table 5-1 (the side-most fruit is the worse of left and right) and joints.
 T51_FRUITS = ("highest", "lowest", "side")
@@ -90,7 +91,7 @@ def tree_peaks(fruits: FruitSet, t=None, **arm_kw) -> tuple[object, np.ndarray]:
     return s, peak_torques(robot, q, thesis_time() if t is None else t)
 
 
-def table_5_1(t=None, trees=None, **arm_kw) -> Table51:
+def reproduce_table_5_1(t=None, trees=None, **arm_kw) -> Table51:
     """Regenerate Table 5-1 for the typical trees (default :func:`typical_trees`)."""
     trees = typical_trees() if trees is None else trees
     a, d, out = [], [], []
@@ -102,7 +103,7 @@ def table_5_1(t=None, trees=None, **arm_kw) -> Table51:
     return Table51(np.array(a), np.array(d), np.array(out))
 
 
-def table_5_2(heights=None, t=None, **arm_kw) -> Table52:
+def reproduce_table_5_2(heights=None, t=None, **arm_kw) -> Table52:
     """Regenerate Table 5-2: the hedge arm picking a fruit at each height of the hedge plane.
 
     heights: (H,) m, default the printed ones (``data/thesis/table_5_2.csv``).
@@ -165,24 +166,24 @@ def _cell(table, row, col, got, ref, unit, documented) -> Cell:
                 abs(dev) <= default, why)
 
 
-def comparison(t=None, **arm_kw) -> list[Cell]:
+def compare_tables(t=None, **arm_kw) -> list[Cell]:
     """Every cell of Tables 5-1 and 5-2: reproduced / thesis / deviation (see module doc)."""
     doc = documented_deviations()
     cells = []
-    r1, p1 = table_5_1(t, **arm_kw), thesis_table_5_1()
+    r1, p1 = reproduce_table_5_1(t, **arm_kw), thesis_table_5_1()
     for col in T51_COLUMNS:
         unit = "m" if col in ("a", "d") else _NM
         for i, (got, ref) in enumerate(zip(r1.column(col), p1[col])):
             cells.append(_cell("5-1", i + 1, col, got, ref, unit, doc))
     p2 = thesis_table_5_2()
-    r2 = table_5_2(p2["height"], t, **arm_kw)
+    r2 = reproduce_table_5_2(p2["height"], t, **arm_kw)
     for col in T52_COLUMNS:
         for i, (got, ref) in enumerate(zip(r2.column(col), p2[col])):
             cells.append(_cell("5-2", i + 1, col, got, ref, _NM, doc))
     return cells
 
 
-def summary(cells: list[Cell]) -> dict[str, object]:
+def cells_summary(cells: list[Cell]) -> dict[str, object]:
     """Counts and worst cells: ``n``, ``within_default``, ``documented``, ``failing`` and the
     largest relative torque deviation among cells within the default tolerance."""
     tq = [c for c in cells if c.unit == _NM and c.thesis != 0]
@@ -210,7 +211,7 @@ def _evidence(cells: list[Cell]) -> Evidence:
 
 
 def variants() -> dict[str, dict]:
-    """Alternative assumptions, as keyword arguments of :func:`comparison`: each differs from
+    """Alternative assumptions, as keyword arguments of :func:`compare_tables`: each differs from
     the reproduction's choice in one respect (offsets, inertia scaling, motor inertia, timing)."""
     t = thesis_time()
     return {
@@ -225,7 +226,7 @@ def variants() -> dict[str, dict]:
 
 def model_evidence() -> dict[str, Evidence]:
     """:class:`Evidence` for each of :func:`variants`: why the arm model and timing are chosen."""
-    return {name: _evidence(comparison(**kw)) for name, kw in variants().items()}
+    return {name: _evidence(compare_tables(**kw)) for name, kw in variants().items()}
 
 
 class RuleRow(NamedTuple):
@@ -244,7 +245,6 @@ class RuleRow(NamedTuple):
 def compare_rules(cases=("peach", "citrus", "hedge")) -> list[RuleRow]:
     """Both sizing rules (the reproducing one and the text's literal formula) for the reported
     cases, next to the thesis's a, b, d (``data/thesis/results.csv``)."""
-    from ..io import thesis_results
     res = thesis_results()
     rows = []
     for case in cases:
@@ -257,7 +257,7 @@ def compare_rules(cases=("peach", "citrus", "hedge")) -> list[RuleRow]:
 
 
 #: What the reproduction had to infer, its value and the evidence (for the book's report; the
-#: numbers behind "fits better" are :func:`model_evidence` and :func:`comparison`).
+#: numbers behind "fits better" are :func:`model_evidence` and :func:`compare_tables`).
 ASSUMPTIONS = (
     ("sizing constant", "a = R / sqrt(5/2 - sqrt 2) = 0.959683 R",
      "the fully extended arm 2a reaches R off-axis one link length deeper than the front fruit; "

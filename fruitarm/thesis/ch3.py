@@ -1,6 +1,7 @@
-"""The thesis's chapter-3 and chapter-4 examples as pipelines: each runs the same sequence of
-Toolbox calls as the thesis's MATLAB listing and returns the arrays (a NamedTuple), so the book's
-notebooks, the tests and the reproduction report compute them one way only.
+"""The thesis's chapter-3 examples (forward and inverse kinematics of the Puma 560) as pipelines:
+each runs the same sequence of Toolbox calls as the thesis's MATLAB listing and returns the arrays
+(a NamedTuple), so the book's notebooks, the tests and the reproduction report compute them one
+way only.
 
 Every input comes from ``data/thesis/results.csv`` (the time vector, ``qready``, the example
 points and joint angles). Reproduced Toolbox behaviour (releases 7/8, which the listings use):
@@ -8,8 +9,7 @@ points and joint angles). Reproduced Toolbox behaviour (releases 7/8, which the 
 - ``t = [0:0.056:2]`` has 36 samples and ends at 1.96 s, so every motion lasts 1.96 s;
 - ``jtraj`` is the Toolbox's quintic (the thesis calls it "7th order"), zero boundary velocities;
 - ``ctraj(T0, T1, n)`` interpolates at constant speed (``s="linear"``);
-- ``ikine`` starts from ``q = 0`` and warm-starts along the path;
-- ``nofriction`` removes Coulomb friction only; viscous friction and motor inertia stay.
+- ``ikine`` starts from ``q = 0`` and warm-starts along the path.
 """
 from __future__ import annotations
 
@@ -17,53 +17,12 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .ikine import ikine
-from .io import thesis_results, thesis_vector
-from .models import QREADY, puma560
-from .trajectory import ctraj, jtraj, matlab_range, transl
+from ..ikine import ikine
+from ..io import thesis_vector
+from ..models import puma560, qready, thesis_pause, thesis_time
+from ..trajectory import ctraj, jtraj, transl
 
 
-class Reported(NamedTuple):
-    """Numbers the thesis reports: ids, values, tolerances (half a unit of the last printed
-    digit) and units, from ``data/thesis/results.csv``."""
-
-    ids: tuple
-    value: np.ndarray
-    tolerance: np.ndarray
-    unit: tuple
-
-
-def reported(prefix: str) -> Reported:
-    """The thesis's values ``prefix.*`` with their tolerances.
-
-    >>> reported("ch3.fk.p").value
-    array([0.5, 0.6, 0.3])
-    """
-    res = thesis_results()
-    ids = tuple(k for k in res if k.rsplit(".", 1)[0] == prefix)
-    if not ids:
-        raise ValueError(f"prefix {prefix!r} matches no id in data/thesis/results.csv")
-    return Reported(ids, np.array([res[k]["value"] for k in ids]),
-                    np.array([res[k]["tolerance"] for k in ids]), tuple(res[k]["unit"] for k in ids))
-
-
-def thesis_time() -> np.ndarray:
-    """The listings' time vector ``t = [0:0.056:2]``: (36,) s, 0 ... 1.96.
-
-    >>> t = thesis_time()
-    >>> t.shape, round(float(t[-1]), 12)
-    ((36,), 1.96)
-    """
-    r = thesis_results()
-    return matlab_range(0.0, r["ch3.t.step"]["value"], r["ch3.t.end"]["value"])
-
-
-def thesis_pause() -> float:
-    """The pause at the fruit (s): "it pauses for a second" (Ch. 3), from ``data/thesis``."""
-    return float(thesis_results()["ch3.ik.pause"]["value"])
-
-
-# ----------------------------------------------------------------------------- chapter 3
 class FKExample(NamedTuple):
     """``puma560ForwK(qreach)``: t (N,) s; q, qd, qdd (N, 6) rad, rad/s, rad/s^2; T (N, 4, 4);
     p (N, 3) m the end-effector path; qready, qreach (6,) rad."""
@@ -91,9 +50,9 @@ def fk_example(robot=None, qreach=None) -> FKExample:
     robot = puma560() if robot is None else robot
     qreach = thesis_vector("ch3.fk.qreach") if qreach is None else np.asarray(qreach, dtype=float)
     t = thesis_time()
-    q, qd, qdd = jtraj(QREADY, qreach, t)
+    q, qd, qdd = jtraj(qready(), qreach, t)
     T = robot.fkine(q)
-    return FKExample(t, np.array(QREADY), qreach, q, qd, qdd, T, T[:, :3, 3])
+    return FKExample(t, np.array(qready()), qreach, q, qd, qdd, T, T[:, :3, 3])
 
 
 class IKExample(NamedTuple):
@@ -115,13 +74,13 @@ class IKExample(NamedTuple):
     t_pause: tuple
 
 
-def pick_cycle(t, q_reach, q_return, pause: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+def reach_pause_return(t, q_reach, q_return, pause: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
     """Reach, pause, return as one joint trajectory: the reach samples at ``t`` (N,) s, then the
     return samples at ``t[-1] + pause + t``; the arm holds the goal pose for ``pause`` s between.
 
     q_reach, q_return: (N, n) rad -> (t_cycle (2N,) s, q_cycle (2N, n) rad).
 
-    >>> tc, qc = pick_cycle([0.0, 1.0], [[0.0], [1.0]], [[1.0], [0.0]], pause=1.0)
+    >>> tc, qc = reach_pause_return([0.0, 1.0], [[0.0], [1.0]], [[1.0], [0.0]], pause=1.0)
     >>> tc.tolist(), qc.ravel().tolist()
     ([0.0, 1.0, 2.0, 3.0], [0.0, 1.0, 1.0, 0.0])
     """
@@ -138,7 +97,7 @@ def pick_cycle(t, q_reach, q_return, pause: float = 1.0) -> tuple[np.ndarray, np
 def _reach_path(robot, preach, n: int):
     """``T0 = fkine(qready)``, ``T1 = transl(preach)``, ``ctraj(T0, T1, n)`` (constant speed, as
     Toolbox 7/8) and its warm-started ikine: the reach half of ``puma560InverK``."""
-    T0, T1 = robot.fkine(QREADY), transl(*np.asarray(preach, dtype=float))
+    T0, T1 = robot.fkine(qready()), transl(*np.asarray(preach, dtype=float))
     path = ctraj(T0, T1, n, s="linear")
     return T0, T1, path, ikine(robot, path)
 
@@ -161,7 +120,7 @@ def ik_example(robot=None, preach=None, pause: float | None = None) -> IKExample
     T0, T1, path_reach, q_reach = _reach_path(robot, preach, len(t))
     path_return = ctraj(T1, T0, len(t), s="linear")
     q_return = ikine(robot, path_return)
-    t_cycle, q_cycle = pick_cycle(t, q_reach, q_return, thesis_pause() if pause is None else pause)
+    t_cycle, q_cycle = reach_pause_return(t, q_reach, q_return, thesis_pause() if pause is None else pause)
     p_cycle = np.concatenate([path_reach[:, :3, 3], path_return[:, :3, 3]])
     t_pause = (float(t_cycle[len(t) - 1]), float(t_cycle[len(t)]))
     return IKExample(t, T0, T1, path_reach, path_return, q_reach, q_return, t_cycle, q_cycle,
@@ -201,87 +160,10 @@ def fit_degree(t, y, max_degree: int = 9, rtol: float = 1e-9) -> int:
     raise ValueError(f"y is not a polynomial of degree <= {max_degree} in t (rtol={rtol})")
 
 
-# ----------------------------------------------------------------------------- chapter 4
+
+
 def reach_pose(robot, preach) -> np.ndarray:
     """``qreach = puma560InverK(preach)``: the last ikine solution along the straight line from
     the ready pose to ``transl(preach)`` (36 steps, whatever the later motion's duration). (6,) rad.
     """
     return _reach_path(robot, preach, len(thesis_time()))[3][-1]
-
-
-class IDExample(NamedTuple):
-    """``puma560InverD(preach)``: t (N,) s; qreach (6,) rad; q, qd, qdd (N, 6); tau (with motor
-    friction), tau_nf (``nofriction``: Coulomb removed), tau_g (gravity load) (N, 6) N*m;
-    taufmax, tau0fmax (3,) N*m: max |tau| of joints 1-3 with and without Coulomb friction."""
-
-    t: np.ndarray
-    qreach: np.ndarray
-    q: np.ndarray
-    qd: np.ndarray
-    qdd: np.ndarray
-    tau: np.ndarray
-    tau_nf: np.ndarray
-    tau_g: np.ndarray
-    taufmax: np.ndarray
-    tau0fmax: np.ndarray
-
-
-def id_example(robot=None, preach=None, duration: float | None = None, qreach=None) -> IDExample:
-    """The inverse-dynamics example ``puma560InverD([0.5, 0.6, 0.3])``:
-    ``qreach = puma560InverK(preach)``, ``[q, qd, qdd] = jtraj(qready, qreach, t)``,
-    ``tauf = rne(puma560, q, qd, qdd)``, ``tau0f = rne(nofriction(puma560), ...)``,
-    ``taug = gravload(puma560, q)``.
-
-    ``duration`` None uses the thesis's ``t = [0:0.056:2]`` (1.96 s); a duration D > 0 s uses 36
-    samples over [0, D] (the same number as the thesis's vector). ``qreach`` skips the ikine step.
-
-    >>> ex = id_example()
-    >>> ex.qreach.round(4) + 0.0
-    array([ 1.0694,  0.0637, -0.9054,  0.    ,  0.8417, -1.0694])
-    """
-    robot = puma560() if robot is None else robot
-    preach = thesis_vector("ch4.id.p") if preach is None else np.asarray(preach, dtype=float)
-    if duration is None:
-        t = thesis_time()
-    elif np.isfinite(duration) and duration > 0:
-        t = np.linspace(0.0, float(duration), len(thesis_time()))
-    else:
-        raise ValueError(f"duration must be > 0 s, got {duration}")
-    qreach = reach_pose(robot, preach) if qreach is None else np.asarray(qreach, dtype=float)
-    q, qd, qdd = jtraj(QREADY, qreach, t)
-    tau = robot.rne(q, qd, qdd)
-    tau_nf = robot.nofriction().rne(q, qd, qdd)
-    tau_g = robot.gravload(q)
-    return IDExample(t, qreach, q, qd, qdd, tau, tau_nf, tau_g,
-                     np.abs(tau[:, :3]).max(axis=0), np.abs(tau_nf[:, :3]).max(axis=0))
-
-
-def gravity_share(tau, tau_g) -> np.ndarray:
-    """Share of the torque that gravity causes, per joint: ``sum |tau_g| / sum |tau|`` over the
-    trajectory. tau, tau_g: (N, n) N*m -> (n,) (NaN for a joint with no torque).
-
-    >>> gravity_share([[2.0, 0.0], [4.0, 0.0]], [[1.0, 0.0], [2.0, 0.0]])
-    array([0.5, nan])
-    """
-    tau, tau_g = np.abs(np.asarray(tau, dtype=float)), np.abs(np.asarray(tau_g, dtype=float))
-    if tau.shape != tau_g.shape or tau.ndim != 2:
-        raise ValueError(f"tau and tau_g must both be (N, n), got {tau.shape} and {tau_g.shape}")
-    total = tau.sum(axis=0)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        return np.where(total > 0, tau_g.sum(axis=0) / total, np.nan)
-
-
-def max_torque_vs_duration(durations, robot=None, preach=None) -> tuple[np.ndarray, np.ndarray]:
-    """Figure 4-5: max |tau| of joints 1-3 for the example pick done in each duration (s).
-
-    durations: (M,) s -> (taufmax (M, 3), tau0fmax (M, 3)) N*m, with motor friction and with
-    Coulomb friction removed. The reach pose is solved once.
-    """
-    d = np.asarray(durations, dtype=float)
-    if d.ndim != 1 or d.size == 0 or not np.all(np.isfinite(d)) or np.any(d <= 0):
-        raise ValueError(f"durations must be a non-empty (M,) array of times > 0 s, got {durations!r}")
-    robot = puma560() if robot is None else robot
-    preach = thesis_vector("ch4.id.p") if preach is None else np.asarray(preach, dtype=float)
-    qreach = reach_pose(robot, preach)
-    runs = [id_example(robot, preach, float(D), qreach=qreach) for D in d]
-    return np.array([r.taufmax for r in runs]), np.array([r.tau0fmax for r in runs])
