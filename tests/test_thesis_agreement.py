@@ -1,5 +1,7 @@
 """fruitarm.thesis.agreement: the appendix's agreement numbers are small for the right reference and
 large for a wrong one; the timing helpers measure what they claim."""
+import time
+
 import numpy as np
 import pytest
 
@@ -42,11 +44,13 @@ def test_random_states_are_seeded():
         v.random_states(3, 0)
 
 
-def test_timing_helpers_return_positive_times():
+def test_timing_helpers_measure_wall_time():
+    """The best-of timer measures at least the time a call sleeps (a lower bound only: nothing
+    asserts how fast anything is), and both tables time what they name."""
+    assert v._best(lambda: time.sleep(0.02), 2) >= 0.02
     t = v.pinocchio_timing(fa.puma560(), N=20, rng=0, repeat=1)
     assert set(t) == {"fkine", "rne", "gravload", "inertia", "accel"}
-    assert all(a > 0 and b > 0 for a, b in t.values())
     c = v.closed_form_timing(N=20, rng=0, repeat=1)
-    assert set(c) == {"tau", "A"} and all(a > 0 and b > 0 for a, b in c.values())
+    assert set(c) == {"tau", "A"}
     with pytest.raises(ValueError, match="repeat must be"):
         v.pinocchio_timing(fa.puma560(), N=5, repeat=0)

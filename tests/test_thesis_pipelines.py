@@ -34,12 +34,10 @@ def test_reported_reads_results_csv():
 
 
 def test_thesis_time_is_matlab_0_0056_2():
+    # MATLAB's 0:0.056:2, by hand: 2 / 0.056 = 35.7, so 36 samples, 0, 0.056, ..., 1.96
     t = thesis.thesis_time()
-    step, end = RES["ch3.t.step"]["value"], RES["ch3.t.end"]["value"]
-    n = int(np.floor(end / step + 1e-10)) + 1
-    assert t.shape == (n,) == (36,)
-    np.testing.assert_allclose(t, step * np.arange(n), atol=1e-12)
-    assert t[-1] < end                                   # ends at 1.96 s, not at 2 s
+    assert t.shape == (36,)
+    np.testing.assert_allclose(t[[0, 1, 10, 25, 35]], [0.0, 0.056, 0.56, 1.4, 1.96], atol=1e-12)
 
 
 @pytest.mark.parametrize("rid", _ids("ch3.fk.p"))

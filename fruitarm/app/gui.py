@@ -81,7 +81,7 @@ class DesignerGUI:
         return w.VBox([top, bottom])
 
     def _ipython_display_(self):                           # pragma: no cover - needs a frontend
-        from IPython.display import display
+        from IPython.display import display  # deferred: IPython only in a notebook
         display(self.widget)
 
     # ------------------------------------------------------------------ state

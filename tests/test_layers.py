@@ -1,0 +1,145 @@
+"""The library's layers point one way (README, "Layout"): every import of every module, at module
+level or inside a function, goes to its own layer or one below; an import inside a function
+defers a heavy optional dependency and says so; importing the package reads no file."""
+from __future__ import annotations
+
+import ast
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+PKG = ROOT / "fruitarm"
+
+#: Layer of each top-level part of the package (module or sub-package); higher imports lower.
+CORE = ("checks", "se3", "dh", "kinematics", "ikine", "ikine_analytic", "trajectory", "rne",
+        "dynamics", "fastmath", "io", "pinocchio", "urdf", "kernels", "_kernels")
+LAYERS = {**{m: 0 for m in CORE}, "models": 1, "designer": 2, "symbolic": 2, "thesis": 3,
+          "viz": 4, "app": 5, "__main__": 5, "__init__": 1}
+#: Parts of one layer that must not import each other.
+SIBLINGS = {("designer", "symbolic"), ("symbolic", "designer")}
+#: What a function may import, deferred (heavy or optional), and why.
+DEFERRABLE = {
+    "pinocchio": "the reference, heavy and optional at run time",
+    "meshcat": "heavy, only for 3-D scenes",
+    "ipywidgets": "only in a notebook front end",
+    "IPython": "only in a notebook",
+    "numba": "compiled on first use",
+    "scipy": "heavy, only for the integrator",
+    "fruitarm.app.html_report": "imports matplotlib, only for --report",
+    "fruitarm.viz.meshcat": "imports meshcat, only for the animation",
+    "fruitarm.urdf": "only for --urdf",
+    "fruitarm.app.designer_app": "the served app, only for the app command",
+}
+
+
+def _modules():
+    return sorted(p for p in PKG.rglob("*.py") if "generated" not in p.parts or p.name != "x")
+
+
+def _part(path: Path) -> str:
+    rel = path.relative_to(PKG).parts
+    return rel[0].removesuffix(".py") if len(rel) > 1 or rel[0] != "__init__.py" else "__init__"
+
+
+def _target(path: Path, node, root: Path = ROOT) -> str:
+    """Absolute dotted name an import statement refers to."""
+    if isinstance(node, ast.Import):
+        return node.names[0].name
+    if node.level == 0:
+        return node.module or ""
+    parts = list(path.relative_to(root).with_suffix("").parts)
+    package = parts if path.name == "__init__.py" else parts[:-1]
+    base = package[:len(package) - (node.level - 1)]
+    return ".".join(base + ([node.module] if node.module else []))
+
+
+def _imports(path: Path, root: Path = ROOT):
+    """``(target, line, inside a function)`` for every import of the module."""
+    tree = ast.parse(path.read_text())
+    out = []
+
+    def walk(node, in_func):
+        for child in ast.iter_child_nodes(node):
+            f = in_func or isinstance(child, (ast.FunctionDef, ast.AsyncFunctionDef, ast.Lambda))
+            if isinstance(child, (ast.Import, ast.ImportFrom)):
+                targets = [_target(path, child, root)]
+                if isinstance(child, ast.ImportFrom):           # from a import b: a.b
+                    targets = [f"{targets[0]}.{a.name}" for a in child.names]
+                out.extend((t, child.lineno, in_func) for t in targets)
+            walk(child, f)
+
+    walk(tree, False)
+    return out
+
+
+def _edges():
+    for path in _modules():
+        src = _part(path)
+        for target, line, in_func in _imports(path):
+            if target.startswith("fruitarm."):
+                dst = target.split(".")[1]
+                yield path, line, in_func, target, src, dst
+
+
+def test_every_part_has_a_layer():
+    parts = {_part(p) for p in _modules()}
+    assert parts <= set(LAYERS), f"parts without a layer: {parts - set(LAYERS)}"
+
+
+@pytest.mark.parametrize("path", _modules(), ids=lambda p: str(p.relative_to(PKG)))
+def test_imports_point_down(path):
+    bad = []
+    for p, line, _, target, src, dst in _edges():
+        if p != path or dst not in LAYERS:
+            continue
+        if LAYERS[dst] > LAYERS[src] or (src, dst) in SIBLINGS:
+            bad.append(f"{path.relative_to(ROOT)}:{line} ({src}, layer {LAYERS[src]}) imports "
+                       f"{target} ({dst}, layer {LAYERS[dst]})")
+    assert not bad, "\n".join(bad)
+
+
+@pytest.mark.parametrize("path", _modules(), ids=lambda p: str(p.relative_to(PKG)))
+def test_function_level_imports_defer_a_heavy_dependency(path):
+    lines = path.read_text().splitlines()
+    bad = []
+    for target, line, in_func in _imports(path):
+        if not in_func:
+            continue
+        ok = any(target == d or target.startswith(d + ".") for d in DEFERRABLE)
+        text = lines[line - 1] + " " + (lines[line - 2] if line >= 2 else "")
+        if not ok or "deferred" not in text:
+            bad.append(f"{path.relative_to(ROOT)}:{line} imports {target} inside a function "
+                       + ("without a '# deferred: why' comment" if ok else "(not deferrable)"))
+    assert not bad, "\n".join(bad)
+
+
+def test_the_checker_sees_a_bad_edge(tmp_path):
+    """The test can fail: a core module importing the designer is caught, and so is a plain
+    function-level import."""
+    core = tmp_path / "fruitarm" / "dh.py"
+    core.parent.mkdir()
+    core.write_text("from .designer import design_arm\n\ndef f():\n    import json\n")
+    found = [(t, inside) for t, _, inside in _imports(core, tmp_path)]
+    assert ("fruitarm.designer.design_arm", False) in found and ("json", True) in found
+
+
+def test_import_reads_no_data_and_is_quick():
+    code = ("import sys, time\n"
+            "opened = []\n"
+            "sys.addaudithook(lambda e, a: opened.append(str(a[0])) if e == 'open' else None)\n"
+            "t = time.perf_counter()\n"
+            "import fruitarm\n"
+            "dt = time.perf_counter() - t\n"
+            "data = [p for p in opened if '/data/' in p and not p.endswith('.py')]\n"
+            "print(dt, data)\n"
+            "assert not data, data\n"
+            "import fruitarm.designer, fruitarm.thesis, fruitarm.app.cli\n"
+            "data = [p for p in opened if '/data/' in p and not p.endswith('.py')]\n"
+            "assert not data, data\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd="/")
+    assert out.returncode == 0, out.stderr
+    dt = float(out.stdout.split()[0])
+    assert dt < 2.0, f"import fruitarm took {dt:.2f} s"     # 0.5 s target, margin for a busy CI
