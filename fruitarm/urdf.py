@@ -92,9 +92,9 @@ def rpy(R) -> np.ndarray:
     Exact to rounding also at and near ``pitch = +-pi/2`` (gimbal lock): yaw is taken from the
     first column, then roll from what remains, so the product reproduces ``R``.
 
-    >>> from fruitarm.se3 import rotx, roty
-    >>> rpy(rotx(0.3) @ roty(np.pi / 2)).round(12).tolist()
-    [0.0, 1.570796326795, 0.3]
+    >>> from fruitarm.se3 import rotx, roty, rotz
+    >>> rpy(rotz(0.5) @ roty(0.2) @ rotx(0.3)).round(12).tolist()
+    [0.3, 0.2, 0.5]
     """
     R = np.asarray(R, dtype=float)
     cp = np.hypot(R[0, 0], R[1, 0])
@@ -259,7 +259,7 @@ def to_urdf(robot: Robot, name: str | None = None, *, effort=UNLIMITED,
     effort = _per_joint(effort, robot.n, "effort")
     velocity = _per_joint(velocity, robot.n, "velocity")
     damping, friction, notes = joint_friction(robot)
-    out = ['<?xml version="1.0" encoding="utf-8"?>', f"<robot name={quoteattr(name)}>"]
+    out = ['<?xml version="1.0"?>', f"<robot name={quoteattr(name)}>"]
     out += _comment(robot, notes, effort, velocity)
     out += _link("world") + _link("base_link")
     out += ['  <joint name="base_joint" type="fixed">', '    <parent link="world"/>',
