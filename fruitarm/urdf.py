@@ -53,7 +53,6 @@ UNLIMITED = 1e6
 UNBOUNDED = 1e6
 #: Characters XML 1.0 cannot hold, and control characters a name should not hold.
 _BAD_CHARS = re.compile("[\x00-\x1f\x7f\ud800-\udfff\ufffe\uffff]")
-_ZERO = np.zeros(3)
 
 
 def _f(x) -> str:
@@ -202,7 +201,7 @@ def _joint(robot: Robot, j: int, origin: np.ndarray, parent: str, effort: float,
         kind = "continuous" if np.isneginf(lo) and np.isposinf(hi) else "revolute"
     limit = f'effort="{_f(effort)}" velocity="{_f(velocity)}"'
     if kind != "continuous":
-        lo, hi = np.clip([lo, hi], -UNBOUNDED, UNBOUNDED)
+        lo, hi = (-UNBOUNDED if np.isinf(lo) else lo), (UNBOUNDED if np.isinf(hi) else hi)
         limit = f'lower="{_f(lo)}" upper="{_f(hi)}" ' + limit
     out = [f'  <joint name="joint{j + 1}" type="{kind}">',
            f'    <parent link="{parent}"/>', f'    <child link="link{j + 1}"/>',

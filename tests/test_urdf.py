@@ -1,5 +1,5 @@
-"""URDF export (fruitarm.urdf): Pinocchio's and yourdfpy's parsers read what to_urdf writes, and the
-model they build has fruitarm's kinematics and rigid-body dynamics."""
+"""URDF export (fruitarm.urdf): Pinocchio's and yourdfpy's parsers read what to_urdf writes, and
+the model they build has fruitarm's kinematics and rigid-body dynamics."""
 import io
 import logging
 import os
@@ -71,6 +71,10 @@ def _states(robot, rng, n=N_STATES):
     return q, rng.normal(size=(n, robot.n)), rng.normal(size=(n, robot.n))
 
 
+def _written_limits(lo, hi):
+    return (-UNBOUNDED if np.isinf(lo) else lo), (UNBOUNDED if np.isinf(hi) else hi)
+
+
 def _pin_tool(model, q):
     data, fid = model.createData(), model.getFrameId("tool")
     out = np.empty((len(q), 4, 4))
@@ -96,7 +100,7 @@ def test_pinocchio_rnea_and_tool_frame_match_fruitarm(key):
     tau_pin = np.array([pin.rnea(model, data, *s).copy()
                         for s in zip(_pin_q(model, q), qd, qdd)])
     tau = robot.nomotor().rne(q, qd, qdd)                               # rigid links only
-    assert np.abs(tau_pin - tau).max() < RNE_TOL * max(1.0, np.abs(tau).max())
+    assert np.abs(tau_pin - tau).max() < RNE_TOL
     assert np.abs(_pin_tool(model, q) - robot.fkine(q)).max() < FKINE_TOL
 
 
@@ -113,7 +117,7 @@ def test_joint_limits_damping_and_friction_reach_pinocchio(key):
         lo, hi = robot.qlim[j]
         if jm.nq == 1:
             assert (model.lowerPositionLimit[jm.idx_q], model.upperPositionLimit[jm.idx_q]) == \
-                tuple(np.clip([lo, hi], -UNBOUNDED, UNBOUNDED))
+                _written_limits(lo, hi)
         else:
             assert not robot.prismatic[j] and np.isinf(lo) and np.isinf(hi)
 
@@ -154,6 +158,15 @@ def test_comment_names_armature_and_unwritten_friction():
     ET.fromstring(to_urdf(puma.replace(name="a--b")).encode())       # '--' never in a comment
 
 
+@pytest.mark.parametrize("change", [
+    ("</robot>", '<link name="orphan"/></robot>'),                    # logs a warning
+    (' velocity="1000000.0"/>', "/>"),                                # fails validate()
+])
+def test_the_yourdfpy_check_hears_a_warning(change, caplog):
+    with pytest.raises(AssertionError):
+        _read_yourdfpy(to_urdf(puma560()).replace(*change), caplog)
+
+
 def _read_yourdfpy(xml, caplog):
     with warnings.catch_warnings(record=True) as caught, caplog.at_level(logging.DEBUG):
         warnings.simplefilter("always")
@@ -179,7 +192,7 @@ def test_yourdfpy_reads_it_without_warnings(key, caplog):
         assert joint.type == want and np.array_equal(joint.axis, [0, 0, 1])
         if want != "continuous":
             assert (joint.limit.lower, joint.limit.upper) == \
-                tuple(np.clip([lo, hi], -UNBOUNDED, UNBOUNDED))
+                _written_limits(lo, hi)
     q = _states(robot, np.random.default_rng(11), 20)[0]
     for qi in q:
         urdf.update_cfg(qi)
@@ -269,14 +282,19 @@ def dh_robots(draw):
     twist = st.one_of(angles, st.sampled_from([0.0, np.pi / 2, -np.pi / 2, np.pi]))
     pose = lambda: rt2tr(rotz(draw(angles)) @ roty(draw(twist)) @ rotx(draw(angles)),  # noqa: E731
                          [draw(length), draw(length), draw(length)])
+    A = np.reshape(draw(st.lists(length, min_size=9 * n, max_size=9 * n)), (n, 3, 3))
     return dh_robot(alpha=vec(twist), a=vec(length), d=vec(length), offset=vec(twist),
                     theta=vec(twist), joint=joint, base=pose(), tool=pose(),
-                    mass=vec(st.floats(0.0, 5.0)), com=np.array([vec(length) for _ in range(3)]).T)
+                    mass=vec(st.floats(0.0, 5.0)), com=np.array([vec(length) for _ in range(3)]).T,
+                    inertia=A @ A.transpose(0, 2, 1))
 
 
 @given(dh_robots(), st.integers(0, 2**32 - 1))
 @settings(max_examples=150, deadline=None, derandomize=True)
 def test_tool_frame_is_fkine_for_random_dh_robots(robot, seed):
     model = pin.buildModelFromXML(to_urdf(robot))
-    q = np.random.default_rng(seed).uniform(-np.pi, np.pi, size=(20, robot.n))
+    q, qd, qdd = _states(robot, np.random.default_rng(seed), 20)
     assert np.abs(_pin_tool(model, q) - robot.fkine(q)).max() < FKINE_TOL
+    data = model.createData()
+    tau_pin = np.array([pin.rnea(model, data, *s).copy() for s in zip(_pin_q(model, q), qd, qdd)])
+    assert np.abs(tau_pin - robot.rne(q, qd, qdd)).max() < RNE_TOL
