@@ -106,8 +106,8 @@ def rpy(R) -> np.ndarray:
     return np.array([roll, pitch, yaw])
 
 
-def _origin(T: np.ndarray, tag: str = "origin") -> str:
-    return f'<{tag} xyz="{_vec(T[:3, 3])}" rpy="{_vec(rpy(T[:3, :3]))}"/>'
+def _origin(T: np.ndarray) -> str:
+    return f'<origin xyz="{_vec(T[:3, 3])}" rpy="{_vec(rpy(T[:3, :3]))}"/>'
 
 
 def _check_name(name) -> str:
@@ -174,7 +174,7 @@ def _comment(robot: Robot, notes: list[str], effort, velocity) -> list[str]:
              " m/s^2 (Pinocchio's default is 0 0 -9.81)."]
     if np.any(robot.Jm != 0):
         lines.append("Not held by URDF: armature (motor rotor inertia at the joint, Jm G^2, "
-                     "kg m^2):")
+                     "kg m^2; kg at a prismatic joint):")
         lines += [f"  joint{j + 1}: Jm = {_f(robot.Jm[j])} G = {_f(robot.G[j])} "
                   f"armature = {_f(robot.armature[j])}" for j in range(robot.n)]
     if robot.friction_model == "rtb8" and np.any(robot.B != 0):
