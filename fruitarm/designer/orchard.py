@@ -1,0 +1,375 @@
+"""Orchard mode (thesis Ch. 5): one arm for the many trees of an orchard.
+
+The thesis: "collect the five typical fruit positions from the trees in one orchard and then
+enter their average coordinate values". :func:`design_orchard` gives, for the five fruits of each
+of T trees (m, each in its own tree frame of Figure 5-5):
+
+- **per tree**: the arm :func:`~fruitarm.designer.design_arm` designs for that tree alone;
+- **average**: the thesis's design, ``design_arm`` of the mean of the trees' fruits (the mean
+  keeps the names' meaning: the mean highest fruit is the highest of the means);
+- **cover**: an arm that reaches every fruit of at least a share ``cover`` of the trees. It is
+  ``design_arm`` of the *envelope* of a subset of trees (highest z, lowest z, left-most y,
+  right-most y, front-most x over the subset); the subset starts as all trees and loses, one at a
+  time, the extreme tree whose removal shrinks the arm most, while the arm still reaches every
+  fruit of ``cover`` of all trees (checked by the closed-form reach of every fruit). If even the
+  envelope of all trees misses too many trees (fruits off the sizing's guaranteed cylinder), the
+  link length is grown in 5 % steps (``d`` follows the rule's ``d = x_front + a/sqrt 2``).
+
+Each design reports the trees and fruits it misses and its peak joint torques (N m) over the
+fruits it reaches (:func:`~fruitarm.designer.coverage.coverage`).
+
+Files (:func:`read_orchard`): CSV with the header ``tree,fruit,x,y,z`` (``x[m]`` also accepted),
+one fruit per line, ``#`` comments; or YAML ``trees: {tree name: {highest: [x, y, z], ...}}`` (or a
+list of mappings with a ``name``), read with ``yaml.safe_load``. At most :data:`MAX_BYTES` bytes
+and :data:`MAX_TREES` trees; every error names the line.
+
+>>> o = parse_orchard("tree,fruit,x,y,z\\n" + "".join(f"t1,{n},{x},{y},{z}\\n" for n, (x, y, z)
+...                   in load_fruits("peach").as_dict().items()))
+>>> r = design_orchard(o)
+>>> round(r.average.a, 3), r.cover_trees, r.misses("average")
+(1.651, 1, [])
+"""
+from __future__ import annotations
+
+import csv
+import io
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import NamedTuple
+
+import numpy as np
+import yaml
+
+from .arm import scaled_arm
+from .coverage import coverage
+from .design import Design, design_arm
+from .fruits import FRUIT_NAMES, FruitError, fruit_set, load_fruits  # noqa: F401 - doctest
+from .reach import reach_angles
+from .sizing import READY_REACH, Sizing, size_arm
+
+#: Largest orchard file (bytes) read.
+MAX_BYTES = 8 * 1024 * 1024
+#: Most trees in one orchard.
+MAX_TREES = 100_000
+_AX = ("x", "y", "z")
+
+
+class OrchardError(ValueError):
+    """A bad orchard file or option; ``field`` is ``--orchard`` or ``--cover``."""
+
+    def __init__(self, message: str, field: str = "--orchard"):
+        super().__init__(message)
+        self.field = field
+
+
+class Orchard(NamedTuple):
+    """T trees: ``names`` (T,), ``points`` (T, 5, 3) m in FRUIT_NAMES order, ``lines`` (T,)
+    the file line where each tree starts."""
+
+    names: tuple
+    points: np.ndarray
+    lines: tuple
+
+
+def _check_trees(names, pts, lines, fruit_lines) -> Orchard:
+    if not names:
+        raise OrchardError("--orchard: no trees in the file")
+    if len(names) > MAX_TREES:
+        raise OrchardError(f"--orchard: {len(names)} trees, the limit is {MAX_TREES}")
+    for i, name in enumerate(names):
+        try:
+            fruit_set(dict(zip(FRUIT_NAMES, pts[i])))
+        except FruitError as exc:
+            fruit = exc.field.split(".")[0]
+            line = fruit_lines[i].get(fruit, lines[i])
+            raise OrchardError(f"--orchard: line {line}: tree {name!r}: {exc}") from None
+    return Orchard(tuple(names), np.asarray(pts, dtype=float), tuple(lines))
+
+
+def _parse_csv(text: str) -> Orchard:
+    rows = [(i, ln) for i, ln in enumerate(text.splitlines(), start=1)
+            if ln.strip() and not ln.lstrip().startswith("#")]
+    if not rows:
+        raise OrchardError("--orchard: the CSV file is empty (need the header tree,fruit,x,y,z)")
+    head_line, head = rows[0]
+    cols = [c.strip().lower().replace("[m]", "") for c in next(csv.reader([head]))]
+    if cols != ["tree", "fruit", "x", "y", "z"]:
+        raise OrchardError(f"--orchard: line {head_line}: expected the header tree,fruit,x,y,z, "
+                           f"got {head.strip()!r}")
+    trees: dict[str, dict] = {}
+    first: dict[str, int] = {}
+    for i, ln in rows[1:]:
+        cells = [c.strip() for c in next(csv.reader([ln]))]
+        if len(cells) != 5:
+            raise OrchardError(f"--orchard: line {i}: {len(cells)} cells, expected 5 "
+                               "(tree,fruit,x,y,z)")
+        tree, fruit = cells[0], cells[1]
+        if not tree:
+            raise OrchardError(f"--orchard: line {i}: the tree name is empty")
+        if fruit not in FRUIT_NAMES:
+            raise OrchardError(f"--orchard: line {i}: unknown fruit {fruit!r} (expected "
+                               f"{', '.join(FRUIT_NAMES)})")
+        xyz = []
+        for ax, c in zip(_AX, cells[2:]):
+            try:
+                v = float(c)
+            except ValueError:
+                raise OrchardError(f"--orchard: line {i}: {fruit}.{ax}: {c!r} is not a number") \
+                    from None
+            if not math.isfinite(v):
+                raise OrchardError(f"--orchard: line {i}: {fruit}.{ax}: must be finite, got {c}")
+            xyz.append(v)
+        t = trees.setdefault(tree, {})
+        first.setdefault(tree, i)
+        if fruit in t:
+            raise OrchardError(f"--orchard: line {i}: tree {tree!r} has a second {fruit} fruit "
+                               f"(the first is on line {t[fruit][1]})")
+        t[fruit] = (xyz, i)
+        if len(trees) > MAX_TREES:
+            raise OrchardError(f"--orchard: more than {MAX_TREES} trees")
+    names, pts, lines, flines = [], [], [], []
+    for tree, fr in trees.items():
+        missing = [n for n in FRUIT_NAMES if n not in fr]
+        if missing:
+            raise OrchardError(f"--orchard: line {first[tree]}: tree {tree!r} lacks the "
+                               f"{', '.join(missing)} fruit")
+        names.append(tree)
+        pts.append([fr[n][0] for n in FRUIT_NAMES])
+        lines.append(first[tree])
+        flines.append({n: fr[n][1] for n in FRUIT_NAMES})
+    return _check_trees(names, pts, lines, flines)
+
+
+def _parse_yaml(text: str) -> Orchard:
+    try:
+        root = yaml.compose(text, Loader=yaml.SafeLoader)
+        doc = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise OrchardError(f"--orchard: not valid YAML: {exc}".replace("\n", " ")) from None
+    if not isinstance(doc, dict) or "trees" not in doc:
+        raise OrchardError("--orchard: the YAML file needs a top-level 'trees' key")
+    node = next(v for k, v in root.value if k.value == "trees")
+    trees = doc["trees"]
+    if isinstance(trees, dict):
+        items = [(str(k), v, kn.start_mark.line + 1, vn) for (k, v), (kn, vn)
+                 in zip(trees.items(), node.value)]
+    elif isinstance(trees, list):
+        items = [(str(v.get("name", f"tree {j + 1}")) if isinstance(v, dict) else f"tree {j + 1}",
+                  v, vn.start_mark.line + 1, vn) for j, (v, vn) in enumerate(zip(trees, node.value))]
+    else:
+        raise OrchardError("--orchard: 'trees' must be a mapping or a list of trees")
+    names, pts, lines, flines = [], [], [], []
+    for name, fr, line, vn in items:
+        if not isinstance(fr, dict):
+            raise OrchardError(f"--orchard: line {line}: tree {name!r} is not a mapping of fruits")
+        fr = {k: v for k, v in fr.items() if k != "name"}
+        fl = {k.value: k.start_mark.line + 1 for k, _ in vn.value} if hasattr(vn, "value") else {}
+        try:
+            f = fruit_set(fr)
+        except FruitError as exc:
+            raise OrchardError(f"--orchard: line {fl.get(exc.field.split('.')[0], line)}: tree "
+                               f"{name!r}: {exc}") from None
+        names.append(name)
+        pts.append(f.array())
+        lines.append(line)
+        flines.append(fl)
+    return _check_trees(names, pts, lines, flines)
+
+
+def parse_orchard(text: str, fmt: str = "csv") -> Orchard:
+    """An :class:`Orchard` from a file's text; ``fmt`` ``"csv"`` or ``"yaml"``."""
+    if len(text.encode("utf-8")) > MAX_BYTES:
+        raise OrchardError(f"--orchard: larger than the limit of {MAX_BYTES // 2**20} MiB")
+    if fmt == "csv":
+        return _parse_csv(text)
+    if fmt in ("yaml", "yml"):
+        return _parse_yaml(text)
+    raise OrchardError(f"--orchard: unknown format {fmt!r} (csv or yaml)")
+
+
+def read_orchard(path) -> Orchard:
+    """Read an orchard file (``.csv``, ``.yaml`` / ``.yml``; at most :data:`MAX_BYTES`)."""
+    path = Path(path)
+    fmt = path.suffix.lower().lstrip(".")
+    if fmt not in ("csv", "yaml", "yml"):
+        raise OrchardError(f"--orchard: {path}: expected a .csv or .yaml file")
+    try:
+        size = path.stat().st_size
+        if size > MAX_BYTES:
+            raise OrchardError(f"--orchard: {path} has {size} bytes, the limit is {MAX_BYTES}")
+        with path.open("rb") as fh:
+            raw = fh.read(MAX_BYTES + 1)
+        text = raw.decode("utf-8")
+    except OSError as exc:
+        raise OrchardError(f"--orchard: cannot read {path}: {exc.strerror}") from None
+    except UnicodeDecodeError:
+        raise OrchardError(f"--orchard: {path} is not UTF-8 text") from None
+    return parse_orchard(text, fmt)
+
+
+@dataclass(frozen=True, eq=False)
+class Evaluation:
+    """One design over all trees: ``reached`` (T, 5) bool (within the joint limits), ``peak``
+    (T, 5, 3) N m (NaN where not reached)."""
+
+    design: Design
+    reached: np.ndarray
+    peak: np.ndarray
+
+    @property
+    def a(self) -> float:
+        return self.design.a
+
+    @property
+    def trees_reached(self) -> np.ndarray:
+        """(T,) bool: every fruit of the tree reached."""
+        return self.reached.all(axis=1)
+
+    def peak_torque(self) -> np.ndarray:
+        """Largest peak torque of each joint over the reached fruits (3,) N m."""
+        return np.nanmax(self.peak.reshape(-1, 3), axis=0) if self.reached.any() else np.full(3, np.nan)
+
+
+def _evaluate(design: Design, pts: np.ndarray) -> Evaluation:
+    cov = coverage(design, pts.reshape(-1, 3))
+    T = len(pts)
+    return Evaluation(design, cov.within_limits.reshape(T, 5), cov.peak.reshape(T, 5, 3))
+
+
+def _envelope(pts: np.ndarray) -> dict:
+    zh, zl = pts[:, 0, 2].max(), pts[:, 1, 2].min()
+    yl, yr, xf = pts[:, 2, 1].min(), pts[:, 3, 1].max(), pts[:, 4, 0].max()
+    ym, zm = (yl + yr) / 2, (zh + zl) / 2
+    return {"highest": [0.0, ym, zh], "lowest": [0.0, ym, zl], "left": [0.0, yl, zm],
+            "right": [0.0, yr, zm], "front": [xf, ym, zm]}
+
+
+def _full_share(robot, pts) -> float:
+    return float(reach_angles(robot, pts.reshape(-1, 3)).within_limits.reshape(-1, 5).all(1).mean())
+
+
+def _cover_design(pts: np.ndarray, cover: float, rule: str) -> tuple[Design, int]:
+    """The cover design and the size of the subset whose envelope it is (see module doc)."""
+    env = _envelope(pts)
+    best = design_arm(env, rule=rule)
+    if _full_share(best.robot, pts) < cover - 1e-12:    # the envelope of all trees misses too many
+        s0, xf = best.sizing, env["front"][0]
+        for k in range(1, 41):
+            a = s0.a * 1.05**k
+            s = Sizing(a, s0.b, xf + READY_REACH * a, s0.half_height, s0.half_width, "cover")
+            best = Design(best.fruits, s, scaled_arm(a, s.b, s.d))
+            if _full_share(best.robot, pts) >= cover - 1e-12:
+                break
+        return best, len(pts)
+    keep = np.ones(len(pts), dtype=bool)
+    # each column: the larger, the more the tree widens the envelope (zh, -zl, -yl, yr, xf)
+    stats = np.column_stack([pts[:, 0, 2], -pts[:, 1, 2], -pts[:, 2, 1], pts[:, 3, 1],
+                             pts[:, 4, 0]])
+    while keep.sum() > 1:
+        cand = {int(np.flatnonzero(keep)[np.argmax(stats[keep, j])]) for j in range(5)}
+        trials = []
+        for c in cand:
+            k = keep.copy()
+            k[c] = False
+            s = size_arm(_envelope(pts[k]), rule=rule)
+            trials.append((s.a, s.d, c, k))
+        _, _, _, k = min(trials, key=lambda x: x[:3])
+        d = design_arm(_envelope(pts[k]), rule=rule)
+        if _full_share(d.robot, pts) < cover - 1e-12:
+            break
+        keep, best = k, d
+    return best, int(keep.sum())
+
+
+@dataclass(frozen=True, eq=False)
+class OrchardDesign:
+    """Result of :func:`design_orchard`: ``orchard``, per-tree ``a, b, d`` (T,) m, ``own_misses``
+    (T, 5) bool and ``own_peak`` (T, 3) N m of each tree's own design; the ``average`` and
+    ``cover`` :class:`Evaluation`; ``cover_share`` asked and ``cover_trees`` (subset size)."""
+
+    orchard: Orchard
+    a: np.ndarray
+    b: np.ndarray
+    d: np.ndarray
+    own_misses: np.ndarray
+    own_peak: np.ndarray
+    average: Evaluation
+    cover: Evaluation
+    cover_share: float
+    cover_trees: int
+
+    def misses(self, which: str) -> list[tuple[str, list[str]]]:
+        """``[(tree, [fruit, ...])]`` the ``"average"`` or ``"cover"`` design misses."""
+        ev = getattr(self, which)
+        return [(n, [f for f, ok in zip(FRUIT_NAMES, row) if not ok])
+                for n, row in zip(self.orchard.names, ev.reached) if not row.all()]
+
+    def to_dict(self) -> dict:
+        """JSON-ready: per-tree designs and the two orchard designs with what they miss."""
+        def num(v):
+            return [None if not np.isfinite(x) else round(float(x), 4) for x in np.ravel(v)]
+
+        def ev(name):
+            e = getattr(self, name)
+            return {"a": e.design.a, "b": e.design.b, "d": e.design.d, "rule": e.design.sizing.rule,
+                    "trees_reached": int(e.trees_reached.sum()),
+                    "share": float(e.trees_reached.mean()), "peak_torque": num(e.peak_torque()),
+                    "misses": [{"tree": t, "fruits": f} for t, f in self.misses(name)]}
+        per = [{"tree": n, "line": ln, "a": float(a), "b": float(b), "d": float(d),
+                "misses": [f for f, m in zip(FRUIT_NAMES, miss) if m], "peak_torque": num(p)}
+               for n, ln, a, b, d, miss, p in zip(self.orchard.names, self.orchard.lines, self.a,
+                                                  self.b, self.d, self.own_misses, self.own_peak)]
+        return {"trees": len(self.orchard.names), "per_tree": per, "average": ev("average"),
+                "cover": ev("cover") | {"cover": self.cover_share, "subset": self.cover_trees}}
+
+    def summary(self, max_rows: int = 20) -> str:
+        """A readable report (what ``python -m fruitarm design --orchard`` prints)."""
+        n = len(self.orchard.names)
+        out = [f"Orchard of {n} trees", f"  per-tree designs: a = {self.a.min():.3f} ... "
+               f"{self.a.max():.3f} m, b = {self.b.min():.3f} ... {self.b.max():.3f} m, "
+               f"d = {self.d.min():.3f} ... {self.d.max():.3f} m"]
+        bad = [(t, [f for f, m in zip(FRUIT_NAMES, row) if m])
+               for t, row in zip(self.orchard.names, self.own_misses) if row.any()]
+        out.append(f"  trees whose own design misses a fruit: {len(bad)}")
+        for label, key in (("average (thesis)", "average"),
+                           (f"cover {self.cover_share:g}", "cover")):
+            e = getattr(self, key)
+            tq = " ".join(f"{v:.1f}" for v in e.peak_torque())
+            miss = self.misses(key)
+            out.append(f"  {label:<17} a = {e.a:.3f} m, b = {e.design.b:.3f} m, d = "
+                       f"{e.design.d:.3f} m; reaches all fruits of {int(e.trees_reached.sum())}/{n}"
+                       f" trees; peak torques {tq} N m")
+            for t, f in miss[:max_rows]:
+                out.append(f"      misses tree {t}: {', '.join(f)}")
+            if len(miss) > max_rows:
+                out.append(f"      ... and {len(miss) - max_rows} more trees")
+        return "\n".join(out)
+
+
+def design_orchard(orchard: Orchard, cover: float = 0.9, rule: str = "thesis") -> OrchardDesign:
+    """Per-tree, average and cover designs of an :class:`Orchard` (see the module doc).
+
+    cover: share of the trees (0 < cover <= 1) whose every fruit the cover design reaches.
+    """
+    try:
+        cover = float(cover)
+    except (TypeError, ValueError):
+        raise OrchardError(f"--cover: {cover!r} is not a number", "--cover") from None
+    if not (0.0 < cover <= 1.0):
+        raise OrchardError(f"--cover: must be a share of the trees in (0, 1], got {cover:g}",
+                           "--cover")
+    pts = orchard.points
+    T = len(pts)
+    a, b, d = np.empty(T), np.empty(T), np.empty(T)
+    miss, peak = np.zeros((T, 5), bool), np.full((T, 3), np.nan)
+    for i, p in enumerate(pts):
+        di = design_arm(dict(zip(FRUIT_NAMES, p)), rule=rule)
+        a[i], b[i], d[i] = di.a, di.b, di.d
+        miss[i] = ~di.reach.within_limits
+        if not miss[i].all():
+            peak[i] = np.nanmax(di.max_torque_array(), axis=0)
+    mean = design_arm(dict(zip(FRUIT_NAMES, pts.mean(axis=0))), rule=rule)
+    cov_design, n_keep = _cover_design(pts, cover, rule)
+    return OrchardDesign(orchard, a, b, d, miss, peak, _evaluate(mean, pts),
+                         _evaluate(cov_design, pts), cover, n_keep)
