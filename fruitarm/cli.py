@@ -6,6 +6,12 @@ Subcommand ``design`` — the Fruit Picking Arm Designer of thesis Ch. 5::
     python -m fruitarm design --fruits peach            # or a YAML file: name: [x, y, z] per fruit
     python -m fruitarm design --fruits tree.yaml --json
     python -m fruitarm design --fruits tree.yaml --report out/
+    python -m fruitarm design --fruits peach --urdf arm.urdf
+    python -m fruitarm design --orchard data/orchards/sample.csv --cover 0.9 [--json]
+
+Subcommand ``app`` — the designer in the browser, served on 127.0.0.1 only::
+
+    python -m fruitarm app [--port 8765]
 
 Positions in m in the tree frame (origin at the trunk on the ground, x towards the robot, z up).
 ``--fruits`` takes a YAML file or a bundled tree (peach, citrus, hedge); single fruits given as
@@ -53,6 +59,7 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--rule", choices=RULES, default="thesis", help="sizing rule (default: thesis)")
     d.add_argument("--json", action="store_true", help="print the result as JSON")
     d.add_argument("--report", metavar="DIR", help="write PNG plots and report.html into DIR")
+    _add_app_options(sub, d)
     return p
 
 
@@ -89,6 +96,10 @@ def main(argv=None) -> int:
     if args.command is None:
         parser.print_usage(sys.stderr)
         return 2
+    if args.command == "app":
+        return _run_app(args)
+    if args.orchard is not None or args.cover is not None:
+        return _run_orchard(args)
     try:
         design = _design(args)
     except ValueError as exc:                     # FruitError and the sizing rule's errors
@@ -105,10 +116,74 @@ def main(argv=None) -> int:
         except ReportError as exc:
             print(f"{PROG} design: error: --report: {exc}", file=sys.stderr)
             return exc.status
+    if args.urdf and _write_urdf(design, args.urdf):
+        return 1
     if args.json:
         print(json.dumps(design.to_dict(), indent=2))
     else:
         print(design.summary())
         if args.report:
             print(f"report written to {args.report}")
+    return 0
+
+
+# ----------------------------------------------------------------------------- app and orchard
+def _add_app_options(sub, design_parser) -> None:
+    """The ``app`` subcommand and the ``--orchard``, ``--cover``, ``--urdf`` options of ``design``."""
+    a = sub.add_parser("app", help="start the designer in the browser (127.0.0.1 only)",
+                       description="Serve the Fruit Picking Arm Designer on http://127.0.0.1:PORT/ "
+                       "(never on other interfaces); Ctrl-C stops it.")
+    a.add_argument("--port", type=int, default=8765, help="port (default 8765; 0: any free port)")
+    a.add_argument("--verbose", action="store_true", help="log every request on stderr")
+    design_parser.add_argument("--orchard", metavar="FILE", help="CSV (tree,fruit,x,y,z) or YAML "
+                               "of many trees' five fruits: per-tree, average and cover designs")
+    design_parser.add_argument("--cover", metavar="F", help="with --orchard: share of the trees "
+                               "whose every fruit the cover design reaches (default 0.9)")
+    design_parser.add_argument("--urdf", metavar="FILE", help="write the designed arm as URDF "
+                               "(with --orchard: the cover design)")
+
+
+def _run_app(args) -> int:
+    from .app.designer_app import serve
+    if not 0 <= args.port <= 65535:
+        print(f"{PROG} app: error: --port: {args.port} is not a port (0 ... 65535)", file=sys.stderr)
+        return 2
+    try:
+        return serve(args.port, verbose=args.verbose)
+    except OSError as exc:
+        print(f"{PROG} app: error: --port {args.port}: {exc.strerror}", file=sys.stderr)
+        return 2
+
+
+def _write_urdf(design, path) -> bool:
+    """Write ``design``'s URDF; True (and one line on stderr) on failure."""
+    from .urdf import write_urdf                  # the URDF module (core layer)
+    try:
+        write_urdf(design.robot, path, name="fruit_picking_arm")
+    except OSError as exc:
+        print(f"{PROG} design: error: --urdf: cannot write {path}: {exc.strerror}", file=sys.stderr)
+        return True
+    return False
+
+
+def _run_orchard(args) -> int:
+    from .designer.orchard import design_orchard, read_orchard
+    if args.orchard is None:
+        print(f"{PROG} design: error: --cover needs --orchard FILE", file=sys.stderr)
+        return 2
+    given = [f"--{n}" for n in FRUIT_NAMES if getattr(args, n) is not None]
+    if args.fruits or given or args.report:
+        other = ", ".join((["--fruits"] if args.fruits else []) + given +
+                          (["--report"] if args.report else []))
+        print(f"{PROG} design: error: --orchard cannot be combined with {other}", file=sys.stderr)
+        return 2
+    try:
+        result = design_orchard(read_orchard(args.orchard),
+                                cover=0.9 if args.cover is None else args.cover, rule=args.rule)
+    except ValueError as exc:                     # OrchardError: names the line or the option
+        print(f"{PROG} design: error: {exc}", file=sys.stderr)
+        return 2
+    if args.urdf and _write_urdf(result.cover.design, args.urdf):
+        return 1
+    print(json.dumps(result.to_dict(), indent=2) if args.json else result.summary())
     return 0

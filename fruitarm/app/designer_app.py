@@ -34,7 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from ..designer import FRUIT_NAMES, RULES, bundled_trees, design_arm, load_fruits, motor_sizing
-from ..designer.cycle import pick_cycle
+from ..designer.cycle_closed import pick_cycle_closed as pick_cycle
 from ..designer.orchard import MAX_BYTES, design_orchard, parse_orchard
 from ..viz.skeleton import skeleton
 from .designer_page import PAGE
