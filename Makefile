@@ -9,7 +9,7 @@ MJ_SRC  := $(VENV)/mathjax/node_modules/mathjax/es5
 MATHJAX := $(VENV)/mathjax/extra/_mathjax/tex-chtml.js
 NOTEBOOKS := $(shell find book -name '*.ipynb' -not -path '*/.ipynb_checkpoints/*' -not -path '*/_build/*' 2>/dev/null | sort)
 
-.PHONY: test unit nbval book venv benchmarks clean mathjax browser notebooks html
+.PHONY: test unit nbval book venv benchmarks clean mathjax browser notebooks html app
 
 venv: $(STAMP)
 
@@ -60,6 +60,11 @@ browser: $(STAMP) $(MATHJAX)
 # Re-execute the notebooks in place (commit them with their outputs; nbval checks they reproduce).
 notebooks: $(STAMP)
 	$(PY) tools/run_notebooks.py
+
+# The Fruit Picking Arm Designer in the browser, on http://127.0.0.1:$(PORT)/ only.
+PORT ?= 8765
+app: $(STAMP)
+	$(PY) -m fruitarm app --port $(PORT)
 
 benchmarks: $(STAMP)
 	for b in benchmarks/*.py; do echo "== $$b"; $(PY) $$b; done

@@ -8,12 +8,13 @@ of T trees (m, each in its own tree frame of Figure 5-5):
 - **average**: the thesis's design, ``design_arm`` of the mean of the trees' fruits (the mean
   keeps the names' meaning: the mean highest fruit is the highest of the means);
 - **cover**: an arm that reaches every fruit of at least a share ``cover`` of the trees. It is
-  ``design_arm`` of the *envelope* of a subset of trees (highest z, lowest z, left-most y,
-  right-most y, front-most x over the subset); the subset starts as all trees and loses, one at a
-  time, the extreme tree whose removal shrinks the arm most, while the arm still reaches every
-  fruit of ``cover`` of all trees (checked by the closed-form reach of every fruit). If even the
-  envelope of all trees misses too many trees (fruits off the sizing's guaranteed cylinder), the
-  link length is grown in 5 % steps (``d`` follows the rule's ``d = x_front + a/sqrt 2``).
+  ``design_arm`` of five *quantile fruits*: the orchard's ``q``-quantile of the highest fruits'
+  z, of the right fruits' y and of the front fruits' x, and the ``(1 - q)``-quantile of the
+  lowest fruits' z and the left fruits' y; ``q = 1`` is the envelope of all trees. The smallest
+  ``q`` in ``[1/2, 1]`` whose arm reaches every fruit of ``cover`` of the trees (closed-form
+  reach of every fruit) is found by bisection. If even the envelope misses too many trees
+  (fruits off the sizing's guaranteed cylinder), its link length is grown in 5 % steps (``d``
+  follows the rule's ``d = x_front + a/sqrt 2``).
 
 Each design reports the trees and fruits it misses and its peak joint torques (N m) over the
 fruits it reaches (:func:`~fruitarm.designer.coverage.coverage`).
@@ -26,8 +27,8 @@ and :data:`MAX_TREES` trees; every error names the line.
 >>> o = parse_orchard("tree,fruit,x,y,z\\n" + "".join(f"t1,{n},{x},{y},{z}\\n" for n, (x, y, z)
 ...                   in load_fruits("peach").as_dict().items()))
 >>> r = design_orchard(o)
->>> round(r.average.a, 3), r.cover_trees, r.misses("average")
-(1.651, 1, [])
+>>> round(r.average.a, 3), r.cover_quantile, r.misses("average")
+(1.651, 0.5, [])
 """
 from __future__ import annotations
 
@@ -41,8 +42,9 @@ from typing import NamedTuple
 import numpy as np
 import yaml
 
+from ..models import puma560
 from .arm import scaled_arm
-from .coverage import coverage
+from .cycle import peak_torques
 from .design import Design, design_arm
 from .fruits import FRUIT_NAMES, FruitError, fruit_set, load_fruits  # noqa: F401 - doctest
 from .reach import reach_angles
@@ -231,62 +233,74 @@ class Evaluation:
         return np.nanmax(self.peak.reshape(-1, 3), axis=0) if self.reached.any() else np.full(3, np.nan)
 
 
-def _evaluate(design: Design, pts: np.ndarray) -> Evaluation:
-    cov = coverage(design, pts.reshape(-1, 3))
+def _evaluate(design: Design, pts: np.ndarray, chunk: int = 4096) -> Evaluation:
+    """Reach (closed form) and peak torques (one batch RNE per chunk) of every fruit."""
     T = len(pts)
-    return Evaluation(design, cov.within_limits.reshape(T, 5), cov.peak.reshape(T, 5, 3))
+    r = reach_angles(design.robot, pts.reshape(-1, 3))
+    peak = np.full((5 * T, 3), np.nan)
+    idx = np.flatnonzero(r.within_limits)
+    for s in range(0, idx.size, chunk):
+        k = idx[s:s + chunk]
+        peak[k] = peak_torques(design.robot, r.q[k], design.t, design.qready)
+    return Evaluation(design, r.within_limits.reshape(T, 5), peak.reshape(T, 5, 3))
 
 
-def _envelope(pts: np.ndarray) -> dict:
-    zh, zl = pts[:, 0, 2].max(), pts[:, 1, 2].min()
-    yl, yr, xf = pts[:, 2, 1].min(), pts[:, 3, 1].max(), pts[:, 4, 0].max()
+def _quantile_fruits(pts: np.ndarray, q: float) -> dict:
+    """Five fruits whose sizing statistics are the orchard's ``q``-quantiles (q = 1: envelope).
+
+    highest z and right y at ``q``, lowest z and left y at ``1 - q``, front x at ``q``; for
+    ``q >= 1/2`` the names keep their meaning (each tree's highest is above its lowest, so the
+    median highest is above the median lowest)."""
+    zh, zl = np.quantile(pts[:, 0, 2], q), np.quantile(pts[:, 1, 2], 1.0 - q)
+    yl, yr = np.quantile(pts[:, 2, 1], 1.0 - q), np.quantile(pts[:, 3, 1], q)
+    xf = np.quantile(pts[:, 4, 0], q)
     ym, zm = (yl + yr) / 2, (zh + zl) / 2
     return {"highest": [0.0, ym, zh], "lowest": [0.0, ym, zl], "left": [0.0, yl, zm],
             "right": [0.0, yr, zm], "front": [xf, ym, zm]}
+
+
+def _design(fruits, rule: str, puma) -> Design:
+    """``design_arm(fruits, rule=rule)`` with the Puma read once (``puma``), not on every call."""
+    s = size_arm(fruits, rule=rule)
+    return Design(fruit_set(fruits), s, scaled_arm(s.a, s.b, s.d, puma=puma))
 
 
 def _full_share(robot, pts) -> float:
     return float(reach_angles(robot, pts.reshape(-1, 3)).within_limits.reshape(-1, 5).all(1).mean())
 
 
-def _cover_design(pts: np.ndarray, cover: float, rule: str) -> tuple[Design, int]:
-    """The cover design and the size of the subset whose envelope it is (see module doc)."""
-    env = _envelope(pts)
-    best = design_arm(env, rule=rule)
-    if _full_share(best.robot, pts) < cover - 1e-12:    # the envelope of all trees misses too many
-        s0, xf = best.sizing, env["front"][0]
+def _cover_design(pts: np.ndarray, cover: float, rule: str, puma) -> tuple[Design, float]:
+    """The cover design and its quantile (see the module doc); > 1: grown past the envelope."""
+    need = cover - 1e-12
+    top = _design(_quantile_fruits(pts, 1.0), rule, puma)
+    if _full_share(top.robot, pts) < need:       # the envelope of all trees misses too many
+        s0, xf = top.sizing, float(np.max(pts[:, 4, 0]))
         for k in range(1, 41):
             a = s0.a * 1.05**k
             s = Sizing(a, s0.b, xf + READY_REACH * a, s0.half_height, s0.half_width, "cover")
-            best = Design(best.fruits, s, scaled_arm(a, s.b, s.d))
-            if _full_share(best.robot, pts) >= cover - 1e-12:
+            top = Design(top.fruits, s, scaled_arm(a, s.b, s.d, puma=puma))
+            if _full_share(top.robot, pts) >= need:
                 break
-        return best, len(pts)
-    keep = np.ones(len(pts), dtype=bool)
-    # each column: the larger, the more the tree widens the envelope (zh, -zl, -yl, yr, xf)
-    stats = np.column_stack([pts[:, 0, 2], -pts[:, 1, 2], -pts[:, 2, 1], pts[:, 3, 1],
-                             pts[:, 4, 0]])
-    while keep.sum() > 1:
-        cand = {int(np.flatnonzero(keep)[np.argmax(stats[keep, j])]) for j in range(5)}
-        trials = []
-        for c in cand:
-            k = keep.copy()
-            k[c] = False
-            s = size_arm(_envelope(pts[k]), rule=rule)
-            trials.append((s.a, s.d, c, k))
-        _, _, _, k = min(trials, key=lambda x: x[:3])
-        d = design_arm(_envelope(pts[k]), rule=rule)
-        if _full_share(d.robot, pts) < cover - 1e-12:
-            break
-        keep, best = k, d
-    return best, int(keep.sum())
+        return top, 1.0 + 0.05 * k
+    lo, hi, best = 0.5, 1.0, (top, 1.0)
+    low = _design(_quantile_fruits(pts, lo), rule, puma)
+    if _full_share(low.robot, pts) >= need:
+        return low, lo
+    for _ in range(20):                          # bisection on the quantile, to 1e-6
+        mid = (lo + hi) / 2
+        d = _design(_quantile_fruits(pts, mid), rule, puma)
+        if _full_share(d.robot, pts) >= need:
+            hi, best = mid, (d, mid)
+        else:
+            lo = mid
+    return best
 
 
 @dataclass(frozen=True, eq=False)
 class OrchardDesign:
     """Result of :func:`design_orchard`: ``orchard``, per-tree ``a, b, d`` (T,) m, ``own_misses``
     (T, 5) bool and ``own_peak`` (T, 3) N m of each tree's own design; the ``average`` and
-    ``cover`` :class:`Evaluation`; ``cover_share`` asked and ``cover_trees`` (subset size)."""
+    ``cover`` :class:`Evaluation`; ``cover_share`` asked and ``cover_quantile`` used."""
 
     orchard: Orchard
     a: np.ndarray
@@ -297,7 +311,7 @@ class OrchardDesign:
     average: Evaluation
     cover: Evaluation
     cover_share: float
-    cover_trees: int
+    cover_quantile: float
 
     def misses(self, which: str) -> list[tuple[str, list[str]]]:
         """``[(tree, [fruit, ...])]`` the ``"average"`` or ``"cover"`` design misses."""
@@ -321,7 +335,7 @@ class OrchardDesign:
                for n, ln, a, b, d, miss, p in zip(self.orchard.names, self.orchard.lines, self.a,
                                                   self.b, self.d, self.own_misses, self.own_peak)]
         return {"trees": len(self.orchard.names), "per_tree": per, "average": ev("average"),
-                "cover": ev("cover") | {"cover": self.cover_share, "subset": self.cover_trees}}
+                "cover": ev("cover") | {"cover": self.cover_share, "quantile": self.cover_quantile}}
 
     def summary(self, max_rows: int = 20) -> str:
         """A readable report (what ``python -m fruitarm design --orchard`` prints)."""
@@ -362,14 +376,23 @@ def design_orchard(orchard: Orchard, cover: float = 0.9, rule: str = "thesis") -
     pts = orchard.points
     T = len(pts)
     a, b, d = np.empty(T), np.empty(T), np.empty(T)
-    miss, peak = np.zeros((T, 5), bool), np.full((T, 3), np.nan)
+    puma = puma560("thesis")
     for i, p in enumerate(pts):
-        di = design_arm(dict(zip(FRUIT_NAMES, p)), rule=rule)
-        a[i], b[i], d[i] = di.a, di.b, di.d
-        miss[i] = ~di.reach.within_limits
+        sz = size_arm(dict(zip(FRUIT_NAMES, p)), rule=rule)
+        a[i], b[i], d[i] = sz.a, sz.b, sz.d
+    # reach is scale-free: tree i's arm at p is the unit arm at (p - base_i) / a_i
+    unit = scaled_arm(1.0, puma=puma)
+    local = (pts - np.stack([d, np.zeros(T), b], axis=1)[:, None, :]) / a[:, None, None]
+    r = reach_angles(unit, local.reshape(-1, 3))
+    miss = ~r.within_limits.reshape(T, 5)
+    q = r.q.reshape(T, 5, 3)
+    peak = np.full((T, 3), np.nan)
+    for i in range(T):
         if not miss[i].all():
-            peak[i] = np.nanmax(di.max_torque_array(), axis=0)
-    mean = design_arm(dict(zip(FRUIT_NAMES, pts.mean(axis=0))), rule=rule)
-    cov_design, n_keep = _cover_design(pts, cover, rule)
+            robot = scaled_arm(a[i], b[i], d[i], puma=puma)
+            ok = ~miss[i]
+            peak[i] = peak_torques(robot, q[i][ok]).max(axis=0)
+    mean = _design(dict(zip(FRUIT_NAMES, pts.mean(axis=0))), rule, puma)
+    cov_design, q = _cover_design(pts, cover, rule, puma)
     return OrchardDesign(orchard, a, b, d, miss, peak, _evaluate(mean, pts),
-                         _evaluate(cov_design, pts), cover, n_keep)
+                         _evaluate(cov_design, pts), cover, q)
