@@ -33,7 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..designer import FRUIT_NAMES, RULES, bundled_trees, design_arm, load_fruits, motor_sizing
+from ..designer import FRUIT_NAMES, RULES, FruitError, bundled_trees, design_arm, load_fruits, motor_sizing
 from ..designer.cycle_closed import pick_cycle_closed as pick_cycle
 from ..designer.orchard import MAX_BYTES, design_orchard, parse_orchard
 from ..viz.skeleton import skeleton
@@ -125,14 +125,14 @@ def trees_payload() -> dict:
 def fruits_from_yaml(text: str) -> dict:
     """The five fruits of a fruits YAML file's text, read by ``load_fruits`` (``yaml.safe_load``)."""
     if len(text.encode("utf-8")) > MAX_YAML:
-        raise ValueError(f"fruits file: larger than the limit of {MAX_YAML // 1024} KiB")
+        raise FruitError("upload", f"fruits file: larger than the limit of {MAX_YAML // 1024} KiB")
     with tempfile.TemporaryDirectory(prefix="fruitarm-app-") as tmp:
         path = Path(tmp) / "fruits.yaml"
         path.write_text(text, encoding="utf-8")
         try:
             return load_fruits(path).as_dict()
         except ValueError as exc:
-            raise ValueError(str(exc).replace(str(path), "the uploaded file")) from None
+            raise FruitError("upload", str(exc).replace(str(path), "the uploaded file")) from None
 
 
 def report_html(fruits, rule: str = "thesis") -> str:
