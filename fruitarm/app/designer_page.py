@@ -21,7 +21,7 @@ input[type=text]{width:64px} input.bad{border:2px solid #b00020;background:#fde}
 .err{color:#b00020;font-size:12px;min-height:14px;max-width:330px}
 .fruit{display:grid;grid-template-columns:90px repeat(3,72px);gap:4px;align-items:center}
 .out{font-size:16px;margin:4px 0} .out b{display:inline-block;width:30px}
-#warnings li{color:#a04000} #status{font-size:12px;color:#555}
+#warnings{padding-left:18px} #warnings li{color:#a04000} #status{font-size:12px;color:#555}
 table{border-collapse:collapse;font-size:12px} td,th{border:1px solid #bbb;padding:2px 6px;
 text-align:right} svg text{font-size:11px} canvas{border:1px solid #ccc;background:#fff}
 button{margin:2px}
@@ -35,7 +35,7 @@ button{margin:2px}
   <p style="margin:6px 0">Fruit positions (m), tree frame: x towards the robot, z up</p>
   <div id="fruits"></div>
  </div>
- <div class="panel" style="min-width:260px">
+ <div class="panel" style="width:300px">
   <div class="out"><b>a</b> = <span id="out-a">-</span> m <small>link length</small></div>
   <div class="out"><b>b</b> = <span id="out-b">-</span> m <small>base height</small></div>
   <div class="out"><b>d</b> = <span id="out-d">-</span> m <small>base distance</small></div>
@@ -301,7 +301,8 @@ async function init() {
   for (const r of info.rules) $("rule").appendChild(el("option", {value: r}, r));
   for (const n of Object.keys(trees)) $("tree").appendChild(el("option", {value: n}, n));
   $("tree").appendChild(el("option", {value: ""}, "(custom)"));
-  $("tree").addEventListener("change", () => { if (trees[$("tree").value]) setFruits(trees[$("tree").value]); });
+  $("tree").addEventListener("change", () => { if (trees[$("tree").value]) {
+    $("upload").value = ""; setFruits(trees[$("tree").value]); } });
   $("rule").addEventListener("change", () => schedule(0));
   $("upload").addEventListener("change", async () => {
     const file = $("upload").files[0]; $("err-upload").textContent = "";
