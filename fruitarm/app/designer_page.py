@@ -29,8 +29,9 @@ button{margin:2px}
 <h1>Fruit Picking Arm Designer <small>(Zhang 2014, Ch. 5, Figure 5-4)</small></h1>
 <div class="row">
  <div class="panel" id="inputs">
-  <div>Tree: <select id="tree"></select> or fruits YAML: <input type="file" id="upload"
-   accept=".yaml,.yml"></div><div class="err" id="err-upload"></div>
+  <div>Tree: <select id="tree"></select></div>
+  <div>or a fruits YAML file: <input type="file" id="upload" accept=".yaml,.yml"></div>
+  <div class="err" id="err-upload"></div>
   <div>Sizing rule: <select id="rule"></select></div>
   <p style="margin:6px 0">Fruit positions (m), tree frame: x towards the robot, z up</p>
   <div id="fruits"></div>
@@ -45,7 +46,7 @@ button{margin:2px}
   <button id="dl-urdf">arm.urdf</button><button id="dl-anim">animation.html</button>
   <div class="err" id="err-download"></div>
  </div>
- <canvas id="view3d" width="420" height="340" title="drag to rotate"></canvas>
+ <canvas id="view3d" width="400" height="330" title="drag to rotate"></canvas>
 </div>
 <div class="row">
  <svg id="plot-angles" width="600" height="300"></svg>
@@ -139,7 +140,8 @@ async function update() {
   clearErrors();
   last = res;
   render(res);
-  $("status").textContent = `updated in ${Math.round(performance.now() - t0)} ms`;
+  $("status").textContent = "design updated";
+  $("status").dataset.ms = String(Math.round(performance.now() - t0));
   document.body.dataset.state = "ok";
   document.body.dataset.seq = String(my);
 }
