@@ -44,7 +44,8 @@ def main():
     t_ik, _ = best(d.pick_cycle, repeat=3)
     t_cf, _ = best(lambda: pick_cycle_closed(d.robot, d.points(), d.names), repeat=5)
     print(f"pick cycle, ikine paths              {1e3 * t_ik:8.1f} ms")
-    print(f"pick cycle, closed-form paths (app)  {1e3 * t_cf:8.1f} ms   ({t_ik / t_cf:.0f}x faster)")
+    print(f"pick cycle, closed-form paths (app)  {1e3 * t_cf:8.1f} ms   "
+          f"({t_ik / t_cf:.0f}x faster)")
 
     server = make_server(0)
     threading.Thread(target=server.serve_forever, daemon=True).start()
@@ -53,7 +54,8 @@ def main():
     times = []
     for i in range(20):
         fruits["front"][0] = 0.61 + 0.005 * i              # one coordinate changed per request
-        req = urllib.request.Request(url, data=json.dumps({"fruits": fruits}).encode(), method="POST")
+        data = json.dumps({"fruits": fruits}).encode()
+        req = urllib.request.Request(url, data=data, method="POST")
         t0 = time.perf_counter()
         body = json.loads(urllib.request.urlopen(req).read())
         times.append(time.perf_counter() - t0)

@@ -129,7 +129,7 @@ def main(argv=None) -> int:
 
 # ----------------------------------------------------------------------------- app and orchard
 def _add_app_options(sub, design_parser) -> None:
-    """The ``app`` subcommand and the ``--orchard``, ``--cover``, ``--urdf`` options of ``design``."""
+    """The ``app`` subcommand; the ``--orchard``, ``--cover``, ``--urdf`` options of ``design``."""
     a = sub.add_parser("app", help="start the designer in the browser (127.0.0.1 only)",
                        description="Serve the Fruit Picking Arm Designer on http://127.0.0.1:PORT/ "
                        "(never on other interfaces); Ctrl-C stops it.")
@@ -146,7 +146,8 @@ def _add_app_options(sub, design_parser) -> None:
 def _run_app(args) -> int:
     from .app.designer_app import serve
     if not 0 <= args.port <= 65535:
-        print(f"{PROG} app: error: --port: {args.port} is not a port (0 ... 65535)", file=sys.stderr)
+        print(f"{PROG} app: error: --port: {args.port} is not a port (0 ... 65535)",
+              file=sys.stderr)
         return 2
     try:
         return serve(args.port, verbose=args.verbose)

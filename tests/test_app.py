@@ -30,7 +30,9 @@ def url():
 
 
 def post(url, path, body, raw=False):
-    data = body if isinstance(body, bytes) else (body.encode() if raw else json.dumps(body).encode())
+    if not isinstance(body, bytes):
+        body = body.encode() if raw else json.dumps(body).encode()
+    data = body
     req = urllib.request.Request(url + path, data=data, method="POST")
     try:
         with urllib.request.urlopen(req, timeout=60) as r:
@@ -71,13 +73,15 @@ def test_design_matches_design_arm(url, case):
 
 def test_warnings_name_the_fruit(url):
     doc = json.loads(post(url, "/api/design", {"fruits": load_fruits("peach").as_dict()})[1])
-    assert any(w.startswith("elbow below ground: picking the lowest fruit") for w in doc["warnings"])
+    start = "elbow below ground: picking the lowest fruit"
+    assert any(w.startswith(start) for w in doc["warnings"])
     fr = load_fruits("citrus").as_dict()
     fr["highest"] = [0.0, 0.69, 2.642]            # far up and to the side: off the sized span
     doc = json.loads(post(url, "/api/design", {"fruits": fr})[1])
     ref = design_arm(fr)
     assert [w for w in doc["warnings"] if w.startswith("unreachable")] == \
-        [w for w in doc["warnings"] if any(f"unreachable fruit: {n} " in w for n in ref.unreachable())]
+        [w for w in doc["warnings"]
+         if any(f"unreachable fruit: {n} " in w for n in ref.unreachable())]
     assert bool(ref.unreachable()) == any(w.startswith("unreachable") for w in doc["warnings"])
 
 
@@ -116,7 +120,8 @@ def test_fruits_upload_uses_safe_load(url):
     text = data_path("trees", "citrus.yaml").read_text()
     doc = json.loads(post(url, "/api/fruits", text, raw=True)[1])
     assert doc == {"ok": True, "fruits": load_fruits("citrus").as_dict()}
-    doc = json.loads(post(url, "/api/fruits", "x: !!python/object/apply:os.system [id]", raw=True)[1])
+    evil = "x: !!python/object/apply:os.system [id]"
+    doc = json.loads(post(url, "/api/fruits", evil, raw=True)[1])
     assert doc["ok"] is False and "constructor" in doc["errors"]["upload"]
     doc = json.loads(post(url, "/api/fruits", "a" * (A.MAX_YAML + 1), raw=True)[1])
     assert doc["ok"] is False and "limit" in doc["errors"]["upload"]

@@ -100,7 +100,8 @@ def check_clean(page, base: str) -> None:
 
 
 def set_file(page, input_id: str, path: Path) -> None:
-    obj = page.browser.send("Runtime.evaluate", {"expression": f"document.getElementById('{input_id}')"},
+    expr = f"document.getElementById('{input_id}')"
+    obj = page.browser.send("Runtime.evaluate", {"expression": expr},
                             session=page.session)["result"]["objectId"]
     page.browser.send("DOM.setFileInputFiles", {"files": [str(path)], "objectId": obj},
                       session=page.session)
@@ -120,7 +121,7 @@ def test_typing_a_coordinate_redesigns_the_arm(app, page):
     assert page.evaluate("document.getElementById('plot-angles').innerHTML") != angles
     assert page.evaluate("document.querySelectorAll('#plot-torques path').length") == 3
     assert page.evaluate("document.querySelectorAll('#motors tr').length") == 4
-    assert latency < 2.0          # includes the 150 ms debounce and polling; benchmarks/app.py times it
+    assert latency < 2.0          # with the 150 ms debounce and polling; benchmarks/app.py times it
     type_into(page, "in-highest-z", "2.4")
     check_abd(page, page_fruits(page))
     check_clean(page, app)

@@ -23,7 +23,8 @@ SAMPLE = data_path("orchards", "sample.csv")
 def csv_text(trees: dict) -> str:
     rows = ["tree,fruit,x,y,z"]
     for name, fr in trees.items():
-        rows += [f"{name},{f},{p[0]!r},{p[1]!r},{p[2]!r}" for f, p in fr.items() if f in FRUIT_NAMES]
+        rows += [f"{name},{f},{p[0]!r},{p[1]!r},{p[2]!r}"
+                 for f, p in fr.items() if f in FRUIT_NAMES]
     return "\n".join(rows) + "\n"
 
 
@@ -78,9 +79,10 @@ def test_per_tree_designs_are_design_arm(mixed, mixed_result):
         ref = design_arm(mixed[name])
         assert (mixed_result.a[j], mixed_result.b[j], mixed_result.d[j]) == \
             pytest.approx((ref.a, ref.b, ref.d), abs=1e-12)
-        assert [f for f, m in zip(FRUIT_NAMES, mixed_result.own_misses[j]) if m] == ref.unreachable()
-        np.testing.assert_allclose(mixed_result.own_peak[j], np.nanmax(ref.max_torque_array(), axis=0),
-                                   rtol=1e-9)
+        own = [f for f, m in zip(FRUIT_NAMES, mixed_result.own_misses[j]) if m]
+        assert own == ref.unreachable()
+        np.testing.assert_allclose(mixed_result.own_peak[j],
+                                   np.nanmax(ref.max_torque_array(), axis=0), rtol=1e-9)
 
 
 def _reached_by_fk(design, tree) -> list[bool]:

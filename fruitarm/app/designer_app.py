@@ -11,7 +11,8 @@ Endpoints (all answers JSON unless noted; a bad input is ``{"ok": false, "errors
 message}}`` with status 200, a bad request 400/413, a bug 500 - the server keeps serving):
 
 - ``GET /`` the page; ``GET /api/trees`` the bundled trees' fruits and the sizing rules;
-- ``POST /api/design`` ``{"fruits": {name: [x, y, z]}, "rule"}`` -> the design (:func:`design_payload`);
+- ``POST /api/design`` ``{"fruits": {name: [x, y, z]}, "rule"}`` -> the design
+  (:func:`design_payload`);
 - ``POST /api/fruits`` a fruits YAML file's text -> its five fruits (read by ``load_fruits``);
 - ``POST /api/report`` / ``/api/urdf`` / ``/api/animation`` the same body as ``/api/design`` ->
   the HTML report, the URDF (``fruitarm.urdf``), the meshcat animation page (text);
@@ -33,7 +34,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..designer import FRUIT_NAMES, RULES, FruitError, bundled_trees, design_arm, load_fruits, motor_sizing
+from ..designer import (FRUIT_NAMES, RULES, FruitError, bundled_trees, design_arm, load_fruits,
+                        motor_sizing)
 from ..designer.cycle_closed import pick_cycle_closed as pick_cycle
 from ..designer.orchard import MAX_BYTES, design_orchard, parse_orchard
 from ..viz.skeleton import skeleton
@@ -123,7 +125,7 @@ def trees_payload() -> dict:
 
 
 def fruits_from_yaml(text: str) -> dict:
-    """The five fruits of a fruits YAML file's text, read by ``load_fruits`` (``yaml.safe_load``)."""
+    """The five fruits of a fruits YAML file's text, read by ``load_fruits`` (safe_load)."""
     if len(text.encode("utf-8")) > MAX_YAML:
         raise FruitError("upload", f"fruits file: larger than the limit of {MAX_YAML // 1024} KiB")
     with tempfile.TemporaryDirectory(prefix="fruitarm-app-") as tmp:

@@ -200,7 +200,8 @@ function plot(svg, c, y, ylabel, title) {
   }
   for (const v of ticks(lo, hi, 5)) {
     svg.appendChild(el("line", {svg: 1, x1: L, x2: W - R, y1: Y(v), y2: Y(v), stroke: "#ddd"}));
-    svg.appendChild(el("text", {svg: 1, x: L - 4, y: Y(v) + 4, "text-anchor": "end"}, +v.toFixed(6)));
+    svg.appendChild(el("text", {svg: 1, x: L - 4, y: Y(v) + 4, "text-anchor": "end"},
+      +v.toFixed(6)));
   }
   for (const v of ticks(t[0], t[t.length - 1], 8))
     svg.appendChild(el("text", {svg: 1, x: X(v), y: H - B + 14, "text-anchor": "middle"}, v));
@@ -226,8 +227,10 @@ function draw3d() {
   if (!s) return;
   const cy = Math.cos(yaw), sy = Math.sin(yaw), cp = Math.cos(pitch), sp = Math.sin(pitch);
   const all = [...s.fruits, ...s.ready, [0, 0, 0], [s.base[0], 0, 0], [0, 0, s.trunk]];
-  const ctr = [0, 1, 2].map(i => (Math.min(...all.map(p => p[i])) + Math.max(...all.map(p => p[i]))) / 2);
-  const span = Math.max(...[0, 1, 2].map(i => Math.max(...all.map(p => p[i])) - Math.min(...all.map(p => p[i])))) + 0.4;
+  const lo = [0, 1, 2].map(i => Math.min(...all.map(p => p[i])));
+  const hi = [0, 1, 2].map(i => Math.max(...all.map(p => p[i])));
+  const ctr = [0, 1, 2].map(i => (lo[i] + hi[i]) / 2);
+  const span = Math.max(...[0, 1, 2].map(i => hi[i] - lo[i])) + 0.4;
   const k = Math.min(cv.width, cv.height) / span;
   const P = p => { const x = p[0] - ctr[0], y = p[1] - ctr[1], z = p[2] - ctr[2];
     const u = cy * x - sy * y, v = sy * x + cy * y;
@@ -236,7 +239,8 @@ function draw3d() {
     pts.forEach((p, i) => { const q = P(p); i ? g.lineTo(q[0], q[1]) : g.moveTo(q[0], q[1]); });
     g.stroke(); };
   g.globalAlpha = 1;
-  for (let v = -2; v <= 2; v += 0.5) { line([[ctr[0] - 2, ctr[1] + v, 0], [ctr[0] + 2, ctr[1] + v, 0]], "#eee", 1);
+  for (let v = -2; v <= 2; v += 0.5) {
+    line([[ctr[0] - 2, ctr[1] + v, 0], [ctr[0] + 2, ctr[1] + v, 0]], "#eee", 1);
     line([[ctr[0] + v, ctr[1] - 2, 0], [ctr[0] + v, ctr[1] + 2, 0]], "#eee", 1); }
   line([[0, 0, 0], [0, 0, s.trunk]], "#8B5A2B", 4);
   line([[s.base[0], 0, 0], s.base], "#777", 5);
@@ -253,7 +257,8 @@ function drag() {
   cv.addEventListener("mousedown", e => { at = [e.clientX, e.clientY]; });
   window.addEventListener("mouseup", () => { at = null; });
   cv.addEventListener("mousemove", e => { if (!at) return;
-    yaw += (e.clientX - at[0]) / 100; pitch = Math.max(-1.5, Math.min(1.5, pitch + (e.clientY - at[1]) / 100));
+    yaw += (e.clientX - at[0]) / 100;
+    pitch = Math.max(-1.5, Math.min(1.5, pitch + (e.clientY - at[1]) / 100));
     at = [e.clientX, e.clientY]; draw3d(); });
 }
 function save(name, text, type) {
@@ -277,14 +282,17 @@ async function orchard() {
   const file = $("orchard").files[0]; $("err-orchard").textContent = "";
   if (!file) { $("err-orchard").textContent = "choose an orchard file first"; return; }
   const text = await file.text(), fmt = /\.csv$/i.test(file.name) ? "csv" : "yaml";
-  const res = await (await post("/api/orchard", {text, format: fmt, cover: $("cover").value})).json();
+  const body = {text, format: fmt, cover: $("cover").value};
+  const res = await (await post("/api/orchard", body)).json();
   if (!res.ok) { $("err-orchard").textContent = Object.values(res.errors).join("; "); return; }
   const out = $("orchard-out"); out.innerHTML = "";
   const t = el("table", {}), rows = [];
-  for (const [label, k] of [["average (thesis)", "average"], [`cover ${res.cover.cover}`, "cover"]]) {
+  const designs = [["average (thesis)", "average"], [`cover ${res.cover.cover}`, "cover"]];
+  for (const [label, k] of designs) {
     const e = res[k];
     rows.push([label, e.a.toFixed(3), e.b.toFixed(3), e.d.toFixed(3),
-      `${e.trees_reached}/${res.trees}`, e.peak_torque.map(v => v === null ? "-" : v.toFixed(1)).join(" / "),
+      `${e.trees_reached}/${res.trees}`,
+      e.peak_torque.map(v => v === null ? "-" : v.toFixed(1)).join(" / "),
       e.misses.slice(0, 8).map(m => `${m.tree}: ${m.fruits.join(", ")}`).join("; ") +
       (e.misses.length > 8 ? ` ... (+${e.misses.length - 8})` : "")]);
   }
@@ -292,7 +300,8 @@ async function orchard() {
             "misses"], rows);
   out.appendChild(t);
   const a = res.per_tree.map(p => p.a);
-  out.appendChild(el("p", {}, `${res.trees} trees; per-tree designs a = ${Math.min(...a).toFixed(3)}` +
+  out.appendChild(el("p", {}, `${res.trees} trees; per-tree designs a = ` +
+    `${Math.min(...a).toFixed(3)}` +
     ` ... ${Math.max(...a).toFixed(3)} m`));
   $("orchard-out").dataset.result = JSON.stringify({average: res.average.a, cover: res.cover.a});
 }
@@ -315,9 +324,10 @@ async function init() {
   });
   $("dl-json").addEventListener("click", () => { if (last) save("result.json",
     JSON.stringify(last.result, null, 2), "application/json"); });
-  $("dl-report").addEventListener("click", () => download("/api/report", "report.html", "text/html"));
-  $("dl-urdf").addEventListener("click", () => download("/api/urdf", "arm.urdf", "application/xml"));
-  $("dl-anim").addEventListener("click", () => download("/api/animation", "animation.html", "text/html"));
+  for (const [id, path, name, type] of [["dl-report", "/api/report", "report.html", "text/html"],
+      ["dl-urdf", "/api/urdf", "arm.urdf", "application/xml"],
+      ["dl-anim", "/api/animation", "animation.html", "text/html"]])
+    $(id).addEventListener("click", () => download(path, name, type));
   $("orchard-run").addEventListener("click", orchard);
   const first = trees.peach ? "peach" : Object.keys(trees)[0];
   $("tree").value = first; setFruits(trees[first]);

@@ -158,7 +158,8 @@ def _parse_yaml(text: str) -> Orchard:
                  in zip(trees.items(), node.value)]
     elif isinstance(trees, list):
         items = [(str(v.get("name", f"tree {j + 1}")) if isinstance(v, dict) else f"tree {j + 1}",
-                  v, vn.start_mark.line + 1, vn) for j, (v, vn) in enumerate(zip(trees, node.value))]
+                  v, vn.start_mark.line + 1, vn)
+                 for j, (v, vn) in enumerate(zip(trees, node.value))]
     else:
         raise OrchardError("--orchard: 'trees' must be a mapping or a list of trees")
     names, pts, lines, flines = [], [], [], []
@@ -230,7 +231,9 @@ class Evaluation:
 
     def peak_torque(self) -> np.ndarray:
         """Largest peak torque of each joint over the reached fruits (3,) N m."""
-        return np.nanmax(self.peak.reshape(-1, 3), axis=0) if self.reached.any() else np.full(3, np.nan)
+        if not self.reached.any():
+            return np.full(3, np.nan)
+        return np.nanmax(self.peak.reshape(-1, 3), axis=0)
 
 
 def _evaluate(design: Design, pts: np.ndarray, chunk: int = 4096) -> Evaluation:
