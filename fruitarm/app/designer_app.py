@@ -1,6 +1,6 @@
 """The Fruit Picking Arm Designer of thesis Ch. 5 (Figure 5-4) as a small local web app.
 
-``python -m fruitarm app [--port P]`` serves one static page (:mod:`.designer_page`) and a few
+``python -m fruitarm app [--port P]`` (or, in JupyterLab, :func:`show`) serves one static page (:mod:`.designer_page`) and a few
 JSON endpoints from a standard-library :class:`http.server.ThreadingHTTPServer` bound to
 ``127.0.0.1`` only (there is no option to bind elsewhere). The page sends the inputs as typed and
 draws what comes back: a, b, d, the warnings, a 3-D stick view of the arm and the fruits, the
@@ -47,7 +47,9 @@ HOST = "127.0.0.1"
 MAX_BODY = MAX_BYTES
 #: Largest fruits YAML (bytes) accepted by ``/api/fruits``.
 MAX_YAML = 64 * 1024
-CSP = "default-src 'self' 'unsafe-inline' data: blob:; frame-ancestors 'self'"
+#: Nothing but this server, inline code and data/blob URLs; framed only by local pages (JupyterLab).
+CSP = ("default-src 'self' 'unsafe-inline' data: blob:; "
+       "frame-ancestors 'self' http://127.0.0.1:* http://localhost:*")
 _RENDER = threading.Lock()          # matplotlib's rc_context (used by the report) is global state
 
 
@@ -266,6 +268,17 @@ def make_server(port: int = 0, verbose: bool = False) -> ThreadingHTTPServer:
     server.daemon_threads = True
     server.verbose = verbose
     return server
+
+
+def show(port: int = 0, height: int = 1100):
+    """In JupyterLab: start the app in a background thread of the kernel (127.0.0.1, a free port
+    by default) and return an ``IFrame`` of it (its ``server`` attribute: ``.shutdown()``)."""
+    from IPython.display import IFrame            # deferred: only a Jupyter kernel needs it
+    server = make_server(port)
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    frame = IFrame(f"http://{HOST}:{server.server_address[1]}/", width="100%", height=height)
+    frame.server = server
+    return frame
 
 
 def serve(port: int = 8765, verbose: bool = False) -> int:
