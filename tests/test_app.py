@@ -156,3 +156,20 @@ def test_cli_app_port_error():
     p = subprocess.run([sys.executable, "-m", "fruitarm", "app", "--port", "70000"],
                        capture_output=True, text=True, timeout=60)
     assert p.returncode == 2 and p.stderr.count("\n") == 1 and "--port" in p.stderr
+
+
+def test_animation_endpoint_is_self_contained(url):
+    status, page = post(url, "/api/animation", {"fruits": load_fruits("citrus").as_dict()})
+    assert status == 200 and "MeshCat.Viewer" in page
+    assert "src=\"http" not in page and "href=\"http" not in page
+
+
+def test_show_serves_on_loopback_for_jupyter():
+    frame = A.show()
+    try:
+        assert frame.src.startswith("http://127.0.0.1:")
+        with urllib.request.urlopen(frame.src, timeout=30) as r:
+            assert "Fruit Picking Arm Designer" in r.read().decode()
+    finally:
+        frame.server.shutdown()
+        frame.server.server_close()

@@ -45,9 +45,9 @@ class Frame(Page):
         self.context = context
 
     def evaluate(self, expression: str):
-        res = self.browser.send("Runtime.evaluate", {"expression": expression, "returnByValue": True,
-                                "awaitPromise": True, "contextId": self.context},
-                                session=self.session)
+        params = {"expression": expression, "returnByValue": True, "awaitPromise": True,
+                  "contextId": self.context}
+        res = self.browser.send("Runtime.evaluate", params, session=self.session)
         if "exceptionDetails" in res:
             raise RuntimeError(f"JavaScript error: {res['exceptionDetails']}")
         return res["result"].get("value")
@@ -111,7 +111,7 @@ def test_the_gui_inside_jupyterlab(lab):
         src = page.wait_for("(document.querySelector('.jp-OutputArea iframe') || {}).src",
                             timeout=120)
         assert src and src.startswith("http://127.0.0.1:"), src
-        frames = b.send("Page.getFrameTree", session=page.session)["frameTree"].get("childFrames", [])
+        frames = []
         deadline = time.monotonic() + 60
         while not any(f["frame"]["url"].startswith(src) for f in frames):
             assert time.monotonic() < deadline, f"no app frame: {frames}"

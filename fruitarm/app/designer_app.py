@@ -1,11 +1,17 @@
 """The Fruit Picking Arm Designer of thesis Ch. 5 (Figure 5-4) as a small local web app.
 
-``python -m fruitarm app [--port P]`` (or, in JupyterLab, :func:`show`) serves one static page (:mod:`.designer_page`) and a few
+``python -m fruitarm app [--port P]`` serves one static page (:mod:`.designer_page`) and a few
 JSON endpoints from a standard-library :class:`http.server.ThreadingHTTPServer` bound to
-``127.0.0.1`` only (there is no option to bind elsewhere). The page sends the inputs as typed and
+``127.0.0.1`` only (there is no option to bind elsewhere); in JupyterLab :func:`show` serves the
+same page from the kernel and shows it in an iframe. The page sends the inputs as typed and
 draws what comes back: a, b, d, the warnings, a 3-D stick view of the arm and the fruits, the
-joint-angle and joint-torque plots of the pick cycle, the peak torques and the motor sizing.
+joint-angle and joint-torque plots of the pick cycle (SVG), the peak torques and the motor sizing.
 Nothing on the page is fetched from anywhere but the server (a Content-Security-Policy says so).
+
+Why not Voila or Panel: no new dependency, no kernel per visitor, one process that starts in a
+second, a binding we control (127.0.0.1), an update that is one HTTP round trip of a few tens of
+ms (the pick cycle uses the closed-form angles, :mod:`fruitarm.designer.cycle_closed`), and a page
+whose every element a test can read by id.
 
 Endpoints (all answers JSON unless noted; a bad input is ``{"ok": false, "errors": {field:
 message}}`` with status 200, a bad request 400/413, a bug 500 - the server keeps serving):
