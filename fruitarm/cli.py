@@ -164,6 +164,9 @@ def _write_urdf(design, path) -> bool:
     except OSError as exc:
         print(f"{PROG} design: error: --urdf: cannot write {path}: {exc.strerror}", file=sys.stderr)
         return True
+    except ValueError as exc:                     # e.g. a name or path the writer refuses
+        print(f"{PROG} design: error: --urdf: {exc}", file=sys.stderr)
+        return True
     return False
 
 

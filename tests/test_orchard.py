@@ -211,3 +211,12 @@ def test_cli_orchard_errors_are_one_line(args, msg, tmp_path):
     rc, out, err = run("design", *args)
     assert rc == 2 and out == ""
     assert err.count("\n") == 1 and msg in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("extra", (("--fruits", "peach"), ("--orchard", SAMPLE)))
+def test_cli_urdf(extra, tmp_path):
+    pytest.importorskip("fruitarm.urdf", reason="fruitarm.urdf (the URDF export) is not merged yet")
+    path = tmp_path / "arm.urdf"
+    rc, out, err = run("design", *extra, "--urdf", path)
+    assert rc == 0, err
+    assert "<robot" in path.read_text()

@@ -12,7 +12,9 @@ of T trees (m, each in its own tree frame of Figure 5-5):
   z, of the right fruits' y and of the front fruits' x, and the ``(1 - q)``-quantile of the
   lowest fruits' z and the left fruits' y; ``q = 1`` is the envelope of all trees. The smallest
   ``q`` in ``[1/2, 1]`` whose arm reaches every fruit of ``cover`` of the trees (closed-form
-  reach of every fruit) is found by bisection. If even the envelope misses too many trees
+  reach of every fruit) is found by bisection; if ``q = 1/2`` (the median tree) is more than
+  enough, its link length is shrunk by bisection instead (``q`` reported as ``k/2`` for the
+  scale ``k`` of ``a``; ``d`` follows the rule). If even the envelope misses too many trees
   (fruits off the sizing's guaranteed cylinder), its link length is grown in 5 % steps (``d``
   follows the rule's ``d = x_front + a/sqrt 2``).
 
@@ -27,8 +29,8 @@ and :data:`MAX_TREES` trees; every error names the line.
 >>> o = parse_orchard("tree,fruit,x,y,z\\n" + "".join(f"t1,{n},{x},{y},{z}\\n" for n, (x, y, z)
 ...                   in load_fruits("peach").as_dict().items()))
 >>> r = design_orchard(o)
->>> round(r.average.a, 3), r.cover_quantile, r.misses("average")
-(1.651, 0.5, [])
+>>> round(r.average.a, 3), round(r.cover.a, 3), r.misses("average"), r.misses("cover")
+(1.651, 0.973, [], [])
 """
 from __future__ import annotations
 
@@ -287,8 +289,19 @@ def _cover_design(pts: np.ndarray, cover: float, rule: str, puma) -> tuple[Desig
         return top, 1.0 + 0.05 * k
     lo, hi, best = 0.5, 1.0, (top, 1.0)
     low = _design(_quantile_fruits(pts, lo), rule, puma)
-    if _full_share(low.robot, pts) >= need:
-        return low, lo
+    if _full_share(low.robot, pts) >= need:      # the median arm is enough: shrink it
+        s0, xf = low.sizing, float(np.quantile(pts[:, 4, 0], lo))
+        lo, hi, best = 0.0, 1.0, (low, lo)
+        for _ in range(20):                      # bisection on the scale of a, to 1e-6
+            k = (lo + hi) / 2
+            a = s0.a * k
+            s = Sizing(a, s0.b, xf + READY_REACH * a, s0.half_height, s0.half_width, "cover")
+            d = Design(low.fruits, s, scaled_arm(a, s.b, s.d, puma=puma))
+            if _full_share(d.robot, pts) >= need:
+                hi, best = k, (d, lo * k)
+            else:
+                lo = k
+        return best
     for _ in range(20):                          # bisection on the quantile, to 1e-6
         mid = (lo + hi) / 2
         d = _design(_quantile_fruits(pts, mid), rule, puma)
