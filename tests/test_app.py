@@ -49,13 +49,14 @@ def test_bound_to_loopback_only():
         server.server_close()
 
 
-@pytest.mark.parametrize("case", ("peach", "citrus", "hedge"))
-def test_design_matches_design_arm(url, case):
+@pytest.mark.parametrize("case, rule", [("peach", "thesis"), ("citrus", "thesis"),
+                                        ("hedge", "thesis"), ("citrus", "text")])
+def test_design_matches_design_arm(url, case, rule):
     fr = load_fruits(case).as_dict()
     fr["front"][0] += 0.05
-    status, body = post(url, "/api/design", {"fruits": fr, "rule": "thesis"})
+    status, body = post(url, "/api/design", {"fruits": fr, "rule": rule})
     doc = json.loads(body)
-    ref = design_arm(fr)
+    ref = design_arm(fr, rule=rule)
     assert status == 200 and doc["ok"]
     assert (doc["a"], doc["b"], doc["d"]) == pytest.approx((ref.a, ref.b, ref.d), abs=1e-12)
     cyc = ref.pick_cycle() if not ref.unreachable() else None
