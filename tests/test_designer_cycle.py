@@ -12,7 +12,7 @@ from fruitarm.designer import (FRUIT_NAMES, QREADY3, bundled_trees, design_arm, 
                                peak_torques, reach_angles, scaled_arm)
 from fruitarm.models import thesis_pause, thesis_time
 from fruitarm.designer.arm import LONG_AXIS
-from fruitarm.designer.cycle import approach_torques, ik_path
+from fruitarm.designer.cycle import approach_torques, ik_path, pick_cycle
 from fruitarm.dynamics import gravload
 from fruitarm.pinocchio import fkine_pin, pin_batch, to_pinocchio
 
@@ -207,3 +207,18 @@ def test_solve_reach_rejects_bad_points():
     for bad in ([[np.nan, 0.0, 1.0]], np.zeros((2, 4))):
         with pytest.raises(ValueError, match=r"points must be finite \(N, 3\)"):
             solve_reach(r, bad)
+
+
+@pytest.mark.parametrize("case", ["citrus", "peach"])
+def test_closed_form_pick_cycle_equals_the_numerical_one(case):
+    """``ik="closed"`` (the designer app's fast path) gives the thesis's warm-started ikine
+    result: the warm start converges to the closed-form branch."""
+    d = design_arm(load_fruits(case))
+    ok = d.reach.within_limits
+    pts, names = d.points()[ok], [n for n, k in zip(d.names, ok) if k]
+    c0 = pick_cycle(d.robot, pts, names)
+    c1 = pick_cycle(d.robot, pts, names, ik="closed")
+    np.testing.assert_allclose(c1.q_ik, c0.q_ik, atol=1e-6)
+    np.testing.assert_allclose(c1.tau, c0.tau, atol=1e-5)
+    with pytest.raises(ValueError, match="ik must be"):
+        pick_cycle(d.robot, pts, names, ik="magic")
