@@ -42,11 +42,24 @@ row  shoulder  elbow  wrist
 7    right     down   flip
 ===  ========  =====  =======
 
-- left: ``theta1 = phi + asin(s_1 D / r)`` (the wrist centre lies on +x1: ``X >= 0``; the
-  Toolbox's ``ikine6s`` ``'l'``); right: ``theta1 = phi + pi - asin(s_1 D / r)`` (``X <= 0``);
+The labels are the Robotics Toolbox's, with its letters (verified against the source of
+``ikine6s``/``ikine560`` of the MATLAB Toolbox, releases 9-10, and ``Puma560.ikine_a`` of
+Robotics Toolbox for Python 1.x: both use ``l``/``r``, ``u``/``d``, ``n``/``f`` with one meaning
+and default to ``"lun"``, row 0 here). Each is a geometric property of the solution's frames:
+
+- right arm: seen from above, the wrist centre lies to the right of the trunk axis z0 for an
+  observer at the shoulder facing the reach: ``z0 . (o x w) > 0`` with ``o = D z1`` the shoulder
+  offset and ``w`` the wrist centre, both from the shoulder (``s_1 D X > 0`` in frame 1).
+  With ``alpha1 = +90 deg`` and ``D > 0`` (the Puma 560) that is
+  ``theta1 = phi + asin(s_1 D / r)`` (``X >= 0``, the Toolbox's ``'r'``); left is
+  ``theta1 = phi + pi - asin(s_1 D / r)``. Without an offset (``D = 0``) right is ``X >= 0``, as
+  the Toolbox's ``'r'`` formula with ``d3 = 0``;
 - up: the elbow (origin of frame 2) lies above the line from the shoulder to the wrist centre,
-  along +z0 of the base frame (``ikine6s`` ``'u'`` for the left arm);
-- noflip: ``theta5`` in ``[0, pi]``; flip: ``(theta4 + pi, -theta5, theta6 + pi)``.
+  along +z0 of the base frame, for either arm;
+- noflip: the ZYZ middle angle ``b`` of ``R3^T R'`` lies in ``[0, pi]`` (the Toolbox's
+  ``tr2eul`` without ``'flip'``), i.e. joint 6's axis z5 leans along +x4 (``z5 . x4 >= 0``);
+  ``theta5 = -s_4 b``, so ``theta5 <= 0`` on the Puma 560 (``alpha4 = +90 deg``);
+  flip: ``(theta4 + pi, -theta5, theta6 + pi)``.
 
 A row is all-NaN when its branch cannot reach the pose (wrist centre closer to the z0 axis than
 the shoulder offset, or beyond / inside the elbow's reach): the only NaN this function returns.
@@ -54,7 +67,7 @@ the shoulder offset, or beyond / inside the elbow's reach): the only NaN this fu
 **Singular wrist** (``sin theta5 = 0``, axes 4 and 6 aligned; tested as
 ``hypot(M02, M12) < SINGULAR``): ``theta4 = 0`` is chosen and ``theta6`` takes the whole rotation,
 as the Toolbox's ``ikine6s`` (via ``tr2eul``) does; the flip rows then equal the noflip rows.
-A singular shoulder (wrist centre on z0 and ``D = 0``) gives ``theta1 = 0`` (left) and ``pi``.
+A singular shoulder (wrist centre on z0 and ``D = 0``) gives ``theta1 = 0`` (right) and ``pi``.
 
 Angles are returned as joint coordinates ``q = theta - offset``, wrapped to ``(-pi, pi]``.
 """
@@ -163,7 +176,7 @@ def _arm(g: dict, w: np.ndarray):
     with np.errstate(divide="ignore", invalid="ignore"):
         ratio = np.where(r > 0, sD / r, np.where(abs(sD) <= _LEN, 0.0, np.inf))
     gam = _asin_acos(ratio, np.arcsin)
-    th1 = np.stack([phi + gam, phi + np.pi - gam], axis=1)                   # (N, 2) left, right
+    th1 = np.stack([phi + gam, phi + np.pi - gam], axis=1)                   # (N, 2) X >= 0, X <= 0
     X = np.cos(th1) * wx[:, None] + np.sin(th1) * wy[:, None]                 # (N, 2)
     Y = np.broadcast_to((g["s1"] * wz)[:, None], X.shape)
     a2, a3, d4 = g["a2"], g["a3"], g["d4"]
@@ -171,7 +184,7 @@ def _arm(g: dict, w: np.ndarray):
     K = (X**2 + Y**2 - a2**2 - a3**2 - d4**2) / (2.0 * a2)
     delta = _asin_acos(K / rho, np.arccos)                                    # (N, 2), in [0, pi]
     beta = np.arctan2(g["s3"] * d4, a3)
-    up = g["s1"] * np.sign(a2) * np.array([1.0, -1.0])                        # sign for left, right
+    up = g["s1"] * np.sign(a2) * np.array([1.0, -1.0])                        # sign for X >= 0, X <= 0
     th3 = beta - np.stack([up * delta, -up * delta], axis=2)                  # (N, 2, 2) up, down
     s3, c3 = np.sin(th3), np.cos(th3)
     u = a2 + a3 * c3 + g["s3"] * d4 * s3
@@ -185,13 +198,21 @@ def _wrist(g: dict, M0, M1, M2):
     ``M = R3^T R' = Rz(t4) Ry(-s4 t5) Rz(t6)`` (ZYZ Euler angles, as the Toolbox's ``tr2eul``)."""
     m02, m12 = M0[..., 2, None], M1[..., 2, None]
     sing = np.hypot(m02, m12) < SINGULAR
-    eps = np.array([-g["s4"], g["s4"]])                 # sign of the ZYZ middle angle: noflip, flip
+    eps = np.array([-g["s4"], g["s4"]])       # sign of the ZYZ middle angle: theta5 >= 0, <= 0
     t4 = np.where(sing, 0.0, np.arctan2(eps * m12, eps * m02))
     c4, s4 = np.cos(t4), np.sin(t4)
     b = np.arctan2(c4 * m02 + s4 * m12, M2[..., 2, None])                   # ZYZ middle angle
     t6 = np.arctan2(-s4 * M0[..., 0, None] + c4 * M1[..., 0, None],
                     -s4 * M0[..., 1, None] + c4 * M1[..., 1, None])
     return t4, -g["s4"] * b, t6
+
+
+def _order(g: dict) -> tuple[list[int], list[int]]:
+    """Which computed shoulder (``X >= 0``, ``X <= 0``) and wrist (``theta5 >= 0``, ``<= 0``)
+    solutions are (left, right) and (noflip, flip), by the definitions of the module docstring."""
+    shoulder = [1, 0] if g["s1"] * g["D"] > -_LEN else [0, 1]    # X >= 0 is right unless s1 D < 0
+    wrist = [1, 0] if g["s4"] > 0 else [0, 1]                      # noflip: s4 theta5 <= 0
+    return shoulder, wrist
 
 
 def ikine_all(robot, T) -> np.ndarray:
@@ -209,8 +230,8 @@ def ikine_all(robot, T) -> np.ndarray:
     >>> from fruitarm.kinematics import fkine
     >>> r = puma560()
     >>> Q = ikine_all(r, fkine(r, QREADY))
-    >>> BRANCHES[2], (Q[2].round(4) + 0.0).tolist()
-    ('left/down/noflip', [0.0, -0.7854, 0.7854, 0.0, 0.0, 0.0])
+    >>> BRANCHES[6], (Q[6].round(4) + 0.0).tolist()
+    ('right/down/noflip', [0.0, -0.7854, 0.7854, 0.0, 0.0, 0.0])
     >>> bool(np.allclose(fkine(r, Q), fkine(r, QREADY)))
     True
     """
@@ -226,6 +247,8 @@ def ikine_all(robot, T) -> np.ndarray:
     theta[..., 1] = th2[..., None]
     theta[..., 2] = th3[..., None]
     theta[..., 3], theta[..., 4], theta[..., 5] = t4, t5, t6
+    shoulder, wrist = _order(g)
+    theta = theta[:, shoulder][:, :, :, wrist]
     q = wrap(theta.reshape(N, 8, 6) - robot.offset)
     q[np.any(np.isnan(q), axis=-1)] = np.nan
     return like(q, single)
@@ -249,11 +272,13 @@ _LETTERS = {"l": ("shoulder", 0), "r": ("shoulder", 1), "u": ("elbow", 0), "d": 
 
 def branch_index(config: str) -> int:
     """Row of :func:`ikine_all` for a configuration: a label of :data:`BRANCHES`
-    (``"left/down/noflip"``) or the Toolbox's letters (``"ldn"``: left/right, up/down,
-    noflip/flip; a missing letter takes the first choice, as ``ikine560``'s defaults ``l u n``).
+    (``"left/down/noflip"``) or the Toolbox's letters with the Toolbox's meaning (``"ldn"``:
+    ``l``/``r`` left/right arm, ``u``/``d`` elbow up/down, ``n``/``f`` wrist noflip/flip; see the
+    module docstring). A missing letter takes the Toolbox's default of its pair, ``l``, ``u``, ``n``
+    (``ikine6s``/``ikine560`` and ``ikine_a`` default to ``"lun"``, row 0).
 
-    >>> branch_index("left/down/noflip"), branch_index("ldn"), branch_index("rf")
-    (2, 2, 5)
+    >>> branch_index("left/down/noflip"), branch_index("ldn"), branch_index("rf"), branch_index("")
+    (2, 2, 5, 0)
     """
     if not isinstance(config, str):
         raise ValueError(f"config must be a string, got {config!r}")
@@ -272,22 +297,26 @@ def branch_index(config: str) -> int:
 
 
 def ikine_config(robot, T, config: str = "lun") -> np.ndarray:
-    """The closed-form solution of one configuration (see :func:`branch_index`).
+    """The closed-form solution of one configuration (see :func:`branch_index`), e.g. the
+    Toolbox's ``ikine6s(T, 'lun')`` / ``ikine_a(T, "lun")``.
 
-    T: (4, 4) or (N, 4, 4) -> q: (6,) or (N, 6) rad. Raises ValueError naming the pose when that
-    branch cannot reach it (no silent NaN here).
+    T: (4, 4) or (N, 4, 4) -> q: (6,) or (N, 6) rad. Raises ValueError naming the first pose that
+    branch cannot reach and how many of the eight branches reach that pose (no silent NaN here).
 
     >>> from fruitarm import puma560, QREADY
     >>> from fruitarm.kinematics import fkine
     >>> r = puma560()
-    >>> (ikine_config(r, fkine(r, QREADY), "ldn").round(4) + 0.0).tolist()
+    >>> (ikine_config(r, fkine(r, QREADY), "rdn").round(4) + 0.0).tolist()
     [0.0, -0.7854, 0.7854, 0.0, 0.0, 0.0]
     """
     k = branch_index(config)
     Q = ikine_all(robot, T)
-    q = Q[..., k, :]
-    bad = np.flatnonzero(np.isnan(np.atleast_2d(q)[:, 0]))
+    Q3 = Q.reshape(-1, len(BRANCHES), Q.shape[-1])                         # (N, 8, 6)
+    bad = np.flatnonzero(np.isnan(Q3[:, k, 0]))
     if bad.size:
-        raise ValueError(f"T[{int(bad[0])}] is out of reach for configuration {BRANCHES[k]!r} "
-                         f"({np.count_nonzero(~np.isnan(np.atleast_2d(Q[..., 0])))} of 8 branches reach it)")
-    return q
+        i = int(bad[0])
+        reach = int(np.count_nonzero(~np.isnan(Q3[i, :, 0])))
+        where = "T" if Q.ndim == 2 else f"T[{i}]"
+        raise ValueError(f"{where} is out of reach for configuration {config!r} = {BRANCHES[k]!r} "
+                         f"({reach} of {len(BRANCHES)} branches reach it)")
+    return Q[..., k, :]

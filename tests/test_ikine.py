@@ -13,6 +13,7 @@ from fruitarm.io import thesis_results, thesis_vector
 from fruitarm.kinematics import fkine, fkine_all, jacob0
 from fruitarm.se3 import tr2diff
 from fruitarm.trajectory import ctraj, matlab_range, transl
+from test_ik_labels import agrees, geometric_labels
 
 SETTINGS = settings(max_examples=60, deadline=None)
 PUMAS = {p: puma560(p) for p in ("thesis", "consensus")}
@@ -108,21 +109,12 @@ def test_ikine_all_batch_equals_single(robot, Q):
 @SETTINGS
 @given(robot=robots, q=joint6)
 def test_branches_are_what_the_labels_say(robot, q):
-    """left: wrist centre on +x1; up: elbow above the shoulder-wrist line along +z0; noflip: t5 >= 0."""
+    """Each row's label read from its own frames (tests/test_ik_labels.py: right arm, elbow above
+    the shoulder-wrist line, z5 leaning along +x4), on random Puma-geometry arms."""
     assume(well_conditioned(robot, q))
     Q = ikine_all(robot, fkine(robot, q))
-    F = np.linalg.inv(robot.base) @ fkine_all(robot, Q)           # (8, 7, 4, 4) in the base frame
-    o1, elbow, wrist = F[:, 1, :3, 3], F[:, 2, :3, 3], F[:, 4, :3, 3]
-    x1 = F[:, 1, :3, 0]
-    h = lambda p: np.sum((p - o1) * x1, axis=1)                   # noqa: E731  along the arm plane
-    z = lambda p: (p - o1)[:, 2]                                   # noqa: E731  along +z0
-    above = np.sign(h(wrist)) * (h(wrist) * z(elbow) - z(wrist) * h(elbow))
-    labels = [b.split("/") for b in BRANCHES]
-    for row, (shoulder, elbow_label, wrist_label) in enumerate(labels):
-        assert (h(wrist)[row] >= 0) == (shoulder == "left")
-        assert (above[row] > 0) == (elbow_label == "up")
-        theta5 = Q[row, 4] + robot.offset[4]
-        assert (np.sin(theta5) >= 0) == (wrist_label == "noflip")
+    for row, label in enumerate(geometric_labels(robot, Q)):
+        assert agrees(label, BRANCHES[row]), (row, label, BRANCHES[row])
 
 
 @pytest.mark.parametrize("params", PUMAS)
@@ -244,8 +236,8 @@ def test_thesis_ch3_ikine_trajectory_is_solved_and_continuous(thesis_ik):
     assert np.allclose(fkine(robot, q[0]), fkine(robot, QREADY), atol=1e-10)
     assert np.max(np.abs(np.diff(q, axis=0))) < 0.1
     assert np.all(within_limits(robot, q))                 # "all joints rotate within their limits"
-    # the thesis's answer is the left / elbow-down / noflip closed-form branch
-    assert wrapped_distance(ikine_all(robot, TR01[35])[BRANCHES.index("left/down/noflip")], q[35]) < 1e-9
+    # the thesis's answer is the right / elbow-down / flip closed-form branch (theta5 > 0)
+    assert wrapped_distance(ikine_all(robot, TR01[35])[BRANCHES.index("right/down/flip")], q[35]) < 1e-9
 
 
 def test_thesis_ch3_ikine_agrees_with_the_toolbox_7_8_algorithm(thesis_ik):
