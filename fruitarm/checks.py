@@ -1,38 +1,195 @@
-"""Argument checks shared by the algorithms: shapes ``(n,)``/``(N, n)`` and ``(4, 4)``/``(N, 4, 4)``,
-finite values, and errors that name the argument."""
+"""Argument checks shared by the algorithms: real numbers, shapes ``(n,)``/``(N, n)`` and
+``(4, 4)``/``(N, 4, 4)``, finite values, rigid transforms, and errors that name the argument.
+
+**Accepted element types**: float and integer arrays, lists and scalars. Rejected with
+:class:`NotRealError` (a ``TypeError`` and a ``ValueError``, so callers catching either see it):
+complex numbers (numpy would drop the imaginary part with only a warning), strings and bytes
+(``"0.5"`` is not a number here: convert it first), Python objects (``None``, ``Decimal``, ragged
+lists) and booleans (``True`` is a flag, not 1 rad or 1 s).
+
+**The one pose validator** is :func:`rotations` / :func:`homogeneous` (re-exported by
+:mod:`fruitarm.se3`): ``max |R^T R - I| <= ORTHO_TOL`` (orthonormal: no scale, no shear),
+``det R > 0`` (no reflection) and, for a transform, last row ``[0 0 0 1]`` within ``ORTHO_TOL``.
+
+:func:`joints` is on the hot path of every algorithm; a float64 array passes in about 1 us.
+"""
 from __future__ import annotations
 
+import math
+
 import numpy as np
+
+#: Largest accepted ``max |R^T R - I|`` of a rotation, deviation of a transform's last row from
+#: ``[0 0 0 1]``, and ``| |q| - 1 |`` of a quaternion.
+ORTHO_TOL = 1e-6
+_F8 = np.dtype(np.float64)
+_KINDS = {"c": "complex numbers", "U": "strings", "S": "bytes", "O": "Python objects",
+          "b": "booleans", "V": "structured records", "M": "dates", "m": "time spans"}
+
+
+class NotRealError(TypeError, ValueError):
+    """An argument holds something other than real numbers (complex, strings, bytes, objects or
+    booleans); both a ``TypeError`` and a ``ValueError``."""
+
+
+def reals(x, name: str = "x") -> np.ndarray:
+    """``x`` as a float64 array, or :class:`NotRealError` naming ``name`` and what it held.
+
+    >>> reals([1, 2.5], "t")
+    array([1. , 2.5])
+    >>> try:
+    ...     reals([0.1 + 1j], "q")
+    ... except TypeError as err:
+    ...     print(err)
+    q must hold real numbers, got complex numbers (dtype complex128), e.g. (0.1+1j)
+    """
+    if type(x) is np.ndarray and x.dtype is _F8:
+        return x
+    try:
+        a = np.asarray(x)
+    except (ValueError, TypeError) as err:                # ragged nesting
+        raise NotRealError(f"{name} must be an array of real numbers, got {type(x).__name__} "
+                           f"that numpy cannot read as one ({err})") from None
+    if a.dtype.kind not in "iuf":
+        what = _KINDS.get(a.dtype.kind, "non-numbers")
+        first = None if a.size == 0 else a.flat[0] if a.dtype.kind == "O" else a.flat[0].item()
+        hint = " (convert them with float() first)" if a.dtype.kind in "US" else ""
+        raise NotRealError(f"{name} must hold real numbers, got {what} (dtype {a.dtype}), "
+                           f"e.g. {first!r}{hint}")
+    return a.astype(_F8, copy=False)
+
+
+def _finite(a: np.ndarray, name: str) -> None:
+    """ValueError naming the first non-finite entry of ``a`` (the slow path of the checks)."""
+    bad = np.argwhere(~np.isfinite(a))
+    if bad.size:
+        i = tuple(int(k) for k in bad[0])
+        raise ValueError(f"{name} must be finite, got {a[i]} at index {i}")
+
+
+def _all_finite(a: np.ndarray) -> bool:
+    """Whether every entry is finite: a NaN or inf makes the sum (of squares) non-finite; only on
+    overflow of the sum (entries beyond ~1e154, when numpy warns) are the entries looked at."""
+    v = a.ravel()
+    total = np.dot(v, v) if v.size <= 64 else np.add.reduce(v)    # (big dots start BLAS threads)
+    return math.isfinite(total) or bool(np.isfinite(v).all())
 
 
 def joints(x, n: int, name: str = "q") -> tuple[np.ndarray, bool]:
     """``x`` as a float array ``(N, n)`` and whether it was a single ``(n,)`` vector.
 
+    Raises :class:`NotRealError` for complex, string, bytes, object or bool input, ValueError for
+    a wrong shape or a non-finite entry, each naming ``name``.
+
     >>> joints([0.1, 0.2], 2)[0].shape, joints([[0.1, 0.2]], 2)[1]
     ((1, 2), False)
     """
-    a = np.asarray(x, dtype=float)
+    a = x if type(x) is np.ndarray and x.dtype is _F8 else reals(x, name)
     single = a.ndim == 1
     if single:
-        a = a[None, :]
+        a = a[None]
     if a.ndim != 2 or a.shape[1] != n:
         raise ValueError(f"{name} must have shape ({n},) or (N, {n}), got {np.shape(x)}")
-    if not np.all(np.isfinite(a)):
-        bad = np.argwhere(~np.isfinite(a))[0]
-        raise ValueError(f"{name} must be finite, got {a[tuple(bad)]} at index {tuple(int(i) for i in bad)}")
+    if not _all_finite(a):
+        _finite(a, name)
     return a, single
 
 
 def poses(T, name: str = "T") -> tuple[np.ndarray, bool]:
-    """``T`` as a float array ``(N, 4, 4)`` and whether it was a single ``(4, 4)`` pose."""
-    a = np.asarray(T, dtype=float)
+    """``T`` as a float array ``(N, 4, 4)`` and whether it was a single ``(4, 4)`` pose (shape,
+    type and finiteness only; :func:`homogeneous` also checks that each pose is rigid)."""
+    a = T if type(T) is np.ndarray and T.dtype is _F8 else reals(T, name)
     single = a.ndim == 2
     if single:
         a = a[None]
     if a.ndim != 3 or a.shape[1:] != (4, 4):
         raise ValueError(f"{name} must have shape (4, 4) or (N, 4, 4), got {np.shape(T)}")
-    if not np.all(np.isfinite(a)):
-        raise ValueError(f"{name} must be finite")
+    if not _all_finite(a):
+        _finite(a, name)
+    return a, single
+
+
+def _where(name: str, i: int, single: bool) -> str:
+    return name if single else f"{name}[{i}]"
+
+
+def _gram_det(R: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``max |R^T R - I|`` and ``det R`` of R (N, 3, 3), each (N,); one matrix in plain floats."""
+    if R.shape[0] == 1:
+        (a, b, c), (d, e, f), (g, h, k) = R[0].tolist()
+        cols = ((a, d, g), (b, e, h), (c, f, k))
+        err = max(abs(cols[i][0] * cols[j][0] + cols[i][1] * cols[j][1] + cols[i][2] * cols[j][2]
+                      - (i == j)) for i in range(3) for j in range(i, 3))
+        det = a * (e * k - f * h) - b * (d * k - f * g) + c * (d * h - e * g)
+        return np.array([err]), np.array([det])
+    c0, c1, c2 = R[:, :, 0], R[:, :, 1], R[:, :, 2]               # columns, (N, 3) each
+    gram = [(c0, c0, 1.0), (c1, c1, 1.0), (c2, c2, 1.0),
+            (c0, c1, 0.0), (c0, c2, 0.0), (c1, c2, 0.0)]
+    err = np.max([np.abs(np.add.reduce(u * v, axis=1) - e) for u, v, e in gram], axis=0)
+    return err, np.add.reduce(np.cross(c0, c1) * c2, axis=1)
+
+
+def _check_rotations(R: np.ndarray, name: str, single: bool, tol: float, pose: bool) -> None:
+    """ValueError unless every ``R[i]`` (N, 3, 3) is orthonormal with ``det R[i] > 0``; ``pose``:
+    ``R`` is the rotation block of the transforms ``name``."""
+    def who(i: int) -> tuple[str, str]:
+        w = _where(name, i, single)
+        return (f"rotation of {w}", f" ({w} is not a homogeneous transform)") if pose else (w, "")
+
+    err, det = _gram_det(R)
+    i = int(err.argmax())
+    if err[i] > tol:
+        subject, note = who(i)
+        raise ValueError(f"{subject} is not orthonormal{note}: max |R^T R - I| = {err[i]:.3g} "
+                         f"exceeds {tol:g} (scaled or sheared)")
+    i = int(det.argmin())
+    if det[i] <= 0:
+        subject, note = who(i)
+        raise ValueError(f"{subject} is a reflection, not a rotation{note}: det R = {det[i]:.6g}, "
+                         "must be +1")
+
+
+def rotations(R, name: str = "R", tol: float = ORTHO_TOL) -> tuple[np.ndarray, bool]:
+    """``R`` as a checked float array ``(N, 3, 3)`` of proper rotations, and whether it was one
+    ``(3, 3)``. ValueError names the argument, the sample, the deviation and the limit.
+
+    >>> rotations(np.diag([1.0, -1.0, -1.0]))[0].shape
+    (1, 3, 3)
+    >>> rotations(np.diag([1.0, 1.0, -1.0]))
+    Traceback (most recent call last):
+    ...
+    ValueError: R is a reflection, not a rotation: det R = -1, must be +1
+    """
+    a = R if type(R) is np.ndarray and R.dtype is _F8 else reals(R, name)
+    single = a.ndim == 2
+    if single:
+        a = a[None]
+    if a.ndim != 3 or a.shape[1:] != (3, 3):
+        raise ValueError(f"{name} must have shape (3, 3) or (N, 3, 3), got {np.shape(R)}")
+    if not _all_finite(a):
+        _finite(a, name)
+    _check_rotations(a, name, single, tol, pose=False)
+    return a, single
+
+
+def homogeneous(T, name: str = "T", tol: float = ORTHO_TOL) -> tuple[np.ndarray, bool]:
+    """``T`` as a checked ``(N, 4, 4)`` array of rigid transforms (rotation and translation, m),
+    and whether it was a single ``(4, 4)``: :func:`rotations` on the upper-left block and a last
+    row ``[0 0 0 1]``, each within ``tol``.
+
+    >>> homogeneous(np.diag([2.0, 2.0, 2.0, 1.0]), "base")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ValueError: rotation of base is not orthonormal (...): max |R^T R - I| = 3 exceeds 1e-06 (...)
+    """
+    a, single = poses(T, name)
+    dev = np.abs(a[:, 3] - (0.0, 0.0, 0.0, 1.0)).max(axis=1)
+    i = int(dev.argmax())
+    if dev[i] > tol:
+        raise ValueError(f"{_where(name, i, single)} must have bottom row [0 0 0 1] to be a "
+                         f"homogeneous transform, got {a[i, 3].tolist()} (deviation "
+                         f"{dev[i]:.3g} exceeds {tol:g})")
+    _check_rotations(a[:, :3, :3], name, single, tol, pose=True)
     return a, single
 
 

@@ -24,11 +24,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .checks import homogeneous, reals
+
 FRICTION_MODELS = ("rtb8", "rtb9")
 
 
 def _ro(x, shape=None, name="array") -> np.ndarray:
-    a = np.array(x, dtype=float)
+    """A read-only float copy of ``x``; NotRealError for complex, string, object or bool input."""
+    a = np.array(reals(x, name))
     if shape is not None and a.shape != shape:
         raise ValueError(f"{name} must have shape {shape}, got {a.shape}")
     a.setflags(write=False)
@@ -52,7 +55,15 @@ class Robot:
     """A serial robot in standard D-H form. Arrays have one entry (row) per link.
 
     Build one with :func:`dh_robot`; read a field as ``robot.a``; make a variant with
-    ``robot.replace(mass=...)``.
+    ``robot.replace(mass=...)``. Fields are checked when the robot is made: real numbers of the
+    right shape, finite (``qlim`` may be infinite), and ``base`` and ``tool`` rigid transforms
+    (:func:`fruitarm.checks.homogeneous`: orthonormal rotation with det +1, last row
+    ``[0 0 0 1]``, within ``ORTHO_TOL`` = 1e-6); the error names the field and the deviation.
+
+    >>> dh_robot(alpha=[0], a=[1.0], d=[0], base=np.diag([2.0, 2.0, 2.0, 1.0]))  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ValueError: rotation of base is not orthonormal (...): max |R^T R - I| = 3 exceeds 1e-06 (...)
     """
 
     alpha: np.ndarray
@@ -90,6 +101,8 @@ class Robot:
                 bad = tuple(int(i) for i in np.argwhere(~np.isfinite(arr))[0])
                 raise ValueError(f"{key} must be finite, got {arr[bad]} at index {bad}")
             object.__setattr__(self, key, arr)
+        for key in ("base", "tool"):                 # rigid: a scaled base would scale gravity
+            homogeneous(getattr(self, key), key)
         pr = np.array(self.prismatic, dtype=bool)
         if pr.shape != (n,):
             raise ValueError(f"prismatic must have shape ({n},), got {pr.shape}")

@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from .checks import joints, like, poses
+from .checks import homogeneous, joints, like, reals
 from .ikine_analytic import BRANCHES, ikine_all, wrap  # noqa: F401
 from .kinematics import fkine, jacob0, link_transforms  # noqa: F401
 
@@ -107,7 +107,7 @@ def _mask(mask, position_only: bool, n: int) -> np.ndarray:
 
 def _targets(T, W: np.ndarray) -> tuple[np.ndarray, bool]:
     """Poses (N, 4, 4) from poses or, when only position is asked for, points (3,)/(N, 3)."""
-    a = np.asarray(T, dtype=float)
+    a = reals(T, "T")
     if a.ndim in (1, 2) and a.shape[-1] == 3:
         if np.any(W[3:] > 0):
             raise ValueError(f"T given as points {a.shape} needs position_only=True "
@@ -126,10 +126,7 @@ def _targets(T, W: np.ndarray) -> tuple[np.ndarray, bool]:
     if not np.all(np.isfinite(a)):
         bad = np.argwhere(~np.isfinite(a.reshape(-1, 4, 4)))[0]
         raise ValueError(f"T must be finite, got {a.reshape(-1, 4, 4)[tuple(bad)]} at sample {bad[0]}")
-    from .ikine_analytic import check_rotations
-    T, single = poses(a)
-    check_rotations(T)
-    return T, single
+    return homogeneous(a, "T")
 
 
 def _pose_jacobian(robot, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

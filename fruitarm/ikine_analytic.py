@@ -75,7 +75,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .checks import like, poses
+from .checks import homogeneous, like
 
 #: ``hypot(M02, M12)`` below which the wrist is treated as singular (``theta4 = 0``).
 SINGULAR = 1e-12
@@ -116,9 +116,11 @@ def puma_geometry(robot) -> dict[str, float]:
     al, a, d = robot.alpha, robot.a, robot.d
     for j in (0, 2, 3):
         if abs(np.cos(al[j])) > _ANG:
-            raise ValueError(f"{name}: alpha{j + 1} = {np.degrees(al[j]):.6g} deg, must be +-90 deg")
+            raise ValueError(f"{name}: alpha{j + 1} = {np.degrees(al[j]):.6g} deg, "
+                             "must be +-90 deg")
     if abs(np.sin(al[1])) > _ANG or np.cos(al[1]) < 0:
-        raise ValueError(f"{name}: alpha2 = {np.degrees(al[1]):.6g} deg, must be 0 (z1 parallel to z2)")
+        raise ValueError(f"{name}: alpha2 = {np.degrees(al[1]):.6g} deg, "
+                         "must be 0 (z1 parallel to z2)")
     if abs(np.sin(al[4]) + np.sin(al[3])) > _ANG or abs(np.cos(al[4])) > _ANG:
         raise ValueError(f"{name}: alpha5 = {np.degrees(al[4]):.6g} deg, must be -alpha4 = "
                          f"{-np.degrees(al[3]):.6g} deg (spherical wrist)")
@@ -129,7 +131,8 @@ def puma_geometry(robot) -> dict[str, float]:
     if abs(a[1]) <= _LEN:
         raise ValueError(f"{name}: a2 = {a[1]:.6g} m, the upper arm must have a length")
     if np.hypot(a[2], d[3]) <= _LEN:
-        raise ValueError(f"{name}: a3 = {a[2]:.6g} m and d4 = {d[3]:.6g} m, the forearm must have a length")
+        raise ValueError(f"{name}: a3 = {a[2]:.6g} m and d4 = {d[3]:.6g} m, "
+                         "the forearm must have a length")
     return {"s1": float(np.sign(np.sin(al[0]))), "s3": float(np.sign(np.sin(al[2]))),
             "s4": float(np.sign(np.sin(al[3]))), "d1": float(d[0]), "D": float(d[1] + d[2]),
             "a2": float(a[1]), "a3": float(a[2]), "d4": float(d[3])}
@@ -159,9 +162,11 @@ def _asin_acos(x: np.ndarray, fn) -> np.ndarray:
 
 
 def _wrist_frame(robot, T: np.ndarray, d1: float) -> np.ndarray:
-    """``T' = Tz(-d1) base^-1 T tool^-1 Tt^-1`` with ``Tt = Tz(d6) Tx(a6) Rx(alpha6)``, (N, 4, 4)."""
+    """``T' = Tz(-d1) base^-1 T tool^-1 Tt^-1`` with ``Tt = Tz(d6) Tx(a6) Rx(alpha6)``,
+    (N, 4, 4)."""
     ca, sa = np.cos(robot.alpha[5]), np.sin(robot.alpha[5])
-    Tt = np.array([[1, 0, 0, robot.a[5]], [0, ca, -sa, 0], [0, sa, ca, robot.d[5]], [0, 0, 0, 1.0]])
+    Tt = np.array([[1, 0, 0, robot.a[5]], [0, ca, -sa, 0], [0, sa, ca, robot.d[5]],
+                   [0, 0, 0, 1.0]])
     Tp = np.linalg.inv(robot.base) @ T @ np.linalg.inv(Tt @ robot.tool)
     Tp[:, 2, 3] -= d1
     return Tp
@@ -176,7 +181,7 @@ def _arm(g: dict, w: np.ndarray):
     with np.errstate(divide="ignore", invalid="ignore"):
         ratio = np.where(r > 0, sD / r, np.where(abs(sD) <= _LEN, 0.0, np.inf))
     gam = _asin_acos(ratio, np.arcsin)
-    th1 = np.stack([phi + gam, phi + np.pi - gam], axis=1)                   # (N, 2) X >= 0, X <= 0
+    th1 = np.stack([phi + gam, phi + np.pi - gam], axis=1)                # (N, 2) X >= 0, X <= 0
     X = np.cos(th1) * wx[:, None] + np.sin(th1) * wy[:, None]                 # (N, 2)
     Y = np.broadcast_to((g["s1"] * wz)[:, None], X.shape)
     a2, a3, d4 = g["a2"], g["a3"], g["d4"]
@@ -184,7 +189,7 @@ def _arm(g: dict, w: np.ndarray):
     K = (X**2 + Y**2 - a2**2 - a3**2 - d4**2) / (2.0 * a2)
     delta = _asin_acos(K / rho, np.arccos)                                    # (N, 2), in [0, pi]
     beta = np.arctan2(g["s3"] * d4, a3)
-    up = g["s1"] * np.sign(a2) * np.array([1.0, -1.0])                        # sign for X >= 0, X <= 0
+    up = g["s1"] * np.sign(a2) * np.array([1.0, -1.0])                  # sign for X >= 0, X <= 0
     th3 = beta - np.stack([up * delta, -up * delta], axis=2)                  # (N, 2, 2) up, down
     s3, c3 = np.sin(th3), np.cos(th3)
     u = a2 + a3 * c3 + g["s3"] * d4 * s3
@@ -224,7 +229,9 @@ def ikine_all(robot, T) -> np.ndarray:
     when that branch cannot reach the pose. Vectorised over N (no loop over poses).
 
     Raises ValueError if the robot is not of Puma geometry, naming the parameter that breaks it,
-    or if ``T`` has the wrong shape, is not finite, or has no rotation in its upper-left block.
+    or if ``T`` has the wrong shape, is not finite or is not a rigid transform
+    (:func:`fruitarm.checks.homogeneous`); :class:`fruitarm.checks.NotRealError` for complex,
+    string or object input.
 
     >>> from fruitarm import puma560, QREADY
     >>> from fruitarm.kinematics import fkine
@@ -236,8 +243,7 @@ def ikine_all(robot, T) -> np.ndarray:
     True
     """
     g = puma_geometry(robot)
-    T, single = poses(T)
-    check_rotations(T)
+    T, single = homogeneous(T, "T")
     Tp = _wrist_frame(robot, T, g["d1"])
     th1, th2, th3 = _arm(g, Tp[:, :3, 3])
     t4, t5, t6 = _wrist(g, *_wrist_rotation(g, th1, th2 + th3, Tp[:, :3, :3]))
@@ -254,18 +260,6 @@ def ikine_all(robot, T) -> np.ndarray:
     return like(q, single)
 
 
-def check_rotations(T: np.ndarray, name: str = "T", tol: float = 1e-6) -> None:
-    """ValueError unless every ``T[i, :3, :3]`` is a rotation and the last row is ``[0 0 0 1]``."""
-    R = T[:, :3, :3]
-    err = np.linalg.norm(np.swapaxes(R, 1, 2) @ R - np.eye(3), axis=(1, 2))
-    det = np.sum(np.cross(R[:, 0], R[:, 1]) * R[:, 2], axis=1)
-    bad = np.flatnonzero((err > tol) | (det < 0) | np.any(np.abs(T[:, 3] - [0, 0, 0, 1]) > tol, axis=1))
-    if bad.size:
-        i = int(bad[0])
-        raise ValueError(f"{name}[{i}] is not a homogeneous transform: |R^T R - I| = {err[i]:.3g}, "
-                         f"det R = {det[i]:.6g}, last row {T[i, 3].tolist()} (limit {tol:g})")
-
-
 _LETTERS = {"l": ("shoulder", 0), "r": ("shoulder", 1), "u": ("elbow", 0), "d": ("elbow", 1),
             "n": ("wrist", 0), "f": ("wrist", 1)}
 
@@ -274,8 +268,8 @@ def branch_index(config: str) -> int:
     """Row of :func:`ikine_all` for a configuration: a label of :data:`BRANCHES`
     (``"left/down/noflip"``) or the Toolbox's letters with the Toolbox's meaning (``"ldn"``:
     ``l``/``r`` left/right arm, ``u``/``d`` elbow up/down, ``n``/``f`` wrist noflip/flip; see the
-    module docstring). A missing letter takes the Toolbox's default of its pair, ``l``, ``u``, ``n``
-    (``ikine6s``/``ikine560`` and ``ikine_a`` default to ``"lun"``, row 0).
+    module docstring). A missing letter takes the Toolbox's default of its pair, ``l``, ``u``,
+    ``n`` (``ikine6s``/``ikine560`` and ``ikine_a`` default to ``"lun"``, row 0).
 
     >>> branch_index("left/down/noflip"), branch_index("ldn"), branch_index("rf"), branch_index("")
     (2, 2, 5, 0)

@@ -7,51 +7,20 @@ Conventions: rotations are ``(3, 3)`` or ``(N, 3, 3)`` orthonormal matrices, pos
 Toolbox's ``Quaternion``; Pinocchio/Eigen store ``(x, y, z, w)``). ``r2q`` returns the canonical
 sign ``w >= 0``.
 
-Inputs are checked: a rotation whose ``max |R^T R - I|`` exceeds :data:`ORTHO_TOL`, or whose
-determinant is negative, raises ``ValueError`` naming the argument.
+Inputs are checked by the one pose validator of :mod:`fruitarm.checks` (:func:`rotations`,
+:func:`homogeneous`, re-exported here): a rotation whose ``max |R^T R - I|`` exceeds
+:data:`ORTHO_TOL` or whose determinant is not positive, a transform whose last row is not
+``[0 0 0 1]``, or complex / string / object input raises an error naming the argument.
 """
 from __future__ import annotations
 
 import numpy as np
 
-from .checks import like, poses
-
-#: Largest accepted ``max |R^T R - I|`` of an input rotation, and ``| |q| - 1 |`` of a quaternion.
-ORTHO_TOL = 1e-6
-
-
-def rotations(R, name: str = "R") -> tuple[np.ndarray, bool]:
-    """``R`` as a checked float array ``(N, 3, 3)`` of proper rotations, and whether it was single."""
-    a = np.asarray(R, dtype=float)
-    single = a.ndim == 2
-    if single:
-        a = a[None]
-    if a.ndim != 3 or a.shape[1:] != (3, 3):
-        raise ValueError(f"{name} must have shape (3, 3) or (N, 3, 3), got {np.shape(R)}")
-    if not np.all(np.isfinite(a)):
-        raise ValueError(f"{name} must be finite")
-    err = np.abs(a.transpose(0, 2, 1) @ a - np.eye(3)).max(axis=(1, 2))
-    if err.max() > ORTHO_TOL:
-        i = int(err.argmax())
-        raise ValueError(f"{name} is not orthonormal: max |R^T R - I| = {err[i]:.3g} at index {i} "
-                         f"exceeds {ORTHO_TOL:g}")
-    det = np.linalg.det(a)
-    if det.min() < 0:
-        raise ValueError(f"{name} is a reflection (det = {det.min():.3g}), not a rotation")
-    return a, single
-
-
-def homogeneous(T, name: str = "T") -> tuple[np.ndarray, bool]:
-    """``T`` as a checked ``(N, 4, 4)`` array of rigid transforms, and whether it was single."""
-    a, single = poses(T, name)
-    if np.abs(a[:, 3] - [0.0, 0.0, 0.0, 1.0]).max() > ORTHO_TOL:
-        raise ValueError(f"{name} must have bottom row [0 0 0 1], got {a[0, 3].tolist()}")
-    rotations(a[:, :3, :3], f"rotation of {name}")
-    return a, single
+from .checks import ORTHO_TOL, homogeneous, like, reals, rotations  # noqa: F401  (re-exported)
 
 
 def _unit(q, name: str) -> tuple[np.ndarray, bool]:
-    a = np.asarray(q, dtype=float)
+    a = reals(q, name)
     single = a.ndim == 1
     if single:
         a = a[None]
@@ -67,7 +36,7 @@ def _unit(q, name: str) -> tuple[np.ndarray, bool]:
 
 
 def _rot(axis: int, theta) -> np.ndarray:
-    th = np.asarray(theta, dtype=float)
+    th = reals(theta, "theta")
     if not np.all(np.isfinite(th)):
         raise ValueError(f"theta must be finite, got {theta}")
     c, s = np.cos(th), np.sin(th)
@@ -104,7 +73,7 @@ def rotz(theta) -> np.ndarray:
 
 def rt2tr(R, p) -> np.ndarray:
     """Pose from rotation (3, 3)/(N, 3, 3) and translation (3,)/(N, 3) m -> (4, 4)/(N, 4, 4)."""
-    R, p = np.asarray(R, dtype=float), np.asarray(p, dtype=float)
+    R, p = reals(R, "R"), reals(p, "p")
     shape = np.broadcast_shapes(R.shape[:-2], p.shape[:-1])
     T = np.zeros(shape + (4, 4))
     T[..., :3, :3] = R
@@ -124,13 +93,13 @@ def transl(x, y=None, z=None) -> np.ndarray:
     (2, 4, 4)
     """
     if y is None and z is None:
-        p = np.asarray(x, dtype=float)
+        p = reals(x, "p")
         if p.shape[-1:] != (3,) or p.ndim > 2:
             raise ValueError(f"p must have shape (3,) or (N, 3), got {p.shape}")
     elif y is None or z is None:
         raise ValueError("transl takes either p or all three of x, y, z")
     else:
-        p = np.array([x, y, z], dtype=float)
+        p = reals([x, y, z], "x, y, z")
         if p.shape != (3,):
             raise ValueError(f"x, y, z must be scalars, got shapes {np.shape(x)}, {np.shape(y)}, {np.shape(z)}")
     if not np.all(np.isfinite(p)):
@@ -181,7 +150,7 @@ def q2r(q) -> np.ndarray:
 
 
 def _fraction(s, name: str = "s") -> tuple[np.ndarray, bool]:
-    a = np.asarray(s, dtype=float)
+    a = reals(s, name)
     single = a.ndim == 0
     a = np.atleast_1d(a)
     if a.ndim != 1:

@@ -150,8 +150,9 @@ def test_out_of_reach_error_counts_the_branches_of_that_pose():
 
 
 def test_error_count_is_per_pose_when_only_some_branches_reach():
-    """On Puma geometry both arms see the same ``X^2``, so a pose is reached by all 8 branches or by
-    none: the count in the message is of the failing pose (0), not of all poses together (40)."""
+    """On Puma geometry both arms see the same ``X^2``, so a pose is reached by all 8 branches or
+    by none: the count in the message is of the failing pose (0), not of all poses together
+    (40)."""
     robot = PUMAS["consensus"]
     T = random_poses(robot, 5, seed=3)
     far = T[0].copy()

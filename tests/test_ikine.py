@@ -178,7 +178,7 @@ def test_non_puma_geometry_raises(robot, reason):
 @pytest.mark.parametrize("T, match", [
     (np.eye(3), r"T must have shape \(4, 4\)"),
     (np.full((4, 4), np.nan), "T must be finite"),
-    (np.diag([1.0, 2.0, 1.0, 1.0]), r"T\[0\] is not a homogeneous transform"),
+    (np.diag([1.0, 2.0, 1.0, 1.0]), r"T is not a homogeneous transform"),
 ])
 def test_ikine_all_bad_input(T, match):
     with pytest.raises(ValueError, match=match):
