@@ -60,7 +60,7 @@ class Robot:
     (:func:`fruitarm.checks.homogeneous`: orthonormal rotation with det +1, last row
     ``[0 0 0 1]``, within ``ORTHO_TOL`` = 1e-6); the error names the field and the deviation.
 
-    >>> dh_robot(alpha=[0], a=[1.0], d=[0], base=np.diag([2.0, 2.0, 2.0, 1.0]))  # doctest: +ELLIPSIS
+    >>> dh_robot([0], [1.0], [0], base=np.diag([2.0, 2.0, 2.0, 1.0]))  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
     ValueError: rotation of base is not orthonormal (...): max |R^T R - I| = 3 exceeds 1e-06 (...)

@@ -42,10 +42,13 @@ row  shoulder  elbow  wrist
 7    right     down   flip
 ===  ========  =====  =======
 
-The labels are the Robotics Toolbox's, with its letters (verified against the source of
-``ikine6s``/``ikine560`` of the MATLAB Toolbox, releases 9-10, and ``Puma560.ikine_a`` of
-Robotics Toolbox for Python 1.x: both use ``l``/``r``, ``u``/``d``, ``n``/``f`` with one meaning
-and default to ``"lun"``, row 0 here). Each is a geometric property of the solution's frames:
+The labels are the Robotics Toolbox's letters ``l``/``r``, ``u``/``d``, ``n``/``f`` with the
+Toolbox's meaning and its default ``"lun"`` (row 0 here). Checked against the source of the
+MATLAB Toolbox's ``ikine6s`` (Puma case, releases 9-10; ``ikine560`` of releases 7-8 solves the
+same Paul & Zhang equations; issue 12 found its ``'lun'`` to be ``left/up/noflip`` on 500 poses)
+and of ``Puma560.ikine_a`` in Robotics Toolbox for Python (the ``config_validate`` releases; an
+earlier one negated the elbow sign for ``'r'`` instead of ``'l'``, swapping its ``u`` and ``d``).
+Each label is a geometric property of the solution's frames:
 
 - right arm: seen from above, the wrist centre lies to the right of the trunk axis z0 for an
   observer at the shoulder facing the reach: ``z0 . (o x w) > 0`` with ``o = D z1`` the shoulder

@@ -30,7 +30,8 @@ def _unit(q, name: str) -> tuple[np.ndarray, bool]:
         raise ValueError(f"{name} must be finite")
     norm = np.linalg.norm(a, axis=1)
     if np.abs(norm - 1.0).max() > ORTHO_TOL:
-        raise ValueError(f"{name} must be a unit quaternion: |q| = {norm[np.abs(norm - 1).argmax()]:.6g}, "
+        worst = norm[np.abs(norm - 1).argmax()]
+        raise ValueError(f"{name} must be a unit quaternion: |q| = {worst:.6g}, "
                          f"allowed deviation from 1 is {ORTHO_TOL:g}")
     return a / norm[:, None], single
 
@@ -101,14 +102,16 @@ def transl(x, y=None, z=None) -> np.ndarray:
     else:
         p = reals([x, y, z], "x, y, z")
         if p.shape != (3,):
-            raise ValueError(f"x, y, z must be scalars, got shapes {np.shape(x)}, {np.shape(y)}, {np.shape(z)}")
+            raise ValueError(f"x, y, z must be scalars, got shapes {np.shape(x)}, {np.shape(y)}, "
+                             f"{np.shape(z)}")
     if not np.all(np.isfinite(p)):
         raise ValueError(f"translation must be finite, got {p.tolist()}")
     return rt2tr(np.eye(3), p)
 
 
 def r2q(R) -> np.ndarray:
-    """Unit quaternion ``(w, x, y, z)`` with ``w >= 0`` of rotation R (3, 3) -> (4,), (N, 3, 3) -> (N, 4).
+    """Unit quaternion ``(w, x, y, z)`` with ``w >= 0`` of rotation R: (3, 3) -> (4,),
+    (N, 3, 3) -> (N, 4).
 
     Shepperd's method: of ``4w^2, 4x^2, 4y^2, 4z^2`` (all linear in R) take the largest, so the
     square root and division are well conditioned for every rotation, including those by pi.
@@ -202,7 +205,8 @@ def trinterp(T0, T1, s, shortest: bool = True) -> np.ndarray:
     array([0.5, 1. , 1.5])
     """
     if np.shape(T0) != (4, 4) or np.shape(T1) != (4, 4):
-        raise ValueError(f"T0 and T1 must have shape (4, 4), got {np.shape(T0)} and {np.shape(T1)}")
+        raise ValueError(f"T0 and T1 must have shape (4, 4), got {np.shape(T0)} and "
+                         f"{np.shape(T1)}")
     A, B = homogeneous(T0, "T0")[0][0], homogeneous(T1, "T1")[0][0]
     s, single = _fraction(s)
     q = slerp(r2q(A[:3, :3]), r2q(B[:3, :3]), s, shortest)
@@ -215,7 +219,8 @@ def trinterp(T0, T1, s, shortest: bool = True) -> np.ndarray:
 
 def _vex_asym(M: np.ndarray) -> np.ndarray:
     """``vex`` of the skew part ``(M - M^T) / 2`` of (N, 3, 3) -> (N, 3)."""
-    return 0.5 * np.stack([M[:, 2, 1] - M[:, 1, 2], M[:, 0, 2] - M[:, 2, 0], M[:, 1, 0] - M[:, 0, 1]], -1)
+    return 0.5 * np.stack([M[:, 2, 1] - M[:, 1, 2], M[:, 0, 2] - M[:, 2, 0],
+                           M[:, 1, 0] - M[:, 0, 1]], -1)
 
 
 def _pair(T0, T1):
