@@ -113,20 +113,21 @@ def _where(name: str, i: int, single: bool) -> str:
     return name if single else f"{name}[{i}]"
 
 
+def _gram_terms(a, b, c, d, e, f, g, h, k):
+    """Entries of ``R^T R - I`` (upper triangle) and ``det R`` from the nine entries of R (row by
+    row); floats or arrays alike."""
+    terms = (a * a + d * d + g * g - 1.0, b * b + e * e + h * h - 1.0, c * c + f * f + k * k - 1.0,
+             a * b + d * e + g * h, a * c + d * f + g * k, b * c + e * f + h * k)
+    return terms, a * (e * k - f * h) - b * (d * k - f * g) + c * (d * h - e * g)
+
+
 def _gram_det(R: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``max |R^T R - I|`` and ``det R`` of R (N, 3, 3), each (N,); one matrix in plain floats."""
     if R.shape[0] == 1:
-        (a, b, c), (d, e, f), (g, h, k) = R[0].tolist()
-        cols = ((a, d, g), (b, e, h), (c, f, k))
-        err = max(abs(cols[i][0] * cols[j][0] + cols[i][1] * cols[j][1] + cols[i][2] * cols[j][2]
-                      - (i == j)) for i in range(3) for j in range(i, 3))
-        det = a * (e * k - f * h) - b * (d * k - f * g) + c * (d * h - e * g)
-        return np.array([err]), np.array([det])
-    c0, c1, c2 = R[:, :, 0], R[:, :, 1], R[:, :, 2]               # columns, (N, 3) each
-    gram = [(c0, c0, 1.0), (c1, c1, 1.0), (c2, c2, 1.0),
-            (c0, c1, 0.0), (c0, c2, 0.0), (c1, c2, 0.0)]
-    err = np.max([np.abs(np.add.reduce(u * v, axis=1) - e) for u, v, e in gram], axis=0)
-    return err, np.add.reduce(np.cross(c0, c1) * c2, axis=1)
+        terms, det = _gram_terms(*R.ravel().tolist())
+        return np.array([max(map(abs, terms))]), np.array([det])
+    terms, det = _gram_terms(*np.ascontiguousarray(R).reshape(-1, 9).T)
+    return np.max(np.abs(terms), axis=0), det
 
 
 def _check_rotations(R: np.ndarray, name: str, single: bool, tol: float, pose: bool) -> None:
@@ -183,8 +184,12 @@ def homogeneous(T, name: str = "T", tol: float = ORTHO_TOL) -> tuple[np.ndarray,
     ValueError: rotation of base is not orthonormal (...): max |R^T R - I| = 3 exceeds 1e-06 (...)
     """
     a, single = poses(T, name)
-    dev = np.abs(a[:, 3] - (0.0, 0.0, 0.0, 1.0)).max(axis=1)
-    i = int(dev.argmax())
+    if a.shape[0] == 1:                                            # (plain floats: faster)
+        x, y, z, w = a[0, 3].tolist()
+        i, dev = 0, [max(abs(x), abs(y), abs(z), abs(w - 1.0))]
+    else:
+        dev = np.abs(a[:, 3] - (0.0, 0.0, 0.0, 1.0)).max(axis=1)
+        i = int(dev.argmax())
     if dev[i] > tol:
         raise ValueError(f"{_where(name, i, single)} must have bottom row [0 0 0 1] to be a "
                          f"homogeneous transform, got {a[i, 3].tolist()} (deviation "
