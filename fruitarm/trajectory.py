@@ -23,6 +23,7 @@ import numbers
 
 import numpy as np
 
+from .checks import reals
 from .se3 import homogeneous, transl, trinterp  # noqa: F401  (transl re-exported)
 
 __all__ = ["matlab_range", "quintic", "jtraj", "lspb", "ctraj", "transl"]
@@ -60,7 +61,7 @@ def _timebase(t, name: str = "t") -> tuple[np.ndarray, float, bool]:
     (``max(t)`` or ``M - 1``) and whether ``t`` was a number of steps."""
     if isinstance(t, (bool, np.bool_)):
         raise ValueError(f"{name} must be a number of steps or a time vector, got {t!r}")
-    a = np.asarray(t, dtype=float)
+    a = reals(t, name)
     if a.ndim == 0:
         if not math.isfinite(a) or a != math.floor(a) or a < 2:
             raise ValueError(f"{name} as a number of steps must be an integer >= 2, got {t!r}")
@@ -82,7 +83,7 @@ def _timebase(t, name: str = "t") -> tuple[np.ndarray, float, bool]:
 
 
 def _values(x, name: str) -> np.ndarray:
-    a = np.asarray(x, dtype=float)
+    a = reals(x, name)
     if a.ndim > 1:
         raise ValueError(f"{name} must be a scalar or a vector (n,), got shape {a.shape}")
     if not np.all(np.isfinite(a)):
@@ -263,7 +264,7 @@ def ctraj(T0, T1, t=None, s="lspb") -> np.ndarray:
         else:
             raise ValueError(f"s must be 'lspb', 'linear' or an array of path fractions, got {s!r}")
     else:
-        frac = np.asarray(s, dtype=float)
+        frac = reals(s, "s")
         if frac.ndim != 1 or len(frac) < 1:
             raise ValueError(f"s as an array must have shape (N,), got {frac.shape}")
         if t is not None and len(_timebase(t)[0]) != len(frac):

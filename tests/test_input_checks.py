@@ -200,9 +200,7 @@ def test_transl_and_rotations_reject_complex():
         transl([1j, 0, 0])
 
 
-# -------------------------------------------- trajectory.py converts its inputs itself (not ours)
-@pytest.mark.xfail(strict=True, reason="trajectory.py converts q0/q1/t with np.asarray(float) "
-                   "itself; it must call fruitarm.checks.reals (issue 12, for its owner)")
+# -------------------------------------------- trajectory inputs: q0, q1 and t
 @pytest.mark.parametrize("args", [(Q6 + 1e-3j, Q6, 5), (Q6, Q6, "5"), (Q6, Q6, ["0", "1"]),
                                   (Q6.astype(object), Q6, 5)])
 def test_jtraj_rejects_non_real_input(args):
