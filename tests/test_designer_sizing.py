@@ -1,5 +1,6 @@
 """Sizing rule and fruit input of the Fruit Picking Arm Designer (thesis Ch. 5)."""
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -159,8 +160,21 @@ def test_fruit_mapping_forms_agree():
 
 def test_zero_span_is_rejected():
     flat = {k: [0.5, 0.0, 1.0] for k in FRUIT_NAMES}
-    with pytest.raises(ValueError, match="span no height or width"):
+    with pytest.raises(ValueError, match="span R = 0 m"):
         size_arm(flat)
+
+
+@pytest.mark.parametrize("eps", [1e-300, 1e-200, 1e-6, 0.0099])
+def test_a_spot_is_not_a_tree(eps):
+    """Five fruits within less than MIN_SPAN of each other: one clear error naming the span and
+    the limit, for both rules, and no numpy warning on the way (issue 12)."""
+    tiny = {"highest": (0, 0, 1 + 2 * eps), "lowest": (0, 0, 1), "left": (0, -eps, 1 + eps),
+            "right": (0, eps, 1 + eps), "front": (eps, 0, 1 + eps)}
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        for rule in ("thesis", "text"):
+            with pytest.raises(ValueError, match=r"below the 0\.01 m"):
+                design_arm(tiny, rule=rule)
 
 
 @pytest.mark.parametrize("text, msg", [("- 1\n- 2\n", "holds a list, not a mapping"),

@@ -47,6 +47,9 @@ from ..models import qready
 from .fruits import FruitSet, fruit_set
 
 RULES = ("thesis", "text")
+#: The smallest span (m) an arm is sized for: five fruits closer together than this are one spot
+#: (typed twice, or a unit slip), not a tree; the thesis's trees span 1 ... 3 m.
+MIN_SPAN = 0.01
 
 
 def ready_reach(q=None) -> float:
@@ -124,14 +127,16 @@ def size_arm(fruits, rule: str = "thesis") -> Sizing:
     r = ready_reach()
     if rule == "thesis":
         R = max(half_h, half_w)
-        if R <= 0:
-            raise ValueError("fruits span no height or width: (z_high - z_low)/2 = 0 m and "
-                             "|y_left| = |y_right| = 0 m, so the arm length would be 0 m")
+        if not R >= MIN_SPAN:
+            raise ValueError(f"fruits span R = {R:.3g} m ((z_high - z_low)/2 = {half_h:.3g} m, "
+                             f"largest |y| of left and right = {half_w:.3g} m): below the "
+                             f"{MIN_SPAN} m an arm is sized for; are they one spot, or in mm?")
         a = reach_factor() * R
     else:
-        if half_h <= 0 and xf <= 0:
-            raise ValueError("fruits span no height and the front fruit is at x = 0 m: the text's "
-                             "formula (2a)^2 = ((z1 - z2)/2)^2 + d^2 gives a = 0 m")
+        if not max(half_h, xf) >= MIN_SPAN:
+            raise ValueError(f"fruits span (z_high - z_low)/2 = {half_h:.3g} m and the front "
+                             f"fruit is at x = {xf:.3g} m: below the {MIN_SPAN} m the text's "
+                             "formula (2a)^2 = ((z1 - z2)/2)^2 + d^2 sizes an arm for")
         # (4 - r^2) a^2 - 2 r xf a - (half_h^2 + xf^2) = 0, positive root
         A, B, C = 4.0 - r * r, -2.0 * r * xf, -(half_h**2 + xf**2)
         a = (-B + math.sqrt(B * B - 4.0 * A * C)) / (2.0 * A)
