@@ -9,7 +9,7 @@ MJ_SRC  := $(VENV)/mathjax/node_modules/mathjax/es5
 MATHJAX := $(VENV)/mathjax/extra/_mathjax/tex-chtml.js
 NOTEBOOKS := $(shell find book -name '*.ipynb' -not -path '*/.ipynb_checkpoints/*' -not -path '*/_build/*' 2>/dev/null | sort)
 
-.PHONY: test unit nbval book venv benchmarks clean mathjax browser notebooks html
+.PHONY: test unit nbval book book-student lab venv benchmarks clean mathjax browser notebooks html
 
 venv: $(STAMP)
 
@@ -38,6 +38,16 @@ endif
 
 book: $(STAMP) $(MATHJAX)
 	$(VENV)/bin/jupyter-book build --all -W -n --keep-going .
+
+# The student edition: the same book without solutions, from the committed outputs, in
+# _build/student/html (tests/test_book_student.py checks it).
+book-student: $(STAMP) $(MATHJAX)
+	$(PY) tools/build_student.py
+
+# JupyterLab on this machine only, in the notebooks' folder, with the .venv kernel.
+lab: $(STAMP)
+	$(VENV)/bin/jupyter lab --ServerApp.ip=127.0.0.1 --ServerApp.open_browser=False \
+	  --ServerApp.root_dir=book --MappingKernelManager.default_kernel_name=python3
 
 mathjax: $(MATHJAX)
 

@@ -19,6 +19,10 @@ exclude_patterns:
   - fruitarm
   - "**.ipynb_checkpoints"
 
+# The bibliography (book/bibliography.md) and every {cite} of the chapters.
+bibtex_bibfiles:
+  - references.bib
+
 execute:
   execute_notebooks: force     # `make book` runs every notebook; the browser test overrides to off
   timeout: 300
@@ -71,6 +75,8 @@ sphinx:
       - sphinx.ext.intersphinx
       - sphinx_design
       - sphinx_book_theme
+      - sphinx_exercise
+      - sphinxcontrib.bibtex
     # Figures and tables carry the thesis's own numbers in their captions ("Figure 3-5."),
     # so Sphinx's automatic numbering is off.
     numfig: false
@@ -84,7 +90,12 @@ sphinx:
       - book/_extra
     html_show_sourcelink: false
     html_theme_options:
-      use_download_button: false
+      use_download_button: true
     html_context:
       default_mode: light          # without it the theme logs "Got invalid theme mode" as an error
     nb_merge_streams: true
+    bibtex_reference_style: author_year
+    bibtex_default_style: plain
+    # Exercises and solutions (sphinx-exercise); the student edition (`make book-student`)
+    # overrides this to true, which drops every solution from its HTML.
+    hide_solutions: false

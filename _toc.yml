@@ -1,5 +1,5 @@
-# Table of contents: one page per thesis chapter. jupyter-book fails on entries whose file does not
-# exist, so a chapter is added here when its file is committed.
+# Table of contents: one page per thesis chapter, then the book's own pages. jupyter-book fails on
+# entries whose file does not exist, so a chapter is added here when its file is committed.
 format: jb-book
 root: book/intro
 chapters:
@@ -10,3 +10,6 @@ chapters:
   - file: book/ch6_summary
   - file: book/reproduction_report
   - file: book/appendix_validation
+  - file: book/teachers
+  - file: book/glossary
+  - file: book/bibliography

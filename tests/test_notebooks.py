@@ -13,7 +13,8 @@ import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOKS = sorted((ROOT / "book").glob("*.ipynb"))
-CAPTION = re.compile(r"^(Figure|Table) \d-\d+\b")
+#: the thesis's numbers ("Figure 3-5") or the book's own, which never reuse one ("Figure B-1")
+CAPTION = re.compile(r"^(Figure|Table) ([2-6]|[A-Z])-\d+\b")
 
 
 def _code_cells(path):
@@ -65,3 +66,32 @@ def test_every_notebook_is_in_the_toc():
         assert f"book/{path.stem}" in files, f"{path.name} is not in _toc.yml"
     for f in files:
         assert any((ROOT / f).with_suffix(s).is_file() for s in (".ipynb", ".md")), f"_toc.yml lists missing {f}"
+
+
+def test_intro_chapter_map_names_every_page_of_the_toc():
+    toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
+    intro = (ROOT / "book" / "intro.md").read_text()
+    chapter_map = intro[intro.index("## How the chapters map to the thesis"):]
+    for entry in toc["chapters"]:
+        page = Path(entry["file"])
+        suffix = ".ipynb" if (ROOT / page).with_suffix(".ipynb").is_file() else ".md"
+        assert f"]({page.name}{suffix})" in chapter_map, f"the intro's chapter map omits {page}"
+    assert "will be added" not in intro
+
+
+@pytest.mark.parametrize("path", [p for p in NOTEBOOKS if re.match(r"ch[2-5]_", p.name)], ids=lambda p: p.name)
+def test_chapter_teaches(path):
+    """Learning goals at the top, a summary and >= 5 exercises, each with a solution that runs
+    in the notebook and asserts its result."""
+    cells = nbformat.read(path, as_version=4).cells
+    md = [c.source for c in cells if c.cell_type == "markdown"]
+    assert any("Learning goals" in s for s in md[:3]), f"{path.name}: no learning goals at the top"
+    assert any(s.startswith("## Summary") for s in md), f"{path.name}: no summary"
+    labels = [m for s in md for m in re.findall(r"^```\{exercise\}.*\n:label: (\S+)", s, re.M)]
+    assert len(labels) >= 5, f"{path.name}: {len(labels)} exercises"
+    for label in labels:
+        i = next(i for i, c in enumerate(cells) if c.cell_type == "markdown"
+                 and c.source.startswith("```{solution-start} " + label))
+        code = cells[i + 1]
+        assert code.cell_type == "code" and "assert " in code.source, f"{label}: no asserting solution"
+        assert cells[i + 2].source.startswith("```{solution-end}"), label
