@@ -47,6 +47,18 @@ _CAPTIONS_JS = ("Array.from(document.querySelectorAll('figcaption, caption'))"
                 ".map(e => e.textContent.replace(/\\s+/g, ' ').trim())")
 _BROKEN_IMAGES_JS = ("Array.from(document.images).filter(i => !(i.complete && i.naturalWidth > 0))"
                      ".map(i => i.src)")
+#: Display equations and code inputs wider than their box (they would scroll horizontally), and
+#: the rendered height of the page (px).
+_OVERFLOW_JS = ("(() => { const sel = 'mjx-container[display=\"true\"], div.math, "
+                "div.cell_input pre, div.highlight pre';"
+                " const bad = Array.from(document.querySelectorAll(sel))"
+                ".filter(e => e.scrollWidth > e.clientWidth + 1)"
+                ".map(e => (e.closest('[id]') || {id: '?'}).id + ': ' + e.textContent.slice(0, 60));"
+                " return {bad: bad, height: document.documentElement.scrollHeight}; })()")
+#: Pages whose display equations and code cells must all fit the page at 1280 px.
+FIT_PAGES = ("book/intro", "book/teachers", "book/glossary", "book/bibliography")
+#: Rendered heights measured at 1280 px (px), written by the test for the report.
+HEIGHTS: dict[str, int] = {}
 _CANVAS_JS = ("(() => { const c = document.querySelector('canvas'); if (!c) return null;"
               " return {w: c.width, h: c.height,"
               " webgl: !!(c.getContext('webgl2') || c.getContext('webgl'))}; })()")
@@ -125,6 +137,16 @@ def test_page_loads_cleanly(site, browser, page_name):
         assert missing == [], f"captions missing on {page_name}: {missing}; found {captions}"
         if page_name in EXPECTED:
             assert page.wait_for("document.querySelectorAll('mjx-container').length") > 0, "MathJax did not render"
+        if page_name in EXPECTED or page_name in FIT_PAGES:
+            page.wait_for("document.querySelectorAll('mjx-container').length || 1")
+        fit = page.evaluate(_OVERFLOW_JS)
+        HEIGHTS[page_name] = fit["height"]
+        ARTIFACTS.mkdir(exist_ok=True)
+        with open(ARTIFACTS / "fit.log", "a") as log:
+            log.write(f"{page_name}\theight {fit['height']} px\toverflow {len(fit['bad'])}\n")
+            log.writelines(f"    {b}\n" for b in fit["bad"])
+        if page_name in FIT_PAGES:
+            assert fit["bad"] == [], f"{page_name}: wider than the page at 1280 px: {fit['bad']}"
         if page_name in SCREENSHOTS:
             ARTIFACTS.mkdir(exist_ok=True)
             (ARTIFACTS / (Path(page_name).name + ".png")).write_bytes(page.screenshot(full_page=True))
