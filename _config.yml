@@ -80,6 +80,13 @@ sphinx:
     # Figures and tables carry the thesis's own numbers in their captions ("Figure 3-5."),
     # so Sphinx's automatic numbering is off.
     numfig: false
+    # sphinx-exercise switches numfig on (to number the exercises); "%.0s" prints no number, so
+    # figures and tables keep only the thesis's (or the book's "B-") number of their captions.
+    numfig_format:
+      figure: "%.0s"
+      table: "%.0s"
+      code-block: "%.0s"
+      section: "%.0s"
     # MathJax 3 from the npm package, copied by `make mathjax` into .venv/mathjax/extra/_mathjax
     # (kept out of every _static folder: jupyter-book adds every .js there to every page).
     mathjax_path: ../_mathjax/tex-chtml.js

@@ -57,6 +57,12 @@ _OVERFLOW_JS = ("(() => { const sel = 'mjx-container[display=\"true\"], div.math
                 " return {bad: bad, height: document.documentElement.scrollHeight}; })()")
 #: Pages whose display equations and code cells must all fit the page at 1280 px.
 FIT_PAGES = ("book/intro", "book/teachers", "book/glossary", "book/bibliography")
+#: Elements that still scroll horizontally at 1280 px on the other pages, as measured when the
+#: check was added (issue 10). A ratchet: a page may only go down. Lower the number when a page
+#: is shortened; the goal is 0 everywhere (then move the page to FIT_PAGES).
+KNOWN_OVERFLOW = {"book/ch2_background": 32, "book/ch3_kinematics": 12, "book/ch4_dynamics": 16,
+                  "book/ch5_designer": 39, "book/ch6_summary": 4, "book/reproduction_report": 3,
+                  "book/appendix_validation": 7}
 #: Rendered heights measured at 1280 px (px), written by the test for the report.
 HEIGHTS: dict[str, int] = {}
 _CANVAS_JS = ("(() => { const c = document.querySelector('canvas'); if (!c) return null;"
@@ -147,6 +153,9 @@ def test_page_loads_cleanly(site, browser, page_name):
             log.writelines(f"    {b}\n" for b in fit["bad"])
         if page_name in FIT_PAGES:
             assert fit["bad"] == [], f"{page_name}: wider than the page at 1280 px: {fit['bad']}"
+        else:
+            assert len(fit["bad"]) <= KNOWN_OVERFLOW[page_name], \
+                f"{page_name}: more elements wider than the page at 1280 px: {fit['bad']}"
         if page_name in SCREENSHOTS:
             ARTIFACTS.mkdir(exist_ok=True)
             (ARTIFACTS / (Path(page_name).name + ".png")).write_bytes(page.screenshot(full_page=True))
