@@ -152,7 +152,7 @@ def fig_3_9(t, q, t_goal=None) -> Figure:
     _series(ax, t, q, _JOINTS3, "Joint Angle (deg)", "Joint Angle Variation", scale=180 / np.pi)
     if t_goal is not None:
         ax.axvspan(*t_goal, color="0.9", zorder=0, label="pause at the goal")
-        ax.legend(loc="best")
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0))   # beside the curves, not on them
     return fig
 
 

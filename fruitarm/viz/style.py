@@ -23,8 +23,11 @@ DPI = 100
 
 #: Line styles of the thesis's MATLAB listings: plot(t, q1, '-', t, q2, '--', t, q3, '-.').
 LINESTYLES = ("-", "--", "-.", ":", (0, (5, 1, 1, 1, 1, 1)), (0, (1, 1)))
-#: One colour per joint (colour-blind-safe Okabe-Ito palette), used by every figure.
-COLORS = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9")
+#: One colour per joint, used by every figure: six hues that stay apart in normal and
+#: colour-blind vision (Okabe-Ito blue, vermillion, green, reddish purple; black; Tol's olive),
+#: so that no two joints share a hue family (joints 1/6 and 2/5 used to be blue/sky blue and
+#: vermillion/orange).
+COLORS = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#000000", "#999933")
 #: Colours of the thesis's Toolbox plot: initial pose blue, final pose black, in between grey.
 POSE_COLORS = {"initial": "#0072B2", "final": "black", "between": "0.7"}
 
