@@ -2,8 +2,9 @@
 protocol (tests/cdp.py), the book served from 127.0.0.1 by an in-process HTTP server.
 
 Every page of ``_toc.yml`` must load with no console error, no failed or non-local request and no
-broken image; the chapters must show the captions with the thesis's figure and table numbers; the
-meshcat animation pages must render a WebGL canvas that shows the robot. Screenshots of chapters 3
+broken image; no display equation and no code input may be wider than its box at 1280 px (no
+horizontal scrolling; every page's rendered height goes to tests/artifacts/fit.log); the chapters
+must show the captions with the thesis's figure and table numbers; the meshcat animation pages must render a WebGL canvas that shows the robot. Screenshots of chapters 3
 and 5 (when it exists) and of each animation go to tests/artifacts/ (gitignored).
 
 If ``_build/html`` is missing, the book is built first with notebook execution off, so that it
@@ -47,22 +48,14 @@ _CAPTIONS_JS = ("Array.from(document.querySelectorAll('figcaption, caption'))"
                 ".map(e => e.textContent.replace(/\\s+/g, ' ').trim())")
 _BROKEN_IMAGES_JS = ("Array.from(document.images).filter(i => !(i.complete && i.naturalWidth > 0))"
                      ".map(i => i.src)")
-#: Display equations and code inputs wider than their box (they would scroll horizontally), and
-#: the rendered height of the page (px).
+#: Display equations and code (notebook inputs, Markdown code blocks; not printed outputs) wider
+#: than their box, i.e. scrolling horizontally, and the rendered height of the page (px).
 _OVERFLOW_JS = ("(() => { const sel = 'mjx-container[display=\"true\"], div.math, "
                 "div.cell_input pre, div.highlight pre';"
                 " const bad = Array.from(document.querySelectorAll(sel))"
-                ".filter(e => e.scrollWidth > e.clientWidth + 1)"
+                ".filter(e => !e.closest('.cell_output') && e.scrollWidth > e.clientWidth + 1)"
                 ".map(e => (e.closest('[id]') || {id: '?'}).id + ': ' + e.textContent.slice(0, 60));"
                 " return {bad: bad, height: document.documentElement.scrollHeight}; })()")
-#: Pages whose display equations and code cells must all fit the page at 1280 px.
-FIT_PAGES = ("book/intro", "book/teachers", "book/glossary", "book/bibliography")
-#: Elements that still scroll horizontally at 1280 px on the other pages, as measured when the
-#: check was added (issue 10). A ratchet: a page may only go down. Lower the number when a page
-#: is shortened; the goal is 0 everywhere (then move the page to FIT_PAGES).
-KNOWN_OVERFLOW = {"book/ch2_background": 32, "book/ch3_kinematics": 12, "book/ch4_dynamics": 16,
-                  "book/ch5_designer": 39, "book/ch6_summary": 4, "book/reproduction_report": 3,
-                  "book/appendix_validation": 7}
 #: Rendered heights measured at 1280 px (px), written by the test for the report.
 HEIGHTS: dict[str, int] = {}
 _CANVAS_JS = ("(() => { const c = document.querySelector('canvas'); if (!c) return null;"
@@ -143,7 +136,7 @@ def test_page_loads_cleanly(site, browser, page_name):
         assert missing == [], f"captions missing on {page_name}: {missing}; found {captions}"
         if page_name in EXPECTED:
             assert page.wait_for("document.querySelectorAll('mjx-container').length") > 0, "MathJax did not render"
-        if page_name in EXPECTED or page_name in FIT_PAGES:
+        if page_name in EXPECTED or "ch" in page_name:
             page.wait_for("document.querySelectorAll('mjx-container').length || 1")
         fit = page.evaluate(_OVERFLOW_JS)
         HEIGHTS[page_name] = fit["height"]
@@ -151,11 +144,7 @@ def test_page_loads_cleanly(site, browser, page_name):
         with open(ARTIFACTS / "fit.log", "a") as log:
             log.write(f"{page_name}\theight {fit['height']} px\toverflow {len(fit['bad'])}\n")
             log.writelines(f"    {b}\n" for b in fit["bad"])
-        if page_name in FIT_PAGES:
-            assert fit["bad"] == [], f"{page_name}: wider than the page at 1280 px: {fit['bad']}"
-        else:
-            assert len(fit["bad"]) <= KNOWN_OVERFLOW[page_name], \
-                f"{page_name}: more elements wider than the page at 1280 px: {fit['bad']}"
+        assert fit["bad"] == [], f"{page_name}: scrolls horizontally at 1280 px: {fit['bad']}"
         if page_name in SCREENSHOTS:
             ARTIFACTS.mkdir(exist_ok=True)
             (ARTIFACTS / (Path(page_name).name + ".png")).write_bytes(page.screenshot(full_page=True))
