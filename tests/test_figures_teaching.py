@@ -85,3 +85,26 @@ def test_fig_b_3_marks_a_b_d_and_the_tree_frame():
     assert "a = 1.651 m, b = 1.184 m, d = 1.770 m" in ax.get_title()
     pedestal = [ln for ln in ax.get_lines() if ln.get_label() == "pedestal"][0]
     assert np.allclose(pedestal.get_data(), [[peach.d, peach.d], [0, peach.b]])
+
+
+def test_dh_frames_scene_has_a_triad_at_every_dh_frame():
+    import base64
+    import re
+
+    import umsgpack
+
+    from fruitarm.viz import meshcat as mc
+    from fruitarm.viz import scenes_teaching
+
+    robot, q = puma560(), QREADY
+    html = mc.static_html(scenes_teaching.dh_frames_scene(robot, q))
+    blobs = re.findall(r'data:application/octet-binary;base64,([A-Za-z0-9+/=]+)', html)
+    cmds = [umsgpack.unpackb(base64.b64decode(b)) for b in blobs]
+    triads = {c["path"] for c in cmds if c["type"] == "set_object" and "/frames/" in c["path"]}
+    assert triads == {f"/meshcat/frames/frame{i}" for i in range(robot.n + 1)}
+    poses = {c["path"]: np.reshape(c["matrix"], (4, 4)).T for c in cmds if c["type"] == "set_transform"}
+    F = fkine_all(robot, q)
+    for i in range(robot.n + 1):
+        assert np.allclose(poses[f"/meshcat/frames/frame{i}"], F[i], atol=1e-6)
+    assert "/meshcat/robot/link6/joint" in {c["path"] for c in cmds if c["type"] == "set_object"}
+    assert "set_animation" not in {c["type"] for c in cmds}
