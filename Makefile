@@ -44,10 +44,12 @@ book: $(STAMP) $(MATHJAX)
 book-student: $(STAMP) $(MATHJAX)
 	$(PY) tools/build_student.py
 
-# JupyterLab on this machine only, in the notebooks' folder, with the .venv kernel.
+# JupyterLab on this machine only, in the notebooks' folder, with the .venv kernel (its python3),
+# no extension manager going to PyPI; --allow-root only when run as root (e.g. in a container).
 lab: $(STAMP)
 	$(VENV)/bin/jupyter lab --ServerApp.ip=127.0.0.1 --ServerApp.open_browser=False \
-	  --ServerApp.root_dir=book --MappingKernelManager.default_kernel_name=python3
+	  --ServerApp.root_dir=book --MappingKernelManager.default_kernel_name=python3 \
+	  --LabApp.extension_manager=readonly $(if $(filter 0,$(shell id -u)),--allow-root)
 
 mathjax: $(MATHJAX)
 

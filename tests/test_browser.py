@@ -56,6 +56,9 @@ _OVERFLOW_JS = ("(() => { const sel = 'mjx-container[display=\"true\"], div.math
                 ".filter(e => !e.closest('.cell_output') && e.scrollWidth > e.clientWidth + 1)"
                 ".map(e => (e.closest('[id]') || {id: '?'}).id + ': ' + e.textContent.slice(0, 60));"
                 " return {bad: bad, height: document.documentElement.scrollHeight}; })()")
+#: Largest rendered height at 1280 px (px). Chapter 5 was 25,000 px before issue 10 put its
+#: reproduction evidence into collapsed cells; a ratchet, the goal is half of that.
+MAX_HEIGHT = {"book/ch5_designer": 17_000}
 #: Rendered heights measured at 1280 px (px), written by the test for the report.
 HEIGHTS: dict[str, int] = {}
 _CANVAS_JS = ("(() => { const c = document.querySelector('canvas'); if (!c) return null;"
@@ -145,6 +148,7 @@ def test_page_loads_cleanly(site, browser, page_name):
             log.write(f"{page_name}\theight {fit['height']} px\toverflow {len(fit['bad'])}\n")
             log.writelines(f"    {b}\n" for b in fit["bad"])
         assert fit["bad"] == [], f"{page_name}: scrolls horizontally at 1280 px: {fit['bad']}"
+        assert fit["height"] <= MAX_HEIGHT.get(page_name, 30_000), f"{page_name}: {fit['height']} px tall"
         if page_name in SCREENSHOTS:
             ARTIFACTS.mkdir(exist_ok=True)
             (ARTIFACTS / (Path(page_name).name + ".png")).write_bytes(page.screenshot(full_page=True))
