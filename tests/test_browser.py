@@ -2,8 +2,9 @@
 protocol (tests/cdp.py), the book served from 127.0.0.1 by an in-process HTTP server.
 
 Every page of ``_toc.yml`` must load with no console error, no failed or non-local request and no
-broken image; the chapters must show the captions with the thesis's figure and table numbers; the
-meshcat animation pages must render a WebGL canvas that shows the robot. Screenshots of chapters 3
+broken image; no display equation and no code input may be wider than its box at 1280 px (no
+horizontal scrolling; every page's rendered height goes to tests/artifacts/fit.log); the chapters
+must show the captions with the thesis's figure and table numbers; the meshcat animation pages must render a WebGL canvas that shows the robot. Screenshots of chapters 3
 and 5 (when it exists) and of each animation go to tests/artifacts/ (gitignored).
 
 If ``_build/html`` is missing, the book is built first with notebook execution off, so that it
@@ -47,6 +48,19 @@ _CAPTIONS_JS = ("Array.from(document.querySelectorAll('figcaption, caption'))"
                 ".map(e => e.textContent.replace(/\\s+/g, ' ').trim())")
 _BROKEN_IMAGES_JS = ("Array.from(document.images).filter(i => !(i.complete && i.naturalWidth > 0))"
                      ".map(i => i.src)")
+#: Display equations and code (notebook inputs, Markdown code blocks; not printed outputs) wider
+#: than their box, i.e. scrolling horizontally, and the rendered height of the page (px).
+_OVERFLOW_JS = ("(() => { const sel = 'mjx-container[display=\"true\"], div.math, "
+                "div.cell_input pre, div.highlight pre';"
+                " const bad = Array.from(document.querySelectorAll(sel))"
+                ".filter(e => !e.closest('.cell_output') && e.scrollWidth > e.clientWidth + 1)"
+                ".map(e => (e.closest('[id]') || {id: '?'}).id + ': ' + e.textContent.slice(0, 60));"
+                " return {bad: bad, height: document.documentElement.scrollHeight}; })()")
+#: Largest rendered height at 1280 px (px). Chapter 5 was 25,000 px before issue 10 put its
+#: reproduction evidence into collapsed cells; a ratchet, the goal is half of that.
+MAX_HEIGHT = {"book/ch5_designer": 17_000}
+#: Rendered heights measured at 1280 px (px), written by the test for the report.
+HEIGHTS: dict[str, int] = {}
 _CANVAS_JS = ("(() => { const c = document.querySelector('canvas'); if (!c) return null;"
               " return {w: c.width, h: c.height,"
               " webgl: !!(c.getContext('webgl2') || c.getContext('webgl'))}; })()")
@@ -125,6 +139,16 @@ def test_page_loads_cleanly(site, browser, page_name):
         assert missing == [], f"captions missing on {page_name}: {missing}; found {captions}"
         if page_name in EXPECTED:
             assert page.wait_for("document.querySelectorAll('mjx-container').length") > 0, "MathJax did not render"
+        if page_name in EXPECTED or "ch" in page_name:
+            page.wait_for("document.querySelectorAll('mjx-container').length || 1")
+        fit = page.evaluate(_OVERFLOW_JS)
+        HEIGHTS[page_name] = fit["height"]
+        ARTIFACTS.mkdir(exist_ok=True)
+        with open(ARTIFACTS / "fit.log", "a") as log:
+            log.write(f"{page_name}\theight {fit['height']} px\toverflow {len(fit['bad'])}\n")
+            log.writelines(f"    {b}\n" for b in fit["bad"])
+        assert fit["bad"] == [], f"{page_name}: scrolls horizontally at 1280 px: {fit['bad']}"
+        assert fit["height"] <= MAX_HEIGHT.get(page_name, 30_000), f"{page_name}: {fit['height']} px tall"
         if page_name in SCREENSHOTS:
             ARTIFACTS.mkdir(exist_ok=True)
             (ARTIFACTS / (Path(page_name).name + ".png")).write_bytes(page.screenshot(full_page=True))
