@@ -5,18 +5,24 @@ holds text or integers); lines starting with ``#`` are comments. Values are conv
 (degrees to radians) and the unit is checked against what the caller expects, so a file that gives
 a length in mm where metres are expected fails loudly instead of silently scaling a robot.
 
-YAML files are read with ``yaml.safe_load`` only.
+YAML files are read with the safe loader only, within :data:`YAML_LIMITS` (size, aliases, nodes
+and nesting, counted with aliases expanded); only regular files are read (:func:`read_capped`).
 """
 from __future__ import annotations
 
 import csv
 import math
+import os
 import re
+import stat
 from importlib import resources
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 import yaml
+
+from .textsafe import shorten
 
 #: The package's data folder, ``fruitarm/data`` (package data: it ships in the wheel; the
 #: repository's top-level ``data`` is a symbolic link to it, where readers look for it).
@@ -107,15 +113,195 @@ def read_table(path: str | Path, units: dict[str, str] | None = None) -> dict[st
     return cols
 
 
-def read_yaml(path: str | Path) -> object:
-    """Parse a YAML file with ``yaml.safe_load`` (never the unsafe loader)."""
-    path = Path(path)
-    if not path.is_file():
-        raise DataError(f"data file {path} does not exist")
+class YamlLimits(NamedTuple):
+    """What a YAML file may hold: ``max_bytes`` of text, ``max_aliases`` alias uses,
+    ``max_nodes`` nodes and ``max_depth`` levels of nesting, both counted with every alias
+    expanded (a 632-byte file of nested aliases can expand to billions of nodes)."""
+
+    max_bytes: int
+    max_aliases: int
+    max_nodes: int
+    max_depth: int
+
+
+#: Limits of the YAML files :func:`read_yaml` reads (a fruits file is some 300 bytes, 30 nodes
+#: and 3 levels deep): 1 MiB, 100 aliases, 10,000 nodes, 20 levels.
+YAML_LIMITS = YamlLimits(max_bytes=2**20, max_aliases=100, max_nodes=10_000, max_depth=20)
+
+
+def regular_file(path: str | Path) -> os.stat_result:
+    """``os.stat`` of ``path``, which must be an existing regular file (or a link to one).
+
+    A directory, a device, a FIFO or a socket raises :class:`DataError` naming what it is (a
+    FIFO is never opened: reading it would block).
+    """
     try:
-        return yaml.safe_load(path.read_text())
+        st = os.stat(path)
+    except FileNotFoundError:
+        raise DataError(f"data file {shorten(path, 200)} does not exist") from None
+    except (OSError, ValueError) as exc:               # ValueError: a NUL in the path
+        why = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
+        raise DataError(f"cannot read {shorten(path, 200)}: {shorten(why, 80)}") from None
+    kind = _KINDS.get(stat.S_IFMT(st.st_mode))
+    if kind is not None:
+        raise DataError(f"{shorten(path, 200)} is {kind}, not a regular file")
+    if not stat.S_ISREG(st.st_mode):
+        raise DataError(f"{shorten(path, 200)} is not a regular file")
+    return st
+
+
+_KINDS = {stat.S_IFDIR: "a directory", stat.S_IFCHR: "a character device",
+          stat.S_IFBLK: "a block device", stat.S_IFIFO: "a FIFO (named pipe)",
+          stat.S_IFSOCK: "a socket"}
+
+
+def read_capped(path: str | Path, max_bytes: int) -> bytes:
+    """The bytes of the regular file ``path``, at most ``max_bytes`` of them.
+
+    Checks the file with :func:`regular_file` first, opens it non-blocking (a FIFO swapped in
+    after the check does not block either), checks again on the open file, and reads at most
+    ``max_bytes + 1`` bytes: a larger file raises :class:`DataError` naming the limit.
+    """
+    st = regular_file(path)
+    name = shorten(path, 200)
+    if st.st_size > max_bytes:
+        raise DataError(f"{name} has {st.st_size} bytes, the limit is {max_bytes} bytes")
+    try:
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOCTTY", 0))
+    except OSError as exc:
+        raise DataError(f"cannot read {name}: {exc.strerror}") from None
+    with os.fdopen(fd, "rb") as fh:
+        if not stat.S_ISREG(os.fstat(fd).st_mode):
+            raise DataError(f"{name} is not a regular file")
+        try:
+            raw = fh.read(max_bytes + 1)
+        except OSError as exc:
+            raise DataError(f"cannot read {name}: {exc.strerror}") from None
+    if len(raw) > max_bytes:
+        raise DataError(f"{name} has more than {max_bytes} bytes, the limit")
+    return raw
+
+
+class _LimitedLoader(yaml.SafeLoader):
+    """``yaml.SafeLoader`` that counts alias uses, nodes and nesting while composing, so a deep
+    or huge document is refused as soon as it passes a limit (before any recursion limit)."""
+
+    limits = YAML_LIMITS
+
+    def __init__(self, stream):
+        super().__init__(stream)
+        self._aliases = self._nodes = self._depth = 0
+
+    def compose_node(self, parent, index):
+        lim = self.limits
+        if self.check_event(yaml.AliasEvent):
+            self._aliases += 1
+            if self._aliases > lim.max_aliases:
+                raise _TooBig(f"more than {lim.max_aliases} aliases, the limit")
+            return super().compose_node(parent, index)
+        self._nodes += 1
+        if self._nodes > lim.max_nodes:
+            raise _TooBig(f"more than {lim.max_nodes} values, the limit")
+        self._depth += 1
+        try:
+            if self._depth > lim.max_depth:
+                raise _TooBig(f"nested more than {lim.max_depth} levels deep, the limit")
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
+
+
+class _TooBig(Exception):
+    """A YAML document beyond its :class:`YamlLimits`."""
+
+
+def _expanded(root, lim: YamlLimits) -> None:
+    """Walk the composed node graph, each shared (aliased) node once, and check the document's
+    size and depth with every alias expanded; an alias inside its own anchor is refused."""
+    size: dict[int, int] = {}
+    depth: dict[int, int] = {}
+    busy: set[int] = set()
+
+    def walk(node, level):
+        key = id(node)
+        if key in busy:
+            raise _TooBig("an alias refers to the value that holds it")
+        if key in size:
+            if level + depth[key] - 1 > lim.max_depth:
+                raise _TooBig(f"nested more than {lim.max_depth} levels deep (aliases "
+                              "expanded), the limit")
+            return
+        if level > lim.max_depth:
+            raise _TooBig(f"nested more than {lim.max_depth} levels deep (aliases expanded), "
+                          "the limit")
+        if isinstance(node, yaml.MappingNode):
+            kids = [n for pair in node.value for n in pair]
+        elif isinstance(node, yaml.SequenceNode):
+            kids = node.value
+        else:
+            kids = []
+        busy.add(key)
+        n, d = 1, 1
+        for kid in kids:
+            walk(kid, level + 1)
+            n += size[id(kid)]
+            d = max(d, depth[id(kid)] + 1)
+            if n > lim.max_nodes:
+                raise _TooBig(f"more than {lim.max_nodes} values (aliases expanded), the limit")
+        busy.discard(key)
+        size[key], depth[key] = n, d
+
+    walk(root, 1)
+
+
+def parse_yaml(text: str, limits: YamlLimits = YAML_LIMITS):
+    """``(node, value)`` of a YAML document's text: the composed node (line numbers in its
+    marks; ``None`` for an empty document) and the value ``yaml.safe_load`` gives, within
+    ``limits`` (never the unsafe loader). Any problem raises :class:`DataError` in one line.
+
+    >>> parse_yaml("a: [1, 2]")[1]
+    {'a': [1, 2]}
+    >>> parse_yaml("a: &x [1, 2]\nb: [*x, *x, *x]", YAML_LIMITS._replace(max_nodes=8))
+    Traceback (most recent call last):
+    ...
+    fruitarm.io.DataError: more than 8 values (aliases expanded), the limit
+    """
+    if len(text) > limits.max_bytes:
+        raise DataError(f"{len(text)} characters, the limit is {limits.max_bytes} bytes")
+    loader = type("Loader", (_LimitedLoader,), {"limits": limits})(text)
+    try:
+        node = loader.get_single_node()
+        if node is None:
+            return None, None
+        _expanded(node, limits)
+        return node, loader.construct_document(node)
+    except _TooBig as exc:
+        raise DataError(str(exc)) from None
     except yaml.YAMLError as exc:
-        raise DataError(f"{path}: not valid YAML ({str(exc).splitlines()[0]})") from None
+        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        raise DataError(f"not valid YAML ({shorten(first, 160)})") from None
+    except RecursionError:
+        raise DataError("nested too deeply") from None
+    except (ValueError, TypeError, OverflowError) as exc:   # e.g. a date 2024-13-45, a huge int
+        raise DataError(f"a value cannot be read ({shorten(exc, 160)})") from None
+    finally:
+        loader.dispose()
+
+
+def read_yaml(path: str | Path, limits: YamlLimits = YAML_LIMITS) -> object:
+    """Parse a YAML file with the safe loader, within ``limits`` (:data:`YAML_LIMITS`: size,
+    aliases, nodes, nesting). A missing file, a directory, a device, a FIFO, a file too large,
+    not UTF-8 or not valid YAML raises :class:`DataError`, one line naming the file."""
+    raw = read_capped(path, limits.max_bytes)
+    name = shorten(path, 200)
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise DataError(f"{name} is not UTF-8 text (byte {exc.start})") from None
+    try:
+        return parse_yaml(text, limits)[1]
+    except DataError as exc:
+        raise DataError(f"{name}: {exc}") from None
 
 
 def thesis_results() -> dict[str, dict[str, object]]:

@@ -12,12 +12,14 @@ from __future__ import annotations
 import math
 import numbers
 from collections.abc import Mapping
+from itertools import islice
 from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
 
 from ..io import DataError, data_path, read_yaml
+from ..textsafe import label, short, shorten
 
 #: The five fruits, in the thesis's order (Figure 5-5 numbers them 1 ... 5).
 FRUIT_NAMES = ("highest", "lowest", "left", "right", "front")
@@ -54,16 +56,19 @@ class FruitSet(NamedTuple):
 
 def _number(value, field: str) -> float:
     if isinstance(value, bool) or value is None:
-        raise FruitError(field, f"{field}: {value!r} is not a number")
+        raise FruitError(field, f"{field}: {short(value)} is not a number")
     if isinstance(value, numbers.Real):
-        x = float(value)
+        try:
+            x = float(value)
+        except OverflowError:                         # an int beyond float range
+            x = math.inf
     elif isinstance(value, str):
         try:
             x = float(value.strip())
         except ValueError:
-            raise FruitError(field, f"{field}: {value!r} is not a number") from None
+            raise FruitError(field, f"{field}: {short(value)} is not a number") from None
     else:
-        raise FruitError(field, f"{field}: {value!r} is not a number")
+        raise FruitError(field, f"{field}: {short(value)} is not a number")
     if not math.isfinite(x):
         raise FruitError(field, f"{field}: must be a finite number of metres, got {x}")
     return x
@@ -71,12 +76,13 @@ def _number(value, field: str) -> float:
 
 def _position(value, name: str) -> np.ndarray:
     if isinstance(value, Mapping):
-        keys = set(value)
-        if keys != set(_AXES):
-            raise FruitError(name, f"{name}: expected keys x, y, z, got {sorted(map(str, keys))}")
+        if len(value) != 3 or set(value) != set(_AXES):
+            keys = sorted(label(k, 20) for k in islice(value, 20))
+            more = f" and {len(value) - 20} more" if len(value) > 20 else ""
+            raise FruitError(name, f"{name}: expected keys x, y, z, got {short(keys)}{more}")
         value = [value[k] for k in _AXES]
     if isinstance(value, (str, bytes)) or not hasattr(value, "__len__"):
-        raise FruitError(name, f"{name}: expected 3 numbers (x, y, z) in m, got {value!r}")
+        raise FruitError(name, f"{name}: expected 3 numbers (x, y, z) in m, got {short(value)}")
     if len(value) != 3:
         raise FruitError(name, f"{name}: expected 3 numbers (x, y, z) in m, got {len(value)}")
     return np.array([_number(v, f"{name}.{ax}") for v, ax in zip(value, _AXES)])
@@ -128,7 +134,8 @@ def fruit_set(fruits) -> FruitSet:
                                    f"(x, y, z), got {type(fruits).__name__}")
     for key in fruits:
         if key not in FRUIT_NAMES and key not in TEXT_KEYS:
-            raise FruitError(str(key), f"{key}: unknown fruit (expected {', '.join(FRUIT_NAMES)})")
+            raise FruitError(label(key), f"{label(key)}: unknown fruit (expected "
+                                         f"{', '.join(FRUIT_NAMES)})")
     for name in FRUIT_NAMES:
         if name not in fruits:
             raise FruitError(name, f"{name}: fruit is missing (need {', '.join(FRUIT_NAMES)})")
@@ -166,7 +173,10 @@ def load_fruits(path_or_name: str | Path) -> FruitSet:
     """Read a fruit file (YAML mapping of the five names to ``[x, y, z]``) and check it.
 
     ``path_or_name`` is a path, or the name of a bundled tree (see :func:`bundled_trees`).
-    Problems with the file raise :class:`FruitError` with ``field = "--fruits"``.
+    Problems with the file raise :class:`FruitError` with ``field = "--fruits"``, one line: it
+    must be a regular file (not a directory, device or FIFO) within
+    :data:`fruitarm.io.YAML_LIMITS` (at most 1 MiB, 100 aliases, 10,000 values and 20 levels of
+    nesting with the aliases expanded).
 
     >>> load_fruits("peach").highest.tolist()
     [0.374, -0.104, 2.012]
@@ -178,10 +188,11 @@ def load_fruits(path_or_name: str | Path) -> FruitSet:
         doc = read_yaml(path)
     except DataError as exc:
         raise FruitError("--fruits", f"--fruits: {exc}") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise FruitError("--fruits", f"--fruits: cannot read {path}: {exc}") from None
+    except OSError as exc:                            # pragma: no cover - read_yaml wraps these
+        raise FruitError("--fruits", f"--fruits: cannot read {shorten(path, 200)}: "
+                                     f"{exc.strerror}") from None
     if not isinstance(doc, Mapping):
         kind = "nothing" if doc is None else f"a {type(doc).__name__}"
-        raise FruitError("--fruits", f"--fruits: {path} holds {kind}, not a mapping of "
-                                     f"{', '.join(FRUIT_NAMES)} to [x, y, z]")
+        raise FruitError("--fruits", f"--fruits: {shorten(path, 200)} holds {kind}, not a "
+                                     f"mapping of {', '.join(FRUIT_NAMES)} to [x, y, z]")
     return fruit_set(doc)
