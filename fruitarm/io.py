@@ -261,7 +261,7 @@ def parse_yaml(text: str, limits: YamlLimits = YAML_LIMITS):
 
     >>> parse_yaml("a: [1, 2]")[1]
     {'a': [1, 2]}
-    >>> parse_yaml("a: &x [1, 2]\nb: [*x, *x, *x]", YAML_LIMITS._replace(max_nodes=8))
+    >>> parse_yaml("a: &x [1, 2]\\nb: [*x, *x, *x]", YAML_LIMITS._replace(max_nodes=8))
     Traceback (most recent call last):
     ...
     fruitarm.io.DataError: more than 8 values (aliases expanded), the limit

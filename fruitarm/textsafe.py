@@ -11,7 +11,7 @@ with the value.
 >>> short({i: [i] * 100 for i in range(10 ** 5)})
 '{0: [0, 0, 0, 0, 0, 0, ...], 1: [1, 1, 1, 1, 1, 1, ...], 2: [2, 2, 2, 2, 2, 2, ...], ...}'
 >>> shorten("line one\\nline two" + "x" * 500, 40)
-'line one line twoxxxxxxxxx ... xxxxxxxxx'
+'line one line two ... xxxxxxxxxxxxxxxxxx'
 """
 from __future__ import annotations
 

@@ -23,8 +23,9 @@ fruits it reaches (:func:`~fruitarm.designer.coverage.coverage`).
 
 Files (:func:`read_orchard`): CSV with the header ``tree,fruit,x,y,z`` (``x[m]`` also accepted),
 one fruit per line, ``#`` comments; or YAML ``trees: {tree name: {highest: [x, y, z], ...}}`` (or a
-list of mappings with a ``name``), read with ``yaml.safe_load``. At most :data:`MAX_BYTES` bytes
-and :data:`MAX_TREES` trees; every error names the line.
+list of mappings with a ``name``), read with the safe loader within :data:`YAML_LIMITS`. A
+regular file of at most :data:`MAX_BYTES` bytes and :data:`MAX_TREES` trees; every error names
+the line and echoes values shortened.
 
 >>> o = parse_orchard("tree,fruit,x,y,z\\n" + "".join(f"t1,{n},{x},{y},{z}\\n" for n, (x, y, z)
 ...                   in load_fruits("peach").as_dict().items()))
@@ -37,14 +38,16 @@ from __future__ import annotations
 import csv
 import io
 import math
+import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
-import yaml
 
+from ..io import DataError, YamlLimits, parse_yaml, read_capped
 from ..models import puma560
+from ..textsafe import label, short, shorten
 from .arm import scaled_arm
 from .cycle import peak_torques
 from .design import Design, design_arm
@@ -56,6 +59,10 @@ from .sizing import Sizing, ready_reach, size_arm
 MAX_BYTES = 8 * 1024 * 1024
 #: Most trees in one orchard.
 MAX_TREES = 100_000
+#: What an orchard YAML file may hold: :data:`MAX_BYTES`, one alias per tree, 40 values per
+#: tree (a tree is some 27) and 10 levels of nesting (a tree's coordinate is 5 deep).
+YAML_LIMITS = YamlLimits(max_bytes=MAX_BYTES, max_aliases=MAX_TREES, max_nodes=40 * MAX_TREES,
+                         max_depth=10)
 _AX = ("x", "y", "z")
 
 
@@ -87,7 +94,7 @@ def _check_trees(names, pts, lines, fruit_lines) -> Orchard:
         except FruitError as exc:
             fruit = exc.field.split(".")[0]
             line = fruit_lines[i].get(fruit, lines[i])
-            raise OrchardError(f"--orchard: line {line}: tree {name!r}: {exc}") from None
+            raise OrchardError(f"--orchard: line {line}: tree {short(name, 80)}: {exc}") from None
     return Orchard(tuple(names), np.asarray(pts, dtype=float), tuple(lines))
 
 
@@ -100,7 +107,7 @@ def _parse_csv(text: str) -> Orchard:
     cols = [c.strip().lower().replace("[m]", "") for c in next(csv.reader([head]))]
     if cols != ["tree", "fruit", "x", "y", "z"]:
         raise OrchardError(f"--orchard: line {head_line}: expected the header tree,fruit,x,y,z, "
-                           f"got {head.strip()!r}")
+                           f"got {short(head.strip())}")
     trees: dict[str, dict] = {}
     first: dict[str, int] = {}
     for i, ln in rows[1:]:
@@ -112,23 +119,24 @@ def _parse_csv(text: str) -> Orchard:
         if not tree:
             raise OrchardError(f"--orchard: line {i}: the tree name is empty")
         if fruit not in FRUIT_NAMES:
-            raise OrchardError(f"--orchard: line {i}: unknown fruit {fruit!r} (expected "
+            raise OrchardError(f"--orchard: line {i}: unknown fruit {short(fruit, 80)} (expected "
                                f"{', '.join(FRUIT_NAMES)})")
         xyz = []
         for ax, c in zip(_AX, cells[2:]):
             try:
                 v = float(c)
             except ValueError:
-                raise OrchardError(f"--orchard: line {i}: {fruit}.{ax}: {c!r} is not a number") \
-                    from None
+                raise OrchardError(f"--orchard: line {i}: {fruit}.{ax}: {short(c)} is not a "
+                                   "number") from None
             if not math.isfinite(v):
-                raise OrchardError(f"--orchard: line {i}: {fruit}.{ax}: must be finite, got {c}")
+                raise OrchardError(f"--orchard: line {i}: {fruit}.{ax}: must be finite, got "
+                                   f"{short(c, 40)}")
             xyz.append(v)
         t = trees.setdefault(tree, {})
         first.setdefault(tree, i)
         if fruit in t:
-            raise OrchardError(f"--orchard: line {i}: tree {tree!r} has a second {fruit} fruit "
-                               f"(the first is on line {t[fruit][1]})")
+            raise OrchardError(f"--orchard: line {i}: tree {short(tree, 80)} has a second "
+                               f"{fruit} fruit (the first is on line {t[fruit][1]})")
         t[fruit] = (xyz, i)
         if len(trees) > MAX_TREES:
             raise OrchardError(f"--orchard: more than {MAX_TREES} trees")
@@ -136,7 +144,7 @@ def _parse_csv(text: str) -> Orchard:
     for tree, fr in trees.items():
         missing = [n for n in FRUIT_NAMES if n not in fr]
         if missing:
-            raise OrchardError(f"--orchard: line {first[tree]}: tree {tree!r} lacks the "
+            raise OrchardError(f"--orchard: line {first[tree]}: tree {short(tree, 80)} lacks the "
                                f"{', '.join(missing)} fruit")
         names.append(tree)
         pts.append([fr[n][0] for n in FRUIT_NAMES])
@@ -147,19 +155,19 @@ def _parse_csv(text: str) -> Orchard:
 
 def _parse_yaml(text: str) -> Orchard:
     try:
-        root = yaml.compose(text, Loader=yaml.SafeLoader)
-        doc = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        raise OrchardError(f"--orchard: not valid YAML: {exc}".replace("\n", " ")) from None
+        root, doc = parse_yaml(text, YAML_LIMITS)
+    except DataError as exc:
+        raise OrchardError(f"--orchard: {exc}") from None
     if not isinstance(doc, dict) or "trees" not in doc:
         raise OrchardError("--orchard: the YAML file needs a top-level 'trees' key")
     node = next(v for k, v in root.value if k.value == "trees")
     trees = doc["trees"]
     if isinstance(trees, dict):
-        items = [(str(k), v, kn.start_mark.line + 1, vn) for (k, v), (kn, vn)
+        items = [(label(k, 80), v, kn.start_mark.line + 1, vn) for (k, v), (kn, vn)
                  in zip(trees.items(), node.value)]
     elif isinstance(trees, list):
-        items = [(str(v.get("name", f"tree {j + 1}")) if isinstance(v, dict) else f"tree {j + 1}",
+        items = [(label(v.get("name", f"tree {j + 1}"), 80) if isinstance(v, dict)
+                  else f"tree {j + 1}",
                   v, vn.start_mark.line + 1, vn)
                  for j, (v, vn) in enumerate(zip(trees, node.value))]
     else:
@@ -167,14 +175,15 @@ def _parse_yaml(text: str) -> Orchard:
     names, pts, lines, flines = [], [], [], []
     for name, fr, line, vn in items:
         if not isinstance(fr, dict):
-            raise OrchardError(f"--orchard: line {line}: tree {name!r} is not a mapping of fruits")
+            raise OrchardError(f"--orchard: line {line}: tree {short(name, 80)} is not a "
+                               "mapping of fruits")
         fr = {k: v for k, v in fr.items() if k != "name"}
         fl = {k.value: k.start_mark.line + 1 for k, _ in vn.value} if hasattr(vn, "value") else {}
         try:
             f = fruit_set(fr)
         except FruitError as exc:
             raise OrchardError(f"--orchard: line {fl.get(exc.field.split('.')[0], line)}: tree "
-                               f"{name!r}: {exc}") from None
+                               f"{short(name, 80)}: {exc}") from None
         names.append(name)
         pts.append(f.array())
         lines.append(line)
@@ -190,26 +199,27 @@ def parse_orchard(text: str, fmt: str = "csv") -> Orchard:
         return _parse_csv(text)
     if fmt in ("yaml", "yml"):
         return _parse_yaml(text)
-    raise OrchardError(f"--orchard: unknown format {fmt!r} (csv or yaml)")
+    raise OrchardError(f"--orchard: unknown format {short(fmt, 40)} (csv or yaml)")
 
 
 def read_orchard(path) -> Orchard:
-    """Read an orchard file (``.csv``, ``.yaml`` / ``.yml``; at most :data:`MAX_BYTES`)."""
+    """Read an orchard file (``.csv``, ``.yaml`` / ``.yml``; a regular file of at most
+    :data:`MAX_BYTES`; YAML within :data:`YAML_LIMITS`)."""
     path = Path(path)
+    name = shorten(path, 200)
     fmt = path.suffix.lower().lstrip(".")
     if fmt not in ("csv", "yaml", "yml"):
-        raise OrchardError(f"--orchard: {path}: expected a .csv or .yaml file")
+        raise OrchardError(f"--orchard: {name}: expected a .csv or .yaml file")
+    if not os.path.lexists(path):
+        raise OrchardError(f"--orchard: cannot read {name}: no such file")
     try:
-        size = path.stat().st_size
-        if size > MAX_BYTES:
-            raise OrchardError(f"--orchard: {path} has {size} bytes, the limit is {MAX_BYTES}")
-        with path.open("rb") as fh:
-            raw = fh.read(MAX_BYTES + 1)
+        raw = read_capped(path, MAX_BYTES)
+    except DataError as exc:
+        raise OrchardError(f"--orchard: {exc}") from None
+    try:
         text = raw.decode("utf-8")
-    except OSError as exc:
-        raise OrchardError(f"--orchard: cannot read {path}: {exc.strerror}") from None
     except UnicodeDecodeError:
-        raise OrchardError(f"--orchard: {path} is not UTF-8 text") from None
+        raise OrchardError(f"--orchard: {name} is not UTF-8 text") from None
     return parse_orchard(text, fmt)
 
 
@@ -385,7 +395,7 @@ def design_orchard(orchard: Orchard, cover: float = 0.9, rule: str = "thesis") -
     try:
         cover = float(cover)
     except (TypeError, ValueError):
-        raise OrchardError(f"--cover: {cover!r} is not a number", "--cover") from None
+        raise OrchardError(f"--cover: {short(cover, 40)} is not a number", "--cover") from None
     if not (0.0 < cover <= 1.0):
         raise OrchardError(f"--cover: must be a share of the trees in (0, 1], got {cover:g}",
                            "--cover")
