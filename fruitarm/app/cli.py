@@ -20,7 +20,10 @@ options replace the file's. Output: a readable summary; ``--json`` prints
 plots as PNG and a self-contained ``report.html`` into DIR.
 
 Exit status: 0 on success, 2 for bad input (one line on stderr naming the field and the problem,
-no traceback, no output files), 1 if the report cannot be written.
+at most 400 characters with every echoed value shortened; no traceback, no output files), 1 if
+the report cannot be written. Input files must be regular files (a directory, device or FIFO is
+named as such) within the readers' documented limits (``fruitarm.io.YAML_LIMITS`` for
+``--fruits``, ``fruitarm.designer.orchard.MAX_BYTES`` and ``YAML_LIMITS`` for ``--orchard``).
 """
 from __future__ import annotations
 
@@ -34,6 +37,7 @@ from ..designer import design_arm
 from ..designer.orchard import design_orchard, read_orchard
 from ..designer.fruits import FRUIT_NAMES, bundled_trees, fruit_set, load_fruits
 from ..designer.sizing import RULES
+from ..textsafe import LINE_CHARS, shorten
 from ..urdf import write_urdf
 
 PROG = "fruitarm"
@@ -43,7 +47,12 @@ class _Parser(argparse.ArgumentParser):
     """argparse with one-line errors (exit 2) instead of usage + message."""
 
     def error(self, message):                      # noqa: D102 - argparse API
-        self.exit(2, f"{self.prog}: error: {message}\n")
+        self.exit(2, shorten(f"{self.prog}: error: {message}", LINE_CHARS) + "\n")
+
+
+def _error(message: str) -> None:
+    """One line on stderr, at most :data:`~fruitarm.textsafe.LINE_CHARS` characters."""
+    print(shorten(message, LINE_CHARS), file=sys.stderr)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -105,19 +114,18 @@ def main(argv=None) -> int:
     try:
         design = _design(args)
     except ValueError as exc:                     # FruitError and the sizing rule's errors
-        print(f"{PROG} design: error: {exc}", file=sys.stderr)
+        _error(f"{PROG} design: error: {exc}")
         return 2
     bad = design.unreachable()
     if bad:
-        print(f"{PROG} design: warning: the arm cannot reach {_why_unreachable(design, bad)}",
-              file=sys.stderr)
+        _error(f"{PROG} design: warning: the arm cannot reach {_why_unreachable(design, bad)}")
     if args.report:
         # deferred: the report writer imports matplotlib, too slow to load for every command
         from .html_report import ReportError, write_report
         try:
             write_report(design, args.report)
         except ReportError as exc:
-            print(f"{PROG} design: error: --report: {exc}", file=sys.stderr)
+            _error(f"{PROG} design: error: --report: {exc}")
             return exc.status
     if args.urdf and _write_urdf(design, args.urdf):
         return 1
@@ -149,13 +157,12 @@ def _add_app_options(sub, design_parser) -> None:
 def _run_app(args) -> int:
     from .designer_app import serve  # deferred: the server's page and http modules
     if not 0 <= args.port <= 65535:
-        print(f"{PROG} app: error: --port: {args.port} is not a port (0 ... 65535)",
-              file=sys.stderr)
+        _error(f"{PROG} app: error: --port: {args.port} is not a port (0 ... 65535)")
         return 2
     try:
         return serve(args.port, verbose=args.verbose)
     except OSError as exc:
-        print(f"{PROG} app: error: --port {args.port}: {exc.strerror}", file=sys.stderr)
+        _error(f"{PROG} app: error: --port {args.port}: {exc.strerror}")
         return 2
 
 
@@ -164,29 +171,30 @@ def _write_urdf(design, path) -> bool:
     try:
         write_urdf(design.robot, path, name="fruit_picking_arm")
     except OSError as exc:
-        print(f"{PROG} design: error: --urdf: cannot write {path}: {exc.strerror}", file=sys.stderr)
+        _error(f"{PROG} design: error: --urdf: cannot write {shorten(path, 200)}: "
+               f"{exc.strerror}")
         return True
     except ValueError as exc:                     # e.g. a name or path the writer refuses
-        print(f"{PROG} design: error: --urdf: {exc}", file=sys.stderr)
+        _error(f"{PROG} design: error: --urdf: {exc}")
         return True
     return False
 
 
 def _run_orchard(args) -> int:
     if args.orchard is None:
-        print(f"{PROG} design: error: --cover needs --orchard FILE", file=sys.stderr)
+        _error(f"{PROG} design: error: --cover needs --orchard FILE")
         return 2
     given = [f"--{n}" for n in FRUIT_NAMES if getattr(args, n) is not None]
     if args.fruits or given or args.report:
         other = ", ".join((["--fruits"] if args.fruits else []) + given +
                           (["--report"] if args.report else []))
-        print(f"{PROG} design: error: --orchard cannot be combined with {other}", file=sys.stderr)
+        _error(f"{PROG} design: error: --orchard cannot be combined with {other}")
         return 2
     try:
         result = design_orchard(read_orchard(args.orchard),
                                 cover=0.9 if args.cover is None else args.cover, rule=args.rule)
     except ValueError as exc:                     # OrchardError: names the line or the option
-        print(f"{PROG} design: error: {exc}", file=sys.stderr)
+        _error(f"{PROG} design: error: {exc}")
         return 2
     if args.urdf and _write_urdf(result.cover.design, args.urdf):
         return 1

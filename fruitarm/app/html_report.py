@@ -1,9 +1,11 @@
 """The designer's report: PNG plots and one self-contained HTML page (``--report DIR`` of the CLI).
 
-Everything is computed and rendered into a temporary folder beside ``DIR`` first and moved into
-place only when complete, so an error leaves no partial output. The page embeds the PNGs as
-base64 and, where :mod:`fruitarm.viz.meshcat` is available, the pick cycle as a meshcat animation
-(a recorded scene in an ``iframe srcdoc``: no server, plays offline).
+Everything is computed and rendered into a hidden folder inside ``DIR`` first (the same
+filesystem, also when ``DIR`` is a mount point) and moved into place only when complete; a
+failure while moving undoes the moves: ``DIR`` gets every file of the report or ends as it
+was. The page embeds the PNGs as base64 and, where :mod:`fruitarm.viz.meshcat` is available,
+the pick cycle as a meshcat animation (a recorded scene in an ``iframe srcdoc``: no server,
+plays offline).
 """
 from __future__ import annotations
 
@@ -18,6 +20,7 @@ import numpy as np
 
 from ..designer.cycle import pick_cycle
 from ..designer.fruits import FRUIT_NAMES
+from ..textsafe import shorten
 from ..viz import figures_designer as F
 from ..viz import style
 
@@ -91,17 +94,72 @@ def page(design, pngs: dict[str, bytes], animation: str | None) -> str:
     return "\n".join(parts)
 
 
+def _move(src: Path, dst: Path) -> None:
+    """Move one staged file into place (atomic: same filesystem). A seam for the tests."""
+    os.replace(src, dst)
+
+
+def _keep_old(dst: Path, backup: Path) -> None:
+    """Keep a copy of the file ``dst`` is now as ``backup``: a hard link (``dst`` stays in place
+    until the new file replaces it atomically), a copy where links are not possible."""
+    try:
+        os.link(dst, backup, follow_symlinks=False)
+    except OSError:
+        shutil.copy2(dst, backup, follow_symlinks=False)
+
+
+def _commit(stage: Path, target: Path, names: list[str]) -> None:
+    """Move ``stage/name`` to ``target/name`` for every name; on any failure undo the moves
+    done (the old files restored, new ones removed) and raise: all files or none."""
+    backup = stage / ".old"
+    backup.mkdir()
+    done: list[tuple[str, bool]] = []
+    try:
+        for n in names:
+            dst = target / n
+            had = os.path.lexists(dst)
+            if had:
+                _keep_old(dst, backup / n)
+            done.append((n, had))
+            _move(stage / n, dst)
+    except BaseException:
+        for n, had in reversed(done):
+            dst = target / n
+            try:
+                if had:
+                    os.replace(backup / n, dst)
+                elif (os.path.lexists(dst) and not (stage / n).exists()):
+                    os.unlink(dst)
+            except OSError:                           # pragma: no cover - best effort
+                pass
+        raise
+
+
+def _check_target(target: Path) -> None:
+    """``target`` is a directory, or can be made one; none of the report's names in it is
+    anything but a file (a directory ``report.html`` would stop the move half-way)."""
+    if target.exists() and not target.is_dir():
+        raise ReportError(f"{shorten(target, 200)} exists and is not a directory", status=2)
+    parent = target.parent if str(target.parent) else Path(".")
+    if not target.exists() and not parent.is_dir():
+        raise ReportError(f"parent directory {shorten(parent, 200)} does not exist", status=2)
+    for n in [n for n, _ in PLOTS] + ["report.html"]:
+        p = target / n
+        if os.path.lexists(p) and not (p.is_symlink() or p.is_file()):
+            raise ReportError(f"{shorten(p, 200)} exists and is not a file", status=2)
+
+
 def write_report(design, directory) -> list[Path]:
     """Write the PNGs of :data:`PLOTS` and ``report.html`` into ``directory`` (created if needed).
 
-    Returns the written paths. Raises :class:`ReportError` (nothing written) on failure.
+    All or nothing: everything is rendered into a hidden folder inside ``directory`` (the same
+    filesystem, so a mount point works), then each file is moved into place; a failure at any
+    step restores the files it replaced, removes the new ones and the hidden folder (and
+    ``directory`` if it made it), so ``directory`` ends as it was. Returns the written paths.
+    Raises :class:`ReportError` (nothing written) on failure.
     """
     target = Path(directory)
-    if target.exists() and not target.is_dir():
-        raise ReportError(f"{target} exists and is not a directory", status=2)
-    parent = target.parent if str(target.parent) else Path(".")
-    if not parent.is_dir():
-        raise ReportError(f"parent directory {parent} does not exist", status=2)
+    _check_target(target)
     ok = design.reach.reachable
     try:
         cycle = pick_cycle(design.robot, design.points()[ok], np.array(FRUIT_NAMES)[ok].tolist(),
@@ -110,28 +168,37 @@ def write_report(design, directory) -> list[Path]:
         raise ReportError(str(exc), status=2) from None
     figs = _figures(design, cycle)
     animation = _animation(design, cycle)
+    made = not target.exists()
     try:
-        tmp = Path(tempfile.mkdtemp(prefix=".fruitarm-report-", dir=parent))
+        if made:
+            target.mkdir()
+        stage = Path(tempfile.mkdtemp(prefix=".fruitarm-report-", dir=target))
     except OSError as exc:
-        raise ReportError(f"cannot write in {parent}: {exc.strerror}") from None
+        if made and target.is_dir():
+            _rmdir(target)
+        raise ReportError(f"cannot write in {shorten(target, 200)}: {exc.strerror}") from None
+    names = [n for n, _ in PLOTS] + ["report.html"]
     try:
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o777 & ~umask)                     # mkdtemp makes it private (0700)
         pngs = {}
         for name, fig in figs.items():
-            style.save(fig, tmp / name)
-            pngs[name] = (tmp / name).read_bytes()
-        (tmp / "report.html").write_text(page(design, pngs, animation), encoding="utf-8")
-        names = [n for n, _ in PLOTS] + ["report.html"]
-        if not target.exists():
-            os.rename(tmp, target)
-        else:
-            for n in names:
-                os.replace(tmp / n, target / n)
-        return [target / n for n in names]
-    except OSError as exc:
-        raise ReportError(f"cannot write the report: {exc}") from None
-    finally:
-        if tmp.exists():
-            shutil.rmtree(tmp, ignore_errors=True)
+            style.save(fig, stage / name)
+            pngs[name] = (stage / name).read_bytes()
+        (stage / "report.html").write_text(page(design, pngs, animation), encoding="utf-8")
+        _commit(stage, target, names)
+    except BaseException as exc:
+        shutil.rmtree(stage, ignore_errors=True)
+        if made:
+            _rmdir(target)
+        if isinstance(exc, OSError):
+            raise ReportError(f"cannot write the report: {shorten(exc, 200)}") from None
+        raise
+    shutil.rmtree(stage, ignore_errors=True)
+    return [target / n for n in names]
+
+
+def _rmdir(path: Path) -> None:
+    """Remove the directory ``path`` made for the report, if it is empty."""
+    try:
+        os.rmdir(path)
+    except OSError:                                   # pragma: no cover - someone wrote in it
+        pass
