@@ -215,6 +215,28 @@ class _TooBig(Exception):
     """A YAML document beyond its :class:`YamlLimits`."""
 
 
+def _events_within(text: str, lim: YamlLimits) -> None:
+    """A first pass over the document's parse events (libyaml's fast parser where installed):
+    refuse too many aliases, nodes or levels before the pure-Python loader composes anything."""
+    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+    aliases = nodes = depth = 0
+    for event in yaml.parse(text, Loader=loader):
+        if isinstance(event, yaml.AliasEvent):
+            aliases += 1
+            if aliases > lim.max_aliases:
+                raise _TooBig(f"more than {lim.max_aliases} aliases, the limit")
+        elif isinstance(event, yaml.NodeEvent):
+            nodes += 1
+            if nodes > lim.max_nodes:
+                raise _TooBig(f"more than {lim.max_nodes} values, the limit")
+            if isinstance(event, yaml.CollectionStartEvent):
+                depth += 1
+                if depth >= lim.max_depth:
+                    raise _TooBig(f"nested more than {lim.max_depth} levels deep, the limit")
+        elif isinstance(event, yaml.CollectionEndEvent):
+            depth -= 1
+
+
 def _expanded(root, lim: YamlLimits) -> None:
     """Walk the composed node graph, each shared (aliased) node once, and check the document's
     size and depth with every alias expanded; an alias inside its own anchor is refused."""
@@ -268,8 +290,10 @@ def parse_yaml(text: str, limits: YamlLimits = YAML_LIMITS):
     """
     if len(text) > limits.max_bytes:
         raise DataError(f"{len(text)} characters, the limit is {limits.max_bytes} bytes")
-    loader = type("Loader", (_LimitedLoader,), {"limits": limits})(text)
+    loader = None
     try:
+        _events_within(text, limits)
+        loader = type("Loader", (_LimitedLoader,), {"limits": limits})(text)
         node = loader.get_single_node()
         if node is None:
             return None, None
@@ -279,13 +303,17 @@ def parse_yaml(text: str, limits: YamlLimits = YAML_LIMITS):
         raise DataError(str(exc)) from None
     except yaml.YAMLError as exc:
         first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        if "increasing flow level" in str(exc):        # libyaml's own nesting limit
+            raise DataError(f"nested more than {limits.max_depth} levels deep, the limit") \
+                from None
         raise DataError(f"not valid YAML ({shorten(first, 160)})") from None
     except RecursionError:
         raise DataError("nested too deeply") from None
     except (ValueError, TypeError, OverflowError) as exc:   # e.g. a date 2024-13-45, a huge int
         raise DataError(f"a value cannot be read ({shorten(exc, 160)})") from None
     finally:
-        loader.dispose()
+        if loader is not None:
+            loader.dispose()
 
 
 def read_yaml(path: str | Path, limits: YamlLimits = YAML_LIMITS) -> object:

@@ -59,9 +59,10 @@ from .sizing import Sizing, ready_reach, size_arm
 MAX_BYTES = 8 * 1024 * 1024
 #: Most trees in one orchard.
 MAX_TREES = 100_000
-#: What an orchard YAML file may hold: :data:`MAX_BYTES`, one alias per tree, 40 values per
-#: tree (a tree is some 27) and 10 levels of nesting (a tree's coordinate is 5 deep).
-YAML_LIMITS = YamlLimits(max_bytes=MAX_BYTES, max_aliases=MAX_TREES, max_nodes=40 * MAX_TREES,
+#: What an orchard YAML file may hold: :data:`MAX_BYTES`, 10,000 aliases, 60,000 values (a tree
+#: is some 27: about 2,200 trees, read in about 2 s by the pure-Python safe loader; larger
+#: orchards as CSV) and 10 levels of nesting (a tree's coordinate is 5 deep).
+YAML_LIMITS = YamlLimits(max_bytes=MAX_BYTES, max_aliases=10_000, max_nodes=60_000,
                          max_depth=10)
 _AX = ("x", "y", "z")
 
