@@ -198,8 +198,11 @@ _COORD = st.floats(-60, 60) | st.integers(-3, 60) | st.sampled_from(["1.5", "abc
 _FRUITS = st.fixed_dictionaries(
     {n: st.lists(_COORD, min_size=2, max_size=4) | st.fixed_dictionaries(
         {"x": _COORD, "y": _COORD, "z": _COORD}) for n in FRUIT_NAMES})
-_SETTINGS = settings(max_examples=200, deadline=None, derandomize=True,
-                     suppress_health_check=[HealthCheck.too_slow])
+#: FRUITARM_FUZZ_EXAMPLES=5000 for a longer, random (not derandomized) run.
+_LONG = int(os.environ.get("FRUITARM_FUZZ_EXAMPLES", "0"))
+_SETTINGS = settings(max_examples=_LONG or 200, deadline=None, derandomize=not _LONG,
+                     database=None, suppress_health_check=[HealthCheck.too_slow])
+_SHORT = settings(_SETTINGS, max_examples=_LONG or 60)
 
 
 def _check_cli_on(data: bytes, name: str = "tree.yaml"):
@@ -253,7 +256,7 @@ def test_random_bytes(data):
     _check_cli_on(data)
 
 
-@settings(max_examples=60, deadline=None, derandomize=True)
+@_SHORT
 @given(st.lists(st.sampled_from(["[", "{", "&a ", "*a", "- ", "a: ", ", ", "]", "}", "\n", "  ",
                                  "!!binary ", "!!set ", "? ", "'", '"', "2024-13-45", "1" * 5000,
                                  "%YAML 1.1\n", "---\n", "!!python/object:os.system "]),
@@ -262,7 +265,7 @@ def test_random_yaml_tokens(tokens):
     _check_cli_on("".join(tokens).encode())
 
 
-@settings(max_examples=60, deadline=None, derandomize=True)
+@_SHORT
 @given(st.text(max_size=200))
 def test_random_orchard_csv(text):
     with tempfile.TemporaryDirectory() as tmp:

@@ -1,0 +1,149 @@
+"""``--report DIR`` writes every file or none (issue 12): staged inside DIR (the same filesystem,
+so a mount point works), moved file by file, and rolled back when a move fails part-way."""
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from fruitarm.app import html_report as H
+from fruitarm.designer import design_arm, load_fruits
+
+NAMES = sorted([n for n, _ in H.PLOTS] + ["report.html"])
+ROOT = Path(__file__).resolve().parent.parent
+
+
+@pytest.fixture(scope="module")
+def design():
+    return design_arm(load_fruits("peach"))
+
+
+def snapshot(d: Path) -> dict:
+    """``{name: bytes or 'dir'}`` of everything in ``d``, hidden entries included."""
+    return {p.name: ("dir" if p.is_dir() else p.read_bytes()) for p in d.iterdir()}
+
+
+def failing_after(n: int, monkeypatch):
+    """Make the move of the ``n + 1``-th file fail (the first ``n`` moves succeed)."""
+    moves = []
+    real = H._move
+
+    def move(src, dst):
+        if len(moves) == n:
+            raise OSError(28, "No space left on device (injected)")
+        moves.append(dst)
+        real(src, dst)
+    monkeypatch.setattr(H, "_move", move)
+    return moves
+
+
+def run(*args, cwd=None):
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    p = subprocess.run([sys.executable, "-m", "fruitarm", *map(str, args)], capture_output=True,
+                       text=True, cwd=cwd, timeout=300, env=env)
+    return p.returncode, p.stdout, p.stderr
+
+
+def test_a_failure_after_the_first_file_restores_the_old_report(design, tmp_path, monkeypatch):
+    d = tmp_path / "rep"
+    d.mkdir()
+    (d / "pick_cycle.png").write_bytes(b"old plot")           # the first file moved
+    (d / "report.html").write_text("old page")
+    (d / "notes.txt").write_text("mine")
+    before = snapshot(d)
+    moves = failing_after(1, monkeypatch)
+    with pytest.raises(H.ReportError, match="injected") as exc:
+        H.write_report(design, d)
+    assert exc.value.status == 1 and len(moves) == 1
+    assert snapshot(d) == before                              # as it was: no hidden folder either
+
+
+@pytest.mark.parametrize("after", [0, 1, 3])
+def test_a_failure_into_a_new_directory_leaves_nothing(design, tmp_path, monkeypatch, after):
+    failing_after(after, monkeypatch)
+    with pytest.raises(H.ReportError):
+        H.write_report(design, tmp_path / "new")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_any_exception_while_moving_rolls_back(design, tmp_path, monkeypatch):
+    d = tmp_path / "rep"
+    d.mkdir()
+    (d / "arm_3d.png").write_bytes(b"old")
+    before = snapshot(d)
+    real, calls = H._move, []
+
+    def move(src, dst):
+        if len(calls) == 2:
+            raise KeyboardInterrupt
+        calls.append(dst)
+        real(src, dst)
+    monkeypatch.setattr(H, "_move", move)
+    with pytest.raises(KeyboardInterrupt):
+        H.write_report(design, d)
+    assert snapshot(d) == before
+
+
+def test_a_second_report_replaces_the_first(design, tmp_path):
+    d = tmp_path / "rep"
+    H.write_report(design, d)
+    (d / "report.html").write_text("stale")
+    paths = H.write_report(design, d)
+    assert sorted(p.name for p in paths) == NAMES == sorted(p.name for p in d.iterdir())
+    assert (d / "report.html").read_text().startswith("<!DOCTYPE html>")
+
+
+def test_a_directory_named_report_html_is_refused_and_nothing_changes(tmp_path):
+    d = tmp_path / "rep"
+    (d / "report.html").mkdir(parents=True)
+    (d / "pick_cycle.png").write_bytes(b"old")
+    before = snapshot(d)
+    rc, out, err = run("design", "--fruits", "peach", "--report", d)
+    assert rc == 2 and out == "" and len(err.strip().splitlines()) == 1
+    assert "report.html exists and is not a file" in err
+    assert snapshot(d) == before
+
+
+def test_a_directory_named_report_html_stops_the_move_and_rolls_back(design, tmp_path,
+                                                                       monkeypatch):
+    """Without the up-front check, the move into the directory fails after three PNGs: they are
+    taken back."""
+    d = tmp_path / "rep"
+    (d / "report.html").mkdir(parents=True)
+    before = snapshot(d)
+    monkeypatch.setattr(H, "_check_target", lambda target: None)
+    with pytest.raises(H.ReportError, match="cannot write the report"):
+        H.write_report(design, d)
+    assert snapshot(d) == before
+
+
+def _can_mount() -> str | None:
+    if not shutil.which("unshare") or not shutil.which("mount"):
+        return "unshare or mount not installed"
+    p = subprocess.run(["unshare", "-m", "sh", "-c", "mount -t tmpfs none /mnt"],
+                       capture_output=True, text=True)
+    return None if p.returncode == 0 else f"cannot mount a tmpfs: {p.stderr.strip()}"
+
+
+def test_report_into_a_mount_point(tmp_path):
+    """DIR is a tmpfs mounted in a private mount namespace: the report is written (the staging
+    folder is inside DIR, so nothing crosses a filesystem)."""
+    why = _can_mount()
+    if why:
+        pytest.skip(why)
+    d = tmp_path / "mnt"
+    d.mkdir()
+    py = f"{sys.executable} -m fruitarm design --fruits peach --report {d}"
+    script = (f"mount -t tmpfs none {d} && echo old > {d}/report.html && "
+              f"PYTHONPATH={ROOT} {py} > /dev/null; echo rc=$?; "
+              f"stat -f -c %T {d}; ls -A {d}; head -c 15 {d}/report.html")
+    p = subprocess.run(["unshare", "-m", "sh", "-c", script], capture_output=True, text=True,
+                       timeout=300)
+    lines = p.stdout.split()
+    assert lines[:2] == ["rc=0", "tmpfs"], p.stdout + p.stderr
+    assert lines[2:6] == NAMES and lines[6] == "<!DOCTYPE", p.stdout
+    assert list(d.iterdir()) == []                 # the mount lived in the namespace only
