@@ -55,8 +55,7 @@ def data_path(*parts: str) -> Path:
 
 def _rows(path: Path) -> list[tuple[int, list[str]]]:
     """``(line number, cells)`` of every non-comment, non-blank line."""
-    if not path.is_file():
-        raise DataError(f"data file {path} does not exist")
+    regular_file(path)
     with path.open(newline="") as fh:
         lines = [(i, ln) for i, ln in enumerate(fh, start=1)
                  if ln.strip() and not ln.lstrip().startswith("#")]

@@ -45,6 +45,7 @@ from ..designer import (FRUIT_NAMES, RULES, FruitError, bundled_trees, design_ar
 from ..designer.cycle import pick_cycle
 from ..designer.orchard import MAX_BYTES, design_orchard, parse_orchard
 from ..viz.skeleton import skeleton
+from ..textsafe import LINE_CHARS, shorten
 from .. import urdf
 from .designer_page import PAGE
 from .html_report import write_report
@@ -180,8 +181,9 @@ def orchard_payload(text: str, fmt: str = "csv", cover: float = 0.9) -> dict:
 
 
 def _error(exc: Exception) -> dict:
-    field = getattr(exc, "field", None) or "input"
-    return {"ok": False, "errors": {field: str(exc)}}
+    """A bad upload or request as JSON: the field and one bounded line (values shortened)."""
+    field = shorten(getattr(exc, "field", None) or "input", 100)
+    return {"ok": False, "errors": {field: shorten(str(exc), LINE_CHARS)}}
 
 
 class _Handler(BaseHTTPRequestHandler):
