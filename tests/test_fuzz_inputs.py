@@ -29,7 +29,7 @@ RSS_MB = 500                    # largest peak resident memory of one CLI proces
 
 
 def laughs(levels: int = 9, key: str = "notes") -> str:
-    """Nested aliases under ``key`` (a key the fruits reader passes through): 9 ** levels strings."""
+    """Nested aliases under ``key`` (a key the fruits reader passes through): 9**levels items."""
     out = [f"{key}:", "  l0: &l0 [lol, lol, lol, lol, lol, lol, lol, lol, lol]"]
     for i in range(1, levels):
         out.append(f"  l{i}: &l{i} [" + ", ".join([f"*l{i - 1}"] * 9) + "]")

@@ -36,7 +36,6 @@ the line and echoes values shortened.
 from __future__ import annotations
 
 import csv
-import io
 import math
 import os
 from dataclasses import dataclass
