@@ -4,6 +4,7 @@ import os
 import sys
 
 from .app.cli import PROG, main
+from .textsafe import shorten
 
 
 def run() -> int:
@@ -17,7 +18,7 @@ def run() -> int:
     except KeyboardInterrupt:
         return 130
     except Exception as exc:                      # pragma: no cover - a bug; still no traceback
-        print(f"{PROG}: internal error: {type(exc).__name__}: {exc}", file=sys.stderr)
+        print(shorten(f"{PROG}: internal error: {type(exc).__name__}: {exc}"), file=sys.stderr)
         return 1
 
 

@@ -19,6 +19,8 @@ import math
 
 import numpy as np
 
+from .textsafe import short
+
 #: Largest accepted ``max |R^T R - I|`` of a rotation, deviation of a transform's last row from
 #: ``[0 0 0 1]``, and ``| |q| - 1 |`` of a quaternion.
 ORTHO_TOL = 1e-6
@@ -55,7 +57,7 @@ def reals(x, name: str = "x") -> np.ndarray:
         first = None if a.size == 0 else a.flat[0] if a.dtype.kind == "O" else a.flat[0].item()
         hint = " (convert them with float() first)" if a.dtype.kind in "US" else ""
         raise NotRealError(f"{name} must hold real numbers, got {what} (dtype {a.dtype}), "
-                           f"e.g. {first!r}{hint}")
+                           f"e.g. {short(first)}{hint}")
     return a.astype(_F8, copy=False)
 
 
