@@ -14,30 +14,29 @@ from typing import Callable, NamedTuple
 
 import numpy as np
 
-from .checks import joints, like
-from .rne import rne_rigid
+from . import kernels
+from .checks import joints
 
 
 def _gravity(robot, gravity) -> np.ndarray:
-    g = robot.gravity if gravity is None else np.asarray(gravity, dtype=float)
+    """The base acceleration standing for ``gravity`` (m/s^2, world frame; None: the robot's)."""
+    if gravity is None:
+        return kernels.params(robot)[2]
+    g = np.asarray(gravity, dtype=float)
     if g.shape != (3,) or not np.all(np.isfinite(g)):
         raise ValueError(f"gravity must be a finite 3-vector (m/s^2), got {gravity!r}")
-    return robot.base[:3, :3].T @ g          # into the robot's base frame
+    return np.array(-(robot.base[:3, :3].T @ g))          # into the robot's base frame
 
 
-def _states(robot, **arrays):
-    """Check the named joint arrays; a single sample broadcasts against a batch."""
-    names = tuple(arrays)
-    out, singles = [], []
-    for name, arr in arrays.items():
-        a, single = joints(arr, robot.n, name)
-        out.append(a)
-        singles.append(single)
-    N = max(a.shape[0] for a in out)
-    for name, a in zip(names, out):
-        if a.shape[0] not in (1, N):
-            raise ValueError(f"{name} has {a.shape[0]} samples, expected 1 or {N}")
-    return [np.broadcast_to(a, (N, robot.n)) for a in out], all(singles)
+def _run(robot, what, kernel, head, names, values, tail, shape):
+    """Check the joint arrays, run ``kernel`` into a new (N, *shape) output, raise its errors."""
+    n = robot.n
+    ins, N, single = kernels.states(n, names, values)
+    out = np.empty((N,) + shape)
+    status = kernels.call(kernel, head, ins, tail, out)
+    if status:
+        kernels.fail(status, what, n, names, ins, out)
+    return out[0] if single else out
 
 
 def friction(robot, qd) -> np.ndarray:
@@ -57,14 +56,9 @@ def friction(robot, qd) -> np.ndarray:
     >>> friction(puma560(), [1, 0, 0, 0, 0, 0]).round(3)[:2]
     array([-24.824,   0.   ])
     """
-    qd, single = joints(qd, robot.n, "qd")
-    tc = np.where(qd > 0, robot.Tc[:, 0], np.where(qd < 0, robot.Tc[:, 1], 0.0))
-    if robot.friction_model == "rtb8":
-        tau = robot.G * (robot.B * qd + tc)
-    else:
-        g = np.abs(robot.G)
-        tau = g * (g * robot.B * qd + tc)
-    return like(tau, single)
+    P = kernels.params(robot)[0]
+    return _run(robot, "friction", kernels.jit()[0].friction, (P,), ("qd",), (qd,), (),
+                (robot.n,))
 
 
 def rne(robot, q, qd, qdd, gravity=None) -> np.ndarray:
@@ -72,47 +66,57 @@ def rne(robot, q, qd, qdd, gravity=None) -> np.ndarray:
 
     ``tau = rigid RNE (eqs. 2-12 ... 2-31) + G^2 Jm qdd + friction(qd)``. ``gravity`` overrides
     ``robot.gravity`` (acceleration vector, m/s^2, base frame; ``(0, 0, 0)`` for none). Remove the
-    motor terms with ``robot.nomotor()`` or friction with ``robot.nofriction()``.
+    motor terms with ``robot.nomotor()`` or friction with ``robot.nofriction()``. A result that
+    overflows (e.g. ``qd = 1e200``) is an error naming the input.
 
     >>> import numpy as np; from fruitarm import puma560, QREADY
     >>> rne(puma560(), QREADY, np.zeros(6), np.zeros(6)).round(3)[:3]
     array([ 0.   , 35.809,  1.28 ])
     """
-    (q, qd, qdd), single = _states(robot, q=q, qd=qd, qdd=qdd)
-    tau = rne_rigid(robot, q, qd, qdd, -_gravity(robot, gravity))
-    tau += robot.armature * qdd
-    if np.any(robot.B) or np.any(robot.Tc):
-        tau += friction(robot, qd)
-    return like(tau, single)
+    P = kernels.params(robot)[0]
+    return _run(robot, "rne", kernels.jit()[0].rne, (P,), ("q", "qd", "qdd"), (q, qd, qdd),
+                (_gravity(robot, gravity), True), (robot.n,))
 
 
 def gravload(robot, q, gravity=None) -> np.ndarray:
-    """Gravity torques ``G(q) = rne(q, 0, 0)``: (n,) or (N, n) N m."""
-    q, single = joints(q, robot.n)
-    z = np.zeros_like(q)
-    return like(rne_rigid(robot, q, z, z, -_gravity(robot, gravity)), single)
+    """Gravity torques ``G(q) = rne(q, 0, 0)``: q (n,) or (N, n) rad -> (n,) or (N, n) N m.
+
+    >>> from fruitarm import puma560, QREADY
+    >>> gravload(puma560(), QREADY).round(3)[:3]
+    array([ 0.   , 35.809,  1.28 ])
+    """
+    P = kernels.params(robot)[0]
+    z = np.zeros((1, robot.n))
+    return _run(robot, "gravload", kernels.jit()[0].rne, (P,), ("q",), (q,),
+                (z, z, _gravity(robot, gravity), False), (robot.n,))
 
 
 def inertia(robot, q) -> np.ndarray:
     """Joint-space inertia matrix ``M(q)`` (A(q) of eq. 2-7) including the armature ``G^2 Jm``.
 
-    Column i is ``rne(q, 0, e_i)`` without gravity, as the Toolbox computes it; all N x n columns
-    in one batch. q: (n,) -> (n, n); (N, n) -> (N, n, n).
+    Column i is ``rne(q, 0, e_i)`` without gravity, as the Toolbox computes it (the joint-angle
+    trigonometry shared by the columns). q: (n,) rad -> (n, n) kg m^2; (N, n) -> (N, n, n).
+
+    >>> from fruitarm import puma560, QREADY
+    >>> float(inertia(puma560(), QREADY)[5, 5].round(4))
+    0.1941
     """
-    q, single = joints(q, robot.n)
-    N, n = q.shape
-    qq = np.repeat(q, n, axis=0)
-    E = np.tile(np.eye(n), (N, 1))
-    M = rne_rigid(robot, qq, np.zeros_like(qq), E, np.zeros(3)).reshape(N, n, n).transpose(0, 2, 1)
-    M = M + np.diag(robot.armature)
-    M = 0.5 * (M + M.transpose(0, 2, 1))      # symmetric to rounding
-    return like(M, single)
+    P = kernels.params(robot)[0]
+    return _run(robot, "inertia", kernels.jit()[0].inertia, (P,), ("q",), (q,), (),
+                (robot.n, robot.n))
 
 
 def velocity_torques(robot, q, qd) -> np.ndarray:
-    """Coriolis and centrifugal torques ``rne(q, qd, 0)`` without gravity or friction (N, n)."""
-    (q, qd), single = _states(robot, q=q, qd=qd)
-    return like(rne_rigid(robot, q, qd, np.zeros_like(q), np.zeros(3)), single)
+    """Coriolis and centrifugal torques ``rne(q, qd, 0)`` without gravity or friction (N, n) N m.
+
+    >>> from fruitarm import puma560, QZERO
+    >>> velocity_torques(puma560(), QZERO, [0, 1, 0, 0, 0, 0]).round(3)[[0, 2]]
+    array([-0.824,  0.762])
+    """
+    P = kernels.params(robot)[0]
+    z, g = np.zeros((1, robot.n)), np.zeros(3)
+    return _run(robot, "velocity_torques", kernels.jit()[0].rne, (P,), ("q", "qd"), (q, qd),
+                (z, g, False), (robot.n,))
 
 
 def coriolis(robot, q, qd) -> np.ndarray:
@@ -121,39 +125,39 @@ def coriolis(robot, q, qd) -> np.ndarray:
     Built as the Toolbox's ``coriolis``: from ``rne`` at unit velocities ``e_i`` and ``e_i + e_j``
     (friction ignored). ``C`` is not unique; this one is ``C_ij = sum_k c_ijk qd_k`` with the
     symmetric velocity-product coefficients split evenly, so ``C qd`` is exact.
+    q rad, qd rad/s -> N m s.
+
+    >>> import numpy as np; from fruitarm import puma560, QZERO
+    >>> qd = np.array([0, 1.0, 0, 0, 0, 0])
+    >>> (coriolis(puma560(), QZERO, qd) @ qd).round(3)[[0, 2]]
+    array([-0.824,  0.762])
     """
-    (q, qd), single = _states(robot, q=q, qd=qd)
-    N, n = q.shape
-    pairs = [(i, j) for i in range(n) for j in range(i + 1, n)]
-    units = np.concatenate([np.eye(n)] + ([np.array([np.eye(n)[i] + np.eye(n)[j] for i, j in pairs])]
-                                          if pairs else []))
-    K = units.shape[0]
-    h = rne_rigid(robot, np.repeat(q, K, axis=0), np.tile(units, (N, 1)), np.zeros((N * K, n)),
-                  np.zeros(3)).reshape(N, K, n)
-    sq = h[:, :n]                                         # h(e_i): coefficient of qd_i^2, (N, i, row)
-    C = sq.transpose(0, 2, 1) * qd[:, None, :]
-    for k, (i, j) in enumerate(pairs):
-        cij = h[:, n + k] - sq[:, i] - sq[:, j]           # coefficient of qd_i qd_j, (N, row)
-        C[:, :, i] += 0.5 * cij * qd[:, j:j + 1]
-        C[:, :, j] += 0.5 * cij * qd[:, i:i + 1]
-    return like(C, single)
+    P = kernels.params(robot)[0]
+    return _run(robot, "coriolis", kernels.jit()[0].coriolis, (P,), ("q", "qd"), (q, qd), (),
+                (robot.n, robot.n))
 
 
 def accel(robot, q, qd, tau) -> np.ndarray:
     """Forward dynamics ``qdd = M(q)^-1 (tau - rne(q, qd, 0))`` (Walker & Orin method 1).
 
-    As in the Toolbox, ``M`` includes the armature and ``rne(q, qd, 0)`` gravity and friction.
-    q, qd, tau: (n,) or (N, n) -> qdd of the same shape.
+    As in the Toolbox, ``M`` includes the armature and ``rne(q, qd, 0)`` gravity and friction;
+    ``M`` is solved by Cholesky. q, qd, tau: (n,) or (N, n) rad, rad/s, N m -> qdd rad/s^2 of
+    the same shape. A joint that moves no mass (singular ``M``) is an error naming it.
+
+    >>> import numpy as np; from fruitarm import puma560, QREADY
+    >>> r = puma560()
+    >>> bool(np.allclose(accel(r, QREADY, np.zeros(6), r.gravload(QREADY)), 0))
+    True
     """
-    (q, qd, tau), single = _states(robot, q=q, qd=qd, tau=tau)
-    h = rne(robot, q, qd, np.zeros_like(q))
-    M = inertia(robot, q)
-    return like(np.linalg.solve(M, (tau - h)[..., None])[..., 0], single)
+    P, _, g = kernels.params(robot)
+    return _run(robot, "accel", kernels.jit()[0].accel, (P,), ("q", "qd", "tau"), (q, qd, tau),
+                (g,), (robot.n,))
 
 
 def kinetic_energy(robot, q, qd) -> np.ndarray:
     """``0.5 qd^T M(q) qd`` (armature included), (N,) J or a float."""
-    (q, qd), single = _states(robot, q=q, qd=qd)
+    (q, qd), N, single = kernels.states(robot.n, ("q", "qd"), (q, qd))
+    q, qd = np.broadcast_to(q, (N, robot.n)), np.broadcast_to(qd, (N, robot.n))
     e = 0.5 * np.einsum("ni,nij,nj->n", qd, inertia(robot, q), qd)
     return e[0] if single else e
 

@@ -1,0 +1,172 @@
+"""Compiled numeric core: packing a robot for the numba kernels, lean argument checks, dispatch.
+
+The kernels themselves are in :mod:`._dynamics` and :mod:`._kinematics`; they are imported (and,
+with a warm on-disk cache, loaded; otherwise compiled, ~1 min for all) on the first call of
+:func:`jit`, because importing numba costs about 0.3 s, more than all of ``import fruitarm``.
+numba's ``cache=True`` stores the machine code beside the modules (``__pycache__``).
+
+Large batches are split into contiguous chunks, one per thread (``numba.get_num_threads()``,
+set with ``NUMBA_NUM_THREADS`` or ``numba.set_num_threads``); the kernels release the GIL and
+allocate only their output and a few n-sized scratch arrays, so memory stays at the output size.
+
+>>> from fruitarm import puma560
+>>> P, BT, g = params(puma560())
+>>> P.shape, BT.shape, g.tolist()
+((6, 24), (2, 4, 4), [0.0, 0.0, 9.81])
+"""
+from __future__ import annotations
+
+import threading
+import weakref
+
+import numpy as np
+
+from ..checks import joints
+
+_CACHE: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+_MODULES: list = []
+PARALLEL_MIN = 2048        # samples below which one thread does all (thread start ~50 us)
+_F64 = np.dtype(float)
+
+
+def jit():
+    """The kernel modules ``(dynamics, kinematics)``, imported on first use.
+
+    Deferred import: numba (~0.3 s) is loaded only when a kernel is first needed, so that
+    ``import fruitarm`` stays fast.
+    """
+    if not _MODULES:
+        from . import _dynamics, _kinematics  # noqa: PLC0415 - heavy: imports numba
+        _MODULES[:] = [_dynamics, _kinematics]
+    return _MODULES
+
+
+def _eps0(x: np.ndarray) -> np.ndarray:
+    """Constants within rounding of zero (cos(pi/2) = 6e-17) made exactly zero."""
+    return np.where(np.abs(x) < 1e-15, 0.0, x)
+
+
+def params(robot) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(P, BT, g)`` of a robot: the (n, 24) parameter table, base and tool (2, 4, 4), and the
+    base acceleration standing for gravity, ``-R_base^T gravity`` (3,) m/s^2. Cached per robot
+    (robots are frozen values, compared by identity).
+
+    Friction columns hold ``visc, tc+, tc-`` with friction ``= visc qd + tc(sign qd)``: for
+    ``"rtb8"`` ``(G B, G Tc+, G Tc-)``, for ``"rtb9"`` ``(G^2 B, |G| Tc+, |G| Tc-)``.
+    """
+    got = _CACHE.get(robot)
+    if got is not None:
+        return got
+    n = robot.n
+    P = np.zeros((n, 24))
+    P[:, 0], P[:, 1] = _eps0(np.cos(robot.alpha)), _eps0(np.sin(robot.alpha))
+    P[:, 2], P[:, 3], P[:, 4], P[:, 5] = robot.a, robot.d, robot.offset, robot.theta
+    P[:, 6] = robot.prismatic
+    P[:, 7] = robot.mass
+    P[:, 8:11] = robot.com
+    P[:, 11:20] = robot.link_inertia.reshape(n, 9)
+    P[:, 20] = robot.armature
+    G = robot.G if robot.friction_model == "rtb8" else np.abs(robot.G)
+    P[:, 21] = G * robot.B * (1.0 if robot.friction_model == "rtb8" else np.abs(robot.G))
+    P[:, 22], P[:, 23] = G * robot.Tc[:, 0], G * robot.Tc[:, 1]
+    BT = np.ascontiguousarray(np.stack([robot.base, robot.tool]), dtype=float)
+    g = np.ascontiguousarray(0.0 - robot.base[:3, :3].T @ robot.gravity)
+    out = (P, BT, g)
+    _CACHE[robot] = out
+    return out
+
+
+def rows(x, n: int, name: str) -> tuple[np.ndarray, bool]:
+    """``x`` as C-contiguous float rows (N, n) and whether it was one (n,) vector.
+
+    A float64 array skips the conversion; finiteness is checked by the kernel's first pass
+    (:func:`fail` then raises :func:`fruitarm.checks.joints`'s error). Anything else goes through
+    ``joints`` (same errors).
+    """
+    if type(x) is np.ndarray and x.dtype is _F64 and x.flags.c_contiguous:
+        if not x.flags.writeable:                      # one compiled signature: writable arrays
+            x = x.copy()
+        if x.ndim == 1 and x.shape[0] == n:
+            return x.reshape(1, n), True
+        if x.ndim == 2 and x.shape[1] == n:
+            return x, False
+    a, single = joints(x, n, name)
+    return np.array(a, order="C"), single
+
+
+def states(n: int, names: tuple, values: tuple) -> tuple[list, int, bool]:
+    """Several joint arrays: rows, the batch size N (each has 1 or N samples), all single."""
+    out, single, N = [], True, 1
+    for name, v in zip(names, values):
+        a, s = rows(v, n, name)
+        out.append(a)
+        single = single and s
+        if a.shape[0] != 1:
+            if N != 1 and a.shape[0] != N:
+                raise ValueError(f"{name} has {a.shape[0]} samples, expected 1 or {N}")
+            N = a.shape[0]
+    for name, a in zip(names, out):                    # the first one fixed N: name the others
+        if a.shape[0] not in (1, N):
+            raise ValueError(f"{name} has {a.shape[0]} samples, expected 1 or {N}")
+    return out, N, single
+
+
+def threads() -> int:
+    """Threads used for a large batch: numba's setting (``NUMBA_NUM_THREADS``)."""
+    import numba  # noqa: PLC0415 - already imported by jit()
+    return numba.get_num_threads()
+
+
+def call(kernel, head: tuple, ins: list, tail: tuple, out: np.ndarray) -> int:
+    """Run ``kernel(*head, *ins, *tail, out)``; large N in one chunk per thread.
+
+    Returns the kernel's status; a singular-sample status is shifted to the batch's index."""
+    N = out.shape[0]
+    k = threads() if N >= PARALLEL_MIN else 1
+    if k <= 1:
+        return kernel(*head, *ins, *tail, out)
+    edges = np.linspace(0, N, k + 1).astype(int)
+    status = [0] * k
+
+    def work(c):
+        lo, hi = edges[c], edges[c + 1]
+        part = [a if a.shape[0] == 1 else a[lo:hi] for a in ins]
+        status[c] = kernel(*head, *part, *tail, out[lo:hi])
+
+    pool = [threading.Thread(target=work, args=(c,)) for c in range(1, k)]
+    for t in pool:
+        t.start()
+    work(0)
+    for t in pool:
+        t.join()
+    bad = [s for s in status if s > 0]
+    if bad:
+        return min(bad)
+    for c, s in enumerate(status):
+        if s <= -2:
+            return s - int(edges[c]) * (out.shape[1] if out.ndim > 1 else 1)
+        if s == -1:
+            return -1
+    return 0
+
+
+def fail(status: int, what: str, n: int, names: tuple, ins: list, out: np.ndarray):
+    """Raise the error a kernel's non-zero ``status`` stands for (see :mod:`._dynamics`)."""
+    if status > 0:
+        name = names[status - 1]
+        joints(ins[status - 1], n, name)                 # raises "name must be finite ..."
+        raise ValueError(f"{name} must be finite")       # pragma: no cover - joints raised
+    if status == -1:
+        flat = out.reshape(out.shape[0], -1)
+        i = int(np.flatnonzero(~np.all(np.isfinite(flat), axis=1))[0])
+        big = [(float(np.max(np.abs(a[i if a.shape[0] > 1 else 0]))), nm, a)
+               for nm, a in zip(names, ins)]
+        mag, nm, a = max(big, key=lambda b: b[0])
+        row = a[i if a.shape[0] > 1 else 0]
+        j = int(np.argmax(np.abs(row)))
+        raise ValueError(f"{what} overflowed to a non-finite result at sample {i}: "
+                         f"input {nm}[{j}] = {row[j]:g} is too large")
+    i, j = divmod(-2 - status, n)
+    raise ValueError(f"{what}: the mass matrix is singular at sample {i}: joint {j + 1} moves no "
+                     f"mass or inertia (all links from {j + 1} on have zero mass and inertia "
+                     "about its axis, and Jm = 0)")
