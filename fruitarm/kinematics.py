@@ -1,12 +1,13 @@
 """Forward kinematics and the Jacobian of a standard D-H robot (thesis eq. 2-1 ... 2-3).
 
-All functions take ``q`` of shape ``(n,)`` or ``(N, n)`` and are vectorised over ``N``.
+All functions take ``q`` of shape ``(n,)`` or ``(N, n)``; ``fkine``, ``fkine_all`` and ``jacob0`` run
+as compiled kernels (:mod:`fruitarm.kernels._kinematics`), one scalar loop per sample.
 """
 from __future__ import annotations
 
 import numpy as np
 
-from .checks import joints, like
+from . import kernels
 from .fastmath import sincos
 
 
@@ -32,19 +33,28 @@ def link_transforms(robot, q: np.ndarray) -> np.ndarray:
     return A
 
 
+def _run(robot, kernel, q, shape):
+    """Run a kinematics kernel on q (n,) or (N, n) into a new (N, *shape) output."""
+    P, BT, _ = kernels.params(robot)
+    ins, N, single = kernels.states(robot.n, ("q",), (q,))
+    out = np.empty((N,) + shape)
+    status = kernels.call(kernel, (P, BT), ins, (), out)
+    if status:
+        kernels.fail(status, kernel.__name__, robot.n, ("q",), ins, out)
+    return out[0] if single else out
+
+
 def fkine_all(robot, q) -> np.ndarray:
     """Frames ``0T_j`` of the base (j = 0, including ``robot.base``) and of every link (j = 1..n).
 
-    The last frame includes ``robot.tool``. q: (n,) or (N, n) -> (n+1, 4, 4) or (N, n+1, 4, 4).
+    The last frame includes ``robot.tool``. q: (n,) or (N, n) rad -> (n+1, 4, 4) or
+    (N, n+1, 4, 4) (m for the translations).
+
+    >>> from fruitarm import puma560, QZERO
+    >>> fkine_all(puma560(), QZERO).shape
+    (7, 4, 4)
     """
-    q, single = joints(q, robot.n)
-    A = link_transforms(robot, q)
-    out = np.empty((q.shape[0], robot.n + 1, 4, 4))
-    out[:, 0] = robot.base
-    for j in range(robot.n):
-        out[:, j + 1] = out[:, j] @ A[:, j]
-    out[:, -1] = out[:, -1] @ robot.tool
-    return like(out, single)
+    return _run(robot, kernels.jit()[1].fkine_all, q, (robot.n + 1, 4, 4))
 
 
 def fkine(robot, q) -> np.ndarray:
@@ -56,27 +66,17 @@ def fkine(robot, q) -> np.ndarray:
     >>> fkine(puma560(), [1.0694, 0.0637, -0.9054, 0, 0.8417, -1.0694])[:3, 3].round(4)
     array([0.5, 0.6, 0.3])
     """
-    q, single = joints(q, robot.n)
-    A = link_transforms(robot, q)
-    T = np.broadcast_to(robot.base, (q.shape[0], 4, 4))
-    for j in range(robot.n):
-        T = T @ A[:, j]
-    return like(T @ robot.tool, single)
+    return _run(robot, kernels.jit()[1].fkine, q, (4, 4))
 
 
 def jacob0(robot, q) -> np.ndarray:
     """Geometric Jacobian in the base frame, rows ``[v; w]`` (linear over angular).
 
     ``v = J qd`` is the velocity of the tool point and ``w`` the angular velocity, in the base
-    frame. q: (n,) -> (6, n); (N, n) -> (N, 6, n).
+    frame. q: (n,) rad -> (6, n) (m/rad over rad/rad); (N, n) -> (N, 6, n).
+
+    >>> from fruitarm import puma560, QZERO
+    >>> jacob0(puma560(), QZERO)[5].round(3)
+    array([1., 0., 0., 1., 0., 1.])
     """
-    q, single = joints(q, robot.n)
-    F = fkine_all(robot, q)                     # (N, n+1, 4, 4)
-    z = F[:, :-1, :3, 2]                        # joint axes z_{j-1}, (N, n, 3)
-    o = F[:, :-1, :3, 3]                        # origins o_{j-1}
-    pe = F[:, -1, :3, 3][:, None, :]
-    rev = ~robot.prismatic
-    Jv = np.where(rev[None, :, None], np.cross(z, pe - o), z)
-    Jw = np.where(rev[None, :, None], z, 0.0)
-    J = np.concatenate([Jv, Jw], axis=2).transpose(0, 2, 1)
-    return like(J, single)
+    return _run(robot, kernels.jit()[1].jacob0, q, (6, robot.n))
