@@ -9,10 +9,9 @@
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
+from . import kernels
 from .checks import joints, like, poses
 from .ikine_analytic import BRANCHES, ikine_all, wrap  # noqa: F401
 from .kinematics import fkine, jacob0, link_transforms  # noqa: F401
@@ -133,32 +132,22 @@ def _targets(T, W: np.ndarray) -> tuple[np.ndarray, bool]:
 
 
 def _pose_jacobian(robot, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """``fkine(robot, q)`` (4, 4) and ``jacob0(robot, q)`` (6, n) of one joint vector in one pass
-    (the per-iteration work of :func:`ikine`; tested against the batch functions)."""
-    A = link_transforms(robot, q[None])[0]
-    F = np.empty((robot.n + 1, 4, 4))
-    F[0] = robot.base
-    for j in range(robot.n):
-        F[j + 1] = F[j] @ A[j]
-    T = F[-1] @ robot.tool
-    z, d = F[:-1, :3, 2], T[:3, 3] - F[:-1, :3, 3]
-    zxd = np.column_stack([z[:, 1] * d[:, 2] - z[:, 2] * d[:, 1], z[:, 2] * d[:, 0] - z[:, 0] * d[:, 2],
-                           z[:, 0] * d[:, 1] - z[:, 1] * d[:, 0]])
-    rev = ~robot.prismatic[:, None]
-    return T, np.vstack([np.where(rev, zxd, z).T, np.where(rev, z, 0.0).T])
+    """``fkine(robot, q)`` (4, 4) and ``jacob0(robot, q)`` (6, n) of one joint vector (n,) rad in
+    one pass: the per-iteration work of :func:`ikine`, compiled (tested against the batch
+    functions)."""
+    P, BT, _ = kernels.params(robot)
+    T, J = np.empty((4, 4)), np.empty((6, robot.n))
+    kernels.jit()[1].pose_jacobian(P, BT, np.array(q, dtype=float), T, J)
+    return T, J
 
 
 def _error(Tt: np.ndarray, T: np.ndarray, W: np.ndarray) -> np.ndarray:
-    """Masked :func:`pose_error` of one pose, (6,); scalar log unless the angle is near pi."""
-    R = Tt[:3, :3] @ T[:3, :3].T
-    w = 0.5 * np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
-    c = 0.5 * (R[0, 0] + R[1, 1] + R[2, 2] - 1.0)
-    if c < -0.9:
-        rot = rotation_log(R)
-    else:
-        s = math.sqrt(w[0] ** 2 + w[1] ** 2 + w[2] ** 2)
-        rot = w * (math.atan2(s, c) / s if s > 1e-300 else 1.0)
-    return W * np.concatenate([Tt[:3, 3] - T[:3, 3], rot])
+    """Masked :func:`pose_error` of one pose (4, 4), (4, 4), W (6,) -> (6,) m and rad (the
+    compiled one :func:`ikine` iterates with)."""
+    e = np.empty(6)
+    f = np.array
+    kernels.jit()[1].pose_error(f(Tt, dtype=float), f(T, dtype=float), f(W, dtype=float), e)
+    return e
 
 
 def max_reach(robot) -> float:
@@ -180,29 +169,14 @@ def _reach_note(robot, Tt: np.ndarray) -> str:
 
 
 def _solve(robot, Tt, q, W, tol, ilimit, lam, lo, hi):
-    """LM iterations for one pose; returns (q, residual, converged, damping, iterations)."""
-    eye = np.eye(robot.n)
-    T, J = _pose_jacobian(robot, q)
-    e = _error(Tt, T, W)
-    E = float(np.linalg.norm(e))
-    for it in range(ilimit):
-        if E <= tol:
-            return q, E, True, lam, it
-        J = W[:, None] * J
-        JtJ, Jte = J.T @ J, J.T @ e
-        while True:                                        # damping up until a step helps
-            qn = np.clip(q + np.linalg.solve(JtJ + lam * eye, Jte), lo, hi)
-            Tn, Jn = _pose_jacobian(robot, qn)
-            en = _error(Tt, Tn, W)
-            En = float(np.linalg.norm(en))
-            if En < E:
-                break
-            lam *= 2.0
-            if lam > _LAM_MAX:
-                return q, E, False, lam, it
-        q, e, E, J = qn, en, En, Jn
-        lam *= 0.5
-    return q, E, E <= tol, lam, ilimit
+    """LM iterations for one pose (compiled loop :func:`fruitarm.kernels._kinematics.ik_solve`);
+    returns (q, residual, converged, damping, iterations)."""
+    P, BT, _ = kernels.params(robot)
+    q = np.array(q, dtype=float)
+    info = np.empty(3)
+    ok = kernels.jit()[1].ik_solve(P, BT, np.array(Tt, dtype=float), q, W, float(tol), int(ilimit),
+                                   float(lam), _LAM_MAX, lo, hi, info)
+    return q, float(info[0]), bool(ok), float(info[1]), int(info[2])
 
 
 def ikine(robot, T, q0=None, *, mask=None, position_only: bool = False, tol: float = 1e-10,
@@ -248,7 +222,7 @@ def ikine(robot, T, q0=None, *, mask=None, position_only: bool = False, tol: flo
     True
     """
     n = robot.n
-    W = _mask(mask, position_only, n)
+    W = np.array(_mask(mask, position_only, n), dtype=float)   # writable: one kernel signature
     Tt, single = _targets(T, W)
     N = Tt.shape[0]
     if not (np.isfinite(tol) and tol > 0):
@@ -260,7 +234,8 @@ def ikine(robot, T, q0=None, *, mask=None, position_only: bool = False, tol: flo
     Q0, q0_single = joints(np.zeros(n) if q0 is None else q0, n, "q0")
     if not q0_single and Q0.shape[0] != N:
         raise ValueError(f"q0 must have shape ({n},) or ({N}, {n}) to match T, got {Q0.shape}")
-    lo, hi = (robot.qlim[:, 0], robot.qlim[:, 1]) if qlim else (-np.inf, np.inf)
+    lo, hi = ((robot.qlim[:, 0].copy(), robot.qlim[:, 1].copy()) if qlim
+              else (np.full(n, -np.inf), np.full(n, np.inf)))
     out = np.empty((N, n))
     q, damping = np.clip(Q0[0], lo, hi), float(lam)
     for i in range(N):
