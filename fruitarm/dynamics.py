@@ -28,9 +28,9 @@ def _gravity(robot, gravity) -> np.ndarray:
     return np.array(-(robot.base[:3, :3].T @ g))          # into the robot's base frame
 
 
-def _run(robot, what, kernel, head, names, values, tail, shape):
+def _run(P, what, kernel, head, names, values, tail, shape):
     """Check the joint arrays, run ``kernel`` into a new (N, *shape) output, raise its errors."""
-    n = robot.n
+    n = P.shape[0]
     ins, N, single = kernels.states(n, names, values)
     out = np.empty((N,) + shape)
     status = kernels.call(kernel, head, ins, tail, out)
@@ -57,7 +57,7 @@ def friction(robot, qd) -> np.ndarray:
     array([-24.824,   0.   ])
     """
     P = kernels.params(robot)[0]
-    return _run(robot, "friction", kernels.jit()[0].friction, (P,), ("qd",), (qd,), (),
+    return _run(P, "friction", kernels.jit()[0].friction, (P,), ("qd",), (qd,), (),
                 (robot.n,))
 
 
@@ -74,7 +74,7 @@ def rne(robot, q, qd, qdd, gravity=None) -> np.ndarray:
     array([ 0.   , 35.809,  1.28 ])
     """
     P = kernels.params(robot)[0]
-    return _run(robot, "rne", kernels.jit()[0].rne, (P,), ("q", "qd", "qdd"), (q, qd, qdd),
+    return _run(P, "rne", kernels.jit()[0].rne, (P,), ("q", "qd", "qdd"), (q, qd, qdd),
                 (_gravity(robot, gravity), True), (robot.n,))
 
 
@@ -87,7 +87,7 @@ def gravload(robot, q, gravity=None) -> np.ndarray:
     """
     P = kernels.params(robot)[0]
     z = np.zeros((1, robot.n))
-    return _run(robot, "gravload", kernels.jit()[0].rne, (P,), ("q",), (q,),
+    return _run(P, "gravload", kernels.jit()[0].rne, (P,), ("q",), (q,),
                 (z, z, _gravity(robot, gravity), False), (robot.n,))
 
 
@@ -102,7 +102,7 @@ def inertia(robot, q) -> np.ndarray:
     0.1941
     """
     P = kernels.params(robot)[0]
-    return _run(robot, "inertia", kernels.jit()[0].inertia, (P,), ("q",), (q,), (),
+    return _run(P, "inertia", kernels.jit()[0].inertia, (P,), ("q",), (q,), (),
                 (robot.n, robot.n))
 
 
@@ -115,12 +115,12 @@ def velocity_torques(robot, q, qd) -> np.ndarray:
     """
     P = kernels.params(robot)[0]
     z, g = np.zeros((1, robot.n)), np.zeros(3)
-    return _run(robot, "velocity_torques", kernels.jit()[0].rne, (P,), ("q", "qd"), (q, qd),
+    return _run(P, "velocity_torques", kernels.jit()[0].rne, (P,), ("q", "qd"), (q, qd),
                 (z, g, False), (robot.n,))
 
 
 def coriolis(robot, q, qd) -> np.ndarray:
-    """Velocity matrix ``C(q, qd)`` with ``C qd`` = Coriolis + centrifugal torques (n, n) / (N, n, n).
+    """Velocity matrix ``C(q, qd)``: ``C qd`` = Coriolis + centrifugal torques, (n, n) / (N, n, n).
 
     Built as the Toolbox's ``coriolis``: from ``rne`` at unit velocities ``e_i`` and ``e_i + e_j``
     (friction ignored). ``C`` is not unique; this one is ``C_ij = sum_k c_ijk qd_k`` with the
@@ -133,7 +133,7 @@ def coriolis(robot, q, qd) -> np.ndarray:
     array([-0.824,  0.762])
     """
     P = kernels.params(robot)[0]
-    return _run(robot, "coriolis", kernels.jit()[0].coriolis, (P,), ("q", "qd"), (q, qd), (),
+    return _run(P, "coriolis", kernels.jit()[0].coriolis, (P,), ("q", "qd"), (q, qd), (),
                 (robot.n, robot.n))
 
 
@@ -150,7 +150,7 @@ def accel(robot, q, qd, tau) -> np.ndarray:
     True
     """
     P, _, g = kernels.params(robot)
-    return _run(robot, "accel", kernels.jit()[0].accel, (P,), ("q", "qd", "tau"), (q, qd, tau),
+    return _run(P, "accel", kernels.jit()[0].accel, (P,), ("q", "qd", "tau"), (q, qd, tau),
                 (g,), (robot.n,))
 
 
@@ -163,7 +163,7 @@ def kinetic_energy(robot, q, qd) -> np.ndarray:
 
 
 def potential_energy(robot, q, gravity=None) -> np.ndarray:
-    """Gravitational potential energy ``-sum_j m_j g . c_j`` of the link centres of mass, (N,) J."""
+    """Gravitational potential energy ``-sum_j m_j g . c_j`` of the link centres of mass (N,) J."""
     from .kinematics import fkine_all
 
     q, single = joints(q, robot.n)
@@ -183,18 +183,34 @@ class FdynResult(NamedTuple):
 
 
 def fdyn(robot, t, q0, qd0, torque: Callable | None = None, *, rtol=1e-9, atol=1e-10,
-         method="RK45", max_step=np.inf) -> FdynResult:
+         method="RK45", max_step=np.inf, max_time=60.0, max_events=100_000) -> FdynResult:
     """Integrate the forward dynamics (scipy ``solve_ivp``) under a torque law.
 
     t: the final time (s), or a time vector (M,) at which to report the state (starting at t[0]).
+    q0, qd0: one initial state (n,) rad, rad/s (a batch (N, n) is an error).
     torque: ``torque(t, q, qd) -> (n,)`` N m, or None for zero torque (free motion under gravity).
-    Coulomb friction makes the right-hand side discontinuous at qd = 0; use
-    ``robot.nofriction()`` for smooth integration, as the Toolbox's documentation advises.
-    """
-    from scipy.integrate import solve_ivp
 
-    q0, _ = joints(q0, robot.n, "q0")
-    qd0, _ = joints(qd0, robot.n, "qd0")
+    Coulomb friction makes the right-hand side discontinuous at ``qd_j = 0``; it is integrated as
+    stick-slip (:mod:`fruitarm.stickslip`): phases of smooth motion separated by ``solve_ivp``
+    events where a joint comes to rest (and sticks while its holding torque stays inside the
+    friction band) or breaks away. ``max_time`` (wall-clock s) and ``max_events`` bound the work:
+    exceeding either raises RuntimeError saying where the integration stopped. Without Coulomb
+    friction this is a single smooth ``solve_ivp`` run. The right-hand side is one compiled call.
+
+    >>> from fruitarm import puma560, QREADY
+    >>> res = fdyn(puma560(), 0.05, QREADY, np.zeros(6))
+    >>> res.q.shape[1], bool(res.t[-1] == 0.05)
+    (6, True)
+    """
+    from .stickslip import integrate
+
+    n = robot.n
+    q0, s0 = joints(q0, n, "q0")
+    qd0, s1 = joints(qd0, n, "qd0")
+    for name, a, single in (("q0", q0, s0), ("qd0", qd0, s1)):
+        if not single:
+            raise ValueError(f"{name} must be one joint vector of shape ({n},), got {a.shape}: "
+                             "fdyn integrates a single trajectory")
     tv = np.atleast_1d(np.asarray(t, dtype=float))
     if tv.size == 1:
         if not (np.isfinite(tv[0]) and tv[0] > 0):
@@ -204,15 +220,10 @@ def fdyn(robot, t, q0, qd0, torque: Callable | None = None, *, rtol=1e-9, atol=1
         if not np.all(np.isfinite(tv)) or np.any(np.diff(tv) <= 0):
             raise ValueError("t must be a strictly increasing finite time vector")
         span, t_eval = (float(tv[0]), float(tv[-1])), tv
-    n = robot.n
-
-    def rhs(time, x):
-        q, qd = x[:n], x[n:]
-        tau = np.zeros(n) if torque is None else np.asarray(torque(time, q, qd), dtype=float)
-        return np.concatenate([qd, accel(robot, q, qd, tau)])
-
-    sol = solve_ivp(rhs, span, np.concatenate([q0[0], qd0[0]]), method=method, t_eval=t_eval,
-                    rtol=rtol, atol=atol, max_step=max_step)
-    if not sol.success:
-        raise RuntimeError(f"fdyn: integration failed at t={sol.t[-1]:.6g} s: {sol.message}")
-    return FdynResult(sol.t, sol.y[:n].T.copy(), sol.y[n:].T.copy())
+    if not (max_time > 0 and int(max_events) >= 1):
+        raise ValueError(f"max_time must be > 0 s and max_events >= 1, got {max_time!r}, "
+                         f"{max_events!r}")
+    ts, xs = integrate(robot, span, np.concatenate([q0[0], qd0[0]]), torque, t_eval, rtol=rtol,
+                       atol=atol, method=method, max_step=max_step, max_time=float(max_time),
+                       max_events=int(max_events))
+    return FdynResult(ts, xs[:, :n].copy(), xs[:, n:].copy())

@@ -1,7 +1,7 @@
 """Forward kinematics and the Jacobian of a standard D-H robot (thesis eq. 2-1 ... 2-3).
 
-All functions take ``q`` of shape ``(n,)`` or ``(N, n)``; ``fkine``, ``fkine_all`` and ``jacob0`` run
-as compiled kernels (:mod:`fruitarm.kernels._kinematics`), one scalar loop per sample.
+All functions take ``q`` of shape ``(n,)`` or ``(N, n)``; ``fkine``, ``fkine_all`` and ``jacob0``
+run as compiled kernels (:mod:`fruitarm.kernels._kinematics`), one scalar loop per sample.
 """
 from __future__ import annotations
 

@@ -23,21 +23,22 @@ import numpy as np
 
 from ..checks import joints
 
-_CACHE: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+_CACHE: dict = {}          # id(robot) -> (weak reference, packed arrays); entries die with it
 _MODULES: list = []
+TCP, TCM = 22, 23          # Coulomb-friction columns of P (as in _dynamics)
 PARALLEL_MIN = 2048        # samples below which one thread does all (thread start ~50 us)
 _F64 = np.dtype(float)
 
 
 def jit():
-    """The kernel modules ``(dynamics, kinematics)``, imported on first use.
+    """The kernel modules ``(dynamics, kinematics, fdyn)``, imported on first use.
 
     Deferred import: numba (~0.3 s) is loaded only when a kernel is first needed, so that
     ``import fruitarm`` stays fast.
     """
     if not _MODULES:
-        from . import _dynamics, _kinematics  # noqa: PLC0415 - heavy: imports numba
-        _MODULES[:] = [_dynamics, _kinematics]
+        from . import _dynamics, _fdyn, _kinematics  # noqa: PLC0415 - heavy: imports numba
+        _MODULES[:] = [_dynamics, _kinematics, _fdyn]
     return _MODULES
 
 
@@ -54,9 +55,9 @@ def params(robot) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     Friction columns hold ``visc, tc+, tc-`` with friction ``= visc qd + tc(sign qd)``: for
     ``"rtb8"`` ``(G B, G Tc+, G Tc-)``, for ``"rtb9"`` ``(G^2 B, |G| Tc+, |G| Tc-)``.
     """
-    got = _CACHE.get(robot)
-    if got is not None:
-        return got
+    got = _CACHE.get(id(robot))
+    if got is not None and got[0]() is robot:
+        return got[1]
     n = robot.n
     P = np.zeros((n, 24))
     P[:, 0], P[:, 1] = _eps0(np.cos(robot.alpha)), _eps0(np.sin(robot.alpha))
@@ -72,7 +73,8 @@ def params(robot) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     BT = np.ascontiguousarray(np.stack([robot.base, robot.tool]), dtype=float)
     g = np.ascontiguousarray(0.0 - robot.base[:3, :3].T @ robot.gravity)
     out = (P, BT, g)
-    _CACHE[robot] = out
+    key = id(robot)
+    _CACHE[key] = (weakref.ref(robot, lambda _, key=key: _CACHE.pop(key, None)), out)
     return out
 
 

@@ -32,7 +32,8 @@ def matmul4(X, Y, out):
     """``out = X Y`` for 4x4 matrices (out must not alias X or Y)."""
     for r in range(4):
         for c in range(4):
-            out[r, c] = X[r, 0] * Y[0, c] + X[r, 1] * Y[1, c] + X[r, 2] * Y[2, c] + X[r, 3] * Y[3, c]
+            out[r, c] = (X[r, 0] * Y[0, c] + X[r, 1] * Y[1, c] + X[r, 2] * Y[2, c]
+                         + X[r, 3] * Y[3, c])
 
 
 @_jit
