@@ -1,0 +1,177 @@
+"""The compiled kernels: any robot of 1 ... 12 joints against Pinocchio, one sample equals that
+sample inside a batch, empty batches, and the errors for bad input."""
+import numpy as np
+import pinocchio as pin
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import fruitarm as fa
+from fruitarm import dynamics as dy
+from fruitarm import kernels
+from fruitarm import kinematics as kin
+from fruitarm.pinocchio import fkine_pin, pin_batch, to_pinocchio
+
+PUMA = fa.puma560()
+
+
+def _transform(rng, scale=0.3):
+    T = np.eye(4)
+    T[:3, :3] = pin.rpy.rpyToMatrix(*rng.uniform(-np.pi, np.pi, 3))
+    T[:3, 3] = rng.uniform(-scale, scale, 3)
+    return T
+
+
+def random_robot(n: int, seed: int, joint: str | None = None):
+    """A robot of n joints with every D-H feature drawn at random (frictionless, with motors)."""
+    rng = np.random.default_rng(seed)
+    joint = joint or "".join(rng.choice(["R", "P"], n, p=[0.7, 0.3]))
+    inertia = []
+    for _ in range(n):
+        R = pin.rpy.rpyToMatrix(*rng.uniform(-np.pi, np.pi, 3))
+        inertia.append(R @ np.diag(rng.uniform(0.05, 0.1, 3)) @ R.T)
+    return fa.dh_robot(
+        alpha=rng.uniform(-np.pi, np.pi, n), a=rng.uniform(-0.5, 0.5, n),
+        d=rng.uniform(-0.5, 0.5, n), offset=rng.uniform(-1, 1, n), joint=joint,
+        theta=rng.uniform(-np.pi, np.pi, n), mass=rng.uniform(0.5, 5, n),
+        com=rng.uniform(-0.2, 0.2, (n, 3)), inertia=np.array(inertia),
+        Jm=rng.uniform(0, 1e-3, n), G=rng.uniform(-50, 50, n), base=_transform(rng),
+        tool=_transform(rng), name=f"random {joint}")
+
+
+def _close(ours, ref, rtol=1e-9):
+    scale = max(1.0, float(np.max(np.abs(ref)))) if np.size(ref) else 1.0
+    np.testing.assert_allclose(ours, ref, atol=rtol * scale, rtol=0)
+
+
+@settings(max_examples=40, deadline=None)
+@given(n=st.integers(1, 12), seed=st.integers(0, 2**32 - 1))
+def test_any_robot_agrees_with_pinocchio(n, seed):
+    robot = random_robot(n, seed)
+    model, rigid = to_pinocchio(robot), to_pinocchio(robot, armature=False)
+    rng = np.random.default_rng(seed + 1)
+    q, qd, qdd = rng.uniform(-1, 1, (3, 5, n))
+    _close(robot.nomotor().rne(q, qd, qdd), pin_batch(pin.rnea, rigid, q, qd, qdd))
+    _close(robot.rne(q, qd, qdd), pin_batch(pin.rnea, model, q, qd, qdd))
+    _close(robot.gravload(q), pin_batch(pin.computeGeneralizedGravity, model, q))
+    M = pin_batch(pin.crba, model, q)
+    _close(robot.inertia(q), np.triu(M) + np.triu(M, 1).transpose(0, 2, 1))
+    _close(robot.accel(q, qd, qdd), pin_batch(pin.aba, model, q, qd, qdd), rtol=1e-7)
+    nle = pin_batch(pin.nonLinearEffects, model, q, qd) - pin_batch(
+        pin.computeGeneralizedGravity, model, q)
+    _close(np.einsum("nij,nj->ni", robot.coriolis(q, qd), qd), nle)
+    _close(robot.fkine(q), fkine_pin(model, q))
+    data, fid = model.createData(), model.getFrameId("tool")
+    J = np.array([pin.computeFrameJacobian(model, data, qi, fid, pin.LOCAL_WORLD_ALIGNED)
+                  for qi in q])
+    _close(robot.jacob0(q), J.reshape(5, 6, n))
+    F = robot.fkine_all(q)
+    assert F.shape == (5, n + 1, 4, 4)
+    np.testing.assert_array_equal(F[:, 0], np.broadcast_to(robot.base, (5, 4, 4)))
+    _close(F[:, -1], robot.fkine(q), rtol=1e-15)
+
+
+def _all_functions(robot):
+    return {
+        "rne": lambda q, qd: dy.rne(robot, q, qd, 0.5 * qd),
+        "gravload": lambda q, qd: dy.gravload(robot, q),
+        "inertia": lambda q, qd: dy.inertia(robot, q),
+        "coriolis": lambda q, qd: dy.coriolis(robot, q, qd),
+        "velocity_torques": lambda q, qd: dy.velocity_torques(robot, q, qd),
+        "accel": lambda q, qd: dy.accel(robot, q, qd, 3 * qd),
+        "friction": lambda q, qd: dy.friction(robot, qd),
+        "fkine": lambda q, qd: kin.fkine(robot, q),
+        "fkine_all": lambda q, qd: kin.fkine_all(robot, q),
+        "jacob0": lambda q, qd: kin.jacob0(robot, q),
+    }
+
+
+@pytest.mark.parametrize("name", list(_all_functions(PUMA)))
+@pytest.mark.parametrize("N", [7, kernels.PARALLEL_MIN + 5])
+def test_one_sample_equals_that_sample_in_a_batch(name, N):
+    """Bit for bit: the same compiled loop runs each sample, alone or in a (threaded) batch."""
+    f = _all_functions(PUMA)[name]
+    rng = np.random.default_rng(7)
+    q, qd = rng.uniform(-2, 2, (2, N, 6))
+    batch = f(q, qd)
+    for i in (0, 3, N - 1):
+        np.testing.assert_array_equal(f(q[i], qd[i]), batch[i])
+
+
+@pytest.mark.parametrize("name", list(_all_functions(PUMA)))
+def test_empty_batch_gives_an_empty_result(name):
+    f = _all_functions(PUMA)[name]
+    out = f(np.zeros((0, 6)), np.zeros((0, 6)))
+    assert out.shape == (0,) + f(np.zeros((1, 6)), np.zeros((1, 6))).shape[1:]
+
+
+@pytest.mark.parametrize("name", list(_all_functions(PUMA)))
+def test_nan_and_inf_name_the_argument_and_sample(name):
+    f = _all_functions(PUMA)[name]
+    q, qd = np.zeros((4, 6)), np.zeros((4, 6))
+    arg = "qd" if name == "friction" else "q"
+    bad = (q, qd.copy()) if arg == "qd" else (q.copy(), qd)
+    bad[1 if arg == "qd" else 0][2, 3] = np.nan
+    with pytest.raises(ValueError, match=rf"{arg} must be finite, got nan at index \(2, 3\)"):
+        f(*bad)
+
+
+def test_shapes_and_dtypes_are_checked_before_the_kernel():
+    with pytest.raises(ValueError, match=r"q must have shape \(6,\) or \(N, 6\), got \(5,\)"):
+        PUMA.rne(np.zeros(5), np.zeros(6), np.zeros(6))
+    with pytest.raises(ValueError, match="qdd has 2 samples, expected 1 or 3"):
+        PUMA.rne(np.zeros((3, 6)), np.zeros(6), np.zeros((2, 6)))
+    with pytest.raises(ValueError):
+        PUMA.fkine(["a"] * 6)
+    # other dtypes and layouts are converted, not rejected
+    q = np.arange(12, dtype=np.float32).reshape(2, 6)[:, ::-1]
+    np.testing.assert_array_equal(PUMA.gravload(q), PUMA.gravload(np.array(q, dtype=float)))
+    np.testing.assert_array_equal(PUMA.gravload([0, 1, 2, 3, 4, 5]),
+                                  PUMA.gravload(np.arange(6.0)))
+
+
+def test_read_only_input_is_accepted():
+    q = np.array(fa.QREADY)
+    q.setflags(write=False)
+    np.testing.assert_array_equal(PUMA.gravload(q), PUMA.gravload(q.copy()))
+
+
+@pytest.mark.parametrize("fun", ["rne", "accel"])
+def test_overflow_is_an_error_naming_the_input(fun):
+    q, qd = np.zeros(6), np.full(6, 1e200)
+    call = {"rne": lambda: PUMA.rne(q, qd, np.zeros(6)),
+            "accel": lambda: PUMA.accel(q, qd, np.zeros(6)),
+            "coriolis": lambda: PUMA.coriolis(q, qd)}[fun]
+    with pytest.raises(ValueError, match=r"overflowed .* input qd\[0\] = 1e\+200 is too large"):
+        call()
+
+
+def test_massless_robot_accel_names_the_joint():
+    robot = random_robot(3, 11, joint="RRR").replace(mass=[1.0, 2.0, 0.0],
+                                                     link_inertia=np.zeros((3, 3, 3)) + np.stack(
+                                                         [np.eye(3), np.eye(3), np.zeros((3, 3))]),
+                                                     Jm=np.zeros(3))
+    with pytest.raises(ValueError, match="singular at sample 0: joint 3 moves no mass"):
+        robot.accel(np.zeros(3), np.zeros(3), np.zeros(3))
+    with pytest.raises(ValueError, match="singular at sample 0: joint 3"):
+        robot.accel(np.zeros((4, 3)), np.zeros(3), np.zeros(3))
+
+
+def test_friction_models_in_the_kernel():
+    qd = np.array([0.5, -0.5, 0.5, 0.0, -1.0, 1.0])
+    for model in ("rtb8", "rtb9"):
+        robot = fa.puma560(friction_model=model)
+        z = np.zeros(6)
+        tau = robot.rne(fa.QREADY, qd, z) - robot.nofriction("all").rne(fa.QREADY, qd, z)
+        np.testing.assert_allclose(tau, robot.friction(qd), rtol=1e-12, atol=1e-12)
+
+
+def test_import_does_not_load_numba():
+    import pathlib
+    import subprocess
+    import sys
+    code = "import sys, fruitarm; print('numba' in sys.modules)"
+    root = pathlib.Path(__file__).resolve().parents[1]
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=root,
+                         check=True).stdout.strip()
+    assert out == "False"
