@@ -1,0 +1,167 @@
+"""The compiled kernels against Pinocchio, measured in this run (issue 9's table; nothing asserted).
+
+    PYTHONPATH=. python benchmarks/kernels.py [--no-big]
+
+Rows: per-call time at N = 1 (argument checks included) of rne, gravload, inertia, accel against
+pin.rnea / computeGeneralizedGravity / crba / aba called from Python; per-sample rne at N = 100 and
+10,000 against a Python loop over pin.rnea with 1 and 2 threads; "fresh" is this process before
+glibc's allocator has seen a large array, "warm" after (see dynamics.py). Then fdyn of a 2 s Puma
+free fall against solve_ivp over pin.aba; the first call of every core function in a fresh
+process with the on-disk cache warm, and with an empty cache (cold compile); last, time per
+sample and peak memory (ru_maxrss of a fresh process) at 10^4 and 10^6 samples.
+"""
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+import numba
+import numpy as np
+import pinocchio as pin
+from scipy.integrate import solve_ivp
+
+import fruitarm as fa
+from fruitarm import dynamics as dy
+from fruitarm.pinocchio import to_pinocchio
+from timing import best_interleaved, pin_loop, warm_allocator
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+FIRST = r"""
+import time, json
+t0 = time.perf_counter()
+import numpy as np, fruitarm as fa
+from fruitarm import dynamics as dy, kinematics as kin
+t1 = time.perf_counter()
+r = fa.puma560(); q = np.array(fa.QREADY) + 0.1; z = np.zeros(6)
+dy.rne(r, q, z, z); dy.gravload(r, q); dy.inertia(r, q); dy.coriolis(r, q, z)
+dy.accel(r, q, z, z); dy.friction(r, z); kin.fkine(r, q); kin.fkine_all(r, q); kin.jacob0(r, q)
+fa.ikine(r, kin.fkine(r, q), q0=q + 0.01)
+r.fdyn(0.01, q, z)
+t2 = time.perf_counter()
+print(json.dumps({"import": t1 - t0, "first": t2 - t1}))
+"""
+BIG = r"""
+import json, resource, sys, time
+import numpy as np
+import fruitarm as fa
+from fruitarm import dynamics as dy, kinematics as kin, ikine as ik
+name, N = sys.argv[1], int(sys.argv[2])
+r = fa.puma560()
+q, qd = np.random.default_rng(0).uniform(-2, 2, (2, N, 6))
+f = {"rne": lambda q, qd: dy.rne(r, q, qd, qd), "gravload": lambda q, qd: dy.gravload(r, q),
+     "coriolis": lambda q, qd: dy.coriolis(r, q, qd), "inertia": lambda q, qd: dy.inertia(r, q),
+     "accel": lambda q, qd: dy.accel(r, q, qd, qd), "fkine": lambda q, qd: kin.fkine(r, q),
+     "fkine_all": lambda q, qd: kin.fkine_all(r, q), "jacob0": lambda q, qd: kin.jacob0(r, q)}[name]
+f(q[:10], qd[:10])
+before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+t = time.perf_counter(); out = f(q, qd); t = time.perf_counter() - t
+peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+print(json.dumps({"us": t / N * 1e6, "peak_mb": peak / 1024, "inputs_mb": before / 1024,
+                  "out_mb": out.nbytes / 2**20}))
+"""
+
+
+def n1_rows(robot, model, q, label):
+    data = model.createData()
+    z = np.zeros(6)
+    pairs = {"rne": (lambda: dy.rne(robot, q, z, z), lambda: pin.rnea(model, data, q, z, z)),
+             "gravload": (lambda: dy.gravload(robot, q),
+                          lambda: pin.computeGeneralizedGravity(model, data, q)),
+             "inertia": (lambda: dy.inertia(robot, q), lambda: pin.crba(model, data, q)),
+             "accel": (lambda: dy.accel(robot, q, z, z), lambda: pin.aba(model, data, q, z, z))}
+    for name, (ours, ref) in pairs.items():
+        loops = 2000
+
+        def many(f):
+            return lambda: [f() for _ in range(loops)]
+        t = best_interleaved({"ours": many(ours), "ref": many(ref)}, 7)
+        a, b = t["ours"] / loops * 1e6, t["ref"] / loops * 1e6
+        print(f"{name + ' N=1 ' + label:28s} {a:10.2f} us {b:10.2f} us {a / b:8.2f}x of pin")
+
+
+def batch_rows(robot, model, rng, label):
+    for threads in (1, 2):
+        numba.set_num_threads(threads)
+        for N in (100, 10_000):
+            q, qd, qdd = (rng.uniform(-np.pi, np.pi, (N, 6)) for _ in range(3))
+            t = best_interleaved({"ours": lambda: robot.rne(q, qd, qdd),
+                                  "ref": lambda: pin_loop(model, pin.rnea, q, qd, qdd)},
+                                 20 if N < 10_000 else 5)
+            a, b = t["ours"] / N * 1e6, t["ref"] / N * 1e6
+            print(f"{f'rne N={N} {threads}thr {label}':28s} {a:10.3f} us {b:10.3f} us "
+                  f"{b / a:8.2f}x faster per sample")
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+
+
+def fdyn_row(robot, model):
+    data = model.createData()
+    z = np.zeros(6)
+    x0 = np.concatenate([fa.QREADY, z])
+
+    def ref():
+        solve_ivp(lambda t, x: np.concatenate([x[6:], pin.aba(model, data, x[:6], x[6:], z)]),
+                  (0, 2.0), x0, rtol=1e-9, atol=1e-10)
+    t = best_interleaved({"ours": lambda: robot.fdyn(2.0, fa.QREADY, z), "ref": ref}, 5)
+    print(f"{'fdyn 2 s free fall':28s} {t['ours'] * 1e3:10.2f} ms {t['ref'] * 1e3:10.2f} ms "
+          f"{t['ours'] / t['ref']:8.2f}x of solve_ivp+aba")
+    for model_name in ("rtb8", "rtb9"):
+        r = fa.puma560(friction_model=model_name)
+        t0 = time.perf_counter()
+        r.fdyn(2.0, fa.QREADY, z)
+        print(f"{'fdyn 2 s default ' + model_name:28s} {(time.perf_counter() - t0) * 1e3:10.2f}"
+              " ms (Coulomb friction, stick-slip)")
+
+
+def subprocess_json(code, *args, env=None):
+    out = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True,
+                         cwd=ROOT, env=env, check=True).stdout
+    return json.loads(out.strip().splitlines()[-1])
+
+
+def first_call_rows():
+    env = dict(os.environ, PYTHONPATH=ROOT)
+    warm = subprocess_json(FIRST, env=env)
+    print(f"{'import fruitarm':28s} {warm['import'] * 1e3:10.1f} ms")
+    print(f"{'first calls, warm cache':28s} {warm['first'] * 1e3:10.1f} ms "
+          "(all core functions incl. ikine, fdyn)")
+    with tempfile.TemporaryDirectory() as tmp:
+        cold = subprocess_json(FIRST, env=dict(env, NUMBA_CACHE_DIR=tmp))
+    print(f"{'first calls, cold compile':28s} {cold['first'] * 1e3:10.1f} ms")
+
+
+def big_rows():
+    env = dict(os.environ, PYTHONPATH=ROOT)
+    for name in ("rne", "gravload", "coriolis", "inertia", "accel", "fkine", "fkine_all",
+                 "jacob0"):
+        small = subprocess_json(BIG, name, "10000", env=env)
+        big = subprocess_json(BIG, name, "1000000", env=env)
+        print(f"{name:10s} {small['us']:9.3f} us/sample at 1e4 {big['us']:9.3f} at 1e6; "
+              f"peak RSS 1e6 {big['peak_mb']:7.0f} MB (inputs+runtime {big['inputs_mb']:5.0f}"
+              f" MB, output {big['out_mb']:5.0f} MB)")
+
+
+def main():
+    rng = np.random.default_rng(0)
+    robot = fa.puma560().nofriction("all")
+    model = to_pinocchio(robot)
+    q = np.array(fa.QREADY) + 0.1
+    robot.rne(q, q, q)
+    print(f"numba {numba.__version__}, {numba.config.NUMBA_NUM_THREADS} threads available")
+    print(f"{'what':28s} {'fruitarm':>13s} {'pinocchio':>13s} {'ratio':>9s}")
+    n1_rows(robot, model, q, "fresh")
+    batch_rows(robot, model, rng, "fresh")
+    warm_allocator()
+    n1_rows(robot, model, q, "warm")
+    batch_rows(robot, model, rng, "warm")
+    fdyn_row(robot, model)
+    first_call_rows()
+    if "--no-big" not in sys.argv:
+        big_rows()
+
+
+if __name__ == "__main__":
+    main()
