@@ -4,11 +4,10 @@
 
 Everything is measured in this one run on this machine and printed as ratios; nothing is asserted.
 
-The batch rne makes a few hundred temporary arrays per call. With glibc's initial allocator
-thresholds each freed 80 kB temporary may be returned to the OS and faulted in again, which costs
-about 40 % of the time at N = 10,000; glibc raises its thresholds by itself once a process has
-freed one large (multi-MB) array, as any numpy session soon does. The rne rows are therefore
-measured twice: "cold" (fresh process) and "warm" (after one 16 MB temporary).
+rne runs as a compiled kernel (fruitarm.kernels) that allocates only its output; the rows are
+still measured twice, "cold" (fresh process) and "warm" (after one 16 MB temporary, which raises
+glibc's mmap/trim thresholds), to show that the allocator no longer matters. The full table of
+issue 9 (N = 1, threads, fdyn, first-call and compile times, 10^6 samples) is kernels.py.
 """
 from __future__ import annotations
 

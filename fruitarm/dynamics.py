@@ -31,6 +31,11 @@ def _gravity(robot, gravity) -> np.ndarray:
 def _run(P, what, kernel, head, names, values, tail, shape):
     """Check the joint arrays, run ``kernel`` into a new (N, *shape) output, raise its errors."""
     n = P.shape[0]
+    ins = kernels.single(n, values)
+    if ins is not None:                       # one sample: a few us of Python around the kernel
+        out = np.empty((1,) + shape)
+        if kernel(*head, *ins, *tail, out) == 0:
+            return out[0]                     # else: the checked path below raises the error
     ins, N, single = kernels.states(n, names, values)
     out = np.empty((N,) + shape)
     status = kernels.call(kernel, head, ins, tail, out)

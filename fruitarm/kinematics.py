@@ -36,6 +36,11 @@ def link_transforms(robot, q: np.ndarray) -> np.ndarray:
 def _run(robot, kernel, q, shape):
     """Run a kinematics kernel on q (n,) or (N, n) into a new (N, *shape) output."""
     P, BT, _ = kernels.params(robot)
+    ins = kernels.single(P.shape[0], (q,))
+    if ins is not None:                       # one sample: a few us of Python around the kernel
+        out = np.empty((1,) + shape)
+        if kernel(P, BT, ins[0], out) == 0:
+            return out[0]
     ins, N, single = kernels.states(robot.n, ("q",), (q,))
     out = np.empty((N,) + shape)
     status = kernels.call(kernel, (P, BT), ins, (), out)

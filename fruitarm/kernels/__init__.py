@@ -96,6 +96,20 @@ def rows(x, n: int, name: str) -> tuple[np.ndarray, bool]:
     return np.array(a, order="C"), single
 
 
+def single(n: int, values: tuple) -> list | None:
+    """The fast path of one sample: each value a writable, contiguous float64 (n,) array, as
+    (1, n) views; None for anything else (then :func:`states` checks and converts)."""
+    out = []
+    for x in values:
+        if type(x) is not np.ndarray or x.dtype is not _F64 or x.shape != (n,):
+            return None
+        f = x.flags
+        if not (f.c_contiguous and f.writeable):
+            return None
+        out.append(x.reshape(1, n))
+    return out
+
+
 def states(n: int, names: tuple, values: tuple) -> tuple[list, int, bool]:
     """Several joint arrays: rows, the batch size N (each has 1 or N samples), all single."""
     out, single, N = [], True, 1
