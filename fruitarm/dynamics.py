@@ -18,10 +18,11 @@ from . import kernels
 from .checks import joints
 
 
-def _gravity(robot, gravity) -> np.ndarray:
-    """The base acceleration standing for ``gravity`` (m/s^2, world frame; None: the robot's)."""
+def _gravity(robot, g0, gravity) -> np.ndarray:
+    """The base acceleration standing for ``gravity`` (m/s^2, world frame; None: the robot's,
+    ``g0``)."""
     if gravity is None:
-        return kernels.params(robot)[2]
+        return g0
     g = np.asarray(gravity, dtype=float)
     if g.shape != (3,) or not np.all(np.isfinite(g)):
         raise ValueError(f"gravity must be a finite 3-vector (m/s^2), got {gravity!r}")
@@ -78,9 +79,9 @@ def rne(robot, q, qd, qdd, gravity=None) -> np.ndarray:
     >>> rne(puma560(), QREADY, np.zeros(6), np.zeros(6)).round(3)[:3]
     array([ 0.   , 35.809,  1.28 ])
     """
-    P = kernels.params(robot)[0]
+    P, _, g = kernels.params(robot)
     return _run(P, "rne", kernels.jit()[0].rne, (P,), ("q", "qd", "qdd"), (q, qd, qdd),
-                (_gravity(robot, gravity), True), (robot.n,))
+                (_gravity(robot, g, gravity), True), (P.shape[0],))
 
 
 def gravload(robot, q, gravity=None) -> np.ndarray:
@@ -90,10 +91,10 @@ def gravload(robot, q, gravity=None) -> np.ndarray:
     >>> gravload(puma560(), QREADY).round(3)[:3]
     array([ 0.   , 35.809,  1.28 ])
     """
-    P = kernels.params(robot)[0]
-    z = np.zeros((1, robot.n))
+    P, _, g = kernels.params(robot)
+    z = kernels.zeros(P.shape[0])
     return _run(P, "gravload", kernels.jit()[0].rne, (P,), ("q",), (q,),
-                (z, z, _gravity(robot, gravity), False), (robot.n,))
+                (z, z, _gravity(robot, g, gravity), False), (P.shape[0],))
 
 
 def inertia(robot, q) -> np.ndarray:
@@ -119,7 +120,7 @@ def velocity_torques(robot, q, qd) -> np.ndarray:
     array([-0.824,  0.762])
     """
     P = kernels.params(robot)[0]
-    z, g = np.zeros((1, robot.n)), np.zeros(3)
+    z, g = kernels.zeros(robot.n), np.zeros(3)
     return _run(P, "velocity_torques", kernels.jit()[0].rne, (P,), ("q", "qd"), (q, qd),
                 (z, g, False), (robot.n,))
 

@@ -25,6 +25,7 @@ from ..checks import joints
 
 _CACHE: dict = {}          # id(robot) -> (weak reference, packed arrays); entries die with it
 _MODULES: list = []
+_ZEROS: dict = {}
 TCP, TCM = 22, 23          # Coulomb-friction columns of P (as in _dynamics)
 PARALLEL_MIN = 2048        # samples below which one thread does all (thread start ~50 us)
 _F64 = np.dtype(float)
@@ -94,6 +95,14 @@ def rows(x, n: int, name: str) -> tuple[np.ndarray, bool]:
             return x, False
     a, single = joints(x, n, name)
     return np.array(a, order="C"), single
+
+
+def zeros(n: int) -> np.ndarray:
+    """A shared (1, n) zero row for kernel inputs (kernels never write their inputs)."""
+    z = _ZEROS.get(n)
+    if z is None:
+        z = _ZEROS[n] = np.zeros((1, n))
+    return z
 
 
 def single(n: int, values: tuple) -> list | None:
