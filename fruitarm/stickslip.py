@@ -14,6 +14,14 @@ the motion is integrated in *phases* in which every friction torque is smooth:
 At each phase start the stuck set is found by releasing, one at a time, the resting joint whose
 holding torque exceeds its band most. A budget of phases (``max_events``) and of wall time
 (``max_time``, s) turns an endless (Zeno) sequence or a stiff stall into a clear error.
+
+>>> import numpy as np; from fruitarm import puma560, QREADY
+>>> r = puma560(friction_model="rtb9")
+>>> t, x = integrate(r, (0.0, 0.5), np.concatenate([QREADY, np.zeros(6)]), None, None,
+...                  rtol=1e-9, atol=1e-10, method="RK45", max_step=np.inf, max_time=30.0,
+...                  max_events=1000)
+>>> float(t[-1]), float(x[-1, 6])          # joint 1 feels no gravity torque: it stays stuck
+(0.5, 0.0)
 """
 from __future__ import annotations
 

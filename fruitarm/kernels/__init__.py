@@ -27,7 +27,7 @@ _CACHE: dict = {}          # id(robot) -> (weak reference, packed arrays); entri
 _MODULES: list = []
 _ZEROS: dict = {}
 TCP, TCM = 22, 23          # Coulomb-friction columns of P (as in _dynamics)
-PARALLEL_MIN = 2048        # samples below which one thread does all (thread start ~50 us)
+PARALLEL_MIN = 4096        # samples below which one thread does all (measured break-even)
 _F64 = np.dtype(float)
 
 

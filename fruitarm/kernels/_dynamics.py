@@ -9,6 +9,12 @@ sample ``i`` is singular at joint ``j``. Each sample is computed by the same sca
 is alone or inside a batch, so a sample's result does not depend on N.
 
 The recursion is :mod:`fruitarm.rne`'s (Luh, Walker & Paul; thesis eqs. 2-12 ... 2-31).
+
+>>> import numpy as np; from fruitarm import puma560, QREADY, kernels
+>>> P, _, g = kernels.params(puma560())
+>>> tau = np.empty((1, 6)); z = np.zeros((1, 6))
+>>> rne(P, QREADY[None].copy(), z, z, g, False, tau), tau.round(3)[0, :3]
+(0, array([ 0.   , 35.809,  1.28 ]))
 """
 from __future__ import annotations
 

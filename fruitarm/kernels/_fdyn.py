@@ -2,6 +2,13 @@
 
 Imported only through :func:`fruitarm.kernels.jit`. See :mod:`fruitarm.stickslip` for the
 hybrid integration that uses it.
+
+>>> import numpy as np; from fruitarm import puma560, QREADY, kernels
+>>> P, _, g = kernels.params(puma560().nofriction("all"))
+>>> x, dx, r = np.concatenate([QREADY, np.zeros(6)]), np.empty(12), np.empty(6)
+>>> stuck = np.array([1, 0, 0, 0, 0, 0]); sgn = np.zeros(6, dtype=np.int64)
+>>> fdyn_rhs(P, x, np.zeros(6), g, stuck, sgn, dx, r), float(dx[6]), bool(dx[7] < 0)
+(0, 0.0, True)
 """
 from __future__ import annotations
 

@@ -4,6 +4,12 @@ Imported only through :func:`fruitarm.kernels.jit`. ``P`` is the packed table of
 :func:`fruitarm.kernels.params`, ``BT`` (2, 4, 4) the base and tool transforms. Statuses as in
 :mod:`fruitarm.kernels._dynamics`. Link transform (eq. 2-2):
 ``A = [[ct, -st ca, st sa, a ct], [st, ct ca, -ct sa, a st], [0, sa, ca, d], [0, 0, 0, 1]]``.
+
+>>> import numpy as np; from fruitarm import puma560, kernels
+>>> P, BT, _ = kernels.params(puma560())
+>>> T = np.empty((1, 4, 4))
+>>> fkine(P, BT, np.array([[1.0694, 0.0637, -0.9054, 0, 0.8417, -1.0694]]), T), T[0, :3, 3].round(4)
+(0, array([0.5, 0.6, 0.3]))
 """
 from __future__ import annotations
 
