@@ -1,4 +1,4 @@
-"""The compiled kernels against Pinocchio, measured in this run (issue 9's table; nothing asserted).
+"""The compiled kernels against Pinocchio, measured in this run (issue 9's table; no asserts).
 
     PYTHONPATH=. python benchmarks/kernels.py [--no-big]
 
@@ -55,7 +55,8 @@ q, qd = np.random.default_rng(0).uniform(-2, 2, (2, N, 6))
 f = {"rne": lambda q, qd: dy.rne(r, q, qd, qd), "gravload": lambda q, qd: dy.gravload(r, q),
      "coriolis": lambda q, qd: dy.coriolis(r, q, qd), "inertia": lambda q, qd: dy.inertia(r, q),
      "accel": lambda q, qd: dy.accel(r, q, qd, qd), "fkine": lambda q, qd: kin.fkine(r, q),
-     "fkine_all": lambda q, qd: kin.fkine_all(r, q), "jacob0": lambda q, qd: kin.jacob0(r, q)}[name]
+     "fkine_all": lambda q, qd: kin.fkine_all(r, q),
+     "jacob0": lambda q, qd: kin.jacob0(r, q)}[name]
 f(q[:10], qd[:10])
 before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 t = time.perf_counter(); out = f(q, qd); t = time.perf_counter() - t
@@ -124,6 +125,7 @@ def subprocess_json(code, *args, env=None):
 
 def first_call_rows():
     env = dict(os.environ, PYTHONPATH=ROOT)
+    subprocess_json(FIRST, env=env)    # primes the cache (an edited source file invalidates it)
     warm = subprocess_json(FIRST, env=env)
     print(f"{'import fruitarm':28s} {warm['import'] * 1e3:10.1f} ms")
     print(f"{'first calls, warm cache':28s} {warm['first'] * 1e3:10.1f} ms "

@@ -8,7 +8,8 @@ Imported only through :func:`fruitarm.kernels.jit`. ``P`` is the packed table of
 >>> import numpy as np; from fruitarm import puma560, kernels
 >>> P, BT, _ = kernels.params(puma560())
 >>> T = np.empty((1, 4, 4))
->>> fkine(P, BT, np.array([[1.0694, 0.0637, -0.9054, 0, 0.8417, -1.0694]]), T), T[0, :3, 3].round(4)
+>>> q = np.array([[1.0694, 0.0637, -0.9054, 0, 0.8417, -1.0694]])
+>>> fkine(P, BT, q, T), T[0, :3, 3].round(4)
 (0, array([0.5, 0.6, 0.3]))
 """
 from __future__ import annotations
