@@ -14,30 +14,37 @@ from typing import Callable, NamedTuple
 
 import numpy as np
 
-from .checks import joints, like
-from .rne import rne_rigid
+from . import kernels
+from .checks import joints
+from .kinematics import fkine_all
+from .stickslip import integrate
 
 
-def _gravity(robot, gravity) -> np.ndarray:
-    g = robot.gravity if gravity is None else np.asarray(gravity, dtype=float)
+def _gravity(robot, g0, gravity) -> np.ndarray:
+    """The base acceleration standing for ``gravity`` (m/s^2, world frame; None: the robot's,
+    ``g0``)."""
+    if gravity is None:
+        return g0
+    g = np.asarray(gravity, dtype=float)
     if g.shape != (3,) or not np.all(np.isfinite(g)):
         raise ValueError(f"gravity must be a finite 3-vector (m/s^2), got {gravity!r}")
-    return robot.base[:3, :3].T @ g          # into the robot's base frame
+    return np.array(-(robot.base[:3, :3].T @ g))          # into the robot's base frame
 
 
-def _states(robot, **arrays):
-    """Check the named joint arrays; a single sample broadcasts against a batch."""
-    names = tuple(arrays)
-    out, singles = [], []
-    for name, arr in arrays.items():
-        a, single = joints(arr, robot.n, name)
-        out.append(a)
-        singles.append(single)
-    N = max(a.shape[0] for a in out)
-    for name, a in zip(names, out):
-        if a.shape[0] not in (1, N):
-            raise ValueError(f"{name} has {a.shape[0]} samples, expected 1 or {N}")
-    return [np.broadcast_to(a, (N, robot.n)) for a in out], all(singles)
+def _run(P, what, kernel, head, names, values, tail, shape):
+    """Check the joint arrays, run ``kernel`` into a new (N, *shape) output, raise its errors."""
+    n = P.shape[0]
+    ins = kernels.single(n, values)
+    if ins is not None:                       # one sample: a few us of Python around the kernel
+        out = np.empty((1,) + shape)
+        if kernel(*head, *ins, *tail, out) == 0:
+            return out[0]                     # else: the checked path below raises the error
+    ins, N, single = kernels.states(n, names, values)
+    out = np.empty((N,) + shape)
+    status = kernels.call(kernel, head, ins, tail, out)
+    if status:
+        kernels.fail(status, what, n, names, ins, out)
+    return out[0] if single else out
 
 
 def friction(robot, qd) -> np.ndarray:
@@ -57,14 +64,9 @@ def friction(robot, qd) -> np.ndarray:
     >>> friction(puma560(), [1, 0, 0, 0, 0, 0]).round(3)[:2]
     array([-24.824,   0.   ])
     """
-    qd, single = joints(qd, robot.n, "qd")
-    tc = np.where(qd > 0, robot.Tc[:, 0], np.where(qd < 0, robot.Tc[:, 1], 0.0))
-    if robot.friction_model == "rtb8":
-        tau = robot.G * (robot.B * qd + tc)
-    else:
-        g = np.abs(robot.G)
-        tau = g * (g * robot.B * qd + tc)
-    return like(tau, single)
+    P = kernels.params(robot)[0]
+    return _run(P, "friction", kernels.jit()[0].friction, (P,), ("qd",), (qd,), (),
+                (robot.n,))
 
 
 def rne(robot, q, qd, qdd, gravity=None) -> np.ndarray:
@@ -72,95 +74,104 @@ def rne(robot, q, qd, qdd, gravity=None) -> np.ndarray:
 
     ``tau = rigid RNE (eqs. 2-12 ... 2-31) + G^2 Jm qdd + friction(qd)``. ``gravity`` overrides
     ``robot.gravity`` (acceleration vector, m/s^2, base frame; ``(0, 0, 0)`` for none). Remove the
-    motor terms with ``robot.nomotor()`` or friction with ``robot.nofriction()``.
+    motor terms with ``robot.nomotor()`` or friction with ``robot.nofriction()``. A result that
+    overflows (e.g. ``qd = 1e200``) is an error naming the input.
 
     >>> import numpy as np; from fruitarm import puma560, QREADY
     >>> rne(puma560(), QREADY, np.zeros(6), np.zeros(6)).round(3)[:3]
     array([ 0.   , 35.809,  1.28 ])
     """
-    (q, qd, qdd), single = _states(robot, q=q, qd=qd, qdd=qdd)
-    tau = rne_rigid(robot, q, qd, qdd, -_gravity(robot, gravity))
-    tau += robot.armature * qdd
-    if np.any(robot.B) or np.any(robot.Tc):
-        tau += friction(robot, qd)
-    return like(tau, single)
+    P, _, g = kernels.params(robot)
+    return _run(P, "rne", kernels.jit()[0].rne, (P,), ("q", "qd", "qdd"), (q, qd, qdd),
+                (_gravity(robot, g, gravity), True), (P.shape[0],))
 
 
 def gravload(robot, q, gravity=None) -> np.ndarray:
-    """Gravity torques ``G(q) = rne(q, 0, 0)``: (n,) or (N, n) N m."""
-    q, single = joints(q, robot.n)
-    z = np.zeros_like(q)
-    return like(rne_rigid(robot, q, z, z, -_gravity(robot, gravity)), single)
+    """Gravity torques ``G(q) = rne(q, 0, 0)``: q (n,) or (N, n) rad -> (n,) or (N, n) N m.
+
+    >>> from fruitarm import puma560, QREADY
+    >>> gravload(puma560(), QREADY).round(3)[:3]
+    array([ 0.   , 35.809,  1.28 ])
+    """
+    P, _, g = kernels.params(robot)
+    z = kernels.zeros(P.shape[0])
+    return _run(P, "gravload", kernels.jit()[0].rne, (P,), ("q",), (q,),
+                (z, z, _gravity(robot, g, gravity), False), (P.shape[0],))
 
 
 def inertia(robot, q) -> np.ndarray:
     """Joint-space inertia matrix ``M(q)`` (A(q) of eq. 2-7) including the armature ``G^2 Jm``.
 
-    Column i is ``rne(q, 0, e_i)`` without gravity, as the Toolbox computes it; all N x n columns
-    in one batch. q: (n,) -> (n, n); (N, n) -> (N, n, n).
+    Column i is ``rne(q, 0, e_i)`` without gravity, as the Toolbox computes it (the joint-angle
+    trigonometry shared by the columns). q: (n,) rad -> (n, n) kg m^2; (N, n) -> (N, n, n).
+
+    >>> from fruitarm import puma560, QREADY
+    >>> float(inertia(puma560(), QREADY)[5, 5].round(4))
+    0.1941
     """
-    q, single = joints(q, robot.n)
-    N, n = q.shape
-    qq = np.repeat(q, n, axis=0)
-    E = np.tile(np.eye(n), (N, 1))
-    M = rne_rigid(robot, qq, np.zeros_like(qq), E, np.zeros(3)).reshape(N, n, n).transpose(0, 2, 1)
-    M = M + np.diag(robot.armature)
-    M = 0.5 * (M + M.transpose(0, 2, 1))      # symmetric to rounding
-    return like(M, single)
+    P = kernels.params(robot)[0]
+    return _run(P, "inertia", kernels.jit()[0].inertia, (P,), ("q",), (q,), (),
+                (robot.n, robot.n))
 
 
 def velocity_torques(robot, q, qd) -> np.ndarray:
-    """Coriolis and centrifugal torques ``rne(q, qd, 0)`` without gravity or friction (N, n)."""
-    (q, qd), single = _states(robot, q=q, qd=qd)
-    return like(rne_rigid(robot, q, qd, np.zeros_like(q), np.zeros(3)), single)
+    """Coriolis and centrifugal torques ``rne(q, qd, 0)`` without gravity or friction (N, n) N m.
+
+    >>> from fruitarm import puma560, QZERO
+    >>> velocity_torques(puma560(), QZERO, [0, 1, 0, 0, 0, 0]).round(3)[[0, 2]]
+    array([-0.824,  0.762])
+    """
+    P = kernels.params(robot)[0]
+    z, g = kernels.zeros(robot.n), np.zeros(3)
+    return _run(P, "velocity_torques", kernels.jit()[0].rne, (P,), ("q", "qd"), (q, qd),
+                (z, g, False), (robot.n,))
 
 
 def coriolis(robot, q, qd) -> np.ndarray:
-    """Velocity matrix ``C(q, qd)`` with ``C qd`` = Coriolis + centrifugal torques (n, n) / (N, n, n).
+    """Velocity matrix ``C(q, qd)``: ``C qd`` = Coriolis + centrifugal torques, (n, n) / (N, n, n).
 
     Built as the Toolbox's ``coriolis``: from ``rne`` at unit velocities ``e_i`` and ``e_i + e_j``
     (friction ignored). ``C`` is not unique; this one is ``C_ij = sum_k c_ijk qd_k`` with the
     symmetric velocity-product coefficients split evenly, so ``C qd`` is exact.
+    q rad, qd rad/s -> N m s.
+
+    >>> import numpy as np; from fruitarm import puma560, QZERO
+    >>> qd = np.array([0, 1.0, 0, 0, 0, 0])
+    >>> (coriolis(puma560(), QZERO, qd) @ qd).round(3)[[0, 2]]
+    array([-0.824,  0.762])
     """
-    (q, qd), single = _states(robot, q=q, qd=qd)
-    N, n = q.shape
-    pairs = [(i, j) for i in range(n) for j in range(i + 1, n)]
-    units = np.concatenate([np.eye(n)] + ([np.array([np.eye(n)[i] + np.eye(n)[j] for i, j in pairs])]
-                                          if pairs else []))
-    K = units.shape[0]
-    h = rne_rigid(robot, np.repeat(q, K, axis=0), np.tile(units, (N, 1)), np.zeros((N * K, n)),
-                  np.zeros(3)).reshape(N, K, n)
-    sq = h[:, :n]                                         # h(e_i): coefficient of qd_i^2, (N, i, row)
-    C = sq.transpose(0, 2, 1) * qd[:, None, :]
-    for k, (i, j) in enumerate(pairs):
-        cij = h[:, n + k] - sq[:, i] - sq[:, j]           # coefficient of qd_i qd_j, (N, row)
-        C[:, :, i] += 0.5 * cij * qd[:, j:j + 1]
-        C[:, :, j] += 0.5 * cij * qd[:, i:i + 1]
-    return like(C, single)
+    P = kernels.params(robot)[0]
+    return _run(P, "coriolis", kernels.jit()[0].coriolis, (P,), ("q", "qd"), (q, qd), (),
+                (robot.n, robot.n))
 
 
 def accel(robot, q, qd, tau) -> np.ndarray:
     """Forward dynamics ``qdd = M(q)^-1 (tau - rne(q, qd, 0))`` (Walker & Orin method 1).
 
-    As in the Toolbox, ``M`` includes the armature and ``rne(q, qd, 0)`` gravity and friction.
-    q, qd, tau: (n,) or (N, n) -> qdd of the same shape.
+    As in the Toolbox, ``M`` includes the armature and ``rne(q, qd, 0)`` gravity and friction;
+    ``M`` is solved by Cholesky. q, qd, tau: (n,) or (N, n) rad, rad/s, N m -> qdd rad/s^2 of
+    the same shape. A joint that moves no mass (singular ``M``) is an error naming it.
+
+    >>> import numpy as np; from fruitarm import puma560, QREADY
+    >>> r = puma560()
+    >>> bool(np.allclose(accel(r, QREADY, np.zeros(6), r.gravload(QREADY)), 0))
+    True
     """
-    (q, qd, tau), single = _states(robot, q=q, qd=qd, tau=tau)
-    h = rne(robot, q, qd, np.zeros_like(q))
-    M = inertia(robot, q)
-    return like(np.linalg.solve(M, (tau - h)[..., None])[..., 0], single)
+    P, _, g = kernels.params(robot)
+    return _run(P, "accel", kernels.jit()[0].accel, (P,), ("q", "qd", "tau"), (q, qd, tau),
+                (g,), (robot.n,))
 
 
 def kinetic_energy(robot, q, qd) -> np.ndarray:
     """``0.5 qd^T M(q) qd`` (armature included), (N,) J or a float."""
-    (q, qd), single = _states(robot, q=q, qd=qd)
+    (q, qd), N, single = kernels.states(robot.n, ("q", "qd"), (q, qd))
+    q, qd = np.broadcast_to(q, (N, robot.n)), np.broadcast_to(qd, (N, robot.n))
     e = 0.5 * np.einsum("ni,nij,nj->n", qd, inertia(robot, q), qd)
     return e[0] if single else e
 
 
 def potential_energy(robot, q, gravity=None) -> np.ndarray:
-    """Gravitational potential energy ``-sum_j m_j g . c_j`` of the link centres of mass, (N,) J."""
-    from .kinematics import fkine_all
+    """Gravitational potential energy ``-sum_j m_j g . c_j`` of the link centres of mass (N,) J."""
 
     q, single = joints(q, robot.n)
     g = robot.gravity if gravity is None else np.asarray(gravity, float)
@@ -179,18 +190,33 @@ class FdynResult(NamedTuple):
 
 
 def fdyn(robot, t, q0, qd0, torque: Callable | None = None, *, rtol=1e-9, atol=1e-10,
-         method="RK45", max_step=np.inf) -> FdynResult:
+         method="RK45", max_step=np.inf, max_time=60.0, max_events=100_000) -> FdynResult:
     """Integrate the forward dynamics (scipy ``solve_ivp``) under a torque law.
 
     t: the final time (s), or a time vector (M,) at which to report the state (starting at t[0]).
+    q0, qd0: one initial state (n,) rad, rad/s (a batch (N, n) is an error).
     torque: ``torque(t, q, qd) -> (n,)`` N m, or None for zero torque (free motion under gravity).
-    Coulomb friction makes the right-hand side discontinuous at qd = 0; use
-    ``robot.nofriction()`` for smooth integration, as the Toolbox's documentation advises.
-    """
-    from scipy.integrate import solve_ivp
 
-    q0, _ = joints(q0, robot.n, "q0")
-    qd0, _ = joints(qd0, robot.n, "qd0")
+    Coulomb friction makes the right-hand side discontinuous at ``qd_j = 0``; it is integrated as
+    stick-slip (:mod:`fruitarm.stickslip`): phases of smooth motion separated by ``solve_ivp``
+    events where a joint comes to rest (and sticks while its holding torque stays inside the
+    friction band) or breaks away. ``max_time`` (wall-clock s) and ``max_events`` bound the work:
+    exceeding either raises RuntimeError saying where the integration stopped. Without Coulomb
+    friction this is a single smooth ``solve_ivp`` run. The right-hand side is one compiled call.
+
+    >>> from fruitarm import puma560, QREADY
+    >>> res = fdyn(puma560(), 0.05, QREADY, np.zeros(6))
+    >>> res.q.shape[1], bool(res.t[-1] == 0.05)
+    (6, True)
+    """
+
+    n = robot.n
+    q0, s0 = joints(q0, n, "q0")
+    qd0, s1 = joints(qd0, n, "qd0")
+    for name, a, single in (("q0", q0, s0), ("qd0", qd0, s1)):
+        if not single:
+            raise ValueError(f"{name} must be one joint vector of shape ({n},), got {a.shape}: "
+                             "fdyn integrates a single trajectory")
     tv = np.atleast_1d(np.asarray(t, dtype=float))
     if tv.size == 1:
         if not (np.isfinite(tv[0]) and tv[0] > 0):
@@ -200,15 +226,10 @@ def fdyn(robot, t, q0, qd0, torque: Callable | None = None, *, rtol=1e-9, atol=1
         if not np.all(np.isfinite(tv)) or np.any(np.diff(tv) <= 0):
             raise ValueError("t must be a strictly increasing finite time vector")
         span, t_eval = (float(tv[0]), float(tv[-1])), tv
-    n = robot.n
-
-    def rhs(time, x):
-        q, qd = x[:n], x[n:]
-        tau = np.zeros(n) if torque is None else np.asarray(torque(time, q, qd), dtype=float)
-        return np.concatenate([qd, accel(robot, q, qd, tau)])
-
-    sol = solve_ivp(rhs, span, np.concatenate([q0[0], qd0[0]]), method=method, t_eval=t_eval,
-                    rtol=rtol, atol=atol, max_step=max_step)
-    if not sol.success:
-        raise RuntimeError(f"fdyn: integration failed at t={sol.t[-1]:.6g} s: {sol.message}")
-    return FdynResult(sol.t, sol.y[:n].T.copy(), sol.y[n:].T.copy())
+    if not (max_time > 0 and int(max_events) >= 1):
+        raise ValueError(f"max_time must be > 0 s and max_events >= 1, got {max_time!r}, "
+                         f"{max_events!r}")
+    ts, xs = integrate(robot, span, np.concatenate([q0[0], qd0[0]]), torque, t_eval, rtol=rtol,
+                       atol=atol, method=method, max_step=max_step, max_time=float(max_time),
+                       max_events=int(max_events))
+    return FdynResult(ts, xs[:, :n].copy(), xs[:, n:].copy())

@@ -15,7 +15,7 @@ PKG = ROOT / "fruitarm"
 
 #: Layer of each top-level part of the package (module or sub-package); higher imports lower.
 CORE = ("checks", "se3", "dh", "kinematics", "ikine", "ikine_analytic", "trajectory", "rne",
-        "dynamics", "fastmath", "io", "textsafe", "pinocchio", "urdf", "kernels", "_kernels")
+        "dynamics", "fastmath", "io", "textsafe", "pinocchio", "urdf", "kernels", "stickslip")
 LAYERS = {**{m: 0 for m in CORE}, "models": 1, "designer": 2, "symbolic": 2, "thesis": 3,
           "viz": 4, "app": 5, "__main__": 5, "__init__": 1}
 #: Parts of one layer that must not import each other.
@@ -27,6 +27,7 @@ DEFERRABLE = {
     "ipywidgets": "only in a notebook front end",
     "IPython": "only in a notebook",
     "numba": "compiled on first use",
+    "fruitarm.kernels._": "the compiled kernels, which import numba",
     "scipy": "heavy, only for the integrator",
     "fruitarm.app.html_report": "imports matplotlib, only for --report",
     "fruitarm.viz.meshcat": "imports meshcat, only for the animation",
@@ -108,7 +109,8 @@ def test_function_level_imports_defer_a_heavy_dependency(path):
     for target, line, in_func in _imports(path):
         if not in_func:
             continue
-        ok = any(target == d or target.startswith(d + ".") for d in DEFERRABLE)
+        ok = any(target == d or target.startswith(d if d.endswith("_") else d + ".")
+                 for d in DEFERRABLE)
         text = lines[line - 1] + " " + (lines[line - 2] if line >= 2 else "")
         if not ok or "deferred" not in text:
             bad.append(f"{path.relative_to(ROOT)}:{line} imports {target} inside a function "

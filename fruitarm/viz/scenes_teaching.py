@@ -11,6 +11,7 @@ import numpy as np
 
 from ..kinematics import fkine_all
 from . import meshcat as mc
+from .meshcat import g  # meshcat.geometry, imported there with pyzmq's warning silenced
 
 
 def dh_frames_scene(robot, q, scale: float = 0.12, vis=None):
@@ -19,8 +20,6 @@ def dh_frames_scene(robot, q, scale: float = 0.12, vis=None):
     vis: a :func:`~fruitarm.viz.meshcat.recorder` (default: a new one). Returns ``vis``; write
     it with :func:`~fruitarm.viz.meshcat.book_animation` or :func:`~fruitarm.viz.meshcat.write_page`.
     """
-    import meshcat.geometry as g
-
     q = np.asarray(q, dtype=float)
     if q.shape != (robot.n,):
         raise ValueError(f"q must have shape ({robot.n},), got {q.shape}")
