@@ -36,26 +36,39 @@ def laughs(levels: int = 9, key: str = "notes") -> str:
     return "\n".join(out) + "\n"
 
 
+#: The child: ``python -m fruitarm`` that writes its own peak resident memory (``VmHWM``, counted
+#: from its exec, unlike ``ru_maxrss``, which a child forked from a large test process inherits)
+#: to the file named by its first argument when it exits.
+_CHILD = ("import atexit, runpy, sys\n"
+          "path = sys.argv.pop(1)\n"
+          "def peak():\n"
+          "    with open('/proc/self/status') as f, open(path, 'w') as o:\n"
+          "        o.write(next(ln for ln in f if ln.startswith('VmHWM')))\n"
+          "atexit.register(peak)\n"
+          "runpy.run_module('fruitarm', run_name='__main__', alter_sys=True)\n")
+
+
 def run_measured(args, cwd, timeout=60.0):
     """``python -m fruitarm ARGS`` in a subprocess: ``(status, stdout, stderr, seconds, peak MB)``
-    (the peak resident memory from ``os.wait4`` of that one process)."""
+    (the peak resident memory of that one process, from its ``/proc/self/status``)."""
     env = dict(os.environ, PYTHONPATH=str(Path(__file__).resolve().parent.parent))
-    with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
+    with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err, \
+            tempfile.TemporaryDirectory() as tmp:
+        hwm = Path(tmp) / "hwm"
         t0 = time.monotonic()
-        p = subprocess.Popen([sys.executable, "-m", "fruitarm", *map(str, args)], stdout=out,
-                             stderr=err, cwd=cwd, env=env)
-        timer = threading.Timer(timeout, p.kill)
-        timer.start()
+        p = subprocess.Popen([sys.executable, "-c", _CHILD, str(hwm), *map(str, args)],
+                             stdout=out, stderr=err, cwd=cwd, env=env)
         try:
-            _, status, usage = os.wait4(p.pid, 0)
-        finally:
-            timer.cancel()
-        p.returncode = os.waitstatus_to_exitcode(status)
+            p.wait(timeout)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            p.wait()
         seconds = time.monotonic() - t0
         out.seek(0)
         err.seek(0)
+        peak = float(hwm.read_text().split()[1]) / 1024 if hwm.is_file() else float("inf")
         return (p.returncode, out.read().decode(), err.read().decode(errors="replace"),
-                seconds, usage.ru_maxrss / 1024)
+                seconds, peak)
 
 
 def run_inproc(argv):

@@ -233,7 +233,7 @@ def test_bad_limits(kw, match):
 
 def test_a_base_urdf_cannot_hold_is_refused():
     scaled = np.diag([2.0, 1.0, 1.0, 1.0])
-    with pytest.raises(ValueError, match="rotation of robot.base is not orthonormal"):
+    with pytest.raises(ValueError, match="rotation of base is not orthonormal"):
         to_urdf(puma560().replace(base=scaled))
 
 
