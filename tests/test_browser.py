@@ -40,6 +40,8 @@ EXPECTED = {
                             "Figure 3-8.", "Figure 3-9.", "Figure 3-10."],
     "book/ch4_dynamics": ["Table 4-1.", "Table 4-2.", "Table 4-3.", "Figure 4-1.", "Figure 4-2.",
                           "Figure 4-3.", "Figure 4-4.", "Figure 4-5."],
+    "book/ch5_designer": ["Table 5-1.", "Table 5-2.", "Figure 5-6.", "Figure 5-9.", "Figure 5-11.",
+                          "Figure 5-13.", "Figure 5-15.", "Figure B-10."],
 }
 #: Pages whose full-page screenshot is kept.
 SCREENSHOTS = ("book/ch3_kinematics", "book/ch5_designer")
@@ -57,8 +59,9 @@ _OVERFLOW_JS = ("(() => { const sel = 'mjx-container[display=\"true\"], div.math
                 ".map(e => (e.closest('[id]') || {id: '?'}).id + ': ' + e.textContent.slice(0, 60));"
                 " return {bad: bad, height: document.documentElement.scrollHeight}; })()")
 #: Largest rendered height at 1280 px (px). Chapter 5 was 25,000 px before issue 10 put its
-#: reproduction evidence into collapsed cells; a ratchet, the goal is half of that.
-MAX_HEIGHT = {"book/ch5_designer": 17_000}
+#: reproduction evidence into collapsed cells, 16,371 px before that evidence moved to the
+#: reproduction report; the cap is half of the former height.
+MAX_HEIGHT = {"book/ch5_designer": 12_500}
 #: Rendered heights measured at 1280 px (px), written by the test for the report.
 HEIGHTS: dict[str, int] = {}
 _CANVAS_JS = ("(() => { const c = document.querySelector('canvas'); if (!c) return null;"

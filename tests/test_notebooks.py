@@ -59,6 +59,40 @@ def test_every_figure_output_has_a_numbered_caption(path):
             assert CAPTION.match(caption), f"{path.name}: figure without a 'Figure N-M' caption:\n{c.source}"
 
 
+#: a numbered caption: "Figure 5-9. ..." or "Table 5-1. ..." (not "Figure 5-9, animated: ...")
+NUMBERED = re.compile(r"^(Figure|Table) (([2-6]|[A-Z])-\d+)\.")
+#: a table or figure caption inside a stored HTML output
+HTML_CAPTION = re.compile(r"<(?:caption|figcaption)[^>]*>(.*?)</(?:caption|figcaption)>", re.S)
+
+
+def _captions(path):
+    """The captions of a notebook: figure cells', Markdown figures' and the HTML tables'."""
+    for c in nbformat.read(path, as_version=4).cells:
+        if c.cell_type == "markdown":
+            yield from re.findall(r"^```\{figure\}[^\n]*\n(?::[^\n]*\n)*\n?([^\n]+)", c.source, re.M)
+            continue
+        yield c.metadata.get("mystnb", {}).get("figure", {}).get("caption", "")
+        for o in c.outputs:
+            for m in HTML_CAPTION.findall("".join(o.get("data", {}).get("text/html", ""))):
+                yield re.sub(r"<[^>]+>", "", m).strip()
+
+
+def test_every_number_is_the_caption_of_one_figure_or_table():
+    """A thesis (or book) number names one table or figure of the book: the reproduction
+    report's copies of Table 5-1 and the like are captioned without the number."""
+    seen: dict[str, list[str]] = {}
+    for path in NOTEBOOKS:
+        for caption in _captions(path):
+            m = NUMBERED.match(caption)
+            if m:
+                seen.setdefault(f"{m.group(1)} {m.group(2)}", []).append(path.name)
+    twice = {k: v for k, v in seen.items() if len(v) > 1}
+    assert twice == {}, f"numbers captioned more than once: {twice}"
+    for number in ("Table 5-1", "Table 5-2", "Figure 5-6", "Figure 5-9", "Figure 5-11",
+                   "Figure 5-13", "Figure 5-15", "Figure B-10"):
+        assert seen.get(number) == ["ch5_designer.ipynb"], f"{number}: {seen.get(number)}"
+
+
 def test_every_notebook_is_in_the_toc():
     toc = (ROOT / "_toc.yml").read_text()
     files = set(re.findall(r"file:\s*(\S+)", toc)) | {yaml.safe_load(toc)["root"]}
