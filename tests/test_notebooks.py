@@ -129,3 +129,31 @@ def test_chapter_teaches(path):
         code = cells[i + 1]
         assert code.cell_type == "code" and "assert " in code.source, f"{label}: no asserting solution"
         assert cells[i + 2].source.startswith("```{solution-end}"), label
+
+
+def test_equations_of_chapter_2_are_labelled_once_and_linked():
+    """Each thesis equation tag "(2-N)" is shown once in the book, in a Markdown display of
+    chapter 2 right under its target ``(eq-2-N)=``; the prose of chapters 2 to 4 links every
+    "eq. 2-N" that has a target with {ref} (a bare one names an equation the book does not show)."""
+    tags: dict[str, int] = {}
+    for path in NOTEBOOKS:
+        for c in nbformat.read(path, as_version=4).cells:
+            texts = [c.source] if c.cell_type == "markdown" else [
+                "".join(o.get("data", {}).get("text/latex", "")) for o in c.outputs]
+            for t in texts:
+                for n in re.findall(r"\\text\{\((2-\d+)\)\}", t):
+                    tags[n] = tags.get(n, 0) + 1
+    ch2 = "\n".join(c.source for c in nbformat.read(ROOT / "book" / "ch2_background.ipynb",
+                                                   as_version=4).cells if c.cell_type == "markdown")
+    labels = re.findall(r"^\(eq-(2-\d+)\)=\n\$\$.*\\text\{\(\1\)\} \$\$$", ch2, re.M)
+    assert len(labels) == len(set(labels)), "duplicate equation labels"
+    assert {n for n, k in tags.items() if k > 1} == set(), f"tags shown more than once: {tags}"
+    assert set(tags) == set(labels), f"tags without a label: {set(tags) - set(labels)}"
+    assert {"2-2", "2-3", "2-5", "2-6"} <= set(labels)
+    for path in [p for p in NOTEBOOKS if re.match(r"ch[2-4]_", p.name)]:
+        for c in nbformat.read(path, as_version=4).cells:
+            if c.cell_type != "markdown":
+                continue
+            prose = re.sub(r"\{ref\}`[^`]*`|\$\$.*?\$\$|\$[^$]*\$", "", c.source, flags=re.S)
+            bare = [n for n in re.findall(r"\b[Ee]qs?\.\s+(2-\d+)", prose) if n in labels]
+            assert bare == [], f"{path.name}: eq. {bare} not linked:\n{c.source[:200]}"
