@@ -59,6 +59,40 @@ def test_every_figure_output_has_a_numbered_caption(path):
             assert CAPTION.match(caption), f"{path.name}: figure without a 'Figure N-M' caption:\n{c.source}"
 
 
+#: a numbered caption: "Figure 5-9. ..." or "Table 5-1. ..." (not "Figure 5-9, animated: ...")
+NUMBERED = re.compile(r"^(Figure|Table) (([2-6]|[A-Z])-\d+)\.")
+#: a table or figure caption inside a stored HTML output
+HTML_CAPTION = re.compile(r"<(?:caption|figcaption)[^>]*>(.*?)</(?:caption|figcaption)>", re.S)
+
+
+def _captions(path):
+    """The captions of a notebook: figure cells', Markdown figures' and the HTML tables'."""
+    for c in nbformat.read(path, as_version=4).cells:
+        if c.cell_type == "markdown":
+            yield from re.findall(r"^```\{figure\}[^\n]*\n(?::[^\n]*\n)*\n?([^\n]+)", c.source, re.M)
+            continue
+        yield c.metadata.get("mystnb", {}).get("figure", {}).get("caption", "")
+        for o in c.outputs:
+            for m in HTML_CAPTION.findall("".join(o.get("data", {}).get("text/html", ""))):
+                yield re.sub(r"<[^>]+>", "", m).strip()
+
+
+def test_every_number_is_the_caption_of_one_figure_or_table():
+    """A thesis (or book) number names one table or figure of the book: the reproduction
+    report's copies of Table 5-1 and the like are captioned without the number."""
+    seen: dict[str, list[str]] = {}
+    for path in NOTEBOOKS:
+        for caption in _captions(path):
+            m = NUMBERED.match(caption)
+            if m:
+                seen.setdefault(f"{m.group(1)} {m.group(2)}", []).append(path.name)
+    twice = {k: v for k, v in seen.items() if len(v) > 1}
+    assert twice == {}, f"numbers captioned more than once: {twice}"
+    for number in ("Table 5-1", "Table 5-2", "Figure 5-6", "Figure 5-9", "Figure 5-11",
+                   "Figure 5-13", "Figure 5-15", "Figure B-10"):
+        assert seen.get(number) == ["ch5_designer.ipynb"], f"{number}: {seen.get(number)}"
+
+
 def test_every_notebook_is_in_the_toc():
     toc = (ROOT / "_toc.yml").read_text()
     files = set(re.findall(r"file:\s*(\S+)", toc)) | {yaml.safe_load(toc)["root"]}
@@ -95,3 +129,31 @@ def test_chapter_teaches(path):
         code = cells[i + 1]
         assert code.cell_type == "code" and "assert " in code.source, f"{label}: no asserting solution"
         assert cells[i + 2].source.startswith("```{solution-end}"), label
+
+
+def test_equations_of_chapter_2_are_labelled_once_and_linked():
+    """Each thesis equation tag "(2-N)" is shown once in the book, in a Markdown display of
+    chapter 2 right under its target ``(eq-2-N)=``; the prose of chapters 2 to 4 links every
+    "eq. 2-N" that has a target with {ref} (a bare one names an equation the book does not show)."""
+    tags: dict[str, int] = {}
+    for path in NOTEBOOKS:
+        for c in nbformat.read(path, as_version=4).cells:
+            texts = [c.source] if c.cell_type == "markdown" else [
+                "".join(o.get("data", {}).get("text/latex", "")) for o in c.outputs]
+            for t in texts:
+                for n in re.findall(r"\\text\{\((2-\d+)\)\}", t):
+                    tags[n] = tags.get(n, 0) + 1
+    ch2 = "\n".join(c.source for c in nbformat.read(ROOT / "book" / "ch2_background.ipynb",
+                                                   as_version=4).cells if c.cell_type == "markdown")
+    labels = re.findall(r"^\(eq-(2-\d+)\)=\n\$\$.*\\text\{\(\1\)\} \$\$$", ch2, re.M)
+    assert len(labels) == len(set(labels)), "duplicate equation labels"
+    assert {n for n, k in tags.items() if k > 1} == set(), f"tags shown more than once: {tags}"
+    assert set(tags) == set(labels), f"tags without a label: {set(tags) - set(labels)}"
+    assert {"2-2", "2-3", "2-5", "2-6"} <= set(labels)
+    for path in [p for p in NOTEBOOKS if re.match(r"ch[2-4]_", p.name)]:
+        for c in nbformat.read(path, as_version=4).cells:
+            if c.cell_type != "markdown":
+                continue
+            prose = re.sub(r"\{ref\}`[^`]*`|\$\$.*?\$\$|\$[^$]*\$", "", c.source, flags=re.S)
+            bare = [n for n in re.findall(r"\b[Ee]qs?\.\s+(2-\d+)", prose) if n in labels]
+            assert bare == [], f"{path.name}: eq. {bare} not linked:\n{c.source[:200]}"
