@@ -87,3 +87,35 @@ def fkine_pin(model, q: np.ndarray) -> np.ndarray:
         pin.framesForwardKinematics(model, data, qi)
         out[i] = data.oMf[fid].homogeneous
     return out
+
+
+def urdf_placements(urdf_xml: str, q) -> tuple[list[str], np.ndarray]:
+    """Read a URDF with Pinocchio's parser and place its links at joint angles ``q`` (n,) rad:
+    ``(names, T)``, the body frames in the file's order and their world poses (K, 4, 4) m.
+
+    A ``continuous`` joint (two configuration entries in Pinocchio, cos and sin) takes its angle
+    from ``q`` like the others. This is the arm as any simulator reading the file sees it.
+
+    >>> from fruitarm import puma560, qready
+    >>> from fruitarm.urdf import to_urdf
+    >>> names, T = urdf_placements(to_urdf(puma560()), qready())
+    >>> names[-1], bool(np.allclose(T[-1], puma560().fkine(qready()), atol=1e-12))
+    ('tool', True)
+    """
+    pin = load_pinocchio()
+    model = pin.buildModelFromXML(urdf_xml)
+    q = np.asarray(q, dtype=float)
+    if q.shape != (model.nv,):
+        raise ValueError(f"q must have shape ({model.nv},) for this URDF, got {q.shape}")
+    qp = np.zeros(model.nq)
+    for j in range(1, model.njoints):
+        jm = model.joints[j]
+        if jm.nq == 2:                              # continuous: (cos, sin) of the angle
+            qp[jm.idx_q:jm.idx_q + 2] = np.cos(q[jm.idx_v]), np.sin(q[jm.idx_v])
+        else:
+            qp[jm.idx_q] = q[jm.idx_v]
+    data = model.createData()
+    pin.framesForwardKinematics(model, data, qp)
+    ids = [i for i, f in enumerate(model.frames) if f.type == pin.FrameType.BODY]
+    return ([model.frames[i].name for i in ids],
+            np.array([data.oMf[i].homogeneous for i in ids]))

@@ -298,3 +298,32 @@ def test_tool_frame_is_fkine_for_random_dh_robots(robot, seed):
     data = model.createData()
     tau_pin = np.array([pin.rnea(model, data, *s).copy() for s in zip(_pin_q(model, q), qd, qdd)])
     assert np.abs(tau_pin - robot.rne(q, qd, qdd)).max() < RNE_TOL
+
+
+@pytest.mark.parametrize("a", [0.4, 1.651])
+def test_urdf_placements_put_the_tool_where_fkine_does(a):
+    """The arm read back from its URDF (Pinocchio's parser, as the book's scene draws it)."""
+    from fruitarm.designer import scaled_arm
+    from fruitarm.pinocchio import urdf_placements
+    arm = scaled_arm(a, 1.2, 1.8)
+    q = np.array([0.3, -0.7, 0.9])
+    names, T = urdf_placements(to_urdf(arm), q)
+    assert names[0] == "world" and names[-1] == "tool" and T.shape == (len(names), 4, 4)
+    np.testing.assert_allclose(T[-1], arm.fkine(q), atol=1e-12)
+    np.testing.assert_allclose(T[1], arm.base, atol=1e-12)
+    with pytest.raises(ValueError, match="shape"):
+        urdf_placements(to_urdf(arm), q[:2])
+
+
+def test_chain_scene_draws_every_frame():
+    from fruitarm.viz import meshcat as mc
+    from fruitarm.viz import scenes
+    T = np.tile(np.eye(4), (3, 1, 1))
+    T[1, 0, 3], T[2, 0, 3] = 1.0, 1.0                  # two distinct origins: one segment
+    vis = mc.recorder()
+    scenes.add_chain(vis, T)
+    chain = vis.window.tree["meshcat"]["chain"]
+    assert sorted(chain) == ["frame0", "frame1", "frame2", "segment0"]
+    assert all(chain[f"frame{k}"]["triad"].object is not None for k in range(3))
+    with pytest.raises(ValueError, match="placements"):
+        scenes.add_chain(vis, T[:1])

@@ -84,3 +84,26 @@ def pick_scene(design, cycle, canopy: str = "crown", points=None, hedge=None, ca
         camera = (mid + np.array([0.45 * span, -0.95 * span, 0.3 * span]), mid)
     mc.set_camera(vis, eye=camera[0], target=camera[1])
     return vis
+
+
+def add_chain(vis, placements, name: str = "chain", radius: float = 0.025) -> None:
+    """A kinematic chain from computed frame poses (K, 4, 4) m (e.g. the links of a URDF as a
+    parser places them, :func:`fruitarm.pinocchio.urdf_placements`): a sphere and a triad at
+    each frame origin, a cylinder between consecutive distinct origins."""
+    T = np.asarray(placements, dtype=float)
+    if T.ndim != 3 or T.shape[1:] != (4, 4) or len(T) < 2 or not np.all(np.isfinite(T)):
+        raise ValueError(f"placements must be finite (K, 4, 4) poses, K >= 2, got {T.shape}")
+    root = vis[name]
+    for k, Tk in enumerate(T):
+        node = root[f"frame{k}"]
+        node.set_object(g.Sphere(1.3 * radius), mc._material(mc.COLORS["joint"]))
+        node.set_transform(Tk)
+        node["triad"].set_object(g.triad(4 * radius))
+    origins = T[:, :3, 3]
+    for k in range(len(T) - 1):
+        p0, p1 = origins[k], origins[k + 1]
+        length = float(np.linalg.norm(p1 - p0))
+        if length > 1e-9:
+            seg = root[f"segment{k}"]
+            seg.set_object(g.Cylinder(length, radius), mc._material(mc.COLORS["link"]))
+            seg.set_transform(mc._segment_transform(p0, p1))
