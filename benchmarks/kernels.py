@@ -56,7 +56,9 @@ f = {"rne": lambda q, qd: dy.rne(r, q, qd, qd), "gravload": lambda q, qd: dy.gra
      "coriolis": lambda q, qd: dy.coriolis(r, q, qd), "inertia": lambda q, qd: dy.inertia(r, q),
      "accel": lambda q, qd: dy.accel(r, q, qd, qd), "fkine": lambda q, qd: kin.fkine(r, q),
      "fkine_all": lambda q, qd: kin.fkine_all(r, q),
-     "jacob0": lambda q, qd: kin.jacob0(r, q)}[name]
+     "jacob0": lambda q, qd: kin.jacob0(r, q), "ikine_all": lambda T, _: fa.ikine_all(r, T)}[name]
+if name == "ikine_all":
+    q = kin.fkine(r, q)
 f(q[:10], qd[:10])
 before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 t = time.perf_counter(); out = f(q, qd); t = time.perf_counter() - t
@@ -138,7 +140,7 @@ def first_call_rows():
 def big_rows():
     env = dict(os.environ, PYTHONPATH=ROOT)
     for name in ("rne", "gravload", "coriolis", "inertia", "accel", "fkine", "fkine_all",
-                 "jacob0"):
+                 "jacob0", "ikine_all"):
         small = subprocess_json(BIG, name, "10000", env=env)
         big = subprocess_json(BIG, name, "1000000", env=env)
         print(f"{name:10s} {small['us']:9.3f} us/sample at 1e4 {big['us']:9.3f} at 1e6; "

@@ -247,6 +247,21 @@ def ikine_all(robot, T) -> np.ndarray:
     """
     g = puma_geometry(robot)
     T, single = homogeneous(T, "T")
+    N = T.shape[0]
+    if N <= CHUNK:
+        return like(_solve_all(robot, g, T), single)
+    out = np.empty((N, 8, 6))
+    for k in range(0, N, CHUNK):                  # bounded memory: ~3 kB of temporaries a pose
+        out[k:k + CHUNK] = _solve_all(robot, g, T[k:k + CHUNK])
+    return out
+
+
+#: Poses solved at once by :func:`ikine_all` (its temporaries are ~7x the output per pose).
+CHUNK = 16384
+
+
+def _solve_all(robot, g, T) -> np.ndarray:
+    """The (N, 8, 6) solutions of checked poses T (N, 4, 4)."""
     Tp = _wrist_frame(robot, T, g["d1"])
     th1, th2, th3 = _arm(g, Tp[:, :3, 3])
     t4, t5, t6 = _wrist(g, *_wrist_rotation(g, th1, th2 + th3, Tp[:, :3, :3]))
@@ -260,7 +275,7 @@ def ikine_all(robot, T) -> np.ndarray:
     theta = theta[:, shoulder][:, :, :, wrist]
     q = wrap(theta.reshape(N, 8, 6) - robot.offset)
     q[np.any(np.isnan(q), axis=-1)] = np.nan
-    return like(q, single)
+    return q
 
 
 _LETTERS = {"l": ("shoulder", 0), "r": ("shoulder", 1), "u": ("elbow", 0), "d": ("elbow", 1),
