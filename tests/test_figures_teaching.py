@@ -108,3 +108,24 @@ def test_dh_frames_scene_has_a_triad_at_every_dh_frame():
         assert np.allclose(poses[f"/meshcat/frames/frame{i}"], F[i], atol=1e-6)
     assert "/meshcat/robot/link6/joint" in {c["path"] for c in cmds if c["type"] == "set_object"}
     assert "set_animation" not in {c["type"] for c in cmds}
+
+
+def test_fig_3_4_carries_a_triad_per_frame_and_joint_labels():
+    """Figure 3-4 with frames: every D-H frame's triad at its fkine_all origin, J1 ... J6."""
+    from fruitarm.kinematics import fkine_all
+    from fruitarm.viz import figures, skeleton
+    puma = fa.puma560()
+    poses = (fa.QREADY, fa.QZERO)
+    fig = figures.fig_3_4(*(skeleton.skeleton(puma, q) for q in poses),
+                          frames=[fkine_all(puma, q) for q in poses])
+    for ax, q in zip(fig.axes, poses):
+        F = fkine_all(puma, q)
+        x_lines = {ln.get_gid(): ln for ln in ax.lines if (ln.get_gid() or "").endswith("-x")}
+        assert len(x_lines) == puma.n + 1
+        for i in range(puma.n + 1):
+            xs, ys, zs = x_lines[f"frame{i}-x"].get_data_3d()
+            np.testing.assert_allclose([xs[0], ys[0], zs[0]], F[i, :3, 3], atol=1e-12)
+        assert {t.get_text() for t in ax.texts} >= {f"J{j}" for j in range(1, puma.n + 1)}
+    with pytest.raises(ValueError, match="frames"):
+        figures.fig_3_4(skeleton.skeleton(puma, fa.QZERO), skeleton.skeleton(puma, fa.QZERO),
+                        frames=[fkine_all(puma, fa.QZERO)])

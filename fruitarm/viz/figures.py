@@ -12,6 +12,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from . import style
+from .figures_teaching import triad
 
 _JOINTS3 = (0, 1, 2)
 _JOINTS6 = (0, 1, 2, 3, 4, 5)
@@ -68,16 +69,31 @@ def _cube(*arrays, pad: float = 0.1):
 
 # ----------------------------------------------------------------------------- chapter 3
 @style.styled
-def fig_3_4(ready, zero) -> Figure:
+def fig_3_4(ready, zero, frames=None, length: float = 0.1) -> Figure:
     """Figure 3-4: the Puma 560 in the ready pose and the zero pose.
 
-    ready, zero: (K, 3) m skeleton points (:func:`fruitarm.viz.skeleton.skeleton`).
+    ready, zero: (K, 3) m skeleton points (:func:`fruitarm.viz.skeleton.skeleton`). frames:
+    optional pair of (n+1, 4, 4) D-H frames of the two poses
+    (:func:`fruitarm.kinematics.fkine_all`): a triad of ``length`` m on each (``x_i``, ``z_i``
+    labelled), the joints labelled J1 ... Jn at the origins of frames 0 ... n-1, the base marked.
     """
     ready, zero = _check("ready", ready, 2, 3), _check("zero", zero, 2, 3)
+    if frames is not None:
+        frames = [_check("frames", f, 3) for f in frames]
+        if len(frames) != 2 or any(f.shape[1:] != (4, 4) for f in frames):
+            raise ValueError("frames must be two (n+1, 4, 4) arrays: the ready and zero poses")
     fig, axes = style.figure(1, 2, size=(7.5, 3.8), projection="3d")
     lim = _cube(ready, zero)
-    for ax, pts, title in zip(axes, (ready, zero), ("Ready pose", "Zero pose")):
+    for k, (ax, pts, title) in enumerate(zip(axes, (ready, zero), ("Ready pose", "Zero pose"))):
         _stick(ax, pts, style.POSE_COLORS["initial"])
+        if frames is not None:
+            F = frames[k]
+            ax.scatter(*F[0, :3, 3], marker="s", s=40, color="0.3", label="base")
+            for i, T in enumerate(F):
+                triad(ax, T, i, length)
+                if i < len(F) - 1:
+                    ax.text(*(T[:3, 3] - 0.06 * T[:3, 2]), f"J{i + 1}", fontsize=7,
+                            ha="right", va="top")
         _axes3d(ax, title, lim)
     return fig
 

@@ -29,7 +29,7 @@ AXIS_COLORS = {"x": "#D55E00", "y": "#009E73", "z": "#0072B2"}
 _ARM = "0.35"
 
 
-def _triad(ax, T, i: int, length: float, plane=None) -> None:
+def triad(ax, T, i: int, length: float, plane=None) -> None:
     """Frame ``i`` of pose ``T`` (4, 4) as three lines; labels x_i and z_i. ``plane``: the two
     coordinates (e.g. (0, 2)) of a 2-D axes, or None for 3-D axes."""
     o = T[:3, 3]
@@ -67,7 +67,7 @@ def fig_b_1(robot, q, length: float = 0.12) -> Figure:
     pts = skeleton(robot, q)
     ax.plot(pts[:, 0], pts[:, 1], pts[:, 2], "-", color=_ARM, lw=2.5, alpha=0.6)
     for i, T in enumerate(F):
-        _triad(ax, T, i, length * (1 + 0.25 * (i % 3)))
+        triad(ax, T, i, length * (1 + 0.25 * (i % 3)))
     frames = link_frames(robot, q)
     corners = link_corners(robot)
     for j in range(robot.n):
@@ -108,7 +108,7 @@ def fig_b_2(robot, q, links=(1, 2), length: float = 0.15) -> Figure:
     o = F[:, :3, 3]
     ax.plot(o[:, 0], o[:, 1], "-", color=_ARM, lw=5, alpha=0.35, solid_capstyle="round")
     for i, T in enumerate(F):
-        _triad(ax, T, i, length, plane=(0, 1))
+        triad(ax, T, i, length, plane=(0, 1))
     arrow = {"arrowstyle": "-|>", "lw": 1.6, "shrinkA": 0, "shrinkB": 0}
     for i in links:
         if not 1 <= i <= robot.n:
@@ -151,7 +151,7 @@ def fig_b_3(robot, q, a: float, b: float, d: float, fruits, names=None) -> Figur
     ax.plot(fruits[:, 0], fruits[:, 2], "o", color="#D55E00", ms=7, label="fruits")
     for p, n in zip(fruits, names):
         ax.text(p[0], p[2], f"  {n}", fontsize=8, va="center")
-    _triad(ax, np.eye(4), 0, 0.3 * a, plane=(0, 2))        # the tree frame at the trunk
+    triad(ax, np.eye(4), 0, 0.3 * a, plane=(0, 2))        # the tree frame at the trunk
     both = {"arrowstyle": "<->", "lw": 0.9}
     ax.annotate("", (0, -0.12 * a), (d, -0.12 * a), arrowprops=both)
     ax.text(d / 2, -0.12 * a, "d", ha="center", va="top", fontsize=10)
