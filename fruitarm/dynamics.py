@@ -15,7 +15,7 @@ from typing import Callable, NamedTuple
 import numpy as np
 
 from . import kernels
-from .checks import joints
+from .checks import joints, reals
 from .kinematics import fkine_all
 from .stickslip import integrate
 
@@ -217,7 +217,7 @@ def fdyn(robot, t, q0, qd0, torque: Callable | None = None, *, rtol=1e-9, atol=1
         if not single:
             raise ValueError(f"{name} must be one joint vector of shape ({n},), got {a.shape}: "
                              "fdyn integrates a single trajectory")
-    tv = np.atleast_1d(np.asarray(t, dtype=float))
+    tv = np.atleast_1d(reals(t, "t"))
     if tv.size == 1:
         if not (np.isfinite(tv[0]) and tv[0] > 0):
             raise ValueError(f"t must be a positive final time, got {t!r}")

@@ -208,3 +208,9 @@ def test_jtraj_rejects_non_real_input(args):
         warnings.simplefilter("ignore")
         with pytest.raises(NotRealError):
             jtraj(*args)
+
+
+@pytest.mark.parametrize("t", ["2", ["0", "1"], 1 + 1j, np.array([0.0, 1.0], dtype=object)])
+def test_fdyn_times_must_be_real_numbers(t):
+    with pytest.raises(NotRealError, match="t must"):
+        puma560().nofriction().fdyn(t, QREADY, np.zeros(6))
