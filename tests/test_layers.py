@@ -51,8 +51,7 @@ def _target(path: Path, node, root: Path = ROOT) -> str:
         return node.names[0].name
     if node.level == 0:
         return node.module or ""
-    parts = list(path.relative_to(root).with_suffix("").parts)
-    package = parts if path.name == "__init__.py" else parts[:-1]
+    package = list(path.relative_to(root).with_suffix("").parts)[:-1]   # a/b/c.py, a/b/__init__.py: a.b
     base = package[:len(package) - (node.level - 1)]
     return ".".join(base + ([node.module] if node.module else []))
 
@@ -126,6 +125,11 @@ def test_the_checker_sees_a_bad_edge(tmp_path):
     core.write_text("from .designer import design_arm\n\ndef f():\n    import json\n")
     found = [(t, inside) for t, _, inside in _imports(core, tmp_path)]
     assert ("fruitarm.designer.design_arm", False) in found and ("json", True) in found
+    init = tmp_path / "fruitarm" / "models" / "__init__.py"      # relative to a package
+    init.parent.mkdir()
+    init.write_text("from ..viz import figures\nfrom .puma560 import puma560\n")
+    assert [t for t, _, _ in _imports(init, tmp_path)] == ["fruitarm.viz.figures",
+                                                          "fruitarm.models.puma560.puma560"]
 
 
 def test_import_reads_no_data_and_is_quick():
