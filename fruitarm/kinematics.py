@@ -33,6 +33,48 @@ def link_transforms(robot, q: np.ndarray) -> np.ndarray:
     return A
 
 
+def _rz_tz(theta: float, d: float) -> np.ndarray:
+    """``Rz(theta) Tz(d)`` (4, 4)."""
+    c, s = np.cos(theta), np.sin(theta)
+    return np.array([[c, -s, 0.0, 0.0], [s, c, 0.0, 0.0], [0.0, 0.0, 1.0, d], [0, 0, 0, 1.0]])
+
+
+def _tz_tx_rx(d: float, a: float, alpha: float) -> np.ndarray:
+    """``Tz(d) Tx(a) Rx(alpha)`` (4, 4)."""
+    c, s = np.cos(alpha), np.sin(alpha)
+    return np.array([[1.0, 0.0, 0.0, a], [0.0, c, -s, 0.0], [0.0, s, c, d], [0, 0, 0, 1.0]])
+
+
+def joint_placements(robot) -> tuple[np.ndarray, np.ndarray]:
+    """The chain split as tree formats place it (URDF, Pinocchio): a joint is placed, then moves
+    about its own z axis. ``(origins, rests)``, each (n, 4, 4):
+
+    - ``rests[j]``, the constant part of ``A_j`` after joint ``j``'s motion: ``Tz(d) Tx(a)
+      Rx(alpha)`` (revolute), ``Tx(a) Rx(alpha)`` (prismatic);
+    - ``origins[j] = rests[j-1] Rz(offset)`` (revolute), ``rests[j-1] Rz(theta) Tz(offset)``
+      (prismatic), ``rests[-1] = I``: joint ``j``'s placement in the frame before it (the
+      robot's base frame for the first joint; ``robot.base`` not included).
+
+    So ``fkine(q) = base origins[0] M_0(q_0) ... origins[n-1] M_{n-1}(q_{n-1}) rests[n-1] tool``
+    with ``M_j`` the joint's rotation ``Rz(q_j)`` or translation ``Tz(q_j)``.
+
+    >>> from fruitarm import dh_robot
+    >>> origins, rests = joint_placements(dh_robot([0.0], [1.0], [0.5], offset=[0.1]))
+    >>> origins[0][:2, 0].round(4).tolist(), rests[0][:3, 3].tolist()
+    ([0.995, 0.0998], [1.0, 0.0, 0.5])
+    """
+    origins, rests, prev = np.empty((robot.n, 4, 4)), np.empty((robot.n, 4, 4)), np.eye(4)
+    for j in range(robot.n):
+        if robot.prismatic[j]:
+            origins[j] = prev @ _rz_tz(robot.theta[j], robot.offset[j])
+            rests[j] = _tz_tx_rx(0.0, robot.a[j], robot.alpha[j])
+        else:
+            origins[j] = prev @ _rz_tz(robot.offset[j], 0.0)
+            rests[j] = _tz_tx_rx(robot.d[j], robot.a[j], robot.alpha[j])
+        prev = rests[j]
+    return origins, rests
+
+
 def _run(robot, kernel, q, shape):
     """Run a kinematics kernel on q (n,) or (N, n) into a new (N, *shape) output."""
     P, BT, _ = kernels.params(robot)

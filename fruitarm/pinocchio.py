@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .kinematics import joint_placements
+
 
 def load_pinocchio():
     """The ``pinocchio`` module, imported on first use (a heavy optional dependency)."""
@@ -22,20 +24,6 @@ def load_pinocchio():
     return pin
 
 
-def _tz(pin, d):
-    return pin.SE3(np.eye(3), np.array([0.0, 0.0, d]))
-
-
-def _rz(pin, theta):
-    c, s = np.cos(theta), np.sin(theta)
-    return pin.SE3(np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]]), np.zeros(3))
-
-
-def _tx_rx(pin, a, alpha):
-    c, s = np.cos(alpha), np.sin(alpha)
-    return pin.SE3(np.array([[1.0, 0, 0], [0, c, -s], [0, s, c]]), np.array([a, 0.0, 0.0]))
-
-
 def to_pinocchio(robot, armature: bool = True):
     """A ``pin.Model`` of ``robot``; frame ``"tool"`` is the end effector (tool transform included).
 
@@ -44,24 +32,21 @@ def to_pinocchio(robot, armature: bool = True):
     pin = load_pinocchio()
     model = pin.Model()
     model.name = robot.name
-    parent, placement = 0, pin.SE3(robot.base)
+    origins, rests = joint_placements(robot)
+    origins[0] = robot.base @ origins[0]
+    parent = 0
     for j in range(robot.n):
-        if robot.prismatic[j]:
-            jm = pin.JointModelPZ()
-            placement = placement * _rz(pin, robot.theta[j]) * _tz(pin, robot.offset[j])
-            rest = _tx_rx(pin, robot.a[j], robot.alpha[j])
-        else:
-            jm = pin.JointModelRZ()
-            placement = placement * _rz(pin, robot.offset[j])
-            rest = _tz(pin, robot.d[j]) * _tx_rx(pin, robot.a[j], robot.alpha[j])
+        jm = pin.JointModelPZ() if robot.prismatic[j] else pin.JointModelRZ()
+        placement, rest = pin.SE3(origins[j]), pin.SE3(rests[j])
         lo, hi = robot.qlim[j]
         jid = model.addJoint(parent, jm, placement, f"joint{j + 1}",
                              np.array([1e6]), np.array([1e6]), np.array([lo]), np.array([hi]))
         inertia = pin.Inertia(float(robot.mass[j]), robot.com[j].copy(), robot.link_inertia[j].copy())
         model.appendBodyToJoint(jid, rest.act(inertia), pin.SE3.Identity())
         model.addFrame(pin.Frame(f"link{j + 1}", jid, 0, rest, pin.FrameType.OP_FRAME))
-        parent, placement = jid, rest
-    model.addFrame(pin.Frame("tool", parent, 0, placement * pin.SE3(robot.tool), pin.FrameType.OP_FRAME))
+        parent = jid
+    model.addFrame(pin.Frame("tool", parent, 0, pin.SE3(rests[-1] @ robot.tool),
+                             pin.FrameType.OP_FRAME))
     model.gravity.linear = robot.gravity.copy()          # world frame, where the base is placed
     if armature:
         model.armature = robot.armature.copy()

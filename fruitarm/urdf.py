@@ -45,6 +45,7 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 
 from .dh import Robot
+from .kinematics import joint_placements
 from .se3 import homogeneous
 
 #: Written for ``effort`` (N m or N) and ``velocity`` (rad/s or m/s) when none is given.
@@ -62,27 +63,6 @@ def _f(x) -> str:
 
 def _vec(v) -> str:
     return " ".join(_f(x) for x in v)
-
-
-def _rz(theta: float) -> np.ndarray:
-    c, s = np.cos(theta), np.sin(theta)
-    T = np.eye(4)
-    T[:2, :2] = [[c, -s], [s, c]]
-    return T
-
-
-def _tz(d: float) -> np.ndarray:
-    T = np.eye(4)
-    T[2, 3] = d
-    return T
-
-
-def _tx_rx(a: float, alpha: float) -> np.ndarray:
-    c, s = np.cos(alpha), np.sin(alpha)
-    T = np.eye(4)
-    T[1:3, 1:3] = [[c, -s], [s, c]]
-    T[0, 3] = a
-    return T
 
 
 def rpy(R) -> np.ndarray:
@@ -263,19 +243,15 @@ def to_urdf(robot: Robot, name: str | None = None, *, effort=UNLIMITED,
     out += _link("world") + _link("base_link")
     out += ['  <joint name="base_joint" type="fixed">', '    <parent link="world"/>',
             '    <child link="base_link"/>', f"    {_origin(robot.base)}", "  </joint>"]
-    parent, placement = "base_link", np.eye(4)
+    parent = "base_link"
+    origins, rests = joint_placements(robot)
     for j in range(robot.n):
-        if robot.prismatic[j]:
-            origin = placement @ _rz(robot.theta[j]) @ _tz(robot.offset[j])
-            rest = _tx_rx(robot.a[j], robot.alpha[j])
-        else:
-            origin = placement @ _rz(robot.offset[j])
-            rest = _tz(robot.d[j]) @ _tx_rx(robot.a[j], robot.alpha[j])
-        out += _joint(robot, j, origin, parent, effort[j], velocity[j], damping[j], friction[j])
-        out += _link(f"link{j + 1}", robot, j, rest)
-        parent, placement = f"link{j + 1}", rest
+        out += _joint(robot, j, origins[j], parent, effort[j], velocity[j], damping[j],
+                      friction[j])
+        out += _link(f"link{j + 1}", robot, j, rests[j])
+        parent = f"link{j + 1}"
     out += ['  <joint name="tool_joint" type="fixed">', f'    <parent link="{parent}"/>',
-            '    <child link="tool"/>', f"    {_origin(placement @ robot.tool)}", "  </joint>"]
+            '    <child link="tool"/>', f"    {_origin(rests[-1] @ robot.tool)}", "  </joint>"]
     out += _link("tool") + ["</robot>", ""]
     return "\n".join(out)
 

@@ -327,3 +327,19 @@ def test_chain_scene_draws_every_frame():
     assert all(chain[f"frame{k}"]["triad"].object is not None for k in range(3))
     with pytest.raises(ValueError, match="placements"):
         scenes.add_chain(vis, T[:1])
+
+
+@given(dh_robots(), st.integers(0, 2**32 - 1))
+@settings(max_examples=100, deadline=None, derandomize=True)
+def test_joint_placements_compose_to_fkine(robot, seed):
+    """base origins[0] M_0(q_0) ... rests[n-1] tool = fkine(q): the split that URDF and the
+    Pinocchio bridge share (fruitarm.kinematics.joint_placements)."""
+    from fruitarm.kinematics import joint_placements
+    from fruitarm.se3 import transl
+    origins, rests = joint_placements(robot)
+    q = np.random.default_rng(seed).uniform(-2, 2, robot.n)
+    T = robot.base.copy()
+    for j in range(robot.n):
+        M = transl(0, 0, q[j]) if robot.prismatic[j] else rt2tr(rotz(q[j]), [0, 0, 0])
+        T = T @ origins[j] @ M
+    np.testing.assert_allclose(T @ rests[-1] @ robot.tool, robot.fkine(q), atol=1e-12)
