@@ -6,13 +6,11 @@ Importing the package reads no file: ``QREADY`` is read from the package's data 
 """
 from .dh import Robot, dh_robot, inertia_tensor  # noqa: F401
 from .ikine import IKError, ikine, ikine_all  # noqa: F401
+from .lazy import lazy_constants
 from .models import QZERO, puma560, qready  # noqa: F401
 from .trajectory import ctraj, jtraj, lspb, matlab_range, transl  # noqa: F401
 
 __version__ = "0.1.0"
 
 
-def __getattr__(name: str):
-    if name == "QREADY":            # a lazy constant: read from data/ on first access
-        return qready()
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__getattr__ = lazy_constants(__name__, QREADY=qready)   # read from data/ on first access

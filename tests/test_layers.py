@@ -15,7 +15,7 @@ PKG = ROOT / "fruitarm"
 
 #: Layer of each top-level part of the package (module or sub-package); higher imports lower.
 CORE = ("checks", "se3", "dh", "kinematics", "ikine", "ikine_analytic", "trajectory", "rne",
-        "dynamics", "fastmath", "io", "textsafe", "pinocchio", "urdf", "kernels", "stickslip")
+        "dynamics", "fastmath", "io", "textsafe", "pinocchio", "urdf", "kernels", "stickslip", "lazy")
 LAYERS = {**{m: 0 for m in CORE}, "models": 1, "designer": 2, "symbolic": 2, "thesis": 3,
           "viz": 4, "app": 5, "__main__": 5, "__init__": 1}
 #: Parts of one layer that must not import each other.

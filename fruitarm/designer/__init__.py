@@ -10,6 +10,7 @@ sizing (:mod:`.motors`) and the pick-duration trade-off (:mod:`.duration`).
 >>> round(d.a, 3), round(d.b, 3), round(d.d, 3)
 (0.869, 1.737, 1.298)
 """
+from ..lazy import lazy_constants
 from .arm import base_pose, qready3, scaled_arm  # noqa: F401
 from .coverage import Coverage, ellipsoid, hedge_strip, read_fruits_csv, sphere  # noqa: F401
 from .cycle import PickCycle, peak_torques, pick_cycle  # noqa: F401
@@ -22,12 +23,6 @@ from .reach import Reach, reach_angles  # noqa: F401
 from .sizing import RULES, Sizing, reach_factor, ready_reach, size_arm  # noqa: F401
 
 
-def __getattr__(name: str):
-    # lazy constants, read from data/ on first access (nothing is read at import time)
-    if name == "QREADY3":
-        return qready3()
-    if name == "READY_REACH":
-        return ready_reach()
-    if name == "REACH_FACTOR":
-        return reach_factor()
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+# lazy constants, read from data/ on first access (nothing is read at import time)
+__getattr__ = lazy_constants(__name__, QREADY3=qready3, READY_REACH=ready_reach,
+                             REACH_FACTOR=reach_factor)

@@ -32,11 +32,12 @@ Built from :func:`fruitarm.puma560` (the thesis's parameters), never from litera
 """
 from __future__ import annotations
 
-import numpy as np
-
 import functools
 
+import numpy as np
+
 from ..dh import Robot
+from ..lazy import lazy_constants
 from ..models import INERTIA, LONG_AXIS, OFFSETS, puma560, qready  # noqa: F401 (re-exported)
 from ..models.scaling import reference_lengths, scaled_parameters
 
@@ -50,10 +51,7 @@ def qready3() -> np.ndarray:
     return q
 
 
-def __getattr__(name: str):
-    if name == "QREADY3":           # a lazy constant: read from data/ on first access
-        return qready3()
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__getattr__ = lazy_constants(__name__, QREADY3=qready3)   # read from data/ on first access
 
 
 def _rotz_pi() -> np.ndarray:

@@ -43,6 +43,7 @@ import functools
 import math
 from typing import NamedTuple
 
+from ..lazy import lazy_constants
 from ..models import qready
 from .fruits import FruitSet, fruit_set
 
@@ -76,14 +77,9 @@ def reach_factor() -> float:
     return 1.0 / math.sqrt(4.0 - (1.0 + ready_reach()) ** 2)
 
 
-def __getattr__(name: str):
-    # lazy constants (read from data/ on first access): READY_REACH = (d - x_front) / a, the
-    # ready pose's horizontal reach; REACH_FACTOR = a / R of the sizing rule
-    if name == "READY_REACH":
-        return ready_reach()
-    if name == "REACH_FACTOR":
-        return reach_factor()
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+# lazy constants, read from data/ on first access: READY_REACH = (d - x_front) / a, the
+# ready pose's horizontal reach; REACH_FACTOR = a / R of the sizing rule
+__getattr__ = lazy_constants(__name__, READY_REACH=ready_reach, REACH_FACTOR=reach_factor)
 
 
 class Sizing(NamedTuple):

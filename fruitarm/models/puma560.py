@@ -11,6 +11,7 @@ import numpy as np
 
 from ..dh import Robot, inertia_tensor
 from ..io import DataError, data_path, read_table, thesis_vector
+from ..lazy import lazy_constants
 
 PARAMS = ("thesis", "thesis-text", "consensus")
 
@@ -38,10 +39,7 @@ def qready() -> np.ndarray:
     return q
 
 
-def __getattr__(name: str):
-    if name == "QREADY":            # a lazy constant: read from data/ on first access
-        return qready()
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__getattr__ = lazy_constants(__name__, QREADY=qready)   # read from data/ on first access
 
 
 def _links(folder: str, text: bool):
