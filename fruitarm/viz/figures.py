@@ -12,7 +12,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from . import style
-from .figures_teaching import triad
+from .axes3d import cube, set_limits, triad
 
 _JOINTS3 = (0, 1, 2)
 _JOINTS6 = (0, 1, 2, 3, 4, 5)
@@ -51,20 +51,7 @@ def _axes3d(ax, title: str, lim=None) -> None:
     ax.set_ylabel("Y (m)")
     ax.set_zlabel("Z (m)")
     ax.set_title(title)
-    if lim is not None:
-        (x0, x1), (y0, y1), (z0, z1) = lim
-        ax.set_xlim(x0, x1)
-        ax.set_ylim(y0, y1)
-        ax.set_zlim(z0, z1)
-    ax.set_box_aspect((1, 1, 1))
-
-
-def _cube(*arrays, pad: float = 0.1):
-    """Equal-range x, y, z limits around every point of the given (..., 3) arrays."""
-    pts = np.concatenate([np.asarray(a, dtype=float).reshape(-1, 3) for a in arrays])
-    lo, hi = pts.min(axis=0), pts.max(axis=0)
-    c, r = (lo + hi) / 2, (hi - lo).max() / 2 + pad
-    return [(ci - r, ci + r) for ci in c]
+    set_limits(ax, lim)
 
 
 # ----------------------------------------------------------------------------- chapter 3
@@ -83,7 +70,7 @@ def fig_3_4(ready, zero, frames=None, length: float = 0.1) -> Figure:
         if len(frames) != 2 or any(f.shape[1:] != (4, 4) for f in frames):
             raise ValueError("frames must be two (n+1, 4, 4) arrays: the ready and zero poses")
     fig, axes = style.figure(1, 2, size=(7.5, 3.8), projection="3d")
-    lim = _cube(ready, zero)
+    lim = cube(ready, zero)
     for k, (ax, pts, title) in enumerate(zip(axes, (ready, zero), ("Ready pose", "Zero pose"))):
         _stick(ax, pts, style.POSE_COLORS["initial"])
         if frames is not None:
@@ -127,7 +114,7 @@ def fig_3_6(points, every: int = 5) -> Figure:
     _stick(ax, pts[-1], style.POSE_COLORS["final"], label="final pose")
     tip = pts[:, -1]
     ax.plot(tip[:, 0], tip[:, 1], tip[:, 2], ":", color=style.COLORS[1], lw=1.2, label="end-effector path")
-    _axes3d(ax, "Puma 560 Forward Kinematics", _cube(pts))
+    _axes3d(ax, "Puma 560 Forward Kinematics", cube(pts))
     ax.legend(loc="upper left")
     return fig
 
@@ -140,7 +127,7 @@ def _trajectory3d(p, title: str, start_end: bool = True) -> Figure:
         ax.scatter(*p[0], color=style.POSE_COLORS["initial"], marker="o", label="start")
         ax.scatter(*p[-1], color=style.COLORS[1], marker="s", label="end")
         ax.legend(loc="upper left")
-    _axes3d(ax, title, _cube(p, pad=0.05))
+    _axes3d(ax, title, cube(p, pad=0.05))
     return fig
 
 
@@ -193,7 +180,7 @@ def fig_ikine_all(points, titles, target=None) -> Figure:
     fig, axes = style.figure(nrows, ncols, size=(10.0, 2.9 * nrows), projection="3d")
     finite = pts[np.all(np.isfinite(pts), axis=(1, 2))]
     extra = [] if target is None else [np.asarray(target, dtype=float)]
-    lim = _cube(finite if len(finite) else np.zeros((1, 3)), *extra)
+    lim = cube(finite if len(finite) else np.zeros((1, 3)), *extra)
     for ax, sol, title in zip(axes, pts, titles):
         if np.all(np.isfinite(sol)):
             _stick(ax, sol, style.POSE_COLORS["initial"], lw=1.4)

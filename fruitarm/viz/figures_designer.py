@@ -12,6 +12,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from . import style
+from .axes3d import cube, set_limits
 from .skeleton import skeleton
 
 _FRUIT = "#E69F00"       # fruit markers (the thesis highlights the fruits in orange)
@@ -190,13 +191,7 @@ def fig_arm_3d(design, q=None) -> Figure:
     ax.scatter(pts[:, 0], pts[:, 1], pts[:, 2], s=40, color=_FRUIT, edgecolor="k", depthshade=False)
     for name, p in zip(design.names, pts):
         ax.text(p[0], p[1], p[2], f" {name}", fontsize=7)
-    allp = np.concatenate([pts, np.concatenate(sks), [[design.d, 0, 0], [0, 0, 0]]])
-    lo, hi = allp.min(axis=0), allp.max(axis=0)
-    c, rad = (lo + hi) / 2, (hi - lo).max() / 2 + 0.1
-    ax.set_xlim(c[0] - rad, c[0] + rad)
-    ax.set_ylim(c[1] - rad, c[1] + rad)
-    ax.set_zlim(c[2] - rad, c[2] + rad)
-    ax.set_box_aspect((1, 1, 1))
+    set_limits(ax, cube(pts, *sks, [[design.d, 0, 0], [0, 0, 0]]))
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_zlabel("z (m)")

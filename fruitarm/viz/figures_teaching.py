@@ -22,28 +22,10 @@ from matplotlib.figure import Figure
 
 from ..kinematics import fkine_all
 from . import style
+from .axes3d import cube, set_limits, triad
 from .skeleton import link_corners, link_frames, skeleton
 
-#: Colours of a triad's x, y and z axes (red, green, blue as in every 3-D viewer).
-AXIS_COLORS = {"x": "#D55E00", "y": "#009E73", "z": "#0072B2"}
 _ARM = "0.35"
-
-
-def triad(ax, T, i: int, length: float, plane=None) -> None:
-    """Frame ``i`` of pose ``T`` (4, 4) as three lines; labels x_i and z_i. ``plane``: the two
-    coordinates (e.g. (0, 2)) of a 2-D axes, or None for 3-D axes."""
-    o = T[:3, 3]
-    for k, name in enumerate("xyz"):
-        tip = o + length * T[:3, k]
-        if plane is None:
-            (line,) = ax.plot(*np.c_[o, tip], color=AXIS_COLORS[name], lw=1.6)
-        else:
-            (line,) = ax.plot(*np.c_[o, tip][list(plane)], color=AXIS_COLORS[name], lw=1.6)
-        line.set_gid(f"frame{i}-{name}")
-        if name in "xz":
-            at = o + 1.15 * length * T[:3, k]
-            ax.text(*(at if plane is None else at[list(plane)]), f"${name}_{{{i}}}$",
-                    color=AXIS_COLORS[name], fontsize=9, ha="center", va="center")
 
 
 def _check_q(robot, q) -> np.ndarray:
@@ -80,12 +62,7 @@ def fig_b_1(robot, q, length: float = 0.12) -> Figure:
     twists = "\n".join(f"$\\alpha_{{{j + 1}}}$ = {np.degrees(robot.alpha[j]):+.0f}°"
                        for j in range(robot.n))
     ax.text2D(0.0, 1.0, twists, transform=ax.transAxes, va="top", fontsize=8)
-    lo, hi = np.r_[pts, F[:, :3, 3]].min(axis=0) - length, np.r_[pts, F[:, :3, 3]].max(axis=0) + length
-    mid, half = (lo + hi) / 2, (hi - lo).max() / 2
-    ax.set_xlim(mid[0] - half, mid[0] + half)
-    ax.set_ylim(mid[1] - half, mid[1] + half)
-    ax.set_zlim(mid[2] - half, mid[2] + half)
-    ax.set_box_aspect((1, 1, 1))
+    set_limits(ax, cube(pts, F[:, :3, 3], pad=length))
     ax.set_xlabel("X (m)")
     ax.set_ylabel("Y (m)")
     ax.set_zlabel("Z (m)")
