@@ -9,6 +9,7 @@ are off, and the profile is a fresh temporary folder. WebGL runs on SwiftShader.
 from __future__ import annotations
 
 import base64
+import contextlib
 import io
 import json
 import os
@@ -17,6 +18,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 
 CHROMIUM = "/usr/bin/chromium"
@@ -254,3 +256,26 @@ class Page:
 
     def close(self) -> None:
         self.browser.send("Target.closeTarget", {"targetId": self.target})
+
+
+def stop(proc: subprocess.Popen, timeout: float = 10.0) -> None:
+    """End a server process the tests started: terminate, then kill if it does not exit."""
+    proc.terminate()
+    try:
+        proc.wait(timeout)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+
+
+@contextlib.contextmanager
+def serving(server):
+    """Run an ``http.server`` server in a daemon thread; yield its ``http://127.0.0.1:PORT``."""
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    try:
+        yield f"http://127.0.0.1:{server.server_address[1]}"
+    finally:
+        server.shutdown()
+        server.server_close()
+        thread.join(5)

@@ -5,13 +5,13 @@ import json
 import socket
 import subprocess
 import sys
-import threading
 import urllib.error
 import urllib.request
 
 import numpy as np
 import pytest
 
+from cdp import serving
 from fruitarm.app import designer_app as A
 from fruitarm.designer import FRUIT_NAMES, design_arm, load_fruits
 from fruitarm.io import data_path
@@ -19,14 +19,8 @@ from fruitarm.io import data_path
 
 @pytest.fixture(scope="module")
 def url():
-    server = A.make_server(0)
-    thread = threading.Thread(target=server.serve_forever, daemon=True)
-    thread.start()
-    try:
-        yield f"http://127.0.0.1:{server.server_address[1]}"
-    finally:
-        server.shutdown()
-        server.server_close()
+    with serving(A.make_server(0)) as base:
+        yield base
 
 
 def post(url, path, body, raw=False):

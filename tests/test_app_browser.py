@@ -19,7 +19,7 @@ from pathlib import Path
 
 import pytest
 
-from cdp import CHROMIUM, Browser
+from cdp import CHROMIUM, Browser, stop
 from fruitarm.designer import FRUIT_NAMES, design_arm, load_fruits
 from fruitarm.designer.orchard import design_orchard, read_orchard
 from fruitarm.io import data_path
@@ -43,12 +43,7 @@ def app():
         assert "http://127.0.0.1:" in line, f"the app did not start: {line!r} {proc.poll()}"
         yield line[line.index("http"):].split()[0]
     finally:
-        proc.terminate()
-        try:
-            proc.wait(10)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait()
+        stop(proc)
 
 
 @pytest.fixture(scope="module")

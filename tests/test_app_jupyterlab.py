@@ -18,7 +18,7 @@ from pathlib import Path
 
 import pytest
 
-from cdp import CHROMIUM, Browser, Page
+from cdp import CHROMIUM, Browser, Page, stop
 from test_app_browser import check_abd, page_fruits, shown, type_into
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -90,12 +90,7 @@ def lab(tmp_path_factory):
                 time.sleep(1)
         yield base, token
     finally:
-        proc.terminate()
-        try:
-            proc.wait(20)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait()
+        stop(proc, 20)
         log.close()
 
 
