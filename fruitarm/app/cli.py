@@ -31,8 +31,6 @@ import argparse
 import json
 import sys
 
-import numpy as np
-
 from ..designer import design_arm
 from ..designer.orchard import design_orchard, read_orchard
 from ..designer.fruits import FRUIT_NAMES, bundled_trees, fruit_set, load_fruits
@@ -82,17 +80,9 @@ def _fruits(args) -> dict:
     return base
 
 
-def _why_unreachable(design, names) -> str:
-    """``"left (2.31 m from the shoulder, beyond its reach of 1.74 m), ..."``, or the joint limits."""
-    shoulder = design.robot.base[:3, 3]
-    reach = float(design.robot.a[1] + np.linalg.norm(design.robot.tool[:3, 3]))
-    parts = []
-    for name, p in zip(design.names, design.points()):
-        if name in names:
-            dist = float(np.linalg.norm(p - shoulder))
-            parts.append(f"{name} ({dist:.2f} m from the shoulder, beyond its reach of {reach:.2f} m)"
-                         if dist > reach else f"{name} (within {reach:.2f} m, outside the joint limits)")
-    return ", ".join(parts)
+def _reasons(design) -> str:
+    """``"left (2.31 m from the shoulder, beyond its reach of 1.74 m), ..."``."""
+    return ", ".join(f"{n} ({why})" for n, why in design.unreachable_reasons().items())
 
 
 def _design(args):
@@ -118,7 +108,7 @@ def main(argv=None) -> int:
         return 2
     bad = design.unreachable()
     if bad:
-        _error(f"{PROG} design: warning: the arm cannot reach {_why_unreachable(design, bad)}")
+        _error(f"{PROG} design: warning: the arm cannot reach {_reasons(design)}")
     if args.report:
         # deferred: the report writer imports matplotlib, too slow to load for every command
         from .html_report import ReportError, write_report

@@ -70,20 +70,8 @@ def _r(x, nd=4):
 
 
 def _warnings(design) -> list[str]:
-    out = []
-    shoulder = design.robot.base[:3, 3]
-    reach = float(design.robot.a[1] + np.linalg.norm(design.robot.tool[:3, 3]))
-    for name, p, ok in zip(FRUIT_NAMES, design.points(), design.reach.within_limits):
-        if not ok:
-            dist = float(np.linalg.norm(p - shoulder))
-            why = (f"{dist:.2f} m from the shoulder, beyond the arm's reach of {reach:.2f} m"
-                   if dist > reach else "outside the joint limits")
-            out.append(f"unreachable fruit: {name} ({why})")
-    for name, z in zip(FRUIT_NAMES, design.lowest_elbow()):
-        if z < 0:
-            out.append(f"elbow below ground: picking the {name} fruit takes the elbow "
-                       f"{-z:.2f} m below the ground")
-    return out
+    return ([f"unreachable fruit: {n} ({why})" for n, why in design.unreachable_reasons().items()]
+            + [f"elbow below ground: {w}" for w in design.elbow_warnings()])
 
 
 def design_payload(fruits, rule: str = "thesis") -> dict:

@@ -73,6 +73,26 @@ class Design:
         """Names of the fruits the arm cannot reach (out of reach or outside its joint limits)."""
         return [n for n, ok in zip(FRUIT_NAMES, self.reach.within_limits) if not ok]
 
+    def unreachable_reasons(self) -> dict[str, str]:
+        """``{fruit: why}`` for each fruit of :meth:`unreachable`: its distance from the
+        shoulder beyond the arm's reach ``2a``, or within the reach but outside the joint limits.
+        """
+        shoulder = self.robot.base[:3, 3]
+        reach = float(self.robot.a[1] + np.linalg.norm(self.robot.tool[:3, 3]))
+        out = {}
+        for name, p, ok in zip(FRUIT_NAMES, self.points(), self.reach.within_limits):
+            if not ok:
+                dist = float(np.linalg.norm(p - shoulder))
+                out[name] = (f"{dist:.2f} m from the shoulder, beyond its reach of {reach:.2f} m"
+                             if dist > reach else
+                             f"within {reach:.2f} m, outside the joint limits")
+        return out
+
+    def elbow_warnings(self) -> list[str]:
+        """One line per fruit whose pick takes the elbow below the ground (:meth:`lowest_elbow`)."""
+        return [f"picking the {n} fruit takes the elbow {-z:.2f} m below the ground"
+                for n, z in zip(FRUIT_NAMES, self.lowest_elbow()) if z < 0]
+
     @cached_property
     def _peaks(self) -> np.ndarray:
         return peak_torques(self.robot, self.reach.q, self.t, self.qready)
@@ -144,9 +164,7 @@ class Design:
         bad = self.unreachable()
         if bad:
             lines.append(f"  warning: out of reach: {', '.join(bad)}")
-        for n, z in zip(FRUIT_NAMES, self.lowest_elbow()):
-            if z < 0:
-                lines.append(f"  warning: picking the {n} fruit takes the elbow {-z:.2f} m below the ground")
+        lines += [f"  warning: {w}" for w in self.elbow_warnings()]
         return "\n".join(lines)
 
 
