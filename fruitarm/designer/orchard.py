@@ -52,7 +52,7 @@ from .cycle import peak_torques
 from .design import Design, design_arm
 from .fruits import FRUIT_NAMES, FruitError, fruit_set, load_fruits  # noqa: F401 - doctest
 from .reach import reach_angles
-from .sizing import Sizing, ready_reach, size_arm
+from .sizing import Sizing, base_distance, size_arm
 
 #: Largest orchard file (bytes) read.
 MAX_BYTES = 8 * 1024 * 1024
@@ -292,7 +292,7 @@ def _cover_design(pts: np.ndarray, cover: float, rule: str, puma) -> tuple[Desig
         s0, xf = top.sizing, float(np.max(pts[:, 4, 0]))
         for k in range(1, 41):
             a = s0.a * 1.05**k
-            s = Sizing(a, s0.b, xf + ready_reach() * a, s0.half_height, s0.half_width, "cover")
+            s = Sizing(a, s0.b, base_distance(xf, a), s0.half_height, s0.half_width, "cover")
             top = Design(top.fruits, s, scaled_arm(a, s.b, s.d, puma=puma))
             if _full_share(top.robot, pts) >= need:
                 break
@@ -305,7 +305,7 @@ def _cover_design(pts: np.ndarray, cover: float, rule: str, puma) -> tuple[Desig
         for _ in range(20):                      # bisection on the scale of a, to 1e-6
             k = (lo + hi) / 2
             a = s0.a * k
-            s = Sizing(a, s0.b, xf + ready_reach() * a, s0.half_height, s0.half_width, "cover")
+            s = Sizing(a, s0.b, base_distance(xf, a), s0.half_height, s0.half_width, "cover")
             d = Design(low.fruits, s, scaled_arm(a, s.b, s.d, puma=puma))
             if _full_share(d.robot, pts) >= need:
                 hi, best = k, (d, lo * k)

@@ -100,6 +100,16 @@ class Sizing(NamedTuple):
         return max(self.half_height, self.half_width)
 
 
+def base_distance(x_front: float, a: float) -> float:
+    """``d = x_front + a r`` (m): the base distance that puts the ready pose's tip at the front
+    fruit's depth, ``r`` the ready pose's horizontal reach (:func:`ready_reach`).
+
+    >>> round(base_distance(1.0, 1.44), 3)
+    2.018
+    """
+    return x_front + ready_reach() * a
+
+
 def size_arm(fruits, rule: str = "thesis") -> Sizing:
     """Link length a, base height b and base distance d (m) for five fruits (see module doc).
 
@@ -136,4 +146,5 @@ def size_arm(fruits, rule: str = "thesis") -> Sizing:
         # (4 - r^2) a^2 - 2 r xf a - (half_h^2 + xf^2) = 0, positive root
         A, B, C = 4.0 - r * r, -2.0 * r * xf, -(half_h**2 + xf**2)
         a = (-B + math.sqrt(B * B - 4.0 * A * C)) / (2.0 * A)
-    return Sizing(a=a, b=b, d=xf + r * a, half_height=half_h, half_width=half_w, rule=rule)
+    return Sizing(a=a, b=b, d=base_distance(xf, a), half_height=half_h, half_width=half_w,
+                  rule=rule)
