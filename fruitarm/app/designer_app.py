@@ -40,13 +40,14 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import urdf
 from ..designer import (FRUIT_NAMES, RULES, FruitError, bundled_trees, design_arm, load_fruits,
                         motor_sizing)
 from ..designer.cycle import pick_cycle
+from ..designer.fruits import fruits_from_text
 from ..designer.orchard import MAX_BYTES, design_orchard, parse_orchard
-from ..viz.skeleton import skeleton
 from ..textsafe import LINE_CHARS, shorten
-from .. import urdf
+from ..viz.skeleton import skeleton
 from .designer_page import PAGE
 from .html_report import write_report
 
@@ -124,16 +125,11 @@ def trees_payload() -> dict:
 
 
 def fruits_from_yaml(text: str) -> dict:
-    """The five fruits of a fruits YAML file's text, read by ``load_fruits`` (safe_load)."""
+    """The five fruits of a fruits YAML file's text (:func:`~fruitarm.designer.fruits_from_text`,
+    safe_load within the YAML limits)."""
     if len(text.encode("utf-8")) > MAX_YAML:
         raise FruitError("upload", f"fruits file: larger than the limit of {MAX_YAML // 1024} KiB")
-    with tempfile.TemporaryDirectory(prefix="fruitarm-app-") as tmp:
-        path = Path(tmp) / "fruits.yaml"
-        path.write_text(text, encoding="utf-8")
-        try:
-            return load_fruits(path).as_dict()
-        except ValueError as exc:
-            raise FruitError("upload", str(exc).replace(str(path), "the uploaded file")) from None
+    return fruits_from_text(text).as_dict()
 
 
 def report_html(fruits, rule: str = "thesis") -> str:

@@ -18,7 +18,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..io import DataError, data_path, read_yaml
+from ..io import DataError, data_path, parse_yaml, read_yaml
 from ..textsafe import label, short, shorten
 
 #: The five fruits, in the thesis's order (Figure 5-5 numbers them 1 ... 5).
@@ -191,8 +191,28 @@ def load_fruits(path_or_name: str | Path) -> FruitSet:
     except OSError as exc:                            # pragma: no cover - read_yaml wraps these
         raise FruitError("--fruits", f"--fruits: cannot read {shorten(path, 200)}: "
                                      f"{exc.strerror}") from None
+    return _from_document(doc, "--fruits", f"--fruits: {shorten(path, 200)}")
+
+
+def fruits_from_text(text: str, field: str = "upload",
+                     name: str = "the uploaded file") -> FruitSet:
+    """:func:`load_fruits` for the text of a fruit file (an upload), within the same
+    :data:`fruitarm.io.YAML_LIMITS`; problems raise :class:`FruitError` with ``field``.
+
+    >>> text = data_path("trees", "citrus.yaml").read_text()
+    >>> fruits_from_text(text).front.tolist() == load_fruits("citrus").front.tolist()
+    True
+    """
+    try:
+        doc = parse_yaml(text)[1]
+    except DataError as exc:
+        raise FruitError(field, f"{name}: {exc}") from None
+    return _from_document(doc, field, name)
+
+
+def _from_document(doc, field: str, name: str) -> FruitSet:
     if not isinstance(doc, Mapping):
         kind = "nothing" if doc is None else f"a {type(doc).__name__}"
-        raise FruitError("--fruits", f"--fruits: {shorten(path, 200)} holds {kind}, not a "
-                                     f"mapping of {', '.join(FRUIT_NAMES)} to [x, y, z]")
+        raise FruitError(field, f"{name} holds {kind}, not a mapping of "
+                                f"{', '.join(FRUIT_NAMES)} to [x, y, z]")
     return fruit_set(doc)
