@@ -1,5 +1,5 @@
-"""``python -m fruitarm``: see :mod:`fruitarm.app.cli`. Never a traceback: an unexpected error is one
-line on stderr (exit 1), a closed pipe (``| head``) ends quietly, Ctrl-C exits 130."""
+"""``python -m fruitarm``: see :mod:`fruitarm.app.cli`. Never a traceback: an unexpected error
+is one line on stderr (exit 1), a closed pipe (``| head``) ends quietly, Ctrl-C exits 130."""
 import os
 import sys
 

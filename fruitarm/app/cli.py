@@ -132,8 +132,8 @@ def main(argv=None) -> int:
 def _add_app_options(sub, design_parser) -> None:
     """The ``app`` subcommand; the ``--orchard``, ``--cover``, ``--urdf`` options of ``design``."""
     a = sub.add_parser("app", help="start the designer in the browser (127.0.0.1 only)",
-                       description="Serve the Fruit Picking Arm Designer on http://127.0.0.1:PORT/ "
-                       "(never on other interfaces); Ctrl-C stops it.")
+                       description="Serve the Fruit Picking Arm Designer on "
+                       "http://127.0.0.1:PORT/ (never on other interfaces); Ctrl-C stops it.")
     a.add_argument("--port", type=int, default=8765, help="port (default 8765; 0: any free port)")
     a.add_argument("--verbose", action="store_true", help="log every request on stderr")
     design_parser.add_argument("--orchard", metavar="FILE", help="CSV (tree,fruit,x,y,z) or YAML "

@@ -57,7 +57,8 @@ HOST = "127.0.0.1"
 MAX_BODY = MAX_BYTES
 #: Largest fruits YAML (bytes) accepted by ``/api/fruits``.
 MAX_YAML = 64 * 1024
-#: Nothing but this server, inline code and data/blob URLs; framed only by local pages (JupyterLab).
+#: Nothing but this server, inline code and data/blob URLs; framed only by local pages
+#: (JupyterLab).
 CSP = ("default-src 'self' 'unsafe-inline' data: blob:; "
        "frame-ancestors 'self' http://127.0.0.1:* http://localhost:*")
 _RENDER = threading.Lock()          # matplotlib's rc_context (used by the report) is global state

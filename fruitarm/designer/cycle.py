@@ -211,5 +211,5 @@ def pick_cycle(robot, points, names=None, *, t=None, pause=None, qready=None,
     return PickCycle(qreach=np.array(qreach), names=names, **cat)
 
 
-__all__ = ["IK_METHODS", "PHASES", "PickCycle", "approach", "approach_torques", "ik_path", "peak_torques",
-           "pick_cycle", "solve_reach"]
+__all__ = ["IK_METHODS", "PHASES", "PickCycle", "approach", "approach_torques", "ik_path",
+           "peak_torques", "pick_cycle", "solve_reach"]

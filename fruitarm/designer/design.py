@@ -89,7 +89,8 @@ class Design:
         return out
 
     def elbow_warnings(self) -> list[str]:
-        """One line per fruit whose pick takes the elbow below the ground (:meth:`lowest_elbow`)."""
+        """One line per fruit whose pick takes the elbow below the ground
+        (:meth:`lowest_elbow`)."""
         return [f"picking the {n} fruit takes the elbow {-z:.2f} m below the ground"
                 for n, z in zip(FRUIT_NAMES, self.lowest_elbow()) if z < 0]
 

@@ -281,7 +281,8 @@ def _design(fruits, rule: str, puma) -> Design:
 
 
 def _full_share(robot, pts) -> float:
-    return float(reach_angles(robot, pts.reshape(-1, 3)).within_limits.reshape(-1, 5).all(1).mean())
+    ok = reach_angles(robot, pts.reshape(-1, 3)).within_limits.reshape(-1, 5)
+    return float(ok.all(1).mean())
 
 
 def _cover_design(pts: np.ndarray, cover: float, rule: str, puma) -> tuple[Design, float]:
@@ -352,7 +353,8 @@ class OrchardDesign:
 
         def ev(name):
             e = getattr(self, name)
-            return {"a": e.design.a, "b": e.design.b, "d": e.design.d, "rule": e.design.sizing.rule,
+            return {"a": e.design.a, "b": e.design.b, "d": e.design.d,
+                    "rule": e.design.sizing.rule,
                     "trees_reached": int(e.trees_reached.sum()),
                     "share": float(e.trees_reached.mean()), "peak_torque": num(e.peak_torque()),
                     "misses": [{"tree": t, "fruits": f} for t, f in self.misses(name)]}
@@ -361,7 +363,8 @@ class OrchardDesign:
                for n, ln, a, b, d, miss, p in zip(self.orchard.names, self.orchard.lines, self.a,
                                                   self.b, self.d, self.own_misses, self.own_peak)]
         return {"trees": len(self.orchard.names), "per_tree": per, "average": ev("average"),
-                "cover": ev("cover") | {"cover": self.cover_share, "quantile": self.cover_quantile}}
+                "cover": ev("cover") | {"cover": self.cover_share,
+                                        "quantile": self.cover_quantile}}
 
     def summary(self, max_rows: int = 20) -> str:
         """A readable report (what ``python -m fruitarm design --orchard`` prints)."""
@@ -378,8 +381,8 @@ class OrchardDesign:
             tq = " ".join(f"{v:.1f}" for v in e.peak_torque())
             miss = self.misses(key)
             out.append(f"  {label:<17} a = {e.a:.3f} m, b = {e.design.b:.3f} m, d = "
-                       f"{e.design.d:.3f} m; reaches all fruits of {int(e.trees_reached.sum())}/{n}"
-                       f" trees; peak torques {tq} N m")
+                       f"{e.design.d:.3f} m; reaches all fruits of "
+                       f"{int(e.trees_reached.sum())}/{n} trees; peak torques {tq} N m")
             for t, f in miss[:max_rows]:
                 out.append(f"      misses tree {t}: {', '.join(f)}")
             if len(miss) > max_rows:

@@ -24,7 +24,8 @@ from typing import Callable, NamedTuple
 
 
 class Plain:
-    """Arithmetic of values with ``+ - *`` (sympy expressions, ring elements); ``tidy`` as given."""
+    """Arithmetic of values with ``+ - *`` (sympy expressions, ring elements); ``tidy`` as
+    given."""
 
     def __init__(self, zero, tidy: Callable = lambda x: x):
         self.zero, self.tidy = zero, tidy
@@ -54,7 +55,8 @@ class Link(NamedTuple):
     offset, or the constant angle of a prismatic joint), ``ca, sa`` of the twist ``alpha``,
     ``pstar`` the vector ``p*`` from origin ``i-1`` to origin ``i`` in frame ``i``
     (``[a, d sin alpha, d cos alpha]``, eq. 2-14), ``r`` the centre of mass in frame ``i``,
-    ``inertia`` its 3x3 tensor there, ``m`` the mass, ``armature`` the motor inertia at the joint."""
+    ``inertia`` its 3x3 tensor there, ``m`` the mass, ``armature`` the motor inertia at the
+    joint."""
 
     ct: object
     st: object
@@ -156,7 +158,8 @@ def link_frame(ar, links, qd, qdd, vd0, record: Callable | None = None) -> list:
         F.append(_tidy(ar, scale(ar, L.m, rdd)))                                # eq. 2-23
         Iw = matvec(ar, L.inertia, w)
         N.append(_tidy(ar, vadd(ar, matvec(ar, L.inertia, wd), cross(ar, w, Iw))))  # eq. 2-24
-        for name, v in (("pstar", L.pstar), ("r", L.r), ("w", w), ("wd", wd), ("vd", vd), ("rdd", rdd), ("F", F[j]), ("N", N[j])):
+        for name, v in (("pstar", L.pstar), ("r", L.r), ("w", w), ("wd", wd), ("vd", vd),
+                        ("rdd", rdd), ("F", F[j]), ("N", N[j])):
             keep(j, name, v)
     tau = [None] * n
     f = nn = [Z, Z, Z]

@@ -2,8 +2,9 @@ r"""The recursive Newton-Euler equations of thesis chapter 2, step by step, in p
 
 :mod:`fruitarm.symbolic.rne` computes the joint torques fast, in exact polynomial arithmetic, and
 returns only the torques. This module runs the same two recursions (:mod:`.recursion`, written
-once) on plain sympy expressions and keeps every intermediate quantity, so the book can print each equation of the chapter for a small
-arm (one link after the other) and the tests can check the two implementations against each other.
+once) on plain sympy expressions and keeps every intermediate quantity, so the book can print
+each equation of the chapter for a small arm (one link after the other) and the tests can check
+the two results against each other.
 It is meant for arms of two or three links; for the Puma use :mod:`fruitarm.symbolic`.
 
 - :func:`link_frame` — every vector in its own link's frame (thesis eqs. 2-12 ... 2-21 outward,

@@ -1,8 +1,8 @@
 """Straight-line torque code from the link-frame Newton-Euler recursion (thesis eqs. 2-12 ... 2-31).
 
-:func:`tau_statements` walks the recursion of :func:`~.recursion.link_frame` once, at generation time, on a
-small tape instead of on numbers: every value is ``k * x``, a float ``k`` times a named temporary
-``x`` (or a plain constant), so that
+:func:`tau_statements` walks the recursion of :func:`~.recursion.link_frame` once, at generation
+time, on a small tape instead of on numbers: every value is ``k * x``, a float ``k`` times a
+named temporary ``x`` (or a plain constant), so that
 
 - products and sums with the constant zeros and ones of the D-H table vanish, and the
   multiplications by constants (masses, lengths, inertias, ``cos(alpha)``) are carried as the

@@ -120,7 +120,8 @@ def ik_example(robot=None, preach=None, pause: float | None = None) -> IKExample
     T0, T1, path_reach, q_reach = _reach_path(robot, preach, len(t))
     path_return = ctraj(T1, T0, len(t), s="linear")
     q_return = ikine(robot, path_return)
-    t_cycle, q_cycle = reach_pause_return(t, q_reach, q_return, thesis_pause() if pause is None else pause)
+    pause = thesis_pause() if pause is None else pause
+    t_cycle, q_cycle = reach_pause_return(t, q_reach, q_return, pause)
     p_cycle = np.concatenate([path_reach[:, :3, 3], path_return[:, :3, 3]])
     t_pause = (float(t_cycle[len(t) - 1]), float(t_cycle[len(t)]))
     return IKExample(t, T0, T1, path_reach, path_return, q_reach, q_return, t_cycle, q_cycle,

@@ -156,14 +156,14 @@ def _cell_quantity(c, a_printed) -> str:
 
 
 def table_rows(cells=None) -> list[dict]:
-    """One row per cell of Tables 5-1 and 5-2 (default: :func:`fruitarm.thesis.ch5.compare_tables`)."""
-    rp = ch5
-    cells = rp.compare_tables() if cells is None else cells
-    a_printed = rp.thesis_table_5_1()["a"]
+    """One row per cell of Tables 5-1 and 5-2 (default:
+    :func:`fruitarm.thesis.ch5.compare_tables`)."""
+    cells = ch5.compare_tables() if cells is None else cells
+    a_printed = ch5.thesis_table_5_1()["a"]
     unit_name = {"m": "m", "N*m": "N*m"}
     rows = []
     for c in cells:
-        default = rp.LENGTH if c.unit == "m" else max(rp.REL * abs(c.thesis), rp.ABS_TORQUE)
+        default = ch5.LENGTH if c.unit == "m" else max(ch5.REL * abs(c.thesis), ch5.ABS_TORQUE)
         explained = bool(c.reason) and c.ok
         status = _status(c.deviation, default, explained)
         rows.append({"id": f"T{c.table}.r{c.row}.{c.column}", "group": f"Table {c.table}",

@@ -42,7 +42,7 @@ def _joint_lines(ax, t, y, ylabel, title, scale=1.0, names=None, fruit=None):
 @style.styled
 def _pick_figure(result) -> Figure:
     c = _cycle(result)
-    fig, (ax1, ax2) = style.figure(2, 1, size=(6.4, 6.6))     # stacked: full-size fonts on the page
+    fig, (ax1, ax2) = style.figure(2, 1, size=(6.4, 6.6))     # stacked: full-size fonts
     _joint_lines(ax1, c.t, c.q_ik, "Joint angle (deg)", "Inverse Kinematics", np.degrees(1.0),
                  c.names, c.fruit)
     _joint_lines(ax2, c.t, c.tau, "Joint torque (N m)", "Inverse Dynamics", 1.0, c.names, c.fruit)

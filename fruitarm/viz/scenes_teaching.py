@@ -18,7 +18,8 @@ def dh_frames_scene(robot, q, scale: float = 0.12, vis=None):
     """Record ``robot`` at ``q`` (n,) rad with a triad of ``scale`` m per D-H frame 0..n.
 
     vis: a :func:`~fruitarm.viz.meshcat.recorder` (default: a new one). Returns ``vis``; write
-    it with :func:`~fruitarm.viz.meshcat.book_animation` or :func:`~fruitarm.viz.meshcat.write_page`.
+    it with :func:`~fruitarm.viz.meshcat.book_animation` or
+    :func:`~fruitarm.viz.meshcat.write_page`.
     """
     q = np.asarray(q, dtype=float)
     if q.shape != (robot.n,):

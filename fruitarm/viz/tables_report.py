@@ -36,9 +36,9 @@ def _printed(r) -> str:
 
 
 def reproduction_table(rows, caption: str, notes: bool = False) -> Table:
-    """One line per reported number (:func:`fruitarm.thesis.report_rows.reproduction_rows`): the quantity
-    and its unit, the thesis's value as printed, ours to one more digit than printed (at least
-    one decimal, at most six), the deviation, the tolerance and the status; ``notes`` adds the
+    """One line per reported number (:func:`fruitarm.thesis.report_rows.reproduction_rows`): the
+    quantity and its unit, the thesis's value as printed, ours to one more digit than printed (at
+    least one decimal, at most six), the deviation, the tolerance and the status; ``notes`` adds the
     explanation of every row (long: the documented evidence, and for the arm sizes of Table 5-1
     that their inputs were inferred from them)."""
     out = []
@@ -62,7 +62,8 @@ def differences_table(rows, caption: str) -> Table:
 
 
 def counts_table(by_group: dict, caption: str, statuses=None) -> Table:
-    """Rows per status for each group (:func:`fruitarm.thesis.report_rows.counts_by_group`) and in total."""
+    """Rows per status for each group (:func:`fruitarm.thesis.report_rows.counts_by_group`) and
+    in total."""
 
     statuses = STATUSES if statuses is None else statuses
     total = {s: sum(c[s] for c in by_group.values()) for s in statuses}
