@@ -93,7 +93,7 @@ def joints(x, n: int, name: str = "q") -> tuple[np.ndarray, bool]:
     if a.ndim != 2 or a.shape[1] != n:
         raise ValueError(f"{name} must have shape ({n},) or (N, {n}), got {np.shape(x)}")
     if not _all_finite(a):
-        _finite(a, name)
+        _finite(a[0] if single else a, name)          # the index in what was passed
     return a, single
 
 
@@ -107,7 +107,7 @@ def poses(T, name: str = "T") -> tuple[np.ndarray, bool]:
     if a.ndim != 3 or a.shape[1:] != (4, 4):
         raise ValueError(f"{name} must have shape (4, 4) or (N, 4, 4), got {np.shape(T)}")
     if not _all_finite(a):
-        _finite(a, name)
+        _finite(a[0] if single else a, name)
     return a, single
 
 

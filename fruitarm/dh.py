@@ -102,6 +102,13 @@ class Robot:
                 bad = tuple(int(i) for i in np.argwhere(~np.isfinite(arr))[0])
                 raise ValueError(f"{key} must be finite, got {arr[bad]} at index {bad}")
             object.__setattr__(self, key, arr)
+        I = self.link_inertia                        # the dynamics read its upper triangle
+        skew = np.abs(I - I.transpose(0, 2, 1))
+        bad = np.argwhere(skew > 1e-9 * np.maximum(1.0, np.abs(I).max(axis=(1, 2))[:, None, None]))
+        if bad.size:
+            j, r, c = (int(i) for i in bad[0])
+            raise ValueError(f"link_inertia[{j}] must be symmetric, got [{r}, {c}] = {I[j, r, c]:g} "
+                             f"and [{c}, {r}] = {I[j, c, r]:g}")
         for key in ("base", "tool"):                 # rigid: a scaled base would scale gravity
             homogeneous(getattr(self, key), key)
         pr = np.array(self.prismatic, dtype=bool)

@@ -43,7 +43,7 @@ def _run(P, what, kernel, head, names, values, tail, shape):
     out = np.empty((N,) + shape)
     status = kernels.call(kernel, head, ins, tail, out)
     if status:
-        kernels.fail(status, what, n, names, ins, out)
+        kernels.fail(status, what, n, names, ins, out, values)
     return out[0] if single else out
 
 
@@ -65,7 +65,7 @@ def friction(robot, qd) -> np.ndarray:
     array([-24.824,   0.   ])
     """
     P = kernels.params(robot)[0]
-    return _run(P, "friction", kernels.jit()[0].friction, (P,), ("qd",), (qd,), (),
+    return _run(P, "friction", kernels.dyn.friction, (P,), ("qd",), (qd,), (),
                 (robot.n,))
 
 
@@ -82,8 +82,16 @@ def rne(robot, q, qd, qdd, gravity=None) -> np.ndarray:
     array([ 0.   , 35.809,  1.28 ])
     """
     P, _, g = kernels.params(robot)
-    return _run(P, "rne", kernels.jit()[0].rne, (P,), ("q", "qd", "qdd"), (q, qd, qdd),
-                (_gravity(robot, g, gravity), True), (P.shape[0],))
+    if gravity is not None:
+        g = _gravity(robot, g, gravity)
+    out = np.empty(P.shape[0])
+    try:                                      # one (n,) float64 sample: straight to the kernel
+        if kernels.dyn.rne1(P, q, qd, qdd, g, True, out) == 0:
+            return out
+    except TypeError:                         # anything else: checked, converted, batched
+        pass
+    return _run(P, "rne", kernels.dyn.rne, (P,), ("q", "qd", "qdd"), (q, qd, qdd), (g, True),
+                (P.shape[0],))
 
 
 def gravload(robot, q, gravity=None) -> np.ndarray:
@@ -94,24 +102,40 @@ def gravload(robot, q, gravity=None) -> np.ndarray:
     array([ 0.   , 35.809,  1.28 ])
     """
     P, _, g = kernels.params(robot)
+    if gravity is not None:
+        g = _gravity(robot, g, gravity)
+    out = np.empty(P.shape[0])
+    try:                                      # the fast path of rne above
+        if kernels.dyn.gravload1(P, q, g, out) == 0:
+            return out
+    except TypeError:
+        pass
     z = kernels.zeros(P.shape[0])
-    return _run(P, "gravload", kernels.jit()[0].rne, (P,), ("q",), (q,),
-                (z, z, _gravity(robot, g, gravity), False), (P.shape[0],))
+    return _run(P, "gravload", kernels.dyn.rne, (P,), ("q",), (q,), (z, z, g, False),
+                (P.shape[0],))
 
 
 def inertia(robot, q) -> np.ndarray:
     """Joint-space inertia matrix ``M(q)`` (A(q) of eq. 2-7) including the armature ``G^2 Jm``.
 
-    Column i is ``rne(q, 0, e_i)`` without gravity, as the Toolbox computes it (the joint-angle
-    trigonometry shared by the columns). q: (n,) rad -> (n, n) kg m^2; (N, n) -> (N, n, n).
+    The Toolbox builds column i as ``rne(q, 0, e_i)`` without gravity (n Newton-Euler passes);
+    here the composite-rigid-body algorithm gives the same matrix (to rounding, ~1e-16 relative)
+    in about the work of one pass (:func:`fruitarm.kernels._dynamics.inertia_one`).
+    q: (n,) rad -> (n, n) kg m^2; (N, n) -> (N, n, n).
 
     >>> from fruitarm import puma560, QREADY
     >>> float(inertia(puma560(), QREADY)[5, 5].round(4))
     0.1941
     """
     P = kernels.params(robot)[0]
-    return _run(P, "inertia", kernels.jit()[0].inertia, (P,), ("q",), (q,), (),
-                (robot.n, robot.n))
+    n = P.shape[0]
+    out = np.empty((n, n))
+    try:                                      # the fast path of rne above
+        if kernels.dyn.inertia1(P, q, out) == 0:
+            return out
+    except TypeError:
+        pass
+    return _run(P, "inertia", kernels.dyn.inertia, (P,), ("q",), (q,), (), (n, n))
 
 
 def velocity_torques(robot, q, qd) -> np.ndarray:
@@ -123,7 +147,7 @@ def velocity_torques(robot, q, qd) -> np.ndarray:
     """
     P = kernels.params(robot)[0]
     z, g = kernels.zeros(robot.n), np.zeros(3)
-    return _run(P, "velocity_torques", kernels.jit()[0].rne, (P,), ("q", "qd"), (q, qd),
+    return _run(P, "velocity_torques", kernels.dyn.rne, (P,), ("q", "qd"), (q, qd),
                 (z, g, False), (robot.n,))
 
 
@@ -141,7 +165,7 @@ def coriolis(robot, q, qd) -> np.ndarray:
     array([-0.824,  0.762])
     """
     P = kernels.params(robot)[0]
-    return _run(P, "coriolis", kernels.jit()[0].coriolis, (P,), ("q", "qd"), (q, qd), (),
+    return _run(P, "coriolis", kernels.dyn.coriolis, (P,), ("q", "qd"), (q, qd), (),
                 (robot.n, robot.n))
 
 
@@ -158,8 +182,14 @@ def accel(robot, q, qd, tau) -> np.ndarray:
     True
     """
     P, _, g = kernels.params(robot)
-    return _run(P, "accel", kernels.jit()[0].accel, (P,), ("q", "qd", "tau"), (q, qd, tau),
-                (g,), (robot.n,))
+    out = np.empty(P.shape[0])
+    try:                                      # the fast path of rne above
+        if kernels.dyn.accel1(P, q, qd, tau, g, out) == 0:
+            return out
+    except TypeError:
+        pass
+    return _run(P, "accel", kernels.dyn.accel, (P,), ("q", "qd", "tau"), (q, qd, tau), (g,),
+                (P.shape[0],))
 
 
 def kinetic_energy(robot, q, qd) -> np.ndarray:

@@ -87,7 +87,7 @@ def _run(robot, kernel, q, shape):
     out = np.empty((N,) + shape)
     status = kernels.call(kernel, (P, BT), ins, (), out)
     if status:
-        kernels.fail(status, kernel.__name__, robot.n, ("q",), ins, out)
+        kernels.fail(status, kernel.__name__, robot.n, ("q",), ins, out, (q,))
     return out[0] if single else out
 
 

@@ -182,7 +182,7 @@ def test_real_inputs_of_every_numeric_type_are_accepted():
 def test_non_finite_entries_are_named_after_the_fast_check():
     q = Q6.copy()
     q[4] = np.nan
-    with pytest.raises(ValueError, match=r"qd must be finite, got nan at index \(0, 4\)"):
+    with pytest.raises(ValueError, match=r"qd must be finite, got nan at index \(4,\)"):
         rne(PUMA, Q6, q, np.zeros(6))
     big = np.full(6, 1e200)                                   # squares overflow, entries finite
     with np.errstate(over="ignore"):                          # (numpy notes the overflow)

@@ -175,3 +175,63 @@ def test_import_does_not_load_numba():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=root,
                          check=True).stdout.strip()
     assert out == "False"
+
+
+@settings(max_examples=30, deadline=None)
+@given(n=st.integers(1, 12), seed=st.integers(0, 2**32 - 1))
+def test_inertia_is_the_toolboxs_columns_of_rne(n, seed):
+    """The composite-rigid-body kernel equals the Toolbox's definition, column i = rne(q, 0, e_i)
+    without gravity (armature included), for any robot, prismatic joints, base and tool too."""
+    robot = random_robot(n, seed).nofriction("all")
+    q = np.random.default_rng(seed).uniform(-2, 2, n)
+    E = np.eye(n)
+    columns = dy.rne(robot, np.broadcast_to(q, (n, n)), np.zeros(n), E, gravity=np.zeros(3)).T
+    M = robot.inertia(q)
+    _close(M, columns, rtol=1e-13)
+    np.testing.assert_array_equal(M, M.T)
+
+
+FAST = {"rne": lambda r, q: dy.rne(r, q, q, q), "gravload": lambda r, q: dy.gravload(r, q),
+        "inertia": lambda r, q: dy.inertia(r, q), "accel": lambda r, q: dy.accel(r, q, q, q)}
+
+
+@pytest.mark.parametrize("name", list(FAST))
+def test_one_sample_path_converts_or_explains_what_it_cannot_take(name):
+    """The per-call kernels take only writable contiguous float64 (n,) arrays; everything else
+    goes through the checked path, with the same numbers or the same error."""
+    f = FAST[name]
+    q = np.linspace(-1, 1, 6)
+    ref = f(PUMA, q)
+    ro = q.copy()
+    ro.setflags(write=False)
+    strided = np.repeat(q, 2)[::2]
+    for other in (ro, strided, list(q), q.reshape(1, 6)[0]):
+        np.testing.assert_array_equal(f(PUMA, other), ref)
+    np.testing.assert_allclose(f(PUMA, q.astype(np.float32)), f(PUMA, q.astype(np.float32)
+                                                                  .astype(float)), rtol=0)
+    for wrong in (np.zeros(5), np.zeros(7)):
+        with pytest.raises(ValueError, match=rf"must have shape \(6,\) or \(N, 6\), got "
+                                             rf"\({wrong.size},\)"):
+            f(PUMA, wrong)
+    bad = q.copy()
+    bad[2] = np.inf
+    with pytest.raises(ValueError, match=r"q must be finite, got inf at index \(2,\)"):
+        f(PUMA, bad)
+    with pytest.raises(ValueError, match="must have shape"):
+        f(PUMA, np.zeros(0))
+
+
+def test_one_sample_accel_of_a_massless_joint_names_it():
+    r = fa.dh_robot(alpha=[0.0, 0.0], a=[1.0, 1.0], d=[0.0, 0.0], mass=[1.0, 0.0])
+    with pytest.raises(ValueError, match="singular at sample 0: joint 2 moves no mass"):
+        r.accel(np.zeros(2), np.zeros(2), np.zeros(2))
+
+
+def test_link_inertia_must_be_symmetric():
+    I = np.eye(3)
+    I[0, 1] = 0.2
+    with pytest.raises(ValueError, match=r"link_inertia\[0\] must be symmetric, got \[0, 1\] = "
+                                         r"0.2 and \[1, 0\] = 0"):
+        fa.dh_robot(alpha=[0.0], a=[1.0], d=[0.0], inertia=[I])
+    I[0, 1] = 1e-17                                   # rounding of R D R^T: accepted
+    fa.dh_robot(alpha=[0.0], a=[1.0], d=[0.0], inertia=[I])

@@ -17,13 +17,11 @@ allocate only their output and a few n-sized scratch arrays, so memory stays at 
 from __future__ import annotations
 
 import threading
-import weakref
 
 import numpy as np
 
 from ..checks import joints
 
-_CACHE: dict = {}          # id(robot) -> (weak reference, packed arrays); entries die with it
 _MODULES: list = []
 _ZEROS: dict = {}
 TCP, TCM = 22, 23          # Coulomb-friction columns of P (as in _dynamics)
@@ -35,12 +33,21 @@ def jit():
     """The kernel modules ``(dynamics, kinematics, fdyn)``, imported on first use.
 
     Deferred import: numba (~0.3 s) is loaded only when a kernel is first needed, so that
-    ``import fruitarm`` stays fast.
+    ``import fruitarm`` stays fast. The dynamics module is then also ``kernels.dyn``.
     """
     if not _MODULES:
         from . import _dynamics, _fdyn, _kinematics  # deferred: they import numba (~0.3 s)
         _MODULES[:] = [_dynamics, _kinematics, _fdyn]
+        globals()["dyn"] = _dynamics
     return _MODULES
+
+
+def __getattr__(name: str):
+    """``kernels.dyn``: the compiled dynamics module, imported by the first access (then a
+    plain module attribute, a few tens of ns: the per-call path reads it)."""
+    if name == "dyn":
+        return jit()[0]
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def _eps0(x: np.ndarray) -> np.ndarray:
@@ -50,15 +57,15 @@ def _eps0(x: np.ndarray) -> np.ndarray:
 
 def params(robot) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``(P, BT, g)`` of a robot: the (n, 24) parameter table, base and tool (2, 4, 4), and the
-    base acceleration standing for gravity, ``-R_base^T gravity`` (3,) m/s^2. Cached per robot
-    (robots are frozen values, compared by identity).
+    base acceleration standing for gravity, ``-R_base^T gravity`` (3,) m/s^2. Cached on the
+    robot (a frozen value: ``replace`` makes a new one).
 
     Friction columns hold ``visc, tc+, tc-`` with friction ``= visc qd + tc(sign qd)``: for
     ``"rtb8"`` ``(G B, G Tc+, G Tc-)``, for ``"rtb9"`` ``(G^2 B, |G| Tc+, |G| Tc-)``.
     """
-    got = _CACHE.get(id(robot))
-    if got is not None and got[0]() is robot:
-        return got[1]
+    got = robot.__dict__.get("_kernel_params")
+    if got is not None:
+        return got
     n = robot.n
     P = np.zeros((n, 24))
     P[:, 0], P[:, 1] = _eps0(np.cos(robot.alpha)), _eps0(np.sin(robot.alpha))
@@ -73,9 +80,8 @@ def params(robot) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     P[:, 22], P[:, 23] = G * robot.Tc[:, 0], G * robot.Tc[:, 1]
     BT = np.ascontiguousarray(np.stack([robot.base, robot.tool]), dtype=float)
     g = np.ascontiguousarray(0.0 - robot.base[:3, :3].T @ robot.gravity)
-    out = (P, BT, g)
-    key = id(robot)
-    _CACHE[key] = (weakref.ref(robot, lambda _, key=key: _CACHE.pop(key, None)), out)
+    out = (P, BT, g)                   # writable (numba's one signature), but no kernel writes them
+    object.__setattr__(robot, "_kernel_params", out)   # robots are frozen: cached on the value
     return out
 
 
@@ -175,11 +181,16 @@ def call(kernel, head: tuple, ins: list, tail: tuple, out: np.ndarray) -> int:
     return 0
 
 
-def fail(status: int, what: str, n: int, names: tuple, ins: list, out: np.ndarray):
-    """Raise the error a kernel's non-zero ``status`` stands for (see :mod:`._dynamics`)."""
+def fail(status: int, what: str, n: int, names: tuple, ins: list, out: np.ndarray,
+         given: tuple | None = None):
+    """Raise the error a kernel's non-zero ``status`` stands for (see :mod:`._dynamics`).
+
+    ``given``: the arrays as the caller passed them, so that a bad element of a single sample
+    is named by its index in that sample, ``(j,)``."""
     if status > 0:
         name = names[status - 1]
-        joints(ins[status - 1], n, name)                 # raises "name must be finite ..."
+        bad = ins[status - 1] if given is None else given[status - 1]
+        joints(bad, n, name)                             # raises "name must be finite ..."
         raise ValueError(f"{name} must be finite")       # pragma: no cover - joints raised
     if status == -1:
         flat = out.reshape(out.shape[0], -1)

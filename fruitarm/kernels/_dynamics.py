@@ -60,7 +60,10 @@ def _first_bad3(a, b, c):
     return 0 if finite_rows(c) else 3
 
 
-@_jit
+_inline = njit(cache=True, nogil=True, error_model="numpy", inline="always")
+
+
+@_inline
 def trig(P, q, cs):
     """cos/sin of every joint angle of one sample ``q`` (n,) into ``cs`` (n, 2)."""
     for j in range(P.shape[0]):
@@ -69,7 +72,7 @@ def trig(P, q, cs):
         cs[j, 1] = math.sin(th)
 
 
-@_jit
+@_inline
 def rne_core(P, cs, q, qd, qdd, gx, gy, gz, ws, tau):
     """Rigid-link torques ``tau`` (n,) of one sample; ``(gx, gy, gz)`` the base acceleration.
 
@@ -173,8 +176,20 @@ def friction(P, qd, out):
 
 
 @_jit
+def rne_sample(P, q, qd, qdd, g, motor, cs, ws, tau):
+    """Torques ``tau`` (n,) of one sample: rigid RNE, plus ``armature qdd`` and friction when
+    ``motor``; ``cs`` (n, 2), ``ws`` (n, 9) scratch."""
+    trig(P, q, cs)
+    rne_core(P, cs, q, qd, qdd, g[0], g[1], g[2], ws, tau)
+    if motor:
+        for j in range(P.shape[0]):
+            tau[j] += P[j, ARM] * qdd[j]
+        friction_one(P, qd, tau)
+
+
+@_jit
 def rne(P, q, qd, qdd, g, motor, out):
-    """Torques (N, n): rigid RNE, plus ``armature qdd`` and friction when ``motor``.
+    """Torques (N, n): :func:`rne_sample` of every sample.
 
     ``g`` (3,) is the base acceleration (minus gravity, base frame).
     """
@@ -186,31 +201,91 @@ def rne(P, q, qd, qdd, g, motor, out):
     ws = np.empty((n, 9))
     sq, sv, sa = q.shape[0] > 1, qd.shape[0] > 1, qdd.shape[0] > 1
     for i in range(out.shape[0]):
-        qi, qdi, qddi = q[i if sq else 0], qd[i if sv else 0], qdd[i if sa else 0]
-        trig(P, qi, cs)
-        t = out[i]
-        rne_core(P, cs, qi, qdi, qddi, g[0], g[1], g[2], ws, t)
-        if motor:
-            for j in range(n):
-                t[j] += P[j, ARM] * qddi[j]
-            friction_one(P, qdi, t)
+        rne_sample(P, q[i if sq else 0], qd[i if sv else 0], qdd[i if sa else 0], g, motor, cs,
+                   ws, out[i])
     return 0 if finite_out(out) else -1
 
 
 @_jit
-def inertia_one(P, cs, q, E, z, ws, col, M):
-    """``M(q)`` (n, n) of one sample, column k = rne(q, 0, e_k) without gravity, + armature."""
+def inertia_one(P, cs, q, ws, M):
+    """``M(q)`` (n, n) of one sample by the composite-rigid-body algorithm, + armature.
+
+    Walking from the last link in, the links ``j ... n-1`` are one rigid body (mass ``mc``, first
+    moment ``h`` and inertia ``J`` about the origin of frame ``j-1``, in frame ``j``). A unit
+    acceleration of joint j alone (no velocity, no gravity) needs the force and moment
+    ``f = z x h, n = J z`` (revolute; prismatic ``f = mc z, n = h x z``) with ``z = [0, sa, ca]``
+    the joint axis in frame j; carried inward as the RNE carries ``f, n`` (eqs. 2-29, 2-30) they
+    give column j of ``M`` (rows ``i <= j``, eq. 2-31), equal to ``rne(q, 0, e_j)`` without gravity.
+    ``cs`` holds the joint cos/sin (:func:`trig`), ``ws`` (n, 9) scratch.
+    """
     n = P.shape[0]
-    for k in range(n):
-        rne_core(P, cs, q, z, E[k], 0.0, 0.0, 0.0, ws, col)
-        for r in range(n):
-            M[r, k] = col[r]
-    for r in range(n):
-        M[r, r] += P[r, ARM]
-        for k in range(r + 1, n):
-            s = 0.5 * (M[r, k] + M[k, r])                       # symmetric to rounding
-            M[r, k] = s
-            M[k, r] = s
+    for j in range(n):
+        d = q[j] + P[j, OFF] if P[j, PRIS] != 0.0 else P[j, D]
+        ws[j, 0], ws[j, 1], ws[j, 2] = P[j, A], d * P[j, SA], d * P[j, CA]   # p* (eq. 2-13)
+    mc = hx = hy = hz = 0.0
+    J00 = J01 = J02 = J11 = J12 = J22 = 0.0
+    for j in range(n - 1, -1, -1):
+        if j < n - 1:                     # the body j+1 ... into frame j: h = R h, J = R J R^T
+            ct, st, ca, sa = cs[j + 1, 0], cs[j + 1, 1], P[j + 1, CA], P[j + 1, SA]
+            R00, R01, R02 = ct, -st * ca, st * sa
+            R10, R11, R12 = st, ct * ca, -ct * sa
+            R21, R22 = sa, ca
+            hx, hy, hz = (R00 * hx + R01 * hy + R02 * hz, R10 * hx + R11 * hy + R12 * hz,
+                          R21 * hy + R22 * hz)
+            A00, A01, A02 = (R00 * J00 + R01 * J01 + R02 * J02, R00 * J01 + R01 * J11 + R02 * J12,
+                             R00 * J02 + R01 * J12 + R02 * J22)
+            A10, A11, A12 = (R10 * J00 + R11 * J01 + R12 * J02, R10 * J01 + R11 * J11 + R12 * J12,
+                             R10 * J02 + R11 * J12 + R12 * J22)
+            A21, A22 = R21 * J11 + R22 * J12, R21 * J12 + R22 * J22
+            J00, J01, J02 = (A00 * R00 + A01 * R01 + A02 * R02, A00 * R10 + A01 * R11 + A02 * R12,
+                             A01 * R21 + A02 * R22)
+            J11, J12, J22 = (A10 * R10 + A11 * R11 + A12 * R12, A11 * R21 + A12 * R22,
+                             A21 * R21 + A22 * R22)
+        tx, ty, tz = ws[j, 0], ws[j, 1], ws[j, 2]     # about o_{j-1}: x -> x + p*
+        s = 2.0 * (hx * tx + hy * ty + hz * tz) + mc * (tx * tx + ty * ty + tz * tz)
+        J00 += s - 2.0 * tx * hx - mc * tx * tx
+        J11 += s - 2.0 * ty * hy - mc * ty * ty
+        J22 += s - 2.0 * tz * hz - mc * tz * tz
+        J01 -= tx * hy + hx * ty + mc * tx * ty
+        J02 -= tx * hz + hx * tz + mc * tx * tz
+        J12 -= ty * hz + hy * tz + mc * ty * tz
+        hx, hy, hz = hx + mc * tx, hy + mc * ty, hz + mc * tz
+        m = P[j, MASS]                                 # link j: centre of mass at p* + r
+        ux, uy, uz = tx + P[j, COM], ty + P[j, COM + 1], tz + P[j, COM + 2]
+        uu = ux * ux + uy * uy + uz * uz
+        J00 += P[j, INER] + m * (uu - ux * ux)
+        J11 += P[j, INER + 4] + m * (uu - uy * uy)
+        J22 += P[j, INER + 8] + m * (uu - uz * uz)
+        J01 += P[j, INER + 1] - m * ux * uy
+        J02 += P[j, INER + 2] - m * ux * uz
+        J12 += P[j, INER + 5] - m * uy * uz
+        hx, hy, hz = hx + m * ux, hy + m * uy, hz + m * uz
+        mc += m
+        zy, zz = P[j, SA], P[j, CA]
+        if P[j, PRIS] != 0.0:
+            fx, fy, fz = 0.0, mc * zy, mc * zz
+            nx, ny, nz = hy * zz - hz * zy, -hx * zz, hx * zy
+            M[j, j] = zy * fy + zz * fz + P[j, ARM]
+        else:
+            fx, fy, fz = zy * hz - zz * hy, zz * hx, -zy * hx
+            nx, ny, nz = J01 * zy + J02 * zz, J11 * zy + J12 * zz, J12 * zy + J22 * zz
+            M[j, j] = zy * ny + zz * nz + P[j, ARM]
+        for i in range(j - 1, -1, -1):                 # inward, as in rne_core
+            ct, st, ca, sa = cs[i + 1, 0], cs[i + 1, 1], P[i + 1, CA], P[i + 1, SA]
+            y = ca * fy - sa * fz
+            fx, fy, fz = ct * fx - st * y, st * fx + ct * y, sa * fy + ca * fz
+            y = ca * ny - sa * nz
+            nx, ny, nz = ct * nx - st * y, st * nx + ct * y, sa * ny + ca * nz
+            px, py, pz = ws[i, 0], ws[i, 1], ws[i, 2]
+            nx += py * fz - pz * fy
+            ny += pz * fx - px * fz
+            nz += px * fy - py * fx
+            if P[i, PRIS] != 0.0:
+                v = P[i, SA] * fy + P[i, CA] * fz
+            else:
+                v = P[i, SA] * ny + P[i, CA] * nz
+            M[i, j] = v
+            M[j, i] = v
 
 
 @_jit
@@ -219,11 +294,10 @@ def inertia(P, q, out):
     if not finite_rows(q):
         return 1
     n = P.shape[0]
-    cs, ws, col = np.empty((n, 2)), np.empty((n, 9)), np.empty(n)
-    E, z = np.eye(n), np.zeros(n)
+    cs, ws = np.empty((n, 2)), np.empty((n, 9))
     for i in range(out.shape[0]):
         trig(P, q[i], cs)
-        inertia_one(P, cs, q[i], E, z, ws, col, out[i])
+        inertia_one(P, cs, q[i], ws, out[i])
     return 0 if finite_out(out) else -1
 
 
@@ -304,26 +378,118 @@ def cholesky_solve(M, b, L, rel):
 
 
 @_jit
+def accel_sample(P, q, qd, tau, g, cs, ws, z, M, L, qdd):
+    """qdd (n,) of one sample; -1, or the joint where ``M`` is singular."""
+    n = P.shape[0]
+    trig(P, q, cs)
+    rne_core(P, cs, q, qd, z, g[0], g[1], g[2], ws, qdd)
+    friction_one(P, qd, qdd)
+    for j in range(n):
+        qdd[j] = tau[j] - qdd[j]
+    inertia_one(P, cs, q, ws, M)
+    return cholesky_solve(M, qdd, L, 1e-14)
+
+
+@_jit
 def accel(P, q, qd, tau, g, out):
     """Forward dynamics qdd (N, n) = M^-1 (tau - rne(q, qd, 0)) (Walker & Orin method 1)."""
     bad = _first_bad3(q, qd, tau)
     if bad:
         return bad
     n = P.shape[0]
-    cs, ws, col = np.empty((n, 2)), np.empty((n, 9)), np.empty(n)
-    E, z = np.eye(n), np.zeros(n)
+    cs, ws, z = np.empty((n, 2)), np.empty((n, 9)), np.zeros(n)
     M, L = np.empty((n, n)), np.empty((n, n))
     sq, sv, st = q.shape[0] > 1, qd.shape[0] > 1, tau.shape[0] > 1
     for i in range(out.shape[0]):
-        qi, qdi, ti = q[i if sq else 0], qd[i if sv else 0], tau[i if st else 0]
-        trig(P, qi, cs)
-        b = out[i]
-        rne_core(P, cs, qi, qdi, z, g[0], g[1], g[2], ws, b)
-        friction_one(P, qdi, b)
-        for j in range(n):
-            b[j] = ti[j] - b[j]
-        inertia_one(P, cs, qi, E, z, ws, col, M)
-        bad = cholesky_solve(M, b, L, 1e-14)
+        bad = accel_sample(P, q[i if sq else 0], qd[i if sv else 0], tau[i if st else 0], g, cs,
+                           ws, z, M, L, out[i])
         if bad >= 0:
             return -2 - (i * n + bad)
     return 0 if finite_out(out) else -1
+
+
+# One sample, (n,) arrays in and out: the entry points of the per-call path. Their signatures
+# are fixed (compiled or loaded when this module is imported), so anything else -- a list, another
+# dtype or layout, a read-only or 2-D array -- raises numba's TypeError at the call, in C, and
+# the caller falls back to the checked batch path (same code per sample, so the same numbers).
+# Status: 0 ok, SHAPE when an array has not n entries (nothing is read then), else not 0.
+SHAPE = -1000
+_V, _M = "float64[::1]", "float64[:, ::1]"
+
+
+def _sig(*args):
+    return [f"int64({', '.join(args)})"]
+
+
+@_jit
+def finite1(x):
+    """True when every element of the 1-D array ``x`` is finite."""
+    for i in range(x.shape[0]):
+        if not math.isfinite(x[i]):
+            return False
+    return True
+
+
+@_jit
+def scratch(n):
+    """``cs`` (n, 2), ``ws`` (n, 9) and a zero row (n,) of one sample, in one allocation."""
+    buf = np.empty(12 * n)
+    z = buf[11 * n:]
+    z[:] = 0.0
+    return buf[:2 * n].reshape((n, 2)), buf[2 * n:11 * n].reshape((n, 9)), z
+
+
+@njit(_sig(_M, _V, _V, _V, _V, "boolean", _V), cache=True, nogil=True, error_model="numpy")
+def rne1(P, q, qd, qdd, g, motor, out):
+    """:func:`rne` of one sample: q, qd, qdd, out (n,)."""
+    n = P.shape[0]
+    if q.size != n or qd.size != n or qdd.size != n or out.size != n or g.size != 3:
+        return SHAPE
+    if not (finite1(q) and finite1(qd) and finite1(qdd)):
+        return 1
+    cs, ws, _ = scratch(n)
+    rne_sample(P, q, qd, qdd, g, motor, cs, ws, out)
+    return 0 if finite1(out) else -1
+
+
+@njit(_sig(_M, _V, _V, _V), cache=True, nogil=True, error_model="numpy")
+def gravload1(P, q, g, out):
+    """Gravity torques of one sample: ``rne(q, 0, 0)`` without motor terms; q, out (n,)."""
+    n = P.shape[0]
+    if q.size != n or out.size != n or g.size != 3:
+        return SHAPE
+    if not finite1(q):
+        return 1
+    cs, ws, z = scratch(n)
+    rne_sample(P, q, z, z, g, False, cs, ws, out)
+    return 0 if finite1(out) else -1
+
+
+@njit(_sig(_M, _V, _M), cache=True, nogil=True, error_model="numpy")
+def inertia1(P, q, out):
+    """:func:`inertia_one` of one sample: q (n,), out (n, n)."""
+    n = P.shape[0]
+    if q.size != n or out.shape[0] != n or out.shape[1] != n:
+        return SHAPE
+    if not finite1(q):
+        return 1
+    cs, ws, _ = scratch(n)
+    trig(P, q, cs)
+    inertia_one(P, cs, q, ws, out)
+    return 0 if finite_out(out) else -1
+
+
+@njit(_sig(_M, _V, _V, _V, _V, _V), cache=True, nogil=True, error_model="numpy")
+def accel1(P, q, qd, tau, g, out):
+    """:func:`accel_sample` of one sample: q, qd, tau, out (n,)."""
+    n = P.shape[0]
+    if q.size != n or qd.size != n or tau.size != n or out.size != n or g.size != 3:
+        return SHAPE
+    if not (finite1(q) and finite1(qd) and finite1(tau)):
+        return 1
+    cs, ws, z = scratch(n)
+    ML = np.empty((2, n, n))
+    bad = accel_sample(P, q, qd, tau, g, cs, ws, z, ML[0], ML[1], out)
+    if bad >= 0:
+        return -2 - bad
+    return 0 if finite1(out) else -1

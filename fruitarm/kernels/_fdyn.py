@@ -28,8 +28,7 @@ def fdyn_rhs(P, x, tau, g, stuck, sgn, dx, r):
     """
     n = P.shape[0]
     q, qd = x[:n], x[n:]
-    cs, ws, col = np.empty((n, 2)), np.empty((n, 9)), np.empty(n)
-    E, z = np.eye(n), np.zeros(n)
+    cs, ws, z = np.empty((n, 2)), np.empty((n, 9)), np.zeros(n)
     M, b = np.empty((n, n)), np.empty(n)
     trig(P, q, cs)
     rne_core(P, cs, q, qd, z, g[0], g[1], g[2], ws, b)
@@ -44,7 +43,7 @@ def fdyn_rhs(P, x, tau, g, stuck, sgn, dx, r):
         else:
             c = 0.0
         b[j] = tau[j] - b[j] - P[j, VISC] * v - c
-    inertia_one(P, cs, q, E, z, ws, col, M)
+    inertia_one(P, cs, q, ws, M)
     free = np.empty(n, dtype=np.int64)
     m = 0
     for j in range(n):
