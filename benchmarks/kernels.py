@@ -7,7 +7,9 @@ pin.rnea / computeGeneralizedGravity / crba / aba called from Python; per-sample
 10,000 against a Python loop over pin.rnea with 1 and 2 threads; "fresh" is this process before
 glibc's allocator has seen a large array, "warm" after (see dynamics.py). Then fdyn of a 2 s Puma
 free fall against solve_ivp over pin.aba; the first call of every core function in a fresh
-process with the on-disk cache warm, and with an empty cache (cold compile); last, time per
+process with the on-disk cache warm (beside the floor that numba and scipy set alone: importing
+numba, numba's first call of one cached function, importing solve_ivp), and with an empty cache
+(cold compile); last, time per
 sample and peak memory (ru_maxrss of a fresh process) at 10^4 and 10^6 samples.
 """
 from __future__ import annotations
@@ -43,6 +45,28 @@ fa.ikine(r, kin.fkine(r, q), q0=q + 0.01)
 r.fdyn(0.01, q, z)
 t2 = time.perf_counter()
 print(json.dumps({"import": t1 - t0, "first": t2 - t1}))
+"""
+FLOOR_MODULE = """
+from numba import njit
+
+
+@njit(cache=True)
+def one(x):
+    return x[0] + 1.0
+"""
+FLOOR = r"""
+import json, sys, time
+sys.path.insert(0, sys.argv[1])
+import numpy as np
+t0 = time.perf_counter()
+import numba
+t1 = time.perf_counter()
+import floor_module
+floor_module.one(np.zeros(1))
+t2 = time.perf_counter()
+from scipy.integrate import solve_ivp
+t3 = time.perf_counter()
+print(json.dumps({"numba": t1 - t0, "init": t2 - t1, "scipy": t3 - t2, "all": t3 - t0}))
 """
 BIG = r"""
 import json, resource, sys, time
@@ -132,6 +156,15 @@ def first_call_rows():
     print(f"{'import fruitarm':28s} {warm['import'] * 1e3:10.1f} ms")
     print(f"{'first calls, warm cache':28s} {warm['first'] * 1e3:10.1f} ms "
           "(all core functions incl. ikine, fdyn)")
+    with tempfile.TemporaryDirectory() as tmp:
+        with open(os.path.join(tmp, "floor_module.py"), "w") as f:
+            f.write(FLOOR_MODULE)
+        subprocess_json(FLOOR, tmp)                      # compiles and caches the one function
+        floor = min((subprocess_json(FLOOR, tmp) for _ in range(3)), key=lambda d: d["all"])
+    print(f"{'  of which third-party':28s} {floor['all'] * 1e3:10.1f} ms (import numba "
+          f"{floor['numba'] * 1e3:.0f}, numba's first cached call {floor['init'] * 1e3:.0f} incl. "
+          f"its scipy.linalg import, solve_ivp import {floor['scipy'] * 1e3:.0f}; no fruitarm)")
+    print(f"{'  fruitarm own share':28s} {(warm['first'] - floor['all']) * 1e3:10.1f} ms")
     with tempfile.TemporaryDirectory() as tmp:
         cold = subprocess_json(FIRST, env=dict(env, NUMBA_CACHE_DIR=tmp))
     print(f"{'first calls, cold compile':28s} {cold['first'] * 1e3:10.1f} ms")

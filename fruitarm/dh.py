@@ -107,8 +107,8 @@ class Robot:
         bad = np.argwhere(skew > 1e-9 * np.maximum(1.0, np.abs(I).max(axis=(1, 2))[:, None, None]))
         if bad.size:
             j, r, c = (int(i) for i in bad[0])
-            raise ValueError(f"link_inertia[{j}] must be symmetric, got [{r}, {c}] = {I[j, r, c]:g} "
-                             f"and [{c}, {r}] = {I[j, c, r]:g}")
+            raise ValueError(f"link_inertia[{j}] must be symmetric, got [{r}, {c}] = "
+                             f"{I[j, r, c]:g} and [{c}, {r}] = {I[j, c, r]:g}")
         for key in ("base", "tool"):                 # rigid: a scaled base would scale gravity
             homogeneous(getattr(self, key), key)
         pr = np.array(self.prismatic, dtype=bool)

@@ -19,6 +19,11 @@ from .checks import joints, reals
 from .kinematics import fkine_all
 from .stickslip import integrate
 
+# One sample as float64 (n,) arrays goes straight to a per-call kernel (fruitarm.kernels._dynamics
+# rne1 ...); anything else (a batch, a list, another dtype) takes the checked batch path. Checked
+# here because a kernel given another type raises numba's TypeError, which costs ~0.1 ms.
+_ND, _F8 = np.ndarray, np.dtype(float)
+
 
 def _gravity(robot, g0, gravity) -> np.ndarray:
     """The base acceleration standing for ``gravity`` (m/s^2, world frame; None: the robot's,
@@ -84,18 +89,20 @@ def rne(robot, q, qd, qdd, gravity=None) -> np.ndarray:
     P, _, g = kernels.params(robot)
     if gravity is not None:
         g = _gravity(robot, g, gravity)
-    out = np.empty(P.shape[0])
-    try:                                      # one (n,) float64 sample: straight to the kernel
+    if (type(q) is type(qd) is type(qdd) is _ND and q.ndim == qd.ndim == qdd.ndim == 1
+            and q.dtype is qd.dtype is qdd.dtype is _F8):
+        out = np.empty(P.shape[0])
         if kernels.dyn.rne1(P, q, qd, qdd, g, True, out) == 0:
-            return out
-    except TypeError:                         # anything else: checked, converted, batched
-        pass
+            return out                        # else the checked path below explains
     return _run(P, "rne", kernels.dyn.rne, (P,), ("q", "qd", "qdd"), (q, qd, qdd), (g, True),
                 (P.shape[0],))
 
 
 def gravload(robot, q, gravity=None) -> np.ndarray:
     """Gravity torques ``G(q) = rne(q, 0, 0)``: q (n,) or (N, n) rad -> (n,) or (N, n) N m.
+
+    Computed by the Newton-Euler recursion with the terms that vanish at rest left out
+    (:func:`fruitarm.kernels._dynamics.gravity_core`): the same torques, in 2/3 of the time.
 
     >>> from fruitarm import puma560, QREADY
     >>> gravload(puma560(), QREADY).round(3)[:3]
@@ -104,15 +111,11 @@ def gravload(robot, q, gravity=None) -> np.ndarray:
     P, _, g = kernels.params(robot)
     if gravity is not None:
         g = _gravity(robot, g, gravity)
-    out = np.empty(P.shape[0])
-    try:                                      # the fast path of rne above
+    if type(q) is _ND and q.ndim == 1 and q.dtype is _F8:
+        out = np.empty(P.shape[0])
         if kernels.dyn.gravload1(P, q, g, out) == 0:
             return out
-    except TypeError:
-        pass
-    z = kernels.zeros(P.shape[0])
-    return _run(P, "gravload", kernels.dyn.rne, (P,), ("q",), (q,), (z, z, g, False),
-                (P.shape[0],))
+    return _run(P, "gravload", kernels.dyn.gravload, (P,), ("q",), (q,), (g,), (P.shape[0],))
 
 
 def inertia(robot, q) -> np.ndarray:
@@ -129,12 +132,10 @@ def inertia(robot, q) -> np.ndarray:
     """
     P = kernels.params(robot)[0]
     n = P.shape[0]
-    out = np.empty((n, n))
-    try:                                      # the fast path of rne above
+    if type(q) is _ND and q.ndim == 1 and q.dtype is _F8:
+        out = np.empty((n, n))
         if kernels.dyn.inertia1(P, q, out) == 0:
             return out
-    except TypeError:
-        pass
     return _run(P, "inertia", kernels.dyn.inertia, (P,), ("q",), (q,), (), (n, n))
 
 
@@ -182,12 +183,11 @@ def accel(robot, q, qd, tau) -> np.ndarray:
     True
     """
     P, _, g = kernels.params(robot)
-    out = np.empty(P.shape[0])
-    try:                                      # the fast path of rne above
+    if (type(q) is type(qd) is type(tau) is _ND and q.ndim == qd.ndim == tau.ndim == 1
+            and q.dtype is qd.dtype is tau.dtype is _F8):
+        out = np.empty(P.shape[0])
         if kernels.dyn.accel1(P, q, qd, tau, g, out) == 0:
             return out
-    except TypeError:
-        pass
     return _run(P, "accel", kernels.dyn.accel, (P,), ("q", "qd", "tau"), (q, qd, tau), (g,),
                 (P.shape[0],))
 

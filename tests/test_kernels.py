@@ -235,3 +235,18 @@ def test_link_inertia_must_be_symmetric():
         fa.dh_robot(alpha=[0.0], a=[1.0], d=[0.0], inertia=[I])
     I[0, 1] = 1e-17                                   # rounding of R D R^T: accepted
     fa.dh_robot(alpha=[0.0], a=[1.0], d=[0.0], inertia=[I])
+
+
+@settings(max_examples=30, deadline=None)
+@given(n=st.integers(1, 12), seed=st.integers(0, 2**32 - 1))
+def test_gravload_is_rne_at_rest(n, seed):
+    """The gravity kernel (the recursion without the terms that vanish at rest) gives the torques
+    of rne(q, 0, 0), alone and in a batch."""
+    robot = random_robot(n, seed)
+    q = np.random.default_rng(seed).uniform(-2, 2, (4, n))
+    z = np.zeros((4, n))
+    ref = dy.rne(robot, q, z, z)
+    _close(robot.gravload(q), ref, rtol=1e-14)
+    _close(robot.gravload(q[1]), ref[1], rtol=1e-14)
+    g = np.array([1.0, -2.0, 3.0])
+    _close(robot.gravload(q, gravity=g), dy.rne(robot, q, z, z, gravity=g), rtol=1e-14)

@@ -80,7 +80,7 @@ def params(robot) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     P[:, 22], P[:, 23] = G * robot.Tc[:, 0], G * robot.Tc[:, 1]
     BT = np.ascontiguousarray(np.stack([robot.base, robot.tool]), dtype=float)
     g = np.ascontiguousarray(0.0 - robot.base[:3, :3].T @ robot.gravity)
-    out = (P, BT, g)                   # writable (numba's one signature), but no kernel writes them
+    out = (P, BT, g)                   # writable (numba's one signature); no kernel writes them
     object.__setattr__(robot, "_kernel_params", out)   # robots are frozen: cached on the value
     return out
 

@@ -6,7 +6,8 @@ takes the packed parameter table ``P`` (n, NCOL) of :func:`fruitarm.kernels.para
 ``0`` ok; ``k > 0`` input argument ``k - 1`` holds a NaN/inf (checked for every sample before
 anything is computed); ``-1`` the result overflowed; ``-2 - (i n + j)`` (accel) the mass matrix of
 sample ``i`` is singular at joint ``j``. Each sample is computed by the same scalar code whether it
-is alone or inside a batch, so a sample's result does not depend on N.
+is alone or inside a batch, so a sample's result does not depend on N. The per-call entry points
+``rne1, gravload1, inertia1, accel1`` take one sample as (n,) arrays (see the comment above them).
 
 The recursion is :mod:`fruitarm.rne`'s (Luh, Walker & Paul; thesis eqs. 2-12 ... 2-31).
 
@@ -21,7 +22,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, types
 
 # columns of P
 CA, SA, A, D, OFF, THETA, PRIS, MASS, COM, INER, ARM, VISC, TCP, TCM = (
@@ -155,7 +156,61 @@ def rne_core(P, cs, q, qd, qdd, gx, gy, gz, ws, tau):
             tau[j] = P[j, SA] * ny + P[j, CA] * nz
 
 
+@_inline
+def gravity_core(P, cs, q, gx, gy, gz, ws, tau):
+    """Gravity torques ``tau`` (n,) of one sample: :func:`rne_core` at ``qd = qdd = 0``, the terms
+    that are zero there left out (``w = wd = 0``: every link accelerates as its frame's origin,
+    ``vd_j = R^T vd_{j-1}``, and ``N_j = 0``). ``ws`` (n, 9) scratch."""
+    n = P.shape[0]
+    vx, vy, vz = gx, gy, gz
+    for j in range(n):
+        ct, st, ca, sa = cs[j, 0], cs[j, 1], P[j, CA], P[j, SA]
+        d = q[j] + P[j, OFF] if P[j, PRIS] != 0.0 else P[j, D]
+        x = ct * vx + st * vy
+        y = ct * vy - st * vx
+        vx, vy, vz = x, ca * y + sa * vz, ca * vz - sa * y
+        m = P[j, MASS]
+        ws[j, 0], ws[j, 1], ws[j, 2] = P[j, A], d * sa, d * ca
+        ws[j, 3], ws[j, 4], ws[j, 5] = m * vx, m * vy, m * vz
+    fx = fy = fz = 0.0
+    nx = ny = nz = 0.0
+    for j in range(n - 1, -1, -1):
+        px, py, pz = ws[j, 0], ws[j, 1], ws[j, 2]
+        if j < n - 1:
+            ct, st, ca, sa = cs[j + 1, 0], cs[j + 1, 1], P[j + 1, CA], P[j + 1, SA]
+            y = ca * fy - sa * fz
+            fx, fy, fz = ct * fx - st * y, st * fx + ct * y, sa * fy + ca * fz
+            y = ca * ny - sa * nz
+            nx, ny, nz = ct * nx - st * y, st * nx + ct * y, sa * ny + ca * nz
+            nx += py * fz - pz * fy
+            ny += pz * fx - px * fz
+            nz += px * fy - py * fx
+        Fx, Fy, Fz = ws[j, 3], ws[j, 4], ws[j, 5]
+        ux, uy, uz = px + P[j, COM], py + P[j, COM + 1], pz + P[j, COM + 2]
+        nx += uy * Fz - uz * Fy
+        ny += uz * Fx - ux * Fz
+        nz += ux * Fy - uy * Fx
+        fx, fy, fz = fx + Fx, fy + Fy, fz + Fz
+        if P[j, PRIS] != 0.0:
+            tau[j] = P[j, SA] * fy + P[j, CA] * fz
+        else:
+            tau[j] = P[j, SA] * ny + P[j, CA] * nz
+
+
 @_jit
+def gravload(P, q, g, out):
+    """Gravity torques (N, n) for q (N, n): :func:`gravity_core` of every sample."""
+    if not finite_rows(q):
+        return 1
+    n = P.shape[0]
+    cs, ws = np.empty((n, 2)), np.empty((n, 9))
+    for i in range(out.shape[0]):
+        trig(P, q[i], cs)
+        gravity_core(P, cs, q[i], g[0], g[1], g[2], ws, out[i])
+    return 0 if finite_out(out) else -1
+
+
+@_inline
 def friction_one(P, qd, tau):
     """Add the motor terms' friction of one sample: ``visc qd + Tc(sign qd)`` (see params)."""
     for j in range(P.shape[0]):
@@ -175,7 +230,7 @@ def friction(P, qd, out):
     return 0
 
 
-@_jit
+@_inline
 def rne_sample(P, q, qd, qdd, g, motor, cs, ws, tau):
     """Torques ``tau`` (n,) of one sample: rigid RNE, plus ``armature qdd`` and friction when
     ``motor``; ``cs`` (n, 2), ``ws`` (n, 9) scratch."""
@@ -215,7 +270,8 @@ def inertia_one(P, cs, q, ws, M):
     acceleration of joint j alone (no velocity, no gravity) needs the force and moment
     ``f = z x h, n = J z`` (revolute; prismatic ``f = mc z, n = h x z``) with ``z = [0, sa, ca]``
     the joint axis in frame j; carried inward as the RNE carries ``f, n`` (eqs. 2-29, 2-30) they
-    give column j of ``M`` (rows ``i <= j``, eq. 2-31), equal to ``rne(q, 0, e_j)`` without gravity.
+    give column j of ``M`` (rows ``i <= j``, eq. 2-31), equal to ``rne(q, 0, e_j)`` without
+    gravity.
     ``cs`` holds the joint cos/sin (:func:`trig`), ``ws`` (n, 9) scratch.
     """
     n = P.shape[0]
@@ -409,16 +465,19 @@ def accel(P, q, qd, tau, g, out):
 
 
 # One sample, (n,) arrays in and out: the entry points of the per-call path. Their signatures
-# are fixed (compiled or loaded when this module is imported), so anything else -- a list, another
-# dtype or layout, a read-only or 2-D array -- raises numba's TypeError at the call, in C, and
-# the caller falls back to the checked batch path (same code per sample, so the same numbers).
+# are fixed (compiled or loaded when this module is imported): inputs are float64 (n,) arrays of
+# any layout, read-only or not, outputs new C arrays. The caller checks that the inputs are float64
+# (n,) arrays before calling (a mismatch would cost numba's TypeError, ~0.1 ms) and otherwise takes
+# the checked batch path (same code per sample, so the same numbers).
 # Status: 0 ok, SHAPE when an array has not n entries (nothing is read then), else not 0.
 SHAPE = -1000
-_V, _M = "float64[::1]", "float64[:, ::1]"
+_IN = types.Array(types.float64, 1, "A", readonly=True)
+_OUT, _P, _OUT2 = (types.Array(types.float64, k, "C") for k in (1, 2, 2))
 
 
-def _sig(*args):
-    return [f"int64({', '.join(args)})"]
+def _entry(*args):
+    """njit with the one signature ``int64(*args)``, compiled eagerly (no other is compiled)."""
+    return njit([types.int64(*args)], cache=True, nogil=True, error_model="numpy")
 
 
 @_jit
@@ -439,7 +498,7 @@ def scratch(n):
     return buf[:2 * n].reshape((n, 2)), buf[2 * n:11 * n].reshape((n, 9)), z
 
 
-@njit(_sig(_M, _V, _V, _V, _V, "boolean", _V), cache=True, nogil=True, error_model="numpy")
+@_entry(_P, _IN, _IN, _IN, _IN, types.boolean, _OUT)
 def rne1(P, q, qd, qdd, g, motor, out):
     """:func:`rne` of one sample: q, qd, qdd, out (n,)."""
     n = P.shape[0]
@@ -452,20 +511,21 @@ def rne1(P, q, qd, qdd, g, motor, out):
     return 0 if finite1(out) else -1
 
 
-@njit(_sig(_M, _V, _V, _V), cache=True, nogil=True, error_model="numpy")
+@_entry(_P, _IN, _IN, _OUT)
 def gravload1(P, q, g, out):
-    """Gravity torques of one sample: ``rne(q, 0, 0)`` without motor terms; q, out (n,)."""
+    """:func:`gravity_core` of one sample: q, out (n,)."""
     n = P.shape[0]
     if q.size != n or out.size != n or g.size != 3:
         return SHAPE
     if not finite1(q):
         return 1
-    cs, ws, z = scratch(n)
-    rne_sample(P, q, z, z, g, False, cs, ws, out)
+    cs, ws = np.empty((n, 2)), np.empty((n, 9))
+    trig(P, q, cs)
+    gravity_core(P, cs, q, g[0], g[1], g[2], ws, out)
     return 0 if finite1(out) else -1
 
 
-@njit(_sig(_M, _V, _M), cache=True, nogil=True, error_model="numpy")
+@_entry(_P, _IN, _OUT2)
 def inertia1(P, q, out):
     """:func:`inertia_one` of one sample: q (n,), out (n, n)."""
     n = P.shape[0]
@@ -479,7 +539,7 @@ def inertia1(P, q, out):
     return 0 if finite_out(out) else -1
 
 
-@njit(_sig(_M, _V, _V, _V, _V, _V), cache=True, nogil=True, error_model="numpy")
+@_entry(_P, _IN, _IN, _IN, _IN, _OUT)
 def accel1(P, q, qd, tau, g, out):
     """:func:`accel_sample` of one sample: q, qd, tau, out (n,)."""
     n = P.shape[0]
