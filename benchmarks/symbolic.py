@@ -9,8 +9,12 @@ friction), gravity (0, 0, -9.81) m/s^2.
 """
 from __future__ import annotations
 
+import inspect
+import math
+import re
 import time
 
+import numba
 import numpy as np
 import pinocchio as pin
 
@@ -26,6 +30,56 @@ def timed(fun):
     t0 = time.perf_counter()
     out = fun()
     return out, time.perf_counter() - t0
+
+
+def compiled_closed_form():
+    """The generated straight-line ``_tau`` compiled by numba, as the kernels are, with a loop over
+    samples: ``(Q, QD, QDD, out)`` (N, 6) each. Its ``del`` lines (they free numpy temporaries in
+    the generated module's batch mode) are dropped: numba does not take ``del``."""
+    src = "\n".join(line for line in inspect.getsource(gen._tau).splitlines()
+                    if not re.match(r"\s+del ", line))
+    ns = {}
+    exec(src, ns)                                   # our own generated file, not user input
+    tau = numba.njit(ns["_tau"])
+
+    @numba.njit
+    def batch(Q, QD, QDD, out):
+        for i in range(Q.shape[0]):
+            q, u, w = Q[i], QD[i], QDD[i]
+            r = tau(math.sin(q[1]), math.cos(q[1]), math.sin(q[2]), math.cos(q[2]),
+                    math.sin(q[3]), math.cos(q[3]), math.sin(q[4]), math.cos(q[4]),
+                    (u[0], u[1], u[2], u[3], u[4], u[5]), (w[0], w[1], w[2], w[3], w[4], w[5]))
+            for j in range(6):
+                out[i, j] = r[j]
+    return batch
+
+
+def compiled_rows(rigid, model, rng):
+    """Per-sample time at N = 10,000 of the compiled closed form, the compiled recursion (the
+    library's rne kernel) and the Pinocchio loop."""
+    batch = compiled_closed_form()
+    N = 10_000
+    q, qd, qdd = (rng.uniform(-np.pi, np.pi, (N, 6)) for _ in range(3))
+    out = np.empty((N, 6))
+    t0 = time.perf_counter()
+    batch(q, qd, qdd, out)
+    compile_s = time.perf_counter() - t0
+    err = np.abs(out - rigid.rne(q, qd, qdd)).max()
+    numba.set_num_threads(1)
+    best = best_interleaved({"gen": lambda: batch(q, qd, qdd, out),
+                             "rne": lambda: rigid.rne(q, qd, qdd),
+                             "pin": lambda: pin_loop(model, pin.rnea, q, qd, qdd)}, 20)
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    us = {k: v / N * 1e6 for k, v in best.items()}
+    print(f"\nCompiled the same way (numba, one thread), N = {N:,}, us/sample "
+          f"(closed form compiled in {compile_s:.1f} s)")
+    print(f"  generated closed form (straight-line)    {us['gen']:8.3f}")
+    print(f"  recursion kernel (fruitarm rne)          {us['rne']:8.3f}   "
+          f"{us['rne'] / us['gen']:5.2f}x the closed form's time")
+    print(f"  Pinocchio rnea loop                      {us['pin']:8.3f}   "
+          f"{us['pin'] / us['gen']:5.2f}x")
+    print(f"  max |closed form - rne| = {err:.1e} N m (the closed form is this Puma's only; the "
+          "kernel takes any robot)")
 
 
 def main():
@@ -75,6 +129,7 @@ def main():
         print(f"{label:>7s} {us['gen']:10.2f} {us['rne']:10.2f} {us['pin']:10.2f} "
               f"{us['rne'] / us['gen']:10.2f} {us['pin'] / us['gen']:10.2f}   max |gen - rne| = {err:.1e} N m")
     print("ratios > 1: the generated closed form is faster")
+    compiled_rows(rigid, model, rng)
 
 
 if __name__ == "__main__":
