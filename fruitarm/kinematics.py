@@ -75,14 +75,17 @@ def joint_placements(robot) -> tuple[np.ndarray, np.ndarray]:
     return origins, rests
 
 
-def _run(robot, kernel, q, shape):
-    """Run a kinematics kernel on q (n,) or (N, n) into a new (N, *shape) output."""
+_ND, _F8 = np.ndarray, np.dtype(float)
+
+
+def _run(robot, kernel, one, q, shape):
+    """Run a kinematics kernel on q (n,) or (N, n) into a new (N, *shape) output; ``one`` is
+    its per-call entry point for a float64 (n,) array (see :mod:`fruitarm.dynamics`)."""
     P, BT, _ = kernels.params(robot)
-    ins = kernels.single(P.shape[0], (q,))
-    if ins is not None:                       # one sample: a few us of Python around the kernel
-        out = np.empty((1,) + shape)
-        if kernel(P, BT, ins[0], out) == 0:
-            return out[0]
+    if type(q) is _ND and q.ndim == 1 and q.dtype is _F8:
+        out = np.empty(shape)
+        if one(P, BT, q, out) == 0:
+            return out                        # else the checked path below explains
     ins, N, single = kernels.states(robot.n, ("q",), (q,))
     out = np.empty((N,) + shape)
     status = kernels.call(kernel, (P, BT), ins, (), out)
@@ -101,7 +104,8 @@ def fkine_all(robot, q) -> np.ndarray:
     >>> fkine_all(puma560(), QZERO).shape
     (7, 4, 4)
     """
-    return _run(robot, kernels.jit()[1].fkine_all, q, (robot.n + 1, 4, 4))
+    k = kernels.jit()[1]
+    return _run(robot, k.fkine_all, k.fkine_all1, q, (robot.n + 1, 4, 4))
 
 
 def fkine(robot, q) -> np.ndarray:
@@ -113,7 +117,8 @@ def fkine(robot, q) -> np.ndarray:
     >>> fkine(puma560(), [1.0694, 0.0637, -0.9054, 0, 0.8417, -1.0694])[:3, 3].round(4)
     array([0.5, 0.6, 0.3])
     """
-    return _run(robot, kernels.jit()[1].fkine, q, (4, 4))
+    k = kernels.jit()[1]
+    return _run(robot, k.fkine, k.fkine1, q, (4, 4))
 
 
 def jacob0(robot, q) -> np.ndarray:
@@ -126,4 +131,5 @@ def jacob0(robot, q) -> np.ndarray:
     >>> jacob0(puma560(), QZERO)[5].round(3)
     array([1., 0., 0., 1., 0., 1.])
     """
-    return _run(robot, kernels.jit()[1].jacob0, q, (6, robot.n))
+    k = kernels.jit()[1]
+    return _run(robot, k.jacob0, k.jacob01, q, (6, robot.n))

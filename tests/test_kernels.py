@@ -250,3 +250,19 @@ def test_gravload_is_rne_at_rest(n, seed):
     _close(robot.gravload(q[1]), ref[1], rtol=1e-14)
     g = np.array([1.0, -2.0, 3.0])
     _close(robot.gravload(q, gravity=g), dy.rne(robot, q, z, z, gravity=g), rtol=1e-14)
+
+
+@pytest.mark.parametrize("name", ["fkine", "fkine_all", "jacob0"])
+def test_one_sample_kinematics_converts_or_explains(name):
+    f = _all_functions(PUMA)[name]
+    q = np.linspace(-1, 1, 6)
+    ref = f(q, None)
+    ro = q.copy()
+    ro.setflags(write=False)
+    for other in (ro, np.repeat(q, 2)[::2], list(q)):
+        np.testing.assert_array_equal(f(other, None), ref)
+    with pytest.raises(ValueError, match=r"q must have shape \(6,\) or \(N, 6\), got \(7,\)"):
+        f(np.zeros(7), None)
+    q[4] = np.nan
+    with pytest.raises(ValueError, match=r"q must be finite, got nan at index \(4,\)"):
+        f(q, None)
