@@ -489,15 +489,6 @@ def finite1(x):
     return True
 
 
-@_jit
-def scratch(n):
-    """``cs`` (n, 2), ``ws`` (n, 9) and a zero row (n,) of one sample, in one allocation."""
-    buf = np.empty(12 * n)
-    z = buf[11 * n:]
-    z[:] = 0.0
-    return buf[:2 * n].reshape((n, 2)), buf[2 * n:11 * n].reshape((n, 9)), z
-
-
 @_entry(_P, _IN, _IN, _IN, _IN, types.boolean, _OUT)
 def rne1(P, q, qd, qdd, g, motor, out):
     """:func:`rne` of one sample: q, qd, qdd, out (n,)."""
@@ -506,7 +497,7 @@ def rne1(P, q, qd, qdd, g, motor, out):
         return SHAPE
     if not (finite1(q) and finite1(qd) and finite1(qdd)):
         return 1
-    cs, ws, _ = scratch(n)
+    cs, ws = np.empty((n, 2)), np.empty((n, 9))
     rne_sample(P, q, qd, qdd, g, motor, cs, ws, out)
     return 0 if finite1(out) else -1
 
@@ -533,7 +524,7 @@ def inertia1(P, q, out):
         return SHAPE
     if not finite1(q):
         return 1
-    cs, ws, _ = scratch(n)
+    cs, ws = np.empty((n, 2)), np.empty((n, 9))
     trig(P, q, cs)
     inertia_one(P, cs, q, ws, out)
     return 0 if finite_out(out) else -1
@@ -547,9 +538,8 @@ def accel1(P, q, qd, tau, g, out):
         return SHAPE
     if not (finite1(q) and finite1(qd) and finite1(tau)):
         return 1
-    cs, ws, z = scratch(n)
-    ML = np.empty((2, n, n))
-    bad = accel_sample(P, q, qd, tau, g, cs, ws, z, ML[0], ML[1], out)
+    cs, ws, z = np.empty((n, 2)), np.empty((n, 9)), np.zeros(n)
+    bad = accel_sample(P, q, qd, tau, g, cs, ws, z, np.empty((n, n)), np.empty((n, n)), out)
     if bad >= 0:
         return -2 - bad
     return 0 if finite1(out) else -1
