@@ -131,6 +131,14 @@ def rne_core(P, cs, q, qd, qdd, gx, gy, gz, ws, tau):
         ws[j, 6] = I0 * ax + I1 * ay + I2 * az + wy * iwz - wz * iwy   # eq. 2-24
         ws[j, 7] = I3 * ax + I4 * ay + I5 * az + wz * iwx - wx * iwz
         ws[j, 8] = I6 * ax + I7 * ay + I8 * az + wx * iwy - wy * iwx
+    inward(P, cs, ws, tau)
+
+
+@_inline
+def inward(P, cs, ws, tau):
+    """The inward pass (eqs. 2-29 ... 2-31): joint torques ``tau`` (n,) from each link's ``p*``,
+    ``F`` and ``N`` in ``ws`` (n, 9) (columns 0-2, 3-5, 6-8) and the joint cos/sin ``cs``."""
+    n = P.shape[0]
     fx = fy = fz = 0.0
     nx = ny = nz = 0.0
     for j in range(n - 1, -1, -1):                              # eqs. 2-29 ... 2-31
@@ -172,29 +180,8 @@ def gravity_core(P, cs, q, gx, gy, gz, ws, tau):
         m = P[j, MASS]
         ws[j, 0], ws[j, 1], ws[j, 2] = P[j, A], d * sa, d * ca
         ws[j, 3], ws[j, 4], ws[j, 5] = m * vx, m * vy, m * vz
-    fx = fy = fz = 0.0
-    nx = ny = nz = 0.0
-    for j in range(n - 1, -1, -1):
-        px, py, pz = ws[j, 0], ws[j, 1], ws[j, 2]
-        if j < n - 1:
-            ct, st, ca, sa = cs[j + 1, 0], cs[j + 1, 1], P[j + 1, CA], P[j + 1, SA]
-            y = ca * fy - sa * fz
-            fx, fy, fz = ct * fx - st * y, st * fx + ct * y, sa * fy + ca * fz
-            y = ca * ny - sa * nz
-            nx, ny, nz = ct * nx - st * y, st * nx + ct * y, sa * ny + ca * nz
-            nx += py * fz - pz * fy
-            ny += pz * fx - px * fz
-            nz += px * fy - py * fx
-        Fx, Fy, Fz = ws[j, 3], ws[j, 4], ws[j, 5]
-        ux, uy, uz = px + P[j, COM], py + P[j, COM + 1], pz + P[j, COM + 2]
-        nx += uy * Fz - uz * Fy
-        ny += uz * Fx - ux * Fz
-        nz += ux * Fy - uy * Fx
-        fx, fy, fz = fx + Fx, fy + Fy, fz + Fz
-        if P[j, PRIS] != 0.0:
-            tau[j] = P[j, SA] * fy + P[j, CA] * fz
-        else:
-            tau[j] = P[j, SA] * ny + P[j, CA] * nz
+        ws[j, 6] = ws[j, 7] = ws[j, 8] = 0.0
+    inward(P, cs, ws, tau)
 
 
 @_jit
