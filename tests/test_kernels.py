@@ -177,6 +177,22 @@ def test_import_does_not_load_numba():
     assert out == "False"
 
 
+def test_per_call_kernels_compile_on_their_first_call():
+    """A first fkine compiles (or loads) fkine1 only, not the dynamics' entry points; after its
+    first call an entry point is numba's compiled function itself."""
+    import pathlib
+    import subprocess
+    import sys
+    code = ("import numpy as np, fruitarm as fa; from fruitarm import kernels; "
+            "r = fa.puma560(); r.fkine(np.zeros(6)); k, d = kernels.jit()[1], kernels.dyn; "
+            "a = (type(k.fkine1).__name__, type(d.rne1).__name__); r.rne(*np.zeros((3, 6))); "
+            "print(*a, type(d.rne1).__name__, type(d.gravload1).__name__)")
+    root = pathlib.Path(__file__).resolve().parents[1]
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=root,
+                         check=True).stdout.split()
+    assert out == ["CPUDispatcher", "_Entry", "CPUDispatcher", "_Entry"]
+
+
 @settings(max_examples=30, deadline=None)
 @given(n=st.integers(1, 12), seed=st.integers(0, 2**32 - 1))
 def test_inertia_is_the_toolboxs_columns_of_rne(n, seed):

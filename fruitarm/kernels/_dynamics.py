@@ -20,6 +20,7 @@ The recursion is :mod:`fruitarm.rne`'s (Luh, Walker & Paul; thesis eqs. 2-12 ...
 from __future__ import annotations
 
 import math
+import sys
 
 import numpy as np
 from numba import njit, types
@@ -452,7 +453,7 @@ def accel(P, q, qd, tau, g, out):
 
 
 # One sample, (n,) arrays in and out: the entry points of the per-call path. Their signatures
-# are fixed (compiled or loaded when this module is imported): inputs are float64 (n,) arrays of
+# are fixed (each compiled or loaded on its first call): inputs are float64 (n,) arrays of
 # any layout, read-only or not, outputs new C arrays. The caller checks that the inputs are float64
 # (n,) arrays before calling (a mismatch would cost numba's TypeError, ~0.1 ms) and otherwise takes
 # the checked batch path (same code per sample, so the same numbers).
@@ -462,9 +463,24 @@ _IN = types.Array(types.float64, 1, "A", readonly=True)
 _OUT, _P, _OUT2 = (types.Array(types.float64, k, "C") for k in (1, 2, 2))
 
 
+class _Entry:
+    """A per-call entry point: compiled with its one signature (or loaded from the on-disk cache)
+    on its first call, when the compiled function replaces this placeholder in its module, so a
+    first ``fkine`` does not wait for the compilation of ``rne1``."""
+
+    def __init__(self, f, signature):
+        self.f, self.signature = f, signature
+        self.__doc__, self.__name__ = f.__doc__, f.__name__
+
+    def __call__(self, *args):
+        compiled = njit([self.signature], cache=True, nogil=True, error_model="numpy")(self.f)
+        sys.modules[self.f.__module__].__dict__[self.f.__name__] = compiled
+        return compiled(*args)
+
+
 def _entry(*args):
-    """njit with the one signature ``int64(*args)``, compiled eagerly (no other is compiled)."""
-    return njit([types.int64(*args)], cache=True, nogil=True, error_model="numpy")
+    """Decorator: the function as an :class:`_Entry` of signature ``int64(*args)``."""
+    return lambda f: _Entry(f, types.int64(*args))
 
 
 @_jit
