@@ -14,8 +14,9 @@ Conventions (SI units, radians):
   centre of mass in frame ``j`` (input order ``[Ixx Iyy Izz Ixy Iyz Ixz]`` as in the Toolbox);
 - motor data as the Robotics Toolbox stores it: rotor inertia ``Jm``, gear ratio ``G`` (signed),
   viscous ``B`` and Coulomb ``Tc = (Tc+, Tc-)`` friction, all referred to the motor;
-- ``gravity`` is the gravitational acceleration in the base frame, default ``(0, 0, -9.81)``
-  (the Toolbox's ``gravity = [0 0 9.81]`` describes the same field as an upward base acceleration).
+- ``gravity`` is the gravitational acceleration in the world frame (the one ``base`` places the
+  robot in), default ``(0, 0, -9.81)`` (the Toolbox's ``gravity = [0 0 9.81]`` describes the same
+  field as an upward base acceleration).
 """
 from __future__ import annotations
 

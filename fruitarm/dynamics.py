@@ -78,7 +78,8 @@ def rne(robot, q, qd, qdd, gravity=None) -> np.ndarray:
     """Joint torques for motion (q, qd, qdd): the Toolbox's ``rne`` (q: (n,) or (N, n) -> tau).
 
     ``tau = rigid RNE (eqs. 2-12 ... 2-31) + G^2 Jm qdd + friction(qd)``. ``gravity`` overrides
-    ``robot.gravity`` (acceleration vector, m/s^2, base frame; ``(0, 0, 0)`` for none). Remove the
+    ``robot.gravity`` (acceleration vector, m/s^2, world frame: the one ``robot.base`` places
+    the robot in; ``(0, 0, 0)`` for none). Remove the
     motor terms with ``robot.nomotor()`` or friction with ``robot.nofriction()``. A result that
     overflows (e.g. ``qd = 1e200``) is an error naming the input.
 

@@ -282,3 +282,16 @@ def test_one_sample_kinematics_converts_or_explains(name):
     q[4] = np.nan
     with pytest.raises(ValueError, match=r"q must be finite, got nan at index \(4,\)"):
         f(q, None)
+
+
+def test_gravity_is_given_in_the_world_frame():
+    """robot.gravity is in the frame robot.base places the robot in: a base turned 90 deg about x
+    sees gravity along its own -y axis."""
+    base = np.eye(4)
+    base[:3, :3] = [[1, 0, 0], [0, 0, -1], [0, 1, 0]]
+    turned = PUMA.replace(base=base)
+    q = np.linspace(-1, 1, 6)
+    g_base = base[:3, :3].T @ PUMA.gravity
+    np.testing.assert_allclose(g_base, [0, -9.81, 0], atol=1e-15)
+    np.testing.assert_allclose(turned.gravload(q), PUMA.gravload(q, gravity=g_base), atol=1e-12)
+    np.testing.assert_allclose(turned.gravload(q, gravity=[0, 0, -9.81]), turned.gravload(q))
