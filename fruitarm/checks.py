@@ -77,6 +77,21 @@ def _all_finite(a: np.ndarray) -> bool:
     return math.isfinite(total) or bool(np.isfinite(v).all())
 
 
+def _samples(x, shape: tuple, name: str) -> tuple[np.ndarray, bool]:
+    """``x`` as a float array ``(N, *shape)`` and whether it was a single sample of ``shape``;
+    ValueError for another shape or a non-finite entry (named by its index in what was passed)."""
+    a = x if type(x) is np.ndarray and x.dtype is _F8 else reals(x, name)
+    single = a.ndim == len(shape)
+    if single:
+        a = a[None]
+    if a.ndim != len(shape) + 1 or a.shape[1:] != shape:
+        batch = "(N, " + ", ".join(str(k) for k in shape) + ")"
+        raise ValueError(f"{name} must have shape {shape} or {batch}, got {np.shape(x)}")
+    if not _all_finite(a):
+        _finite(a[0] if single else a, name)
+    return a, single
+
+
 def joints(x, n: int, name: str = "q") -> tuple[np.ndarray, bool]:
     """``x`` as a float array ``(N, n)`` and whether it was a single ``(n,)`` vector.
 
@@ -86,29 +101,13 @@ def joints(x, n: int, name: str = "q") -> tuple[np.ndarray, bool]:
     >>> joints([0.1, 0.2], 2)[0].shape, joints([[0.1, 0.2]], 2)[1]
     ((1, 2), False)
     """
-    a = x if type(x) is np.ndarray and x.dtype is _F8 else reals(x, name)
-    single = a.ndim == 1
-    if single:
-        a = a[None]
-    if a.ndim != 2 or a.shape[1] != n:
-        raise ValueError(f"{name} must have shape ({n},) or (N, {n}), got {np.shape(x)}")
-    if not _all_finite(a):
-        _finite(a[0] if single else a, name)          # the index in what was passed
-    return a, single
+    return _samples(x, (n,), name)
 
 
 def poses(T, name: str = "T") -> tuple[np.ndarray, bool]:
     """``T`` as a float array ``(N, 4, 4)`` and whether it was a single ``(4, 4)`` pose (shape,
     type and finiteness only; :func:`homogeneous` also checks that each pose is rigid)."""
-    a = T if type(T) is np.ndarray and T.dtype is _F8 else reals(T, name)
-    single = a.ndim == 2
-    if single:
-        a = a[None]
-    if a.ndim != 3 or a.shape[1:] != (4, 4):
-        raise ValueError(f"{name} must have shape (4, 4) or (N, 4, 4), got {np.shape(T)}")
-    if not _all_finite(a):
-        _finite(a[0] if single else a, name)
-    return a, single
+    return _samples(T, (4, 4), name)
 
 
 def _where(name: str, i: int, single: bool) -> str:
@@ -163,14 +162,7 @@ def rotations(R, name: str = "R", tol: float = ORTHO_TOL) -> tuple[np.ndarray, b
     ...
     ValueError: R is a reflection, not a rotation: det R = -1, must be +1
     """
-    a = R if type(R) is np.ndarray and R.dtype is _F8 else reals(R, name)
-    single = a.ndim == 2
-    if single:
-        a = a[None]
-    if a.ndim != 3 or a.shape[1:] != (3, 3):
-        raise ValueError(f"{name} must have shape (3, 3) or (N, 3, 3), got {np.shape(R)}")
-    if not _all_finite(a):
-        _finite(a, name)
+    a, single = _samples(R, (3, 3), name)
     _check_rotations(a, name, single, tol, pose=False)
     return a, single
 

@@ -16,13 +16,9 @@ import numpy as np
 
 from . import kernels
 from .checks import joints, reals
+from .kernels import F64, ND
 from .kinematics import fkine_all
 from .stickslip import integrate
-
-# One sample as float64 (n,) arrays goes straight to a per-call kernel (fruitarm.kernels._dynamics
-# rne1 ...); anything else (a batch, a list, another dtype) takes the checked batch path. Checked
-# here because a kernel given another type raises numba's TypeError, which costs ~0.1 ms.
-_ND, _F8 = np.ndarray, np.dtype(float)
 
 
 def _gravity(robot, g0, gravity) -> np.ndarray:
@@ -90,10 +86,10 @@ def rne(robot, q, qd, qdd, gravity=None) -> np.ndarray:
     P, _, g = kernels.params(robot)
     if gravity is not None:
         g = _gravity(robot, g, gravity)
-    if (type(q) is type(qd) is type(qdd) is _ND and q.ndim == qd.ndim == qdd.ndim == 1
-            and q.dtype is qd.dtype is qdd.dtype is _F8):
+    if (type(q) is type(qd) is type(qdd) is ND and q.ndim == qd.ndim == qdd.ndim == 1
+            and q.dtype is qd.dtype is qdd.dtype is F64):
         out = np.empty(P.shape[0])
-        if kernels.dyn.rne1(P, q, qd, qdd, g, True, out) == 0:
+        if kernels.one.rne1(P, q, qd, qdd, g, True, out) == 0:
             return out                        # else the checked path below explains
     return _run(P, "rne", kernels.dyn.rne, (P,), ("q", "qd", "qdd"), (q, qd, qdd), (g, True),
                 (P.shape[0],))
@@ -112,9 +108,9 @@ def gravload(robot, q, gravity=None) -> np.ndarray:
     P, _, g = kernels.params(robot)
     if gravity is not None:
         g = _gravity(robot, g, gravity)
-    if type(q) is _ND and q.ndim == 1 and q.dtype is _F8:
+    if type(q) is ND and q.ndim == 1 and q.dtype is F64:
         out = np.empty(P.shape[0])
-        if kernels.dyn.gravload1(P, q, g, out) == 0:
+        if kernels.one.gravload1(P, q, g, out) == 0:
             return out
     return _run(P, "gravload", kernels.dyn.gravload, (P,), ("q",), (q,), (g,), (P.shape[0],))
 
@@ -124,7 +120,7 @@ def inertia(robot, q) -> np.ndarray:
 
     The Toolbox builds column i as ``rne(q, 0, e_i)`` without gravity (n Newton-Euler passes);
     here the composite-rigid-body algorithm gives the same matrix (to rounding, ~1e-16 relative)
-    in about the work of one pass (:func:`fruitarm.kernels._dynamics.inertia_one`).
+    in about the work of one pass (:func:`fruitarm.kernels._mass.inertia_one`).
     q: (n,) rad -> (n, n) kg m^2; (N, n) -> (N, n, n).
 
     >>> from fruitarm import puma560, QREADY
@@ -133,11 +129,11 @@ def inertia(robot, q) -> np.ndarray:
     """
     P = kernels.params(robot)[0]
     n = P.shape[0]
-    if type(q) is _ND and q.ndim == 1 and q.dtype is _F8:
+    if type(q) is ND and q.ndim == 1 and q.dtype is F64:
         out = np.empty((n, n))
-        if kernels.dyn.inertia1(P, q, out) == 0:
+        if kernels.one.inertia1(P, q, out) == 0:
             return out
-    return _run(P, "inertia", kernels.dyn.inertia, (P,), ("q",), (q,), (), (n, n))
+    return _run(P, "inertia", kernels.mass.inertia, (P,), ("q",), (q,), (), (n, n))
 
 
 def velocity_torques(robot, q, qd) -> np.ndarray:
@@ -184,12 +180,12 @@ def accel(robot, q, qd, tau) -> np.ndarray:
     True
     """
     P, _, g = kernels.params(robot)
-    if (type(q) is type(qd) is type(tau) is _ND and q.ndim == qd.ndim == tau.ndim == 1
-            and q.dtype is qd.dtype is tau.dtype is _F8):
+    if (type(q) is type(qd) is type(tau) is ND and q.ndim == qd.ndim == tau.ndim == 1
+            and q.dtype is qd.dtype is tau.dtype is F64):
         out = np.empty(P.shape[0])
-        if kernels.dyn.accel1(P, q, qd, tau, g, out) == 0:
+        if kernels.one.accel1(P, q, qd, tau, g, out) == 0:
             return out
-    return _run(P, "accel", kernels.dyn.accel, (P,), ("q", "qd", "tau"), (q, qd, tau), (g,),
+    return _run(P, "accel", kernels.mass.accel, (P,), ("q", "qd", "tau"), (q, qd, tau), (g,),
                 (P.shape[0],))
 
 

@@ -134,7 +134,7 @@ def _pose_jacobian(robot, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     functions)."""
     P, BT, _ = kernels.params(robot)
     T, J = np.empty((4, 4)), np.empty((6, robot.n))
-    kernels.jit()[1].pose_jacobian(P, BT, np.array(q, dtype=float), T, J)
+    kernels.kin.pose_jacobian(P, BT, np.array(q, dtype=float), T, J)
     return T, J
 
 
@@ -143,7 +143,7 @@ def _error(Tt: np.ndarray, T: np.ndarray, W: np.ndarray) -> np.ndarray:
     compiled one :func:`ikine` iterates with)."""
     e = np.empty(6)
     f = np.array
-    kernels.jit()[1].pose_error(f(Tt, dtype=float), f(T, dtype=float), f(W, dtype=float), e)
+    kernels.kin.pose_error(f(Tt, dtype=float), f(T, dtype=float), f(W, dtype=float), e)
     return e
 
 
@@ -171,7 +171,7 @@ def _solve(robot, Tt, q, W, tol, ilimit, lam, lo, hi):
     P, BT, _ = kernels.params(robot)
     q = np.array(q, dtype=float)
     info = np.empty(3)
-    ok = kernels.jit()[1].ik_solve(P, BT, np.array(Tt, dtype=float), q, W, float(tol), int(ilimit),
+    ok = kernels.kin.ik_solve(P, BT, np.array(Tt, dtype=float), q, W, float(tol), int(ilimit),
                                    float(lam), _LAM_MAX, lo, hi, info)
     return q, float(info[0]), bool(ok), float(info[1]), int(info[2])
 

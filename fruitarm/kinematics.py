@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import kernels
+from .kernels import F64, ND
 from .fastmath import sincos
 
 
@@ -75,14 +76,11 @@ def joint_placements(robot) -> tuple[np.ndarray, np.ndarray]:
     return origins, rests
 
 
-_ND, _F8 = np.ndarray, np.dtype(float)
-
-
 def _run(robot, kernel, one, q, shape):
     """Run a kinematics kernel on q (n,) or (N, n) into a new (N, *shape) output; ``one`` is
-    its per-call entry point for a float64 (n,) array (see :mod:`fruitarm.dynamics`)."""
+    its per-call entry point for a float64 (n,) array (see :data:`fruitarm.kernels.ND`)."""
     P, BT, _ = kernels.params(robot)
-    if type(q) is _ND and q.ndim == 1 and q.dtype is _F8:
+    if type(q) is ND and q.ndim == 1 and q.dtype is F64:
         out = np.empty(shape)
         if one(P, BT, q, out) == 0:
             return out                        # else the checked path below explains
@@ -104,8 +102,7 @@ def fkine_all(robot, q) -> np.ndarray:
     >>> fkine_all(puma560(), QZERO).shape
     (7, 4, 4)
     """
-    k = kernels.jit()[1]
-    return _run(robot, k.fkine_all, k.fkine_all1, q, (robot.n + 1, 4, 4))
+    return _run(robot, kernels.kin.fkine_all, kernels.one.fkine_all1, q, (robot.n + 1, 4, 4))
 
 
 def fkine(robot, q) -> np.ndarray:
@@ -117,8 +114,7 @@ def fkine(robot, q) -> np.ndarray:
     >>> fkine(puma560(), [1.0694, 0.0637, -0.9054, 0, 0.8417, -1.0694])[:3, 3].round(4)
     array([0.5, 0.6, 0.3])
     """
-    k = kernels.jit()[1]
-    return _run(robot, k.fkine, k.fkine1, q, (4, 4))
+    return _run(robot, kernels.kin.fkine, kernels.one.fkine1, q, (4, 4))
 
 
 def jacob0(robot, q) -> np.ndarray:
@@ -131,5 +127,4 @@ def jacob0(robot, q) -> np.ndarray:
     >>> jacob0(puma560(), QZERO)[5].round(3)
     array([1., 0., 0., 1., 0., 1.])
     """
-    k = kernels.jit()[1]
-    return _run(robot, k.jacob0, k.jacob01, q, (6, robot.n))
+    return _run(robot, kernels.kin.jacob0, kernels.one.jacob01, q, (6, robot.n))

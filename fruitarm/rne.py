@@ -31,7 +31,7 @@ def rne_rigid(robot, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray,
     ...           np.array([0, 0, 9.81])).round(3)[0, :3]
     array([ 0.   , 35.809,  1.28 ])
     """
-    dyn = kernels.jit()[0]
+    dyn = kernels.dyn
     P = kernels.params(robot)[0]
     names = ("q", "qd", "qdd")
     ins, N, _ = kernels.states(robot.n, names, (q, qd, qdd))

@@ -45,7 +45,7 @@ class Rhs:
     def __init__(self, robot, torque, deadline: float):
         self.P, _, self.g = kernels.params(robot)
         self.n, self.torque, self.deadline = robot.n, torque, deadline
-        self.kernel = kernels.jit()[2].fdyn_rhs
+        self.kernel = kernels.fdyn.fdyn_rhs
         self.tau0 = np.zeros(self.n)
         self.stuck = np.zeros(self.n, dtype=np.int64)
         self.sgn = np.zeros(self.n, dtype=np.int64)

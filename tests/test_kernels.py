@@ -184,7 +184,7 @@ def test_per_call_kernels_compile_on_their_first_call():
     import subprocess
     import sys
     code = ("import numpy as np, fruitarm as fa; from fruitarm import kernels; "
-            "r = fa.puma560(); r.fkine(np.zeros(6)); k, d = kernels.jit()[1], kernels.dyn; "
+            "r = fa.puma560(); r.fkine(np.zeros(6)); k = d = kernels.one; "
             "a = (type(k.fkine1).__name__, type(d.rne1).__name__); r.rne(*np.zeros((3, 6))); "
             "print(*a, type(d.rne1).__name__, type(d.gravload1).__name__)")
     root = pathlib.Path(__file__).resolve().parents[1]

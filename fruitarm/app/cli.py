@@ -59,9 +59,9 @@ def build_parser() -> argparse.ArgumentParser:
                 "Kinematics and Dynamics of Fruit Picking Robotic Manipulator.")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     d = sub.add_parser("design", help="design a fruit picking arm for five fruits (thesis Ch. 5)",
-                       description="Design a fruit picking arm (link length a, base height b, base "
-                       "distance d) for five fruits given in the tree frame (m), and report the "
-                       "peak joint torques of picking them.")
+                       description="Design a fruit picking arm (link length a, base height b, "
+                       "base distance d) for five fruits given in the tree frame (m), and report "
+                       "the peak joint torques of picking them.")
     for name in FRUIT_NAMES:
         d.add_argument(f"--{name}", nargs=3, metavar=("X", "Y", "Z"), help=f"{name} fruit (m)")
     d.add_argument("--fruits", metavar="FILE", help="YAML file of the five fruits, or a bundled "

@@ -26,8 +26,10 @@ from ..viz import style
 
 #: The PNG files of a report, in page order, with their captions.
 PLOTS = (
-    ("pick_cycle.png", "Pick cycle: joint angles (inverse kinematics) and torques (inverse dynamics), cf. thesis Figure 5-9"),
-    ("extended_arm.png", "The sizing rule: fully extended arm reaching the sized span, cf. Figure 5-6"),
+    ("pick_cycle.png", "Pick cycle: joint angles (inverse kinematics) and torques (inverse "
+     "dynamics), cf. thesis Figure 5-9"),
+    ("extended_arm.png", "The sizing rule: fully extended arm reaching the sized span, "
+     "cf. Figure 5-6"),
     ("arm_3d.png", "The designed arm, its pose at each fruit and the fruits"),
 )
 
@@ -74,8 +76,8 @@ def page(design, pngs: dict[str, bytes], animation: str | None) -> str:
     s = design.sizing
     parts = [
         "<!DOCTYPE html><html><head><meta charset='utf-8'><title>Fruit picking arm</title>",
-        "<style>body{font-family:sans-serif;max-width:1040px;margin:auto}table{border-collapse:collapse}"
-        "td,th{border:1px solid #bbb;padding:2px 8px;text-align:right}img{max-width:100%}</style>",
+        "<style>body{font-family:sans-serif;max-width:1040px;margin:auto}"
+        "table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:2px 8px;text-align:right}img{max-width:100%}</style>",
         "</head><body><h1>Fruit picking arm</h1>",
         f"<p>Sizing rule <b>{html.escape(s.rule)}</b> (Zhang 2014, Ch. 5): arm length "
         f"<b>a = {design.a:.3f} m</b>, base height <b>b = {design.b:.3f} m</b>, base distance "
@@ -85,7 +87,8 @@ def page(design, pngs: dict[str, bytes], animation: str | None) -> str:
     ]
     for name, caption in PLOTS:
         data = base64.b64encode(pngs[name]).decode("ascii")
-        parts.append(f"<figure><img alt='{html.escape(caption)}' src='data:image/png;base64,{data}'>"
+        parts.append(f"<figure><img alt='{html.escape(caption)}' "
+                     f"src='data:image/png;base64,{data}'>"
                      f"<figcaption>{html.escape(caption)}</figcaption></figure>")
     if animation is not None:
         parts.append("<h2>Animation</h2><iframe title='pick cycle' width='100%' height='520' "

@@ -1,6 +1,7 @@
 """Compiled numeric core: packing a robot for the numba kernels, lean argument checks, dispatch.
 
-The kernels themselves are in :mod:`._dynamics` and :mod:`._kinematics`; they are imported (and,
+The kernels themselves are in :mod:`._dynamics`, :mod:`._mass`, :mod:`._kinematics`, :mod:`._fdyn`
+and (one sample per call) :mod:`._one`; they are imported (and,
 with a warm on-disk cache, loaded; otherwise compiled, ~1 min for all) on the first call of
 :func:`jit`, because importing numba costs about 0.3 s, more than all of ``import fruitarm``.
 numba's ``cache=True`` stores the machine code beside the modules (``__pycache__``).
@@ -22,31 +23,37 @@ import numpy as np
 
 from ..checks import joints
 
-_MODULES: list = []
 _ZEROS: dict = {}
 TCP, TCM = 22, 23          # Coulomb-friction columns of P (as in _dynamics)
 PARALLEL_MIN = 4096        # samples below which one thread does all (measured break-even)
-_F64 = np.dtype(float)
+# One sample as float64 (n,) arrays goes straight to a per-call kernel (:mod:`._one`); anything
+# else (a batch, a list, another dtype) takes the checked batch path. The callers check with these
+# two (``type(q) is ND and q.ndim == 1 and q.dtype is F64``) because a kernel given another type
+# raises numba's TypeError, which costs ~0.1 ms.
+ND, F64 = np.ndarray, np.dtype(float)
 
 
 def jit():
     """The kernel modules ``(dynamics, kinematics, fdyn)``, imported on first use.
 
     Deferred import: numba (~0.3 s) is loaded only when a kernel is first needed, so that
-    ``import fruitarm`` stays fast. The dynamics module is then also ``kernels.dyn``.
+    ``import fruitarm`` stays fast. The modules are then also ``kernels.dyn``, ``kernels.kin``,
+    ``kernels.fdyn``, ``kernels.mass`` (mass matrix, forward dynamics) and ``kernels.one`` (the
+    per-call entry points of one sample).
     """
-    if not _MODULES:
-        from . import _dynamics, _fdyn, _kinematics  # deferred: they import numba (~0.3 s)
-        _MODULES[:] = [_dynamics, _kinematics, _fdyn]
-        globals()["dyn"] = _dynamics
-    return _MODULES
+    g = globals()
+    if "dyn" not in g:
+        from . import _dynamics, _fdyn, _kinematics, _mass, _one  # deferred: numba (~0.3 s)
+        g.update(dyn=_dynamics, kin=_kinematics, fdyn=_fdyn, mass=_mass, one=_one)
+    return g["dyn"], g["kin"], g["fdyn"]
 
 
 def __getattr__(name: str):
-    """``kernels.dyn``: the compiled dynamics module, imported by the first access (then a
-    plain module attribute, a few tens of ns: the per-call path reads it)."""
-    if name == "dyn":
-        return jit()[0]
+    """``kernels.dyn``, ``kin``, ``fdyn``, ``mass``, ``one``: the compiled modules, imported by the
+    first access (then plain module attributes, a few tens of ns: the per-call path reads them)."""
+    if name in ("dyn", "kin", "fdyn", "mass", "one"):
+        jit()
+        return globals()[name]
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
@@ -92,7 +99,7 @@ def rows(x, n: int, name: str) -> tuple[np.ndarray, bool]:
     (:func:`fail` then raises :func:`fruitarm.checks.joints`'s error). Anything else goes through
     ``joints`` (same errors).
     """
-    if type(x) is np.ndarray and x.dtype is _F64 and x.flags.c_contiguous:
+    if type(x) is np.ndarray and x.dtype is F64 and x.flags.c_contiguous:
         if not x.flags.writeable:                      # one compiled signature: writable arrays
             x = x.copy()
         if x.ndim == 1 and x.shape[0] == n:
@@ -116,7 +123,7 @@ def single(n: int, values: tuple) -> list | None:
     (1, n) views; None for anything else (then :func:`states` checks and converts)."""
     out = []
     for x in values:
-        if type(x) is not np.ndarray or x.dtype is not _F64 or x.shape != (n,):
+        if type(x) is not np.ndarray or x.dtype is not F64 or x.shape != (n,):
             return None
         f = x.flags
         if not (f.c_contiguous and f.writeable):

@@ -6,8 +6,8 @@ takes the packed parameter table ``P`` (n, NCOL) of :func:`fruitarm.kernels.para
 ``0`` ok; ``k > 0`` input argument ``k - 1`` holds a NaN/inf (checked for every sample before
 anything is computed); ``-1`` the result overflowed; ``-2 - (i n + j)`` (accel) the mass matrix of
 sample ``i`` is singular at joint ``j``. Each sample is computed by the same scalar code whether it
-is alone or inside a batch, so a sample's result does not depend on N. The per-call entry points
-``rne1, gravload1, inertia1, accel1`` take one sample as (n,) arrays (see the comment above them).
+is alone or inside a batch, so a sample's result does not depend on N. The mass matrix and the
+forward dynamics are in :mod:`._mass`, the per-call entry points of one sample in :mod:`._one`.
 
 The recursion is :mod:`fruitarm.rne`'s (Luh, Walker & Paul; thesis eqs. 2-12 ... 2-31).
 
@@ -20,10 +20,9 @@ The recursion is :mod:`fruitarm.rne`'s (Luh, Walker & Paul; thesis eqs. 2-12 ...
 from __future__ import annotations
 
 import math
-import sys
 
 import numpy as np
-from numba import njit, types
+from numba import njit
 
 # columns of P
 CA, SA, A, D, OFF, THETA, PRIS, MASS, COM, INER, ARM, VISC, TCP, TCM = (
@@ -250,102 +249,6 @@ def rne(P, q, qd, qdd, g, motor, out):
 
 
 @_jit
-def inertia_one(P, cs, q, ws, M):
-    """``M(q)`` (n, n) of one sample by the composite-rigid-body algorithm, + armature.
-
-    Walking from the last link in, the links ``j ... n-1`` are one rigid body (mass ``mc``, first
-    moment ``h`` and inertia ``J`` about the origin of frame ``j-1``, in frame ``j``). A unit
-    acceleration of joint j alone (no velocity, no gravity) needs the force and moment
-    ``f = z x h, n = J z`` (revolute; prismatic ``f = mc z, n = h x z``) with ``z = [0, sa, ca]``
-    the joint axis in frame j; carried inward as the RNE carries ``f, n`` (eqs. 2-29, 2-30) they
-    give column j of ``M`` (rows ``i <= j``, eq. 2-31), equal to ``rne(q, 0, e_j)`` without
-    gravity.
-    ``cs`` holds the joint cos/sin (:func:`trig`), ``ws`` (n, 9) scratch.
-    """
-    n = P.shape[0]
-    for j in range(n):
-        d = q[j] + P[j, OFF] if P[j, PRIS] != 0.0 else P[j, D]
-        ws[j, 0], ws[j, 1], ws[j, 2] = P[j, A], d * P[j, SA], d * P[j, CA]   # p* (eq. 2-13)
-    mc = hx = hy = hz = 0.0
-    J00 = J01 = J02 = J11 = J12 = J22 = 0.0
-    for j in range(n - 1, -1, -1):
-        if j < n - 1:                     # the body j+1 ... into frame j: h = R h, J = R J R^T
-            ct, st, ca, sa = cs[j + 1, 0], cs[j + 1, 1], P[j + 1, CA], P[j + 1, SA]
-            R00, R01, R02 = ct, -st * ca, st * sa
-            R10, R11, R12 = st, ct * ca, -ct * sa
-            R21, R22 = sa, ca
-            hx, hy, hz = (R00 * hx + R01 * hy + R02 * hz, R10 * hx + R11 * hy + R12 * hz,
-                          R21 * hy + R22 * hz)
-            A00, A01, A02 = (R00 * J00 + R01 * J01 + R02 * J02, R00 * J01 + R01 * J11 + R02 * J12,
-                             R00 * J02 + R01 * J12 + R02 * J22)
-            A10, A11, A12 = (R10 * J00 + R11 * J01 + R12 * J02, R10 * J01 + R11 * J11 + R12 * J12,
-                             R10 * J02 + R11 * J12 + R12 * J22)
-            A21, A22 = R21 * J11 + R22 * J12, R21 * J12 + R22 * J22
-            J00, J01, J02 = (A00 * R00 + A01 * R01 + A02 * R02, A00 * R10 + A01 * R11 + A02 * R12,
-                             A01 * R21 + A02 * R22)
-            J11, J12, J22 = (A10 * R10 + A11 * R11 + A12 * R12, A11 * R21 + A12 * R22,
-                             A21 * R21 + A22 * R22)
-        tx, ty, tz = ws[j, 0], ws[j, 1], ws[j, 2]     # about o_{j-1}: x -> x + p*
-        s = 2.0 * (hx * tx + hy * ty + hz * tz) + mc * (tx * tx + ty * ty + tz * tz)
-        J00 += s - 2.0 * tx * hx - mc * tx * tx
-        J11 += s - 2.0 * ty * hy - mc * ty * ty
-        J22 += s - 2.0 * tz * hz - mc * tz * tz
-        J01 -= tx * hy + hx * ty + mc * tx * ty
-        J02 -= tx * hz + hx * tz + mc * tx * tz
-        J12 -= ty * hz + hy * tz + mc * ty * tz
-        hx, hy, hz = hx + mc * tx, hy + mc * ty, hz + mc * tz
-        m = P[j, MASS]                                 # link j: centre of mass at p* + r
-        ux, uy, uz = tx + P[j, COM], ty + P[j, COM + 1], tz + P[j, COM + 2]
-        uu = ux * ux + uy * uy + uz * uz
-        J00 += P[j, INER] + m * (uu - ux * ux)
-        J11 += P[j, INER + 4] + m * (uu - uy * uy)
-        J22 += P[j, INER + 8] + m * (uu - uz * uz)
-        J01 += P[j, INER + 1] - m * ux * uy
-        J02 += P[j, INER + 2] - m * ux * uz
-        J12 += P[j, INER + 5] - m * uy * uz
-        hx, hy, hz = hx + m * ux, hy + m * uy, hz + m * uz
-        mc += m
-        zy, zz = P[j, SA], P[j, CA]
-        if P[j, PRIS] != 0.0:
-            fx, fy, fz = 0.0, mc * zy, mc * zz
-            nx, ny, nz = hy * zz - hz * zy, -hx * zz, hx * zy
-            M[j, j] = zy * fy + zz * fz + P[j, ARM]
-        else:
-            fx, fy, fz = zy * hz - zz * hy, zz * hx, -zy * hx
-            nx, ny, nz = J01 * zy + J02 * zz, J11 * zy + J12 * zz, J12 * zy + J22 * zz
-            M[j, j] = zy * ny + zz * nz + P[j, ARM]
-        for i in range(j - 1, -1, -1):                 # inward, as in rne_core
-            ct, st, ca, sa = cs[i + 1, 0], cs[i + 1, 1], P[i + 1, CA], P[i + 1, SA]
-            y = ca * fy - sa * fz
-            fx, fy, fz = ct * fx - st * y, st * fx + ct * y, sa * fy + ca * fz
-            y = ca * ny - sa * nz
-            nx, ny, nz = ct * nx - st * y, st * nx + ct * y, sa * ny + ca * nz
-            px, py, pz = ws[i, 0], ws[i, 1], ws[i, 2]
-            nx += py * fz - pz * fy
-            ny += pz * fx - px * fz
-            nz += px * fy - py * fx
-            if P[i, PRIS] != 0.0:
-                v = P[i, SA] * fy + P[i, CA] * fz
-            else:
-                v = P[i, SA] * ny + P[i, CA] * nz
-            M[i, j] = v
-            M[j, i] = v
-
-
-@_jit
-def inertia(P, q, out):
-    """Joint-space inertia (N, n, n) for q (N, n)."""
-    if not finite_rows(q):
-        return 1
-    n = P.shape[0]
-    cs, ws = np.empty((n, 2)), np.empty((n, 9))
-    for i in range(out.shape[0]):
-        trig(P, q[i], cs)
-        inertia_one(P, cs, q[i], ws, out[i])
-    return 0 if finite_out(out) else -1
-
-
-@_jit
 def coriolis(P, q, qd, out):
     """Velocity matrix C (N, n, n): rne at unit rates e_i and e_i + e_j, as the Toolbox."""
     bad = 0 if finite_rows(q) else 1
@@ -384,165 +287,3 @@ def coriolis(P, q, qd, out):
                 C[r, i] += 0.5 * cij * v[j]
                 C[r, j] += 0.5 * cij * v[i]
     return 0 if finite_out(out) else -1
-
-
-@_jit
-def cholesky_solve(M, b, L, rel):
-    """Solve ``M x = b`` in place (b becomes x) for SPD ``M`` (n, n); L (n, n) scratch.
-
-    Returns -1, or the first joint whose pivot is not above ``rel`` times the largest diagonal
-    element (M singular there)."""
-    n = M.shape[0]
-    scale = 0.0
-    for r in range(n):
-        scale = max(scale, abs(M[r, r]))
-    tiny = rel * scale if scale > 0.0 else 1e-300
-    for r in range(n):
-        for c in range(r + 1):
-            s = M[r, c]
-            for k in range(c):
-                s -= L[r, k] * L[c, k]
-            if r == c:
-                if not s > tiny:
-                    return r
-                L[r, r] = math.sqrt(s)
-            else:
-                L[r, c] = s / L[c, c]
-    for r in range(n):
-        s = b[r]
-        for k in range(r):
-            s -= L[r, k] * b[k]
-        b[r] = s / L[r, r]
-    for r in range(n - 1, -1, -1):
-        s = b[r]
-        for k in range(r + 1, n):
-            s -= L[k, r] * b[k]
-        b[r] = s / L[r, r]
-    return -1
-
-
-@_jit
-def accel_sample(P, q, qd, tau, g, cs, ws, z, M, L, qdd):
-    """qdd (n,) of one sample; -1, or the joint where ``M`` is singular."""
-    n = P.shape[0]
-    trig(P, q, cs)
-    rne_core(P, cs, q, qd, z, g[0], g[1], g[2], ws, qdd)
-    friction_one(P, qd, qdd)
-    for j in range(n):
-        qdd[j] = tau[j] - qdd[j]
-    inertia_one(P, cs, q, ws, M)
-    return cholesky_solve(M, qdd, L, 1e-14)
-
-
-@_jit
-def accel(P, q, qd, tau, g, out):
-    """Forward dynamics qdd (N, n) = M^-1 (tau - rne(q, qd, 0)) (Walker & Orin method 1)."""
-    bad = _first_bad3(q, qd, tau)
-    if bad:
-        return bad
-    n = P.shape[0]
-    cs, ws, z = np.empty((n, 2)), np.empty((n, 9)), np.zeros(n)
-    M, L = np.empty((n, n)), np.empty((n, n))
-    sq, sv, st = q.shape[0] > 1, qd.shape[0] > 1, tau.shape[0] > 1
-    for i in range(out.shape[0]):
-        bad = accel_sample(P, q[i if sq else 0], qd[i if sv else 0], tau[i if st else 0], g, cs,
-                           ws, z, M, L, out[i])
-        if bad >= 0:
-            return -2 - (i * n + bad)
-    return 0 if finite_out(out) else -1
-
-
-# One sample, (n,) arrays in and out: the entry points of the per-call path. Their signatures
-# are fixed (each compiled or loaded on its first call): inputs are float64 (n,) arrays of
-# any layout, read-only or not, outputs new C arrays. The caller checks that the inputs are float64
-# (n,) arrays before calling (a mismatch would cost numba's TypeError, ~0.1 ms) and otherwise takes
-# the checked batch path (same code per sample, so the same numbers).
-# Status: 0 ok, SHAPE when an array has not n entries (nothing is read then), else not 0.
-SHAPE = -1000
-_IN = types.Array(types.float64, 1, "A", readonly=True)
-_OUT, _P, _OUT2 = (types.Array(types.float64, k, "C") for k in (1, 2, 2))
-
-
-class _Entry:
-    """A per-call entry point: compiled with its one signature (or loaded from the on-disk cache)
-    on its first call, when the compiled function replaces this placeholder in its module, so a
-    first ``fkine`` does not wait for the compilation of ``rne1``."""
-
-    def __init__(self, f, signature):
-        self.f, self.signature = f, signature
-        self.__doc__, self.__name__ = f.__doc__, f.__name__
-
-    def __call__(self, *args):
-        compiled = njit([self.signature], cache=True, nogil=True, error_model="numpy")(self.f)
-        sys.modules[self.f.__module__].__dict__[self.f.__name__] = compiled
-        return compiled(*args)
-
-
-def _entry(*args):
-    """Decorator: the function as an :class:`_Entry` of signature ``int64(*args)``."""
-    return lambda f: _Entry(f, types.int64(*args))
-
-
-@_jit
-def finite1(x):
-    """True when every element of the 1-D array ``x`` is finite."""
-    for i in range(x.shape[0]):
-        if not math.isfinite(x[i]):
-            return False
-    return True
-
-
-@_entry(_P, _IN, _IN, _IN, _IN, types.boolean, _OUT)
-def rne1(P, q, qd, qdd, g, motor, out):
-    """:func:`rne` of one sample: q, qd, qdd, out (n,)."""
-    n = P.shape[0]
-    if q.size != n or qd.size != n or qdd.size != n or out.size != n or g.size != 3:
-        return SHAPE
-    if not (finite1(q) and finite1(qd) and finite1(qdd)):
-        return 1
-    cs, ws = np.empty((n, 2)), np.empty((n, 9))
-    rne_sample(P, q, qd, qdd, g, motor, cs, ws, out)
-    return 0 if finite1(out) else -1
-
-
-@_entry(_P, _IN, _IN, _OUT)
-def gravload1(P, q, g, out):
-    """:func:`gravity_core` of one sample: q, out (n,)."""
-    n = P.shape[0]
-    if q.size != n or out.size != n or g.size != 3:
-        return SHAPE
-    if not finite1(q):
-        return 1
-    cs, ws = np.empty((n, 2)), np.empty((n, 9))
-    trig(P, q, cs)
-    gravity_core(P, cs, q, g[0], g[1], g[2], ws, out)
-    return 0 if finite1(out) else -1
-
-
-@_entry(_P, _IN, _OUT2)
-def inertia1(P, q, out):
-    """:func:`inertia_one` of one sample: q (n,), out (n, n)."""
-    n = P.shape[0]
-    if q.size != n or out.shape[0] != n or out.shape[1] != n:
-        return SHAPE
-    if not finite1(q):
-        return 1
-    cs, ws = np.empty((n, 2)), np.empty((n, 9))
-    trig(P, q, cs)
-    inertia_one(P, cs, q, ws, out)
-    return 0 if finite_out(out) else -1
-
-
-@_entry(_P, _IN, _IN, _IN, _IN, _OUT)
-def accel1(P, q, qd, tau, g, out):
-    """:func:`accel_sample` of one sample: q, qd, tau, out (n,)."""
-    n = P.shape[0]
-    if q.size != n or qd.size != n or tau.size != n or out.size != n or g.size != 3:
-        return SHAPE
-    if not (finite1(q) and finite1(qd) and finite1(tau)):
-        return 1
-    cs, ws, z = np.empty((n, 2)), np.empty((n, 9)), np.zeros(n)
-    bad = accel_sample(P, q, qd, tau, g, cs, ws, z, np.empty((n, n)), np.empty((n, n)), out)
-    if bad >= 0:
-        return -2 - bad
-    return 0 if finite1(out) else -1

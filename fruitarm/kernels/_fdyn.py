@@ -14,7 +14,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._dynamics import TCM, TCP, VISC, _jit, cholesky_solve, inertia_one, rne_core, trig
+from ._dynamics import TCM, TCP, VISC, _jit, rne_core, trig
+from ._mass import cholesky_solve, inertia_one
 
 
 @_jit

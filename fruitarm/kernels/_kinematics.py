@@ -18,10 +18,8 @@ import math
 
 import numpy as np
 
-from numba import types
-
-from ._dynamics import (_IN, _OUT2, _P, CA, OFF, PRIS, SHAPE, SA, A, D, _entry, _jit,
-                        cholesky_solve, finite1, finite_out, finite_rows, trig)
+from ._dynamics import CA, OFF, PRIS, SA, A, D, _jit, finite_out, finite_rows, trig
+from ._mass import cholesky_solve
 
 
 @_jit
@@ -227,47 +225,3 @@ def ik_solve(P, BT, Tt, q, W, tol, ilimit, lam, lam_max, lo, hi, info):
         it += 1
     info[0], info[1], info[2] = E, lam, it
     return 1 if E <= tol else 0
-
-
-# One sample: the per-call entry points (as in _dynamics): q a float64 (n,) array of any layout,
-# a new C output; status 0, SHAPE when q has not n entries, 1 for a NaN/inf, -1 for overflow.
-_BT = types.Array(types.float64, 3, "C")
-_OUT3 = types.Array(types.float64, 3, "C")
-
-
-@_entry(_P, _BT, _IN, _OUT2)
-def fkine1(P, BT, q, out):
-    """:func:`fkine_one` of one sample: q (n,), out (4, 4)."""
-    n = P.shape[0]
-    if q.size != n:
-        return SHAPE
-    if not finite1(q):
-        return 1
-    fkine_one(P, BT, q, np.empty((n, 2)), np.empty((4, 4)), np.empty((4, 4)), out)
-    return 0 if finite_out(out) else -1
-
-
-@_entry(_P, _BT, _IN, _OUT3)
-def fkine_all1(P, BT, q, out):
-    """:func:`frames_one` of one sample: q (n,), out (n+1, 4, 4)."""
-    n = P.shape[0]
-    if q.size != n or out.shape[0] != n + 1:
-        return SHAPE
-    if not finite1(q):
-        return 1
-    frames_one(P, BT, q, np.empty((n, 2)), out)
-    return 0 if finite_out(out) else -1
-
-
-@_entry(_P, _BT, _IN, _OUT2)
-def jacob01(P, BT, q, out):
-    """:func:`jacobian_one` of one sample: q (n,), out (6, n)."""
-    n = P.shape[0]
-    if q.size != n or out.shape[1] != n:
-        return SHAPE
-    if not finite1(q):
-        return 1
-    F = np.empty((n + 1, 4, 4))
-    frames_one(P, BT, q, np.empty((n, 2)), F)
-    jacobian_one(P, F, out)
-    return 0 if finite_out(out) else -1

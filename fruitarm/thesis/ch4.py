@@ -88,7 +88,8 @@ def max_torque_vs_duration(durations, robot=None, preach=None) -> tuple[np.ndarr
     """
     d = np.asarray(durations, dtype=float)
     if d.ndim != 1 or d.size == 0 or not np.all(np.isfinite(d)) or np.any(d <= 0):
-        raise ValueError(f"durations must be a non-empty (M,) array of times > 0 s, got {durations!r}")
+        raise ValueError("durations must be a non-empty (M,) array of times > 0 s, "
+                         f"got {durations!r}")
     robot = puma560() if robot is None else robot
     preach = thesis_vector("ch4.id.p") if preach is None else np.asarray(preach, dtype=float)
     qreach = reach_pose(robot, preach)

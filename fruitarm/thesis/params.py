@@ -31,4 +31,5 @@ def reported(prefix: str) -> Reported:
     except DataError:
         raise ValueError(f"prefix {prefix!r} matches no id in data/thesis/results.csv") from None
     return Reported(ids, np.array([res[k]["value"] for k in ids]),
-                    np.array([res[k]["tolerance"] for k in ids]), tuple(res[k]["unit"] for k in ids))
+                    np.array([res[k]["tolerance"] for k in ids]),
+                    tuple(res[k]["unit"] for k in ids))
