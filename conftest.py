@@ -3,6 +3,7 @@
 Under CI (``CI`` set, as .ci/run's environment has it) hypothesis runs derandomized, so a CI run
 is repeatable; locally it keeps exploring new examples.
 """
+
 import os
 
 from hypothesis import settings

@@ -6,6 +6,7 @@ measured as the HTTP round trip to a running app on 127.0.0.1 (the browser's dra
 plots and the canvas adds a few ms); an orchard of 1,000 trees designed in < 5 s. The app's pick
 cycle (closed-form angles along the lines) is also timed against the ikine one it replaces.
 """
+
 from __future__ import annotations
 
 import json
@@ -33,8 +34,13 @@ def random_orchard(n: int, rng) -> Orchard:
     while len(pts) < n:
         p = base[len(pts) % 2] * rng.uniform(0.8, 1.2) + rng.uniform(-0.1, 0.1, (5, 3))
         p[:, 0] = np.maximum(p[:, 0], 0.0)
-        if (p[0, 2] >= p[:, 2].max() and p[1, 2] <= p[:, 2].min() and p[2, 1] <= p[:, 1].min()
-                and p[3, 1] >= p[:, 1].max() and p[4, 0] >= p[:, 0].max()):
+        if (
+            p[0, 2] >= p[:, 2].max()
+            and p[1, 2] <= p[:, 2].min()
+            and p[2, 1] <= p[:, 1].min()
+            and p[3, 1] >= p[:, 1].max()
+            and p[4, 0] >= p[:, 0].max()
+        ):
             pts.append(p)
     return Orchard(tuple(f"t{i}" for i in range(n)), np.array(pts), tuple(range(2, n + 2)))
 
@@ -44,8 +50,9 @@ def main():
     t_ik, _ = best(d.pick_cycle, repeat=3)
     t_cf, _ = best(lambda: pick_cycle(d.robot, d.points(), d.names, ik="closed"), repeat=5)
     print(f"pick cycle, ikine paths              {1e3 * t_ik:8.1f} ms")
-    print(f"pick cycle, closed-form paths (app)  {1e3 * t_cf:8.1f} ms   "
-          f"({t_ik / t_cf:.0f}x faster)")
+    print(
+        f"pick cycle, closed-form paths (app)  {1e3 * t_cf:8.1f} ms   ({t_ik / t_cf:.0f}x faster)"
+    )
 
     server = make_server(0)
     threading.Thread(target=server.serve_forever, daemon=True).start()
@@ -53,7 +60,7 @@ def main():
     fruits = load_fruits("peach").as_dict()
     times = []
     for i in range(20):
-        fruits["front"][0] = 0.61 + 0.005 * i              # one coordinate changed per request
+        fruits["front"][0] = 0.61 + 0.005 * i  # one coordinate changed per request
         data = json.dumps({"fruits": fruits}).encode()
         req = urllib.request.Request(url, data=data, method="POST")
         t0 = time.perf_counter()
@@ -63,14 +70,18 @@ def main():
     server.shutdown()
     server.server_close()
     t = 1e3 * np.array(times[1:])
-    print(f"app update (HTTP round trip)         {np.median(t):8.1f} ms median, {t.max():.1f} ms "
-          "max   (target < 500 ms)")
+    print(
+        f"app update (HTTP round trip)         {np.median(t):8.1f} ms median, {t.max():.1f} ms "
+        "max   (target < 500 ms)"
+    )
 
     orchard = random_orchard(1000, np.random.default_rng(0))
     t_o, r = best(lambda: design_orchard(orchard, cover=0.9), repeat=1)
-    print(f"orchard of 1,000 trees               {1e3 * t_o:8.1f} ms   (target < 5000 ms); "
-          f"cover 0.9: a = {r.cover.a:.3f} m reaches {int(r.cover.trees_reached.sum())} trees, "
-          f"average a = {r.average.a:.3f} m reaches {int(r.average.trees_reached.sum())}")
+    print(
+        f"orchard of 1,000 trees               {1e3 * t_o:8.1f} ms   (target < 5000 ms); "
+        f"cover 0.9: a = {r.cover.a:.3f} m reaches {int(r.cover.trees_reached.sum())} trees, "
+        f"average a = {r.average.a:.3f} m reaches {int(r.average.trees_reached.sum())}"
+    )
 
 
 if __name__ == "__main__":

@@ -4,6 +4,7 @@ Targets of issue 4: Tables 5-1 and 5-2 together under 1 s; a canopy of 10,000 fr
 The canopy's dynamics (10,000 approach legs x 36 samples in one batch RNE) is also timed against
 Pinocchio's RNEA on the same samples, one call per sample, as the project's reference.
 """
+
 from __future__ import annotations
 
 import time
@@ -32,10 +33,14 @@ def main():
     print(f"pick cycle (10 ikine paths, rne)  {1e3 * t_cycle:8.1f} ms")
 
     f = d.points()
-    P = ellipsoid((f.max(0) + f.min(0)) / 2, np.maximum((f.max(0) - f.min(0)) / 2, 0.05), 10_000, rng=0)
+    P = ellipsoid(
+        (f.max(0) + f.min(0)) / 2, np.maximum((f.max(0) - f.min(0)) / 2, 0.05), 10_000, rng=0
+    )
     t_cov, cov = best(lambda: coverage(d, P), repeat=3)
-    print(f"canopy coverage, 10,000 fruits    {1e3 * t_cov:8.1f} ms   (target < 10000 ms), "
-          f"{100 * cov.fraction:.1f} % reached")
+    print(
+        f"canopy coverage, 10,000 fruits    {1e3 * t_cov:8.1f} ms   (target < 10000 ms), "
+        f"{100 * cov.fraction:.1f} % reached"
+    )
 
     q, qd, qdd = (x.reshape(-1, 3) for x in approach(cov.q[cov.within_limits], d.t))
     t_rne, _ = best(lambda: d.robot.rne(q, qd, qdd), repeat=3)
@@ -46,8 +51,10 @@ def main():
     for i in range(m):
         pin.rnea(model, data, q[i], qd[i], qdd[i])
     t_pin = (time.perf_counter() - t0) * len(q) / m
-    print(f"  batch rne of {len(q):,} samples      {1e3 * t_rne:8.1f} ms; Pinocchio rnea loop "
-          f"{1e3 * t_pin:8.1f} ms (ratio {t_pin / t_rne:.1f}x)")
+    print(
+        f"  batch rne of {len(q):,} samples      {1e3 * t_rne:8.1f} ms; Pinocchio rnea loop "
+        f"{1e3 * t_pin:8.1f} ms (ratio {t_pin / t_rne:.1f}x)"
+    )
 
 
 if __name__ == "__main__":

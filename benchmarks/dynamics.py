@@ -9,6 +9,7 @@ still measured twice, "cold" (fresh process) and "warm" (after one 16 MB tempora
 glibc's mmap/trim thresholds), to show that the allocator no longer matters. The full table of
 issue 9 (N = 1, threads, fdyn, first-call and compile times, 10^6 samples) is kernels.py.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -25,14 +26,18 @@ def rne_rows(robot, model, rng, label):
         reps = 20 if N < 10_000 else 7
         ours = best_of(lambda: robot.rne(q, qd, qdd), reps) / N * 1e6
         ref = best_of(lambda: pin_loop(model, pin.rnea, q, qd, qdd), reps) / N * 1e6
-        print(f"{'rne (batch) vs pin.rnea, ' + label:34s} {N:6d} {ours:15.2f} {ref:19.2f} {ref / ours:9.2f}")
+        print(
+            f"{'rne (batch) vs pin.rnea, ' + label:34s} {N:6d} {ours:15.2f} {ref:19.2f} {ref / ours:9.2f}"
+        )
 
 
 def main():
     rng = np.random.default_rng(0)
     robot = fa.puma560().nofriction("all")
     model = to_pinocchio(robot)
-    print(f"{'what':34s} {'N':>6s} {'ours us/sample':>15s} {'pin loop us/sample':>19s} {'pin/ours':>9s}")
+    print(
+        f"{'what':34s} {'N':>6s} {'ours us/sample':>15s} {'pin loop us/sample':>19s} {'pin/ours':>9s}"
+    )
     rne_rows(robot, model, rng, "cold")
     warm_allocator()
     rne_rows(robot, model, rng, "warm")
@@ -48,7 +53,9 @@ def main():
 
     ours = best_of(lambda: robot.fkine(q)) / N * 1e6
     ref = best_of(pin_fk) / N * 1e6
-    print(f"{'fkine vs pin.framesForwardKin.':34s} {N:6d} {ours:15.2f} {ref:19.2f} {ref / ours:9.2f}")
+    print(
+        f"{'fkine vs pin.framesForwardKin.':34s} {N:6d} {ours:15.2f} {ref:19.2f} {ref / ours:9.2f}"
+    )
     try:
         from fruitarm.ikine import ikine_all
     except ImportError:
@@ -56,8 +63,10 @@ def main():
         return
     T = robot.fkine(q)
     t = best_of(lambda: ikine_all(robot, T))
-    print(f"{'ikine_all (8 solutions)':34s} {N:6d} {t / N * 1e6:15.2f} {'-':>19s} {'-':>9s}"
-          f"   total {t * 1e3:.1f} ms for 10,000 poses")
+    print(
+        f"{'ikine_all (8 solutions)':34s} {N:6d} {t / N * 1e6:15.2f} {'-':>19s} {'-':>9s}"
+        f"   total {t * 1e3:.1f} ms for 10,000 poses"
+    )
 
 
 if __name__ == "__main__":

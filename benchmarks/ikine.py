@@ -7,6 +7,7 @@ with Pinocchio (``pin.log6`` error, frame Jacobian), the standard Pinocchio IK e
 Everything is measured in this one run on this machine and printed; nothing is asserted.
 (Target for ikine_all: under 50 ms for 10,000 poses.)
 """
+
 from __future__ import annotations
 
 import time
@@ -49,21 +50,29 @@ def main():
     N = 10_000
     T = fkine(robot, rng.uniform(-np.pi, np.pi, (N, 6)))
     t = best_of(lambda: fa.ikine_all(robot, T))
-    print(f"ikine_all, {N} poses x 8 branches: {t * 1e3:8.1f} ms  "
-          f"({t / N * 1e6:.2f} us/pose; target < 50 ms)")
+    print(
+        f"ikine_all, {N} poses x 8 branches: {t * 1e3:8.1f} ms  "
+        f"({t / N * 1e6:.2f} us/pose; target < 50 ms)"
+    )
 
     res = thesis_results()
     steps = len(fa.matlab_range(0, res["ch3.t.step"]["value"], res["ch3.t.end"]["value"]))
-    TR01 = fa.ctraj(fkine(robot, fa.QREADY), fa.transl(thesis_vector("ch3.ik.p")), steps, s="linear")
+    TR01 = fa.ctraj(
+        fkine(robot, fa.QREADY), fa.transl(thesis_vector("ch3.ik.p")), steps, s="linear"
+    )
     ours = best_of(lambda: fa.ikine(robot, TR01), 3)
     model = to_pinocchio(robot)
     ref = best_of(lambda: pin_ik(model, TR01, np.zeros(6)), 3)
     q, qp = fa.ikine(robot, TR01), pin_ik(model, TR01, np.zeros(6))
-    print(f"ikine, thesis trajectory ({steps} samples, q0 = 0): {ours * 1e3:8.1f} ms  "
-          f"({ours / steps * 1e3:.2f} ms/sample)")
-    print(f"pinocchio damped Newton, same trajectory:     {ref * 1e3:8.1f} ms  "
-          f"(pin/ours = {ref / ours:.2f}; "
-          f"max |q - q_pin| at the end = {np.abs(q[-1] - qp[-1]).max():.1e} rad)")
+    print(
+        f"ikine, thesis trajectory ({steps} samples, q0 = 0): {ours * 1e3:8.1f} ms  "
+        f"({ours / steps * 1e3:.2f} ms/sample)"
+    )
+    print(
+        f"pinocchio damped Newton, same trajectory:     {ref * 1e3:8.1f} ms  "
+        f"(pin/ours = {ref / ours:.2f}; "
+        f"max |q - q_pin| at the end = {np.abs(q[-1] - qp[-1]).max():.1e} rad)"
+    )
     print("q(36) =", np.array2string(q[-1], precision=4, suppress_small=True))
 
 

@@ -12,6 +12,7 @@ numba, numba's first call of one cached function, importing solve_ivp), and with
 (cold compile); last, time per
 sample and peak memory (ru_maxrss of a fresh process) at 10^4 and 10^6 samples.
 """
+
 from __future__ import annotations
 
 import json
@@ -95,16 +96,21 @@ print(json.dumps({"us": t / N * 1e6, "peak_mb": peak / 1024, "inputs_mb": before
 def n1_rows(robot, model, q, label):
     data = model.createData()
     z = np.zeros(6)
-    pairs = {"rne": (lambda: dy.rne(robot, q, z, z), lambda: pin.rnea(model, data, q, z, z)),
-             "gravload": (lambda: dy.gravload(robot, q),
-                          lambda: pin.computeGeneralizedGravity(model, data, q)),
-             "inertia": (lambda: dy.inertia(robot, q), lambda: pin.crba(model, data, q)),
-             "accel": (lambda: dy.accel(robot, q, z, z), lambda: pin.aba(model, data, q, z, z))}
+    pairs = {
+        "rne": (lambda: dy.rne(robot, q, z, z), lambda: pin.rnea(model, data, q, z, z)),
+        "gravload": (
+            lambda: dy.gravload(robot, q),
+            lambda: pin.computeGeneralizedGravity(model, data, q),
+        ),
+        "inertia": (lambda: dy.inertia(robot, q), lambda: pin.crba(model, data, q)),
+        "accel": (lambda: dy.accel(robot, q, z, z), lambda: pin.aba(model, data, q, z, z)),
+    }
     for name, (ours, ref) in pairs.items():
         loops = 2000
 
         def many(f):
             return lambda: [f() for _ in range(loops)]
+
         t = best_interleaved({"ours": many(ours), "ref": many(ref)}, 7)
         a, b = t["ours"] / loops * 1e6, t["ref"] / loops * 1e6
         print(f"{name + ' N=1 ' + label:28s} {a:10.2f} us {b:10.2f} us {a / b:8.2f}x of pin")
@@ -115,12 +121,18 @@ def batch_rows(robot, model, rng, label):
         numba.set_num_threads(threads)
         for N in (100, 10_000):
             q, qd, qdd = (rng.uniform(-np.pi, np.pi, (N, 6)) for _ in range(3))
-            t = best_interleaved({"ours": lambda: robot.rne(q, qd, qdd),
-                                  "ref": lambda: pin_loop(model, pin.rnea, q, qd, qdd)},
-                                 20 if N < 10_000 else 5)
+            t = best_interleaved(
+                {
+                    "ours": lambda: robot.rne(q, qd, qdd),
+                    "ref": lambda: pin_loop(model, pin.rnea, q, qd, qdd),
+                },
+                20 if N < 10_000 else 5,
+            )
             a, b = t["ours"] / N * 1e6, t["ref"] / N * 1e6
-            print(f"{f'rne N={N} {threads}thr {label}':28s} {a:10.3f} us {b:10.3f} us "
-                  f"{b / a:8.2f}x faster per sample")
+            print(
+                f"{f'rne N={N} {threads}thr {label}':28s} {a:10.3f} us {b:10.3f} us "
+                f"{b / a:8.2f}x faster per sample"
+            )
     numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
 
 
@@ -130,40 +142,60 @@ def fdyn_row(robot, model):
     x0 = np.concatenate([fa.QREADY, z])
 
     def ref():
-        solve_ivp(lambda t, x: np.concatenate([x[6:], pin.aba(model, data, x[:6], x[6:], z)]),
-                  (0, 2.0), x0, rtol=1e-9, atol=1e-10)
+        solve_ivp(
+            lambda t, x: np.concatenate([x[6:], pin.aba(model, data, x[:6], x[6:], z)]),
+            (0, 2.0),
+            x0,
+            rtol=1e-9,
+            atol=1e-10,
+        )
+
     t = best_interleaved({"ours": lambda: robot.fdyn(2.0, fa.QREADY, z), "ref": ref}, 5)
-    print(f"{'fdyn 2 s free fall':28s} {t['ours'] * 1e3:10.2f} ms {t['ref'] * 1e3:10.2f} ms "
-          f"{t['ours'] / t['ref']:8.2f}x of solve_ivp+aba")
+    print(
+        f"{'fdyn 2 s free fall':28s} {t['ours'] * 1e3:10.2f} ms {t['ref'] * 1e3:10.2f} ms "
+        f"{t['ours'] / t['ref']:8.2f}x of solve_ivp+aba"
+    )
     for model_name in ("rtb8", "rtb9"):
         r = fa.puma560(friction_model=model_name)
         t0 = time.perf_counter()
         r.fdyn(2.0, fa.QREADY, z)
-        print(f"{'fdyn 2 s default ' + model_name:28s} {(time.perf_counter() - t0) * 1e3:10.2f}"
-              " ms (Coulomb friction, stick-slip)")
+        print(
+            f"{'fdyn 2 s default ' + model_name:28s} {(time.perf_counter() - t0) * 1e3:10.2f}"
+            " ms (Coulomb friction, stick-slip)"
+        )
 
 
 def subprocess_json(code, *args, env=None):
-    out = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True,
-                         cwd=ROOT, env=env, check=True).stdout
+    out = subprocess.run(
+        [sys.executable, "-c", code, *args],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        env=env,
+        check=True,
+    ).stdout
     return json.loads(out.strip().splitlines()[-1])
 
 
 def first_call_rows():
     env = dict(os.environ, PYTHONPATH=ROOT)
-    subprocess_json(FIRST, env=env)    # primes the cache (an edited source file invalidates it)
+    subprocess_json(FIRST, env=env)  # primes the cache (an edited source file invalidates it)
     warm = subprocess_json(FIRST, env=env)
     print(f"{'import fruitarm':28s} {warm['import'] * 1e3:10.1f} ms")
-    print(f"{'first calls, warm cache':28s} {warm['first'] * 1e3:10.1f} ms "
-          "(all core functions incl. ikine, fdyn)")
+    print(
+        f"{'first calls, warm cache':28s} {warm['first'] * 1e3:10.1f} ms "
+        "(all core functions incl. ikine, fdyn)"
+    )
     with tempfile.TemporaryDirectory() as tmp:
         with open(os.path.join(tmp, "floor_module.py"), "w") as f:
             f.write(FLOOR_MODULE)
-        subprocess_json(FLOOR, tmp)                      # compiles and caches the one function
+        subprocess_json(FLOOR, tmp)  # compiles and caches the one function
         floor = min((subprocess_json(FLOOR, tmp) for _ in range(3)), key=lambda d: d["all"])
-    print(f"{'  of which third-party':28s} {floor['all'] * 1e3:10.1f} ms (import numba "
-          f"{floor['numba'] * 1e3:.0f}, numba's first cached call {floor['init'] * 1e3:.0f} incl. "
-          f"its scipy.linalg import, solve_ivp import {floor['scipy'] * 1e3:.0f}; no fruitarm)")
+    print(
+        f"{'  of which third-party':28s} {floor['all'] * 1e3:10.1f} ms (import numba "
+        f"{floor['numba'] * 1e3:.0f}, numba's first cached call {floor['init'] * 1e3:.0f} incl. "
+        f"its scipy.linalg import, solve_ivp import {floor['scipy'] * 1e3:.0f}; no fruitarm)"
+    )
     print(f"{'  fruitarm own share':28s} {(warm['first'] - floor['all']) * 1e3:10.1f} ms")
     with tempfile.TemporaryDirectory() as tmp:
         cold = subprocess_json(FIRST, env=dict(env, NUMBA_CACHE_DIR=tmp))
@@ -172,13 +204,24 @@ def first_call_rows():
 
 def big_rows():
     env = dict(os.environ, PYTHONPATH=ROOT)
-    for name in ("rne", "gravload", "coriolis", "inertia", "accel", "fkine", "fkine_all",
-                 "jacob0", "ikine_all"):
+    for name in (
+        "rne",
+        "gravload",
+        "coriolis",
+        "inertia",
+        "accel",
+        "fkine",
+        "fkine_all",
+        "jacob0",
+        "ikine_all",
+    ):
         small = subprocess_json(BIG, name, "10000", env=env)
         big = subprocess_json(BIG, name, "1000000", env=env)
-        print(f"{name:10s} {small['us']:9.3f} us/sample at 1e4 {big['us']:9.3f} at 1e6; "
-              f"peak RSS 1e6 {big['peak_mb']:7.0f} MB (inputs+runtime {big['inputs_mb']:5.0f}"
-              f" MB, output {big['out_mb']:5.0f} MB)")
+        print(
+            f"{name:10s} {small['us']:9.3f} us/sample at 1e4 {big['us']:9.3f} at 1e6; "
+            f"peak RSS 1e6 {big['peak_mb']:7.0f} MB (inputs+runtime {big['inputs_mb']:5.0f}"
+            f" MB, output {big['out_mb']:5.0f} MB)"
+        )
 
 
 def main():

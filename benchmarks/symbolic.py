@@ -7,6 +7,7 @@ Everything is measured in this one run on this machine; nothing is asserted. All
 codes compute the same physics: the thesis's Puma 560, link inertias only (no motor inertia, no
 friction), gravity (0, 0, -9.81) m/s^2.
 """
+
 from __future__ import annotations
 
 import inspect
@@ -36,21 +37,32 @@ def compiled_closed_form():
     """The generated straight-line ``_tau`` compiled by numba, as the kernels are, with a loop over
     samples: ``(Q, QD, QDD, out)`` (N, 6) each. Its ``del`` lines (they free numpy temporaries in
     the generated module's batch mode) are dropped: numba does not take ``del``."""
-    src = "\n".join(line for line in inspect.getsource(gen._tau).splitlines()
-                    if not re.match(r"\s+del ", line))
+    src = "\n".join(
+        line for line in inspect.getsource(gen._tau).splitlines() if not re.match(r"\s+del ", line)
+    )
     ns = {}
-    exec(src, ns)                                   # our own generated file, not user input
+    exec(src, ns)  # our own generated file, not user input
     tau = numba.njit(ns["_tau"])
 
     @numba.njit
     def batch(Q, QD, QDD, out):
         for i in range(Q.shape[0]):
             q, u, w = Q[i], QD[i], QDD[i]
-            r = tau(math.sin(q[1]), math.cos(q[1]), math.sin(q[2]), math.cos(q[2]),
-                    math.sin(q[3]), math.cos(q[3]), math.sin(q[4]), math.cos(q[4]),
-                    (u[0], u[1], u[2], u[3], u[4], u[5]), (w[0], w[1], w[2], w[3], w[4], w[5]))
+            r = tau(
+                math.sin(q[1]),
+                math.cos(q[1]),
+                math.sin(q[2]),
+                math.cos(q[2]),
+                math.sin(q[3]),
+                math.cos(q[3]),
+                math.sin(q[4]),
+                math.cos(q[4]),
+                (u[0], u[1], u[2], u[3], u[4], u[5]),
+                (w[0], w[1], w[2], w[3], w[4], w[5]),
+            )
             for j in range(6):
                 out[i, j] = r[j]
+
     return batch
 
 
@@ -66,20 +78,33 @@ def compiled_rows(rigid, model, rng):
     compile_s = time.perf_counter() - t0
     err = np.abs(out - rigid.rne(q, qd, qdd)).max()
     numba.set_num_threads(1)
-    best = best_interleaved({"gen": lambda: batch(q, qd, qdd, out),
-                             "rne": lambda: rigid.rne(q, qd, qdd),
-                             "pin": lambda: pin_loop(model, pin.rnea, q, qd, qdd)}, 20)
+    best = best_interleaved(
+        {
+            "gen": lambda: batch(q, qd, qdd, out),
+            "rne": lambda: rigid.rne(q, qd, qdd),
+            "pin": lambda: pin_loop(model, pin.rnea, q, qd, qdd),
+        },
+        20,
+    )
     numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
     us = {k: v / N * 1e6 for k, v in best.items()}
-    print(f"\nCompiled the same way (numba, one thread), N = {N:,}, us/sample "
-          f"(closed form compiled in {compile_s:.1f} s)")
+    print(
+        f"\nCompiled the same way (numba, one thread), N = {N:,}, us/sample "
+        f"(closed form compiled in {compile_s:.1f} s)"
+    )
     print(f"  generated closed form (straight-line)    {us['gen']:8.3f}")
-    print(f"  recursion kernel (fruitarm rne)          {us['rne']:8.3f}   "
-          f"{us['rne'] / us['gen']:5.2f}x the closed form's time")
-    print(f"  Pinocchio rnea loop                      {us['pin']:8.3f}   "
-          f"{us['pin'] / us['gen']:5.2f}x")
-    print(f"  max |closed form - rne| = {err:.1e} N m (the closed form is this Puma's only; the "
-          "kernel takes any robot)")
+    print(
+        f"  recursion kernel (fruitarm rne)          {us['rne']:8.3f}   "
+        f"{us['rne'] / us['gen']:5.2f}x the closed form's time"
+    )
+    print(
+        f"  Pinocchio rnea loop                      {us['pin']:8.3f}   "
+        f"{us['pin'] / us['gen']:5.2f}x"
+    )
+    print(
+        f"  max |closed form - rne| = {err:.1e} N m (the closed form is this Puma's only; the "
+        "kernel takes any robot)"
+    )
 
 
 def main():
@@ -96,15 +121,19 @@ def main():
     print(f"  full tau(q, qd, qdd), link-frame recursion (2-12 ... 2-31)  {t_link:8.2f} s")
     print(f"  full tau(q, qd, qdd), base-frame recursion (2-8 ... 2-28)   {t_base:8.2f} s")
     print(f"  whole generated module (derive, nest, CSE, print)          {t_gen:8.2f} s")
-    print(f"  total derivation (A, B, C, G as sympy matrices)             {t_poly + t_expr:8.2f} s"
-          "   (target < 60 s)")
+    print(
+        f"  total derivation (A, B, C, G as sympy matrices)             {t_poly + t_expr:8.2f} s"
+        "   (target < 60 s)"
+    )
     counts = codegen.op_counts(arm)
     print("\nsympy.count_ops of the independent entries of A (upper triangle), B, C, G")
     print(f"  expanded in sin(q_j), cos(q_j)          {counts['expanded']:6d}")
     print(f"  expanded, angle sums s_23, c_23         {counts['form']:6d}")
     print(f"  nested (Horner)                         {counts['nested']:6d}")
     print(f"  after CSE                               {counts['cse']:6d}")
-    print(f"  generated tau code: arithmetic operations (straight-line link-frame recursion)  {counts['tau']:6d}")
+    print(
+        f"  generated tau code: arithmetic operations (straight-line link-frame recursion)  {counts['tau']:6d}"
+    )
 
     model = to_pinocchio(rigid, armature=False)
     rng = np.random.default_rng(0)
@@ -112,7 +141,7 @@ def main():
     heads = ("generated", "rne batch", "pin loop", "rne/gen", "pin/gen")
     print(f"{'N':>7s} " + " ".join(f"{h:>10s}" for h in heads))
     for N, repeat in ((1, 2000), (10_000, 30), ("10,000 warm", 30)):
-        if isinstance(N, str):          # the same after glibc keeps freed memory (see dynamics.py)
+        if isinstance(N, str):  # the same after glibc keeps freed memory (see dynamics.py)
             warm_allocator()
             label, N = N, 10_000
         else:
@@ -123,11 +152,19 @@ def main():
         else:
             args = (q, qd, qdd)
         err = np.abs(gen.tau(*args) - rigid.rne(*args)).max()
-        best = best_interleaved({"gen": lambda: gen.tau(*args), "rne": lambda: rigid.rne(*args),
-                                 "pin": lambda: pin_loop(model, pin.rnea, q, qd, qdd)}, repeat)
+        best = best_interleaved(
+            {
+                "gen": lambda: gen.tau(*args),
+                "rne": lambda: rigid.rne(*args),
+                "pin": lambda: pin_loop(model, pin.rnea, q, qd, qdd),
+            },
+            repeat,
+        )
         us = {k: v / N * 1e6 for k, v in best.items()}
-        print(f"{label:>7s} {us['gen']:10.2f} {us['rne']:10.2f} {us['pin']:10.2f} "
-              f"{us['rne'] / us['gen']:10.2f} {us['pin'] / us['gen']:10.2f}   max |gen - rne| = {err:.1e} N m")
+        print(
+            f"{label:>7s} {us['gen']:10.2f} {us['rne']:10.2f} {us['pin']:10.2f} "
+            f"{us['rne'] / us['gen']:10.2f} {us['pin'] / us['gen']:10.2f}   max |gen - rne| = {err:.1e} N m"
+        )
     print("ratios > 1: the generated closed form is faster")
     compiled_rows(rigid, model, rng)
 

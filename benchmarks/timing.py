@@ -1,4 +1,5 @@
 """Timing helpers shared by the benchmark scripts (``python benchmarks/NAME.py``)."""
+
 from __future__ import annotations
 
 import time
@@ -43,7 +44,7 @@ def pin_loop(model, fun, *arrays) -> None:
     data = _DATA.get(id(model), (None, None))[1]
     if data is None:
         data = model.createData()
-        _DATA[id(model)] = (model, data)               # the model kept alive: ids stay unique
+        _DATA[id(model)] = (model, data)  # the model kept alive: ids stay unique
     for row in zip(*arrays):
         fun(model, data, *row)
 

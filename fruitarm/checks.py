@@ -13,6 +13,7 @@ lists) and booleans (``True`` is a flag, not 1 rad or 1 s).
 
 :func:`joints` is on the hot path of every algorithm; a float64 array passes in about 1 us.
 """
+
 from __future__ import annotations
 
 import math
@@ -25,8 +26,16 @@ from .textsafe import short
 #: ``[0 0 0 1]``, and ``| |q| - 1 |`` of a quaternion.
 ORTHO_TOL = 1e-6
 _F8 = np.dtype(np.float64)
-_KINDS = {"c": "complex numbers", "U": "strings", "S": "bytes", "O": "Python objects",
-          "b": "booleans", "V": "structured records", "M": "dates", "m": "time spans"}
+_KINDS = {
+    "c": "complex numbers",
+    "U": "strings",
+    "S": "bytes",
+    "O": "Python objects",
+    "b": "booleans",
+    "V": "structured records",
+    "M": "dates",
+    "m": "time spans",
+}
 
 
 class NotRealError(TypeError, ValueError):
@@ -49,15 +58,19 @@ def reals(x, name: str = "x") -> np.ndarray:
         return x
     try:
         a = np.asarray(x)
-    except (ValueError, TypeError) as err:                # ragged nesting
-        raise NotRealError(f"{name} must be an array of real numbers, got {type(x).__name__} "
-                           f"that numpy cannot read as one ({err})") from None
+    except (ValueError, TypeError) as err:  # ragged nesting
+        raise NotRealError(
+            f"{name} must be an array of real numbers, got {type(x).__name__} "
+            f"that numpy cannot read as one ({err})"
+        ) from None
     if a.dtype.kind not in "iuf":
         what = _KINDS.get(a.dtype.kind, "non-numbers")
         first = None if a.size == 0 else a.flat[0] if a.dtype.kind == "O" else a.flat[0].item()
         hint = " (convert them with float() first)" if a.dtype.kind in "US" else ""
-        raise NotRealError(f"{name} must hold real numbers, got {what} (dtype {a.dtype}), "
-                           f"e.g. {short(first)}{hint}")
+        raise NotRealError(
+            f"{name} must hold real numbers, got {what} (dtype {a.dtype}), "
+            f"e.g. {short(first)}{hint}"
+        )
     return a.astype(_F8, copy=False)
 
 
@@ -73,7 +86,7 @@ def _all_finite(a: np.ndarray) -> bool:
     """Whether every entry is finite: a NaN or inf makes the sum (of squares) non-finite; only on
     overflow of the sum (entries beyond ~1e154, when numpy warns) are the entries looked at."""
     v = a.ravel()
-    total = np.dot(v, v) if v.size <= 64 else np.add.reduce(v)    # (big dots start BLAS threads)
+    total = np.dot(v, v) if v.size <= 64 else np.add.reduce(v)  # (big dots start BLAS threads)
     return math.isfinite(total) or bool(np.isfinite(v).all())
 
 
@@ -117,8 +130,14 @@ def _where(name: str, i: int, single: bool) -> str:
 def _gram_terms(a, b, c, d, e, f, g, h, k):
     """Entries of ``R^T R - I`` (upper triangle) and ``det R`` from the nine entries of R (row by
     row); floats or arrays alike."""
-    terms = (a * a + d * d + g * g - 1.0, b * b + e * e + h * h - 1.0, c * c + f * f + k * k - 1.0,
-             a * b + d * e + g * h, a * c + d * f + g * k, b * c + e * f + h * k)
+    terms = (
+        a * a + d * d + g * g - 1.0,
+        b * b + e * e + h * h - 1.0,
+        c * c + f * f + k * k - 1.0,
+        a * b + d * e + g * h,
+        a * c + d * f + g * k,
+        b * c + e * f + h * k,
+    )
     return terms, a * (e * k - f * h) - b * (d * k - f * g) + c * (d * h - e * g)
 
 
@@ -134,6 +153,7 @@ def _gram_det(R: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 def _check_rotations(R: np.ndarray, name: str, single: bool, tol: float, pose: bool) -> None:
     """ValueError unless every ``R[i]`` (N, 3, 3) is orthonormal with ``det R[i] > 0``; ``pose``:
     ``R`` is the rotation block of the transforms ``name``."""
+
     def who(i: int) -> tuple[str, str]:
         w = _where(name, i, single)
         return (f"rotation of {w}", f" ({w} is not a homogeneous transform)") if pose else (w, "")
@@ -142,13 +162,16 @@ def _check_rotations(R: np.ndarray, name: str, single: bool, tol: float, pose: b
     i = int(err.argmax())
     if err[i] > tol:
         subject, note = who(i)
-        raise ValueError(f"{subject} is not orthonormal{note}: max |R^T R - I| = {err[i]:.3g} "
-                         f"exceeds {tol:g} (scaled or sheared)")
+        raise ValueError(
+            f"{subject} is not orthonormal{note}: max |R^T R - I| = {err[i]:.3g} "
+            f"exceeds {tol:g} (scaled or sheared)"
+        )
     i = int(det.argmin())
     if det[i] <= 0:
         subject, note = who(i)
-        raise ValueError(f"{subject} is a reflection, not a rotation{note}: det R = {det[i]:.6g}, "
-                         "must be +1")
+        raise ValueError(
+            f"{subject} is a reflection, not a rotation{note}: det R = {det[i]:.6g}, must be +1"
+        )
 
 
 def rotations(R, name: str = "R", tol: float = ORTHO_TOL) -> tuple[np.ndarray, bool]:
@@ -178,16 +201,18 @@ def homogeneous(T, name: str = "T", tol: float = ORTHO_TOL) -> tuple[np.ndarray,
     ValueError: rotation of base is not orthonormal (...): max |R^T R - I| = 3 exceeds 1e-06 (...)
     """
     a, single = poses(T, name)
-    if a.shape[0] == 1:                                            # (plain floats: faster)
+    if a.shape[0] == 1:  # (plain floats: faster)
         x, y, z, w = a[0, 3].tolist()
         i, dev = 0, [max(abs(x), abs(y), abs(z), abs(w - 1.0))]
     else:
         dev = np.abs(a[:, 3] - (0.0, 0.0, 0.0, 1.0)).max(axis=1)
         i = int(dev.argmax())
     if dev[i] > tol:
-        raise ValueError(f"{_where(name, i, single)} must have bottom row [0 0 0 1] to be a "
-                         f"homogeneous transform, got {a[i, 3].tolist()} (deviation "
-                         f"{dev[i]:.3g} exceeds {tol:g})")
+        raise ValueError(
+            f"{_where(name, i, single)} must have bottom row [0 0 0 1] to be a "
+            f"homogeneous transform, got {a[i, 3].tolist()} (deviation "
+            f"{dev[i]:.3g} exceeds {tol:g})"
+        )
     _check_rotations(a[:, :3, :3], name, single, tol, pose=True)
     return a, single
 

@@ -18,6 +18,7 @@ Conventions (SI units, radians):
   robot in), default ``(0, 0, -9.81)`` (the Toolbox's ``gravity = [0 0 9.81]`` describes the same
   field as an upward base acceleration).
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -93,9 +94,22 @@ class Robot:
         if n < 1:
             raise ValueError("alpha must be a non-empty 1-D array of link twists")
         shapes = {
-            "alpha": (n,), "a": (n,), "d": (n,), "offset": (n,), "theta": (n,), "qlim": (n, 2), "mass": (n,),
-            "com": (n, 3), "link_inertia": (n, 3, 3), "Jm": (n,), "G": (n,), "B": (n,), "Tc": (n, 2),
-            "gravity": (3,), "base": (4, 4), "tool": (4, 4),
+            "alpha": (n,),
+            "a": (n,),
+            "d": (n,),
+            "offset": (n,),
+            "theta": (n,),
+            "qlim": (n, 2),
+            "mass": (n,),
+            "com": (n, 3),
+            "link_inertia": (n, 3, 3),
+            "Jm": (n,),
+            "G": (n,),
+            "B": (n,),
+            "Tc": (n, 2),
+            "gravity": (3,),
+            "base": (4, 4),
+            "tool": (4, 4),
         }
         for key, shape in shapes.items():
             arr = _ro(getattr(self, key), shape, key)
@@ -103,14 +117,16 @@ class Robot:
                 bad = tuple(int(i) for i in np.argwhere(~np.isfinite(arr))[0])
                 raise ValueError(f"{key} must be finite, got {arr[bad]} at index {bad}")
             object.__setattr__(self, key, arr)
-        I = self.link_inertia                        # the dynamics read its upper triangle
+        I = self.link_inertia  # the dynamics read its upper triangle
         skew = np.abs(I - I.transpose(0, 2, 1))
         bad = np.argwhere(skew > 1e-9 * np.maximum(1.0, np.abs(I).max(axis=(1, 2))[:, None, None]))
         if bad.size:
             j, r, c = (int(i) for i in bad[0])
-            raise ValueError(f"link_inertia[{j}] must be symmetric, got [{r}, {c}] = "
-                             f"{I[j, r, c]:g} and [{c}, {r}] = {I[j, c, r]:g}")
-        for key in ("base", "tool"):                 # rigid: a scaled base would scale gravity
+            raise ValueError(
+                f"link_inertia[{j}] must be symmetric, got [{r}, {c}] = "
+                f"{I[j, r, c]:g} and [{c}, {r}] = {I[j, c, r]:g}"
+            )
+        for key in ("base", "tool"):  # rigid: a scaled base would scale gravity
             homogeneous(getattr(self, key), key)
         pr = np.array(self.prismatic, dtype=bool)
         if pr.shape != (n,):
@@ -118,11 +134,15 @@ class Robot:
         pr.setflags(write=False)
         object.__setattr__(self, "prismatic", pr)
         if np.any(np.isnan(self.qlim)) or np.any(self.qlim[:, 0] > self.qlim[:, 1]):
-            raise ValueError(f"qlim rows must be (min, max) with min <= max, got {self.qlim.tolist()}")
+            raise ValueError(
+                f"qlim rows must be (min, max) with min <= max, got {self.qlim.tolist()}"
+            )
         if np.any(self.mass < 0):
             raise ValueError(f"mass must be >= 0, got {self.mass.tolist()}")
         if self.friction_model not in FRICTION_MODELS:
-            raise ValueError(f"friction_model must be one of {FRICTION_MODELS}, got {self.friction_model!r}")
+            raise ValueError(
+                f"friction_model must be one of {FRICTION_MODELS}, got {self.friction_model!r}"
+            )
 
     # ------------------------------------------------------------------ values
     @property
@@ -146,7 +166,9 @@ class Robot:
         if which == "viscous":
             return self.replace(B=np.zeros(self.n), name=f"NF/{self.name}")
         if which == "all":
-            return self.replace(Tc=np.zeros((self.n, 2)), B=np.zeros(self.n), name=f"NF/{self.name}")
+            return self.replace(
+                Tc=np.zeros((self.n, 2)), B=np.zeros(self.n), name=f"NF/{self.name}"
+            )
         raise ValueError(f"which must be 'coulomb', 'viscous' or 'all', got {which!r}")
 
     def nomotor(self) -> "Robot":
@@ -212,8 +234,25 @@ class Robot:
         return dynamics.fdyn(self, t, q0, qd0, torque=torque, **kw)
 
 
-def dh_robot(alpha, a, d, offset=None, joint=None, *, theta=None, qlim=None, mass=None, com=None, inertia=None,
-             Jm=None, G=None, B=None, Tc=None, name="robot", **kw) -> Robot:
+def dh_robot(
+    alpha,
+    a,
+    d,
+    offset=None,
+    joint=None,
+    *,
+    theta=None,
+    qlim=None,
+    mass=None,
+    com=None,
+    inertia=None,
+    Jm=None,
+    G=None,
+    B=None,
+    Tc=None,
+    name="robot",
+    **kw,
+) -> Robot:
     """Build a :class:`Robot` from per-link lists; anything not given is zero (no limits: +-inf).
 
     ``joint`` is a string or list of ``"R"``/``"P"``; ``theta`` is the constant joint angle of
@@ -237,10 +276,20 @@ def dh_robot(alpha, a, d, offset=None, joint=None, *, theta=None, qlim=None, mas
     qlim = np.tile([-np.inf, np.inf], (n, 1)) if qlim is None else qlim
     zeros = np.zeros(n)
     return Robot(
-        alpha=alpha, a=a, d=d, offset=zeros if offset is None else offset,
+        alpha=alpha,
+        a=a,
+        d=d,
+        offset=zeros if offset is None else offset,
         theta=zeros if theta is None else theta,
-        prismatic=[j == "P" for j in joint], qlim=qlim,
-        mass=zeros if mass is None else mass, com=np.zeros((n, 3)) if com is None else com,
-        link_inertia=inertia, Jm=zeros if Jm is None else Jm, G=np.ones(n) if G is None else G,
-        B=zeros if B is None else B, Tc=np.zeros((n, 2)) if Tc is None else Tc, name=name, **kw,
+        prismatic=[j == "P" for j in joint],
+        qlim=qlim,
+        mass=zeros if mass is None else mass,
+        com=np.zeros((n, 3)) if com is None else com,
+        link_inertia=inertia,
+        Jm=zeros if Jm is None else Jm,
+        G=np.ones(n) if G is None else G,
+        B=zeros if B is None else B,
+        Tc=np.zeros((n, 2)) if Tc is None else Tc,
+        name=name,
+        **kw,
     )

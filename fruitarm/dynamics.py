@@ -8,6 +8,7 @@ exactly as the Toolbox builds them; ``accel`` is Walker & Orin's method 1, as th
 Shapes: q, qd, qdd, tau are ``(n,)`` or ``(N, n)`` (rad, rad/s, rad/s^2, N m); results follow the
 input (a single sample in, a single sample out).
 """
+
 from __future__ import annotations
 
 from typing import Callable, NamedTuple
@@ -29,17 +30,17 @@ def _gravity(robot, g0, gravity) -> np.ndarray:
     g = np.asarray(gravity, dtype=float)
     if g.shape != (3,) or not np.all(np.isfinite(g)):
         raise ValueError(f"gravity must be a finite 3-vector (m/s^2), got {gravity!r}")
-    return np.array(-(robot.base[:3, :3].T @ g))          # into the robot's base frame
+    return np.array(-(robot.base[:3, :3].T @ g))  # into the robot's base frame
 
 
 def _run(P, what, kernel, head, names, values, tail, shape):
     """Check the joint arrays, run ``kernel`` into a new (N, *shape) output, raise its errors."""
     n = P.shape[0]
     ins = kernels.single(n, values)
-    if ins is not None:                       # one sample: a few us of Python around the kernel
+    if ins is not None:  # one sample: a few us of Python around the kernel
         out = np.empty((1,) + shape)
         if kernel(*head, *ins, *tail, out) == 0:
-            return out[0]                     # else: the checked path below raises the error
+            return out[0]  # else: the checked path below raises the error
     ins, N, single = kernels.states(n, names, values)
     out = np.empty((N,) + shape)
     status = kernels.call(kernel, head, ins, tail, out)
@@ -66,8 +67,7 @@ def friction(robot, qd) -> np.ndarray:
     array([-24.824,   0.   ])
     """
     P = kernels.params(robot)[0]
-    return _run(P, "friction", kernels.dyn.friction, (P,), ("qd",), (qd,), (),
-                (robot.n,))
+    return _run(P, "friction", kernels.dyn.friction, (P,), ("qd",), (qd,), (), (robot.n,))
 
 
 def rne(robot, q, qd, qdd, gravity=None) -> np.ndarray:
@@ -86,13 +86,17 @@ def rne(robot, q, qd, qdd, gravity=None) -> np.ndarray:
     P, _, g = kernels.params(robot)
     if gravity is not None:
         g = _gravity(robot, g, gravity)
-    if (type(q) is type(qd) is type(qdd) is ND and q.ndim == qd.ndim == qdd.ndim == 1
-            and q.dtype is qd.dtype is qdd.dtype is F64):
+    if (
+        type(q) is type(qd) is type(qdd) is ND
+        and q.ndim == qd.ndim == qdd.ndim == 1
+        and q.dtype is qd.dtype is qdd.dtype is F64
+    ):
         out = np.empty(P.shape[0])
         if kernels.one.rne1(P, q, qd, qdd, g, True, out) == 0:
-            return out                        # else the checked path below explains
-    return _run(P, "rne", kernels.dyn.rne, (P,), ("q", "qd", "qdd"), (q, qd, qdd), (g, True),
-                (P.shape[0],))
+            return out  # else the checked path below explains
+    return _run(
+        P, "rne", kernels.dyn.rne, (P,), ("q", "qd", "qdd"), (q, qd, qdd), (g, True), (P.shape[0],)
+    )
 
 
 def gravload(robot, q, gravity=None) -> np.ndarray:
@@ -145,8 +149,16 @@ def velocity_torques(robot, q, qd) -> np.ndarray:
     """
     P = kernels.params(robot)[0]
     z, g = kernels.zeros(robot.n), np.zeros(3)
-    return _run(P, "velocity_torques", kernels.dyn.rne, (P,), ("q", "qd"), (q, qd),
-                (z, g, False), (robot.n,))
+    return _run(
+        P,
+        "velocity_torques",
+        kernels.dyn.rne,
+        (P,),
+        ("q", "qd"),
+        (q, qd),
+        (z, g, False),
+        (robot.n,),
+    )
 
 
 def coriolis(robot, q, qd) -> np.ndarray:
@@ -163,8 +175,9 @@ def coriolis(robot, q, qd) -> np.ndarray:
     array([-0.824,  0.762])
     """
     P = kernels.params(robot)[0]
-    return _run(P, "coriolis", kernels.dyn.coriolis, (P,), ("q", "qd"), (q, qd), (),
-                (robot.n, robot.n))
+    return _run(
+        P, "coriolis", kernels.dyn.coriolis, (P,), ("q", "qd"), (q, qd), (), (robot.n, robot.n)
+    )
 
 
 def accel(robot, q, qd, tau) -> np.ndarray:
@@ -180,13 +193,17 @@ def accel(robot, q, qd, tau) -> np.ndarray:
     True
     """
     P, _, g = kernels.params(robot)
-    if (type(q) is type(qd) is type(tau) is ND and q.ndim == qd.ndim == tau.ndim == 1
-            and q.dtype is qd.dtype is tau.dtype is F64):
+    if (
+        type(q) is type(qd) is type(tau) is ND
+        and q.ndim == qd.ndim == tau.ndim == 1
+        and q.dtype is qd.dtype is tau.dtype is F64
+    ):
         out = np.empty(P.shape[0])
         if kernels.one.accel1(P, q, qd, tau, g, out) == 0:
             return out
-    return _run(P, "accel", kernels.mass.accel, (P,), ("q", "qd", "tau"), (q, qd, tau), (g,),
-                (P.shape[0],))
+    return _run(
+        P, "accel", kernels.mass.accel, (P,), ("q", "qd", "tau"), (q, qd, tau), (g,), (P.shape[0],)
+    )
 
 
 def kinetic_energy(robot, q, qd) -> np.ndarray:
@@ -202,7 +219,7 @@ def potential_energy(robot, q, gravity=None) -> np.ndarray:
 
     q, single = joints(q, robot.n)
     g = robot.gravity if gravity is None else np.asarray(gravity, float)
-    F = fkine_all(robot.replace(tool=np.eye(4)), q)[:, 1:]          # (N, n, 4, 4)
+    F = fkine_all(robot.replace(tool=np.eye(4)), q)[:, 1:]  # (N, n, 4, 4)
     c = np.einsum("njab,jb->nja", F[..., :3, :3], robot.com) + F[..., :3, 3]
     e = -np.einsum("j,nja,a->n", robot.mass, c, g)
     return e[0] if single else e
@@ -216,8 +233,20 @@ class FdynResult(NamedTuple):
     qd: np.ndarray
 
 
-def fdyn(robot, t, q0, qd0, torque: Callable | None = None, *, rtol=1e-9, atol=1e-10,
-         method="RK45", max_step=np.inf, max_time=60.0, max_events=100_000) -> FdynResult:
+def fdyn(
+    robot,
+    t,
+    q0,
+    qd0,
+    torque: Callable | None = None,
+    *,
+    rtol=1e-9,
+    atol=1e-10,
+    method="RK45",
+    max_step=np.inf,
+    max_time=60.0,
+    max_events=100_000,
+) -> FdynResult:
     """Integrate the forward dynamics (scipy ``solve_ivp``) under a torque law.
 
     t: the final time (s), or a time vector (M,) at which to report the state (starting at t[0]).
@@ -242,8 +271,10 @@ def fdyn(robot, t, q0, qd0, torque: Callable | None = None, *, rtol=1e-9, atol=1
     qd0, s1 = joints(qd0, n, "qd0")
     for name, a, single in (("q0", q0, s0), ("qd0", qd0, s1)):
         if not single:
-            raise ValueError(f"{name} must be one joint vector of shape ({n},), got {a.shape}: "
-                             "fdyn integrates a single trajectory")
+            raise ValueError(
+                f"{name} must be one joint vector of shape ({n},), got {a.shape}: "
+                "fdyn integrates a single trajectory"
+            )
     tv = np.atleast_1d(reals(t, "t"))
     if tv.size == 1:
         if not (np.isfinite(tv[0]) and tv[0] > 0):
@@ -254,9 +285,20 @@ def fdyn(robot, t, q0, qd0, torque: Callable | None = None, *, rtol=1e-9, atol=1
             raise ValueError("t must be a strictly increasing finite time vector")
         span, t_eval = (float(tv[0]), float(tv[-1])), tv
     if not (max_time > 0 and int(max_events) >= 1):
-        raise ValueError(f"max_time must be > 0 s and max_events >= 1, got {max_time!r}, "
-                         f"{max_events!r}")
-    ts, xs = integrate(robot, span, np.concatenate([q0[0], qd0[0]]), torque, t_eval, rtol=rtol,
-                       atol=atol, method=method, max_step=max_step, max_time=float(max_time),
-                       max_events=int(max_events))
+        raise ValueError(
+            f"max_time must be > 0 s and max_events >= 1, got {max_time!r}, {max_events!r}"
+        )
+    ts, xs = integrate(
+        robot,
+        span,
+        np.concatenate([q0[0], qd0[0]]),
+        torque,
+        t_eval,
+        rtol=rtol,
+        atol=atol,
+        method=method,
+        max_step=max_step,
+        max_time=float(max_time),
+        max_events=int(max_events),
+    )
     return FdynResult(ts, xs[:, :n].copy(), xs[:, n:].copy())

@@ -4,6 +4,7 @@ numpy's float64 ``cos``/``sin`` fall back to a slow path for arguments beyond a 
 20 ns an element here), while ``tan`` stays fast; the half-angle identities turn one ``tan`` into
 both, accurate to a few ulp (checked against ``np.cos``/``np.sin`` in the tests).
 """
+
 from __future__ import annotations
 
 import numpy as np

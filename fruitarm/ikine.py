@@ -7,6 +7,7 @@
   :mod:`fruitarm.ikine_analytic` (re-exported here).
 - :func:`pose_error`, :func:`rotation_log`, :func:`within_limits` — the pieces they use.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -18,8 +19,8 @@ from .kinematics import fkine, jacob0, link_transforms  # noqa: F401
 
 __all__ = ["IKError", "ikine", "ikine_all", "pose_error", "rotation_log", "within_limits"]
 
-_LAM_MAX = 1e12   # damping beyond which the search has stalled
-_LAM_MIN = 1e-8   # floor of the damping carried from one trajectory sample to the next
+_LAM_MAX = 1e12  # damping beyond which the search has stalled
+_LAM_MIN = 1e-8  # floor of the damping carried from one trajectory sample to the next
 
 
 class IKError(ValueError):
@@ -44,8 +45,10 @@ def rotation_log(R) -> np.ndarray:
     [0.0, 0.0, 1.570796]
     """
     R = np.asarray(R, dtype=float)
-    w = 0.5 * np.stack([R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0],
-                        R[..., 1, 0] - R[..., 0, 1]], axis=-1)
+    w = 0.5 * np.stack(
+        [R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0], R[..., 1, 0] - R[..., 0, 1]],
+        axis=-1,
+    )
     s = np.linalg.norm(w, axis=-1)
     c = 0.5 * (np.trace(R, axis1=-2, axis2=-1) - 1.0)
     theta = np.arctan2(s, c)
@@ -53,11 +56,11 @@ def rotation_log(R) -> np.ndarray:
         k = np.where(s > 1e-300, theta / s, 1.0)
     out = k[..., None] * w
     near_pi = c < -0.9
-    if np.any(near_pi):                                   # axis from (R + R^T)/2 - c I = (1 - c) a a^T
+    if np.any(near_pi):  # axis from (R + R^T)/2 - c I = (1 - c) a a^T
         B = 0.5 * (R + np.swapaxes(R, -1, -2)) - c[..., None, None] * np.eye(3)
         j = np.argmax(np.diagonal(B, axis1=-2, axis2=-1), axis=-1)
         col = np.take_along_axis(B, j[..., None, None], axis=-1)[..., 0]
-        with np.errstate(divide="ignore", invalid="ignore"):   # rows far from pi are not used
+        with np.errstate(divide="ignore", invalid="ignore"):  # rows far from pi are not used
             a = col / np.linalg.norm(col, axis=-1, keepdims=True)
         a = np.where(np.sum(a * w, axis=-1, keepdims=True) < 0, -a, a)
         out = np.where(near_pi[..., None], theta[..., None] * a, out)
@@ -95,12 +98,16 @@ def _mask(mask, position_only: bool, n: int) -> np.ndarray:
         return np.array([1.0, 1, 1, 0, 0, 0])
     if mask is None:
         if n < 6:
-            raise ValueError(f"the robot has n={n} joints < 6 and cannot follow a full pose: pass "
-                             "position_only=True or a mask of the 6 task components [x y z rx ry rz]")
+            raise ValueError(
+                f"the robot has n={n} joints < 6 and cannot follow a full pose: pass "
+                "position_only=True or a mask of the 6 task components [x y z rx ry rz]"
+            )
         return np.ones(6)
     m = np.asarray(mask, dtype=float)
     if m.shape != (6,) or not np.all(np.isfinite(m)) or np.any(m < 0) or not np.any(m > 0):
-        raise ValueError(f"mask must be 6 finite weights >= 0, not all 0, for [x y z rx ry rz]; got {mask!r}")
+        raise ValueError(
+            f"mask must be 6 finite weights >= 0, not all 0, for [x y z rx ry rz]; got {mask!r}"
+        )
     return m
 
 
@@ -109,8 +116,10 @@ def _targets(T, W: np.ndarray) -> tuple[np.ndarray, bool]:
     a = reals(T, "T")
     if a.ndim in (1, 2) and a.shape[-1] == 3:
         if np.any(W[3:] > 0):
-            raise ValueError(f"T given as points {a.shape} needs position_only=True "
-                             "(or a mask without rotation components)")
+            raise ValueError(
+                f"T given as points {a.shape} needs position_only=True "
+                "(or a mask without rotation components)"
+            )
         single = a.ndim == 1
         P = a[None] if single else a
         if not np.all(np.isfinite(P)):
@@ -120,11 +129,15 @@ def _targets(T, W: np.ndarray) -> tuple[np.ndarray, bool]:
         out[:, :3, 3] = P
         return out, single
     if a.ndim not in (2, 3) or a.shape[-2:] != (4, 4):
-        raise ValueError(f"T must have shape (4, 4) or (N, 4, 4) (or (3,)/(N, 3) points when "
-                         f"position_only=True), got {a.shape}")
+        raise ValueError(
+            f"T must have shape (4, 4) or (N, 4, 4) (or (3,)/(N, 3) points when "
+            f"position_only=True), got {a.shape}"
+        )
     if not np.all(np.isfinite(a)):
         bad = np.argwhere(~np.isfinite(a.reshape(-1, 4, 4)))[0]
-        raise ValueError(f"T must be finite, got {a.reshape(-1, 4, 4)[tuple(bad)]} at sample {bad[0]}")
+        raise ValueError(
+            f"T must be finite, got {a.reshape(-1, 4, 4)[tuple(bad)]} at sample {bad[0]}"
+        )
     return homogeneous(a, "T")
 
 
@@ -161,7 +174,9 @@ def _reach_note(robot, Tt: np.ndarray) -> str:
     p = np.linalg.solve(robot.base, Tt[:, 3])[:3]
     dist, reach = float(np.linalg.norm(p)), max_reach(robot)
     if dist > reach:
-        return f": the target is {dist:.3f} m from the base, beyond the arm's reach of {reach:.3f} m"
+        return (
+            f": the target is {dist:.3f} m from the base, beyond the arm's reach of {reach:.3f} m"
+        )
     return f" (the target is {dist:.3f} m from the base, within the arm's reach of {reach:.3f} m)"
 
 
@@ -171,13 +186,35 @@ def _solve(robot, Tt, q, W, tol, ilimit, lam, lo, hi):
     P, BT, _ = kernels.params(robot)
     q = np.array(q, dtype=float)
     info = np.empty(3)
-    ok = kernels.kin.ik_solve(P, BT, np.array(Tt, dtype=float), q, W, float(tol), int(ilimit),
-                                   float(lam), _LAM_MAX, lo, hi, info)
+    ok = kernels.kin.ik_solve(
+        P,
+        BT,
+        np.array(Tt, dtype=float),
+        q,
+        W,
+        float(tol),
+        int(ilimit),
+        float(lam),
+        _LAM_MAX,
+        lo,
+        hi,
+        info,
+    )
     return q, float(info[0]), bool(ok), float(info[1]), int(info[2])
 
 
-def ikine(robot, T, q0=None, *, mask=None, position_only: bool = False, tol: float = 1e-10,
-          ilimit: int = 500, lam: float = 0.1, qlim: bool = False) -> np.ndarray:
+def ikine(
+    robot,
+    T,
+    q0=None,
+    *,
+    mask=None,
+    position_only: bool = False,
+    tol: float = 1e-10,
+    ilimit: int = 500,
+    lam: float = 0.1,
+    qlim: bool = False,
+) -> np.ndarray:
     """Numerical inverse kinematics of any D-H robot by damped least squares.
 
     Each pose is solved by Levenberg-Marquardt on the masked pose error ``e`` of
@@ -219,7 +256,7 @@ def ikine(robot, T, q0=None, *, mask=None, position_only: bool = False, tol: flo
     True
     """
     n = robot.n
-    W = np.array(_mask(mask, position_only, n), dtype=float)   # writable: one kernel signature
+    W = np.array(_mask(mask, position_only, n), dtype=float)  # writable: one kernel signature
     Tt, single = _targets(T, W)
     N = Tt.shape[0]
     if not (np.isfinite(tol) and tol > 0):
@@ -231,21 +268,35 @@ def ikine(robot, T, q0=None, *, mask=None, position_only: bool = False, tol: flo
     Q0, q0_single = joints(np.zeros(n) if q0 is None else q0, n, "q0")
     if not q0_single and Q0.shape[0] != N:
         raise ValueError(f"q0 must have shape ({n},) or ({N}, {n}) to match T, got {Q0.shape}")
-    lo, hi = ((robot.qlim[:, 0].copy(), robot.qlim[:, 1].copy()) if qlim
-              else (np.full(n, -np.inf), np.full(n, np.inf)))
+    lo, hi = (
+        (robot.qlim[:, 0].copy(), robot.qlim[:, 1].copy())
+        if qlim
+        else (np.full(n, -np.inf), np.full(n, np.inf))
+    )
     out = np.empty((N, n))
     q, damping = np.clip(Q0[0], lo, hi), float(lam)
     for i in range(N):
         start = q if q0_single else np.clip(Q0[i], lo, hi)
         if not q0_single:
             damping = float(lam)
-        q, res, ok, damping, its = _solve(robot, Tt[i], start, W, tol, int(ilimit), damping, lo, hi)
+        q, res, ok, damping, its = _solve(
+            robot, Tt[i], start, W, tol, int(ilimit), damping, lo, hi
+        )
         damping = max(damping, _LAM_MIN)
         if not ok:
             where = "" if single else f" at sample {i} of {N}"
             lim = " within the joint limits" if qlim else ""
-            why = "the damping grew without a better step" if its < ilimit else f"{int(ilimit)} iterations"
-            raise IKError(f"ikine did not converge{where}{lim}: residual |e| = {res:.3g} > tol = {tol:g} "
-                          f"after {why}{_reach_note(robot, Tt[i])}", res, None if single else i, q)
+            why = (
+                "the damping grew without a better step"
+                if its < ilimit
+                else f"{int(ilimit)} iterations"
+            )
+            raise IKError(
+                f"ikine did not converge{where}{lim}: residual |e| = {res:.3g} > tol = {tol:g} "
+                f"after {why}{_reach_note(robot, Tt[i])}",
+                res,
+                None if single else i,
+                q,
+            )
         out[i] = q
     return like(out, single)

@@ -74,6 +74,7 @@ A singular shoulder (wrist centre on z0 and ``D = 0``) gives ``theta1 = 0`` (rig
 
 Angles are returned as joint coordinates ``q = theta - offset``, wrapped to ``(-pi, pi]``.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -82,12 +83,13 @@ from .checks import homogeneous, like
 
 #: ``hypot(M02, M12)`` below which the wrist is treated as singular (``theta4 = 0``).
 SINGULAR = 1e-12
-_ANG = 1e-9      # rad, tolerance on the twist pattern
-_LEN = 1e-12     # m, tolerance on lengths that must be zero
-_EDGE = 1e-12    # relative slack on asin/acos arguments at the edge of the workspace
+_ANG = 1e-9  # rad, tolerance on the twist pattern
+_LEN = 1e-12  # m, tolerance on lengths that must be zero
+_EDGE = 1e-12  # relative slack on asin/acos arguments at the edge of the workspace
 #: Branch labels of the eight rows, in order.
-BRANCHES = tuple(f"{s}/{e}/{w}" for s in ("left", "right") for e in ("up", "down")
-                 for w in ("noflip", "flip"))
+BRANCHES = tuple(
+    f"{s}/{e}/{w}" for s in ("left", "right") for e in ("up", "down") for w in ("noflip", "flip")
+)
 
 
 def wrap(x) -> np.ndarray:
@@ -97,7 +99,7 @@ def wrap(x) -> np.ndarray:
     [3.1416, 3.1416, -1.5708]
     """
     x = np.asarray(x, dtype=float)
-    w = x - (2.0 * np.pi) * np.ceil((x - np.pi) * (0.5 / np.pi))     # (ceil is faster than mod)
+    w = x - (2.0 * np.pi) * np.ceil((x - np.pi) * (0.5 / np.pi))  # (ceil is faster than mod)
     return np.where(w <= -np.pi, w + 2.0 * np.pi, np.where(w > np.pi, w - 2.0 * np.pi, w))
 
 
@@ -119,26 +121,40 @@ def puma_geometry(robot) -> dict[str, float]:
     al, a, d = robot.alpha, robot.a, robot.d
     for j in (0, 2, 3):
         if abs(np.cos(al[j])) > _ANG:
-            raise ValueError(f"{name}: alpha{j + 1} = {np.degrees(al[j]):.6g} deg, "
-                             "must be +-90 deg")
+            raise ValueError(
+                f"{name}: alpha{j + 1} = {np.degrees(al[j]):.6g} deg, must be +-90 deg"
+            )
     if abs(np.sin(al[1])) > _ANG or np.cos(al[1]) < 0:
-        raise ValueError(f"{name}: alpha2 = {np.degrees(al[1]):.6g} deg, "
-                         "must be 0 (z1 parallel to z2)")
+        raise ValueError(
+            f"{name}: alpha2 = {np.degrees(al[1]):.6g} deg, must be 0 (z1 parallel to z2)"
+        )
     if abs(np.sin(al[4]) + np.sin(al[3])) > _ANG or abs(np.cos(al[4])) > _ANG:
-        raise ValueError(f"{name}: alpha5 = {np.degrees(al[4]):.6g} deg, must be -alpha4 = "
-                         f"{-np.degrees(al[3]):.6g} deg (spherical wrist)")
+        raise ValueError(
+            f"{name}: alpha5 = {np.degrees(al[4]):.6g} deg, must be -alpha4 = "
+            f"{-np.degrees(al[3]):.6g} deg (spherical wrist)"
+        )
     for j, arr, what in ((0, a, "a"), (3, a, "a"), (4, a, "a"), (4, d, "d")):
         if abs(arr[j]) > _LEN:
-            raise ValueError(f"{name}: {what}{j + 1} = {arr[j]:.6g} m, must be 0"
-                             + (" (no link-1 length)" if j == 0 else " (spherical wrist)"))
+            raise ValueError(
+                f"{name}: {what}{j + 1} = {arr[j]:.6g} m, must be 0"
+                + (" (no link-1 length)" if j == 0 else " (spherical wrist)")
+            )
     if abs(a[1]) <= _LEN:
         raise ValueError(f"{name}: a2 = {a[1]:.6g} m, the upper arm must have a length")
     if np.hypot(a[2], d[3]) <= _LEN:
-        raise ValueError(f"{name}: a3 = {a[2]:.6g} m and d4 = {d[3]:.6g} m, "
-                         "the forearm must have a length")
-    return {"s1": float(np.sign(np.sin(al[0]))), "s3": float(np.sign(np.sin(al[2]))),
-            "s4": float(np.sign(np.sin(al[3]))), "d1": float(d[0]), "D": float(d[1] + d[2]),
-            "a2": float(a[1]), "a3": float(a[2]), "d4": float(d[3])}
+        raise ValueError(
+            f"{name}: a3 = {a[2]:.6g} m and d4 = {d[3]:.6g} m, the forearm must have a length"
+        )
+    return {
+        "s1": float(np.sign(np.sin(al[0]))),
+        "s3": float(np.sign(np.sin(al[2]))),
+        "s4": float(np.sign(np.sin(al[3]))),
+        "d1": float(d[0]),
+        "D": float(d[1] + d[2]),
+        "a2": float(a[1]),
+        "a3": float(a[2]),
+        "d4": float(d[3]),
+    }
 
 
 def _wrist_rotation(g: dict, th1: np.ndarray, th23: np.ndarray, R: np.ndarray):
@@ -149,12 +165,12 @@ def _wrist_rotation(g: dict, th1: np.ndarray, th23: np.ndarray, R: np.ndarray):
     """
     c1, s1 = np.cos(th1)[..., None], np.sin(th1)[..., None]
     R0, R1, R2 = R[:, None, 0], R[:, None, 1], R[:, None, 2]
-    A0, A1 = c1 * R0 + s1 * R1, c1 * R1 - s1 * R0                           # Rz(-theta1) R'
-    B0, B1, B2 = A0, np.broadcast_to(g["s1"] * R2, A0.shape), -g["s1"] * A1   # Rx(-alpha1)
+    A0, A1 = c1 * R0 + s1 * R1, c1 * R1 - s1 * R0  # Rz(-theta1) R'
+    B0, B1, B2 = A0, np.broadcast_to(g["s1"] * R2, A0.shape), -g["s1"] * A1  # Rx(-alpha1)
     c, s = np.cos(th23)[..., None], np.sin(th23)[..., None]
     B0, B1, B2 = B0[:, :, None], B1[:, :, None], B2[:, :, None]
-    C0, C1 = c * B0 + s * B1, c * B1 - s * B0                                # Rz(-theta23)
-    return C0, np.broadcast_to(g["s3"] * B2, C0.shape), -g["s3"] * C1        # Rx(-alpha3)
+    C0, C1 = c * B0 + s * B1, c * B1 - s * B0  # Rz(-theta23)
+    return C0, np.broadcast_to(g["s3"] * B2, C0.shape), -g["s3"] * C1  # Rx(-alpha3)
 
 
 def _asin_acos(x: np.ndarray, fn) -> np.ndarray:
@@ -168,8 +184,9 @@ def _wrist_frame(robot, T: np.ndarray, d1: float) -> np.ndarray:
     """``T' = Tz(-d1) base^-1 T tool^-1 Tt^-1`` with ``Tt = Tz(d6) Tx(a6) Rx(alpha6)``,
     (N, 4, 4)."""
     ca, sa = np.cos(robot.alpha[5]), np.sin(robot.alpha[5])
-    Tt = np.array([[1, 0, 0, robot.a[5]], [0, ca, -sa, 0], [0, sa, ca, robot.d[5]],
-                   [0, 0, 0, 1.0]])
+    Tt = np.array(
+        [[1, 0, 0, robot.a[5]], [0, ca, -sa, 0], [0, sa, ca, robot.d[5]], [0, 0, 0, 1.0]]
+    )
     Tp = np.linalg.inv(robot.base) @ T @ np.linalg.inv(Tt @ robot.tool)
     Tp[:, 2, 3] -= d1
     return Tp
@@ -184,16 +201,16 @@ def _arm(g: dict, w: np.ndarray):
     with np.errstate(divide="ignore", invalid="ignore"):
         ratio = np.where(r > 0, sD / r, np.where(abs(sD) <= _LEN, 0.0, np.inf))
     gam = _asin_acos(ratio, np.arcsin)
-    th1 = np.stack([phi + gam, phi + np.pi - gam], axis=1)                # (N, 2) X >= 0, X <= 0
-    X = np.cos(th1) * wx[:, None] + np.sin(th1) * wy[:, None]                 # (N, 2)
+    th1 = np.stack([phi + gam, phi + np.pi - gam], axis=1)  # (N, 2) X >= 0, X <= 0
+    X = np.cos(th1) * wx[:, None] + np.sin(th1) * wy[:, None]  # (N, 2)
     Y = np.broadcast_to((g["s1"] * wz)[:, None], X.shape)
     a2, a3, d4 = g["a2"], g["a3"], g["d4"]
     rho = np.hypot(a3, d4)
     K = (X**2 + Y**2 - a2**2 - a3**2 - d4**2) / (2.0 * a2)
-    delta = _asin_acos(K / rho, np.arccos)                                    # (N, 2), in [0, pi]
+    delta = _asin_acos(K / rho, np.arccos)  # (N, 2), in [0, pi]
     beta = np.arctan2(g["s3"] * d4, a3)
-    up = g["s1"] * np.sign(a2) * np.array([1.0, -1.0])                  # sign for X >= 0, X <= 0
-    th3 = beta - np.stack([up * delta, -up * delta], axis=2)                  # (N, 2, 2) up, down
+    up = g["s1"] * np.sign(a2) * np.array([1.0, -1.0])  # sign for X >= 0, X <= 0
+    th3 = beta - np.stack([up * delta, -up * delta], axis=2)  # (N, 2, 2) up, down
     s3, c3 = np.sin(th3), np.cos(th3)
     u = a2 + a3 * c3 + g["s3"] * d4 * s3
     v = a3 * s3 - g["s3"] * d4 * c3
@@ -206,20 +223,22 @@ def _wrist(g: dict, M0, M1, M2):
     ``M = R3^T R' = Rz(t4) Ry(-s4 t5) Rz(t6)`` (ZYZ Euler angles, as the Toolbox's ``tr2eul``)."""
     m02, m12 = M0[..., 2, None], M1[..., 2, None]
     sing = np.hypot(m02, m12) < SINGULAR
-    eps = np.array([-g["s4"], g["s4"]])       # sign of the ZYZ middle angle: theta5 >= 0, <= 0
+    eps = np.array([-g["s4"], g["s4"]])  # sign of the ZYZ middle angle: theta5 >= 0, <= 0
     t4 = np.where(sing, 0.0, np.arctan2(eps * m12, eps * m02))
     c4, s4 = np.cos(t4), np.sin(t4)
-    b = np.arctan2(c4 * m02 + s4 * m12, M2[..., 2, None])                   # ZYZ middle angle
-    t6 = np.arctan2(-s4 * M0[..., 0, None] + c4 * M1[..., 0, None],
-                    -s4 * M0[..., 1, None] + c4 * M1[..., 1, None])
+    b = np.arctan2(c4 * m02 + s4 * m12, M2[..., 2, None])  # ZYZ middle angle
+    t6 = np.arctan2(
+        -s4 * M0[..., 0, None] + c4 * M1[..., 0, None],
+        -s4 * M0[..., 1, None] + c4 * M1[..., 1, None],
+    )
     return t4, -g["s4"] * b, t6
 
 
 def _order(g: dict) -> tuple[list[int], list[int]]:
     """Which computed shoulder (``X >= 0``, ``X <= 0``) and wrist (``theta5 >= 0``, ``<= 0``)
     solutions are (left, right) and (noflip, flip), by the definitions of the module docstring."""
-    shoulder = [1, 0] if g["s1"] * g["D"] > -_LEN else [0, 1]    # X >= 0 is right unless s1 D < 0
-    wrist = [1, 0] if g["s4"] > 0 else [0, 1]                      # noflip: s4 theta5 <= 0
+    shoulder = [1, 0] if g["s1"] * g["D"] > -_LEN else [0, 1]  # X >= 0 is right unless s1 D < 0
+    wrist = [1, 0] if g["s4"] > 0 else [0, 1]  # noflip: s4 theta5 <= 0
     return shoulder, wrist
 
 
@@ -251,8 +270,8 @@ def ikine_all(robot, T) -> np.ndarray:
     if N <= CHUNK:
         return like(_solve_all(robot, g, T), single)
     out = np.empty((N, 8, 6))
-    for k in range(0, N, CHUNK):                  # bounded memory: ~3 kB of temporaries a pose
-        out[k:k + CHUNK] = _solve_all(robot, g, T[k:k + CHUNK])
+    for k in range(0, N, CHUNK):  # bounded memory: ~3 kB of temporaries a pose
+        out[k : k + CHUNK] = _solve_all(robot, g, T[k : k + CHUNK])
     return out
 
 
@@ -278,8 +297,14 @@ def _solve_all(robot, g, T) -> np.ndarray:
     return q
 
 
-_LETTERS = {"l": ("shoulder", 0), "r": ("shoulder", 1), "u": ("elbow", 0), "d": ("elbow", 1),
-            "n": ("wrist", 0), "f": ("wrist", 1)}
+_LETTERS = {
+    "l": ("shoulder", 0),
+    "r": ("shoulder", 1),
+    "u": ("elbow", 0),
+    "d": ("elbow", 1),
+    "n": ("wrist", 0),
+    "f": ("wrist", 1),
+}
 
 
 def branch_index(config: str) -> int:
@@ -300,8 +325,10 @@ def branch_index(config: str) -> int:
     seen = set()
     for ch in config.lower():
         if ch not in _LETTERS or _LETTERS[ch][0] in seen:
-            raise ValueError(f"unknown configuration {config!r}: use one of {', '.join(BRANCHES)} "
-                             "or letters from l|r, u|d, n|f (at most one of each pair)")
+            raise ValueError(
+                f"unknown configuration {config!r}: use one of {', '.join(BRANCHES)} "
+                "or letters from l|r, u|d, n|f (at most one of each pair)"
+            )
         part, value = _LETTERS[ch]
         seen.add(part)
         choice[part] = value
@@ -323,12 +350,14 @@ def ikine_config(robot, T, config: str = "lun") -> np.ndarray:
     """
     k = branch_index(config)
     Q = ikine_all(robot, T)
-    Q3 = Q.reshape(-1, len(BRANCHES), Q.shape[-1])                         # (N, 8, 6)
+    Q3 = Q.reshape(-1, len(BRANCHES), Q.shape[-1])  # (N, 8, 6)
     bad = np.flatnonzero(np.isnan(Q3[:, k, 0]))
     if bad.size:
         i = int(bad[0])
         reach = int(np.count_nonzero(~np.isnan(Q3[i, :, 0])))
         where = "T" if Q.ndim == 2 else f"T[{i}]"
-        raise ValueError(f"{where} is out of reach for configuration {config!r} = {BRANCHES[k]!r} "
-                         f"({reach} of {len(BRANCHES)} branches reach it)")
+        raise ValueError(
+            f"{where} is out of reach for configuration {config!r} = {BRANCHES[k]!r} "
+            f"({reach} of {len(BRANCHES)} branches reach it)"
+        )
     return Q[..., k, :]

@@ -8,6 +8,7 @@ a length in mm where metres are expected fails loudly instead of silently scalin
 YAML files are read with the safe loader only, within :data:`YAML_LIMITS` (size, aliases, nodes
 and nesting, counted with aliases expanded); only regular files are read (:func:`read_capped`).
 """
+
 from __future__ import annotations
 
 import csv
@@ -57,8 +58,11 @@ def _rows(path: Path) -> list[tuple[int, list[str]]]:
     """``(line number, cells)`` of every non-comment, non-blank line."""
     regular_file(path)
     with path.open(newline="") as fh:
-        lines = [(i, ln) for i, ln in enumerate(fh, start=1)
-                 if ln.strip() and not ln.lstrip().startswith("#")]
+        lines = [
+            (i, ln)
+            for i, ln in enumerate(fh, start=1)
+            if ln.strip() and not ln.lstrip().startswith("#")
+        ]
     return [(i, next(csv.reader([ln]))) for i, ln in lines]
 
 
@@ -103,8 +107,10 @@ def read_table(path: str | Path, units: dict[str, str] | None = None) -> dict[st
             if not np.all(np.isfinite(values)):
                 raise DataError(f"{path}: column {name!r} holds a non-finite value")
         if units and name in units and units[name] != si_unit:
-            raise DataError(f"{path}: column {name!r} is "
-                            f"{'without a unit' if si_unit is None else 'in ' + si_unit}, expected {units[name]}")
+            raise DataError(
+                f"{path}: column {name!r} is "
+                f"{'without a unit' if si_unit is None else 'in ' + si_unit}, expected {units[name]}"
+            )
         cols[name] = values
     for name in units or {}:
         if name not in cols:
@@ -138,7 +144,7 @@ def regular_file(path: str | Path) -> os.stat_result:
         st = os.stat(path)
     except FileNotFoundError:
         raise DataError(f"data file {shorten(path, 200)} does not exist") from None
-    except (OSError, ValueError) as exc:               # ValueError: a NUL in the path
+    except (OSError, ValueError) as exc:  # ValueError: a NUL in the path
         why = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
         raise DataError(f"cannot read {shorten(path, 200)}: {shorten(why, 80)}") from None
     kind = _KINDS.get(stat.S_IFMT(st.st_mode))
@@ -149,9 +155,13 @@ def regular_file(path: str | Path) -> os.stat_result:
     return st
 
 
-_KINDS = {stat.S_IFDIR: "a directory", stat.S_IFCHR: "a character device",
-          stat.S_IFBLK: "a block device", stat.S_IFIFO: "a FIFO (named pipe)",
-          stat.S_IFSOCK: "a socket"}
+_KINDS = {
+    stat.S_IFDIR: "a directory",
+    stat.S_IFCHR: "a character device",
+    stat.S_IFBLK: "a block device",
+    stat.S_IFIFO: "a FIFO (named pipe)",
+    stat.S_IFSOCK: "a socket",
+}
 
 
 def read_capped(path: str | Path, max_bytes: int) -> bytes:
@@ -249,12 +259,14 @@ def _expanded(root, lim: YamlLimits) -> None:
             raise _TooBig("an alias refers to the value that holds it")
         if key in size:
             if level + depth[key] - 1 > lim.max_depth:
-                raise _TooBig(f"nested more than {lim.max_depth} levels deep (aliases "
-                              "expanded), the limit")
+                raise _TooBig(
+                    f"nested more than {lim.max_depth} levels deep (aliases expanded), the limit"
+                )
             return
         if level > lim.max_depth:
-            raise _TooBig(f"nested more than {lim.max_depth} levels deep (aliases expanded), "
-                          "the limit")
+            raise _TooBig(
+                f"nested more than {lim.max_depth} levels deep (aliases expanded), the limit"
+            )
         if isinstance(node, yaml.MappingNode):
             kids = [n for pair in node.value for n in pair]
         elif isinstance(node, yaml.SequenceNode):
@@ -302,13 +314,14 @@ def parse_yaml(text: str, limits: YamlLimits = YAML_LIMITS):
         raise DataError(str(exc)) from None
     except yaml.YAMLError as exc:
         first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-        if "increasing flow level" in str(exc):        # libyaml's own nesting limit
-            raise DataError(f"nested more than {limits.max_depth} levels deep, the limit") \
-                from None
+        if "increasing flow level" in str(exc):  # libyaml's own nesting limit
+            raise DataError(
+                f"nested more than {limits.max_depth} levels deep, the limit"
+            ) from None
         raise DataError(f"not valid YAML ({shorten(first, 160)})") from None
     except RecursionError:
         raise DataError("nested too deeply") from None
-    except (ValueError, TypeError, OverflowError) as exc:   # e.g. a date 2024-13-45, a huge int
+    except (ValueError, TypeError, OverflowError) as exc:  # e.g. a date 2024-13-45, a huge int
         raise DataError(f"a value cannot be read ({shorten(exc, 160)})") from None
     finally:
         if loader is not None:
@@ -354,11 +367,15 @@ def thesis_results() -> dict[str, dict[str, object]]:
         try:
             v, t = float(value), float(tol)
         except ValueError:
-            raise DataError(f"{path}: line {line} ({rid}): value and tolerance must be numbers, "
-                            f"got {value!r}, {tol!r}") from None
+            raise DataError(
+                f"{path}: line {line} ({rid}): value and tolerance must be numbers, "
+                f"got {value!r}, {tol!r}"
+            ) from None
         if not (np.isfinite(v) and np.isfinite(t) and t >= 0):
-            raise DataError(f"{path}: line {line} ({rid}): value must be finite and tolerance >= 0, "
-                            f"got {value}, {tol}")
+            raise DataError(
+                f"{path}: line {line} ({rid}): value must be finite and tolerance >= 0, "
+                f"got {value}, {tol}"
+            )
         out[rid] = {"value": v, "unit": unit, "tolerance": t, "source": source}
     return out
 
@@ -380,12 +397,13 @@ def thesis_ids(prefix: str) -> tuple[str, ...]:
         expected = [str(i) for i in range(1, len(keys) + 1)]
     elif all(x in "xyz" for x in suffixes):
         order = sorted(range(len(keys)), key=lambda i: "xyz".find(suffixes[i]))
-        expected = list("xyz"[:len(keys)])
+        expected = list("xyz"[: len(keys)])
     else:
         return tuple(keys)
     if [suffixes[i] for i in order] != expected:
-        raise DataError(f"results.csv: entries {prefix}.* must be numbered 1..n or x, y, z, "
-                        f"got {suffixes}")
+        raise DataError(
+            f"results.csv: entries {prefix}.* must be numbered 1..n or x, y, z, got {suffixes}"
+        )
     return tuple(keys[i] for i in order)
 
 

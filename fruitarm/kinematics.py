@@ -3,6 +3,7 @@
 All functions take ``q`` of shape ``(n,)`` or ``(N, n)``; ``fkine``, ``fkine_all`` and ``jacob0``
 run as compiled kernels (:mod:`fruitarm.kernels._kinematics`), one scalar loop per sample.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -83,7 +84,7 @@ def _run(robot, kernel, one, q, shape):
     if type(q) is ND and q.ndim == 1 and q.dtype is F64:
         out = np.empty(shape)
         if one(P, BT, q, out) == 0:
-            return out                        # else the checked path below explains
+            return out  # else the checked path below explains
     ins, N, single = kernels.states(robot.n, ("q",), (q,))
     out = np.empty((N,) + shape)
     status = kernels.call(kernel, (P, BT), ins, (), out)

@@ -4,6 +4,7 @@
 ``from module import QREADY``) call ``qready()`` when first used (PEP 562); the loaders are
 cached functions, so every access returns the same read-only array.
 """
+
 from __future__ import annotations
 
 from typing import Callable
@@ -20,8 +21,10 @@ def lazy_constants(module: str, **loaders: Callable[[], object]) -> Callable[[st
     ...
     AttributeError: module 'demo' has no attribute 'QUESTION'
     """
+
     def __getattr__(name: str):
         if name in loaders:
             return loaders[name]()
         raise AttributeError(f"module {module!r} has no attribute {name!r}")
+
     return __getattr__

@@ -8,6 +8,7 @@ j-1 turned by the joint offset; the constant rest of the D-H transform, ``Tz(d) 
 motor inertia ``G^2 Jm`` goes into ``model.armature``, which Pinocchio's ``rnea``, ``crba`` and
 ``aba`` apply; Pinocchio models no joint friction, so friction is compared separately.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -18,7 +19,7 @@ from .kinematics import joint_placements
 def load_pinocchio():
     """The ``pinocchio`` module, imported on first use (a heavy optional dependency)."""
     try:
-        import pinocchio as pin     # deferred: heavy optional dependency, only for checks
+        import pinocchio as pin  # deferred: heavy optional dependency, only for checks
     except ImportError as exc:  # pragma: no cover - pin is in requirements.txt
         raise ImportError("fruitarm.pinocchio needs Pinocchio: pip install pin") from exc
     return pin
@@ -39,15 +40,26 @@ def to_pinocchio(robot, armature: bool = True):
         jm = pin.JointModelPZ() if robot.prismatic[j] else pin.JointModelRZ()
         placement, rest = pin.SE3(origins[j]), pin.SE3(rests[j])
         lo, hi = robot.qlim[j]
-        jid = model.addJoint(parent, jm, placement, f"joint{j + 1}",
-                             np.array([1e6]), np.array([1e6]), np.array([lo]), np.array([hi]))
-        inertia = pin.Inertia(float(robot.mass[j]), robot.com[j].copy(), robot.link_inertia[j].copy())
+        jid = model.addJoint(
+            parent,
+            jm,
+            placement,
+            f"joint{j + 1}",
+            np.array([1e6]),
+            np.array([1e6]),
+            np.array([lo]),
+            np.array([hi]),
+        )
+        inertia = pin.Inertia(
+            float(robot.mass[j]), robot.com[j].copy(), robot.link_inertia[j].copy()
+        )
         model.appendBodyToJoint(jid, rest.act(inertia), pin.SE3.Identity())
         model.addFrame(pin.Frame(f"link{j + 1}", jid, 0, rest, pin.FrameType.OP_FRAME))
         parent = jid
-    model.addFrame(pin.Frame("tool", parent, 0, pin.SE3(rests[-1] @ robot.tool),
-                             pin.FrameType.OP_FRAME))
-    model.gravity.linear = robot.gravity.copy()          # world frame, where the base is placed
+    model.addFrame(
+        pin.Frame("tool", parent, 0, pin.SE3(rests[-1] @ robot.tool), pin.FrameType.OP_FRAME)
+    )
+    model.gravity.linear = robot.gravity.copy()  # world frame, where the base is placed
     if armature:
         model.armature = robot.armature.copy()
     return model
@@ -95,12 +107,11 @@ def urdf_placements(urdf_xml: str, q) -> tuple[list[str], np.ndarray]:
     qp = np.zeros(model.nq)
     for j in range(1, model.njoints):
         jm = model.joints[j]
-        if jm.nq == 2:                              # continuous: (cos, sin) of the angle
-            qp[jm.idx_q:jm.idx_q + 2] = np.cos(q[jm.idx_v]), np.sin(q[jm.idx_v])
+        if jm.nq == 2:  # continuous: (cos, sin) of the angle
+            qp[jm.idx_q : jm.idx_q + 2] = np.cos(q[jm.idx_v]), np.sin(q[jm.idx_v])
         else:
             qp[jm.idx_q] = q[jm.idx_v]
     data = model.createData()
     pin.framesForwardKinematics(model, data, qp)
     ids = [i for i, f in enumerate(model.frames) if f.type == pin.FrameType.BODY]
-    return ([model.frames[i].name for i in ids],
-            np.array([data.oMf[i].homogeneous for i in ids]))
+    return ([model.frames[i].name for i in ids], np.array([data.oMf[i].homogeneous for i in ids]))

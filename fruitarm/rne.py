@@ -11,6 +11,7 @@ pass propagates ``w, wd, vd`` (2-12 ... 2-15, prismatic 2-18 ... 2-21) and forms
 The recursion runs as one compiled scalar loop per sample (:func:`fruitarm.kernels._dynamics.
 rne_core`, numba), the same code for one sample and for a batch of any size.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -18,8 +19,9 @@ import numpy as np
 from . import kernels
 
 
-def rne_rigid(robot, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray,
-              base_accel: np.ndarray) -> np.ndarray:
+def rne_rigid(
+    robot, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, base_accel: np.ndarray
+) -> np.ndarray:
     """Rigid-link joint torques for arrays q, qd, qdd (N, n) rad, rad/s, rad/s^2 -> (N, n) N m.
 
     ``base_accel`` (3,) m/s^2 is the linear acceleration given to the base, ``-gravity`` in the

@@ -12,6 +12,7 @@ Inputs are checked by the one pose validator of :mod:`fruitarm.checks` (:func:`r
 :data:`ORTHO_TOL` or whose determinant is not positive, a transform whose last row is not
 ``[0 0 0 1]``, or complex / string / object input raises an error naming the argument.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -31,8 +32,10 @@ def _unit(q, name: str) -> tuple[np.ndarray, bool]:
     norm = np.linalg.norm(a, axis=1)
     if np.abs(norm - 1.0).max() > ORTHO_TOL:
         worst = norm[np.abs(norm - 1).argmax()]
-        raise ValueError(f"{name} must be a unit quaternion: |q| = {worst:.6g}, "
-                         f"allowed deviation from 1 is {ORTHO_TOL:g}")
+        raise ValueError(
+            f"{name} must be a unit quaternion: |q| = {worst:.6g}, "
+            f"allowed deviation from 1 is {ORTHO_TOL:g}"
+        )
     return a / norm[:, None], single
 
 
@@ -102,8 +105,9 @@ def transl(x, y=None, z=None) -> np.ndarray:
     else:
         p = reals([x, y, z], "x, y, z")
         if p.shape != (3,):
-            raise ValueError(f"x, y, z must be scalars, got shapes {np.shape(x)}, {np.shape(y)}, "
-                             f"{np.shape(z)}")
+            raise ValueError(
+                f"x, y, z must be scalars, got shapes {np.shape(x)}, {np.shape(y)}, {np.shape(z)}"
+            )
     if not np.all(np.isfinite(p)):
         raise ValueError(f"translation must be finite, got {p.tolist()}")
     return rt2tr(np.eye(3), p)
@@ -122,12 +126,21 @@ def r2q(R) -> np.ndarray:
     R, single = rotations(R)
     tr = np.trace(R, axis1=1, axis2=2)
     r = lambda i, j: R[:, i, j]  # noqa: E731
-    M = np.stack([
-        np.stack([1 + tr, r(2, 1) - r(1, 2), r(0, 2) - r(2, 0), r(1, 0) - r(0, 1)], -1),
-        np.stack([r(2, 1) - r(1, 2), 1 + 2 * r(0, 0) - tr, r(0, 1) + r(1, 0), r(0, 2) + r(2, 0)], -1),
-        np.stack([r(0, 2) - r(2, 0), r(0, 1) + r(1, 0), 1 + 2 * r(1, 1) - tr, r(1, 2) + r(2, 1)], -1),
-        np.stack([r(1, 0) - r(0, 1), r(0, 2) + r(2, 0), r(1, 2) + r(2, 1), 1 + 2 * r(2, 2) - tr], -1),
-    ], 1)                                            # M[i, j] = 4 q_i q_j
+    M = np.stack(
+        [
+            np.stack([1 + tr, r(2, 1) - r(1, 2), r(0, 2) - r(2, 0), r(1, 0) - r(0, 1)], -1),
+            np.stack(
+                [r(2, 1) - r(1, 2), 1 + 2 * r(0, 0) - tr, r(0, 1) + r(1, 0), r(0, 2) + r(2, 0)], -1
+            ),
+            np.stack(
+                [r(0, 2) - r(2, 0), r(0, 1) + r(1, 0), 1 + 2 * r(1, 1) - tr, r(1, 2) + r(2, 1)], -1
+            ),
+            np.stack(
+                [r(1, 0) - r(0, 1), r(0, 2) + r(2, 0), r(1, 2) + r(2, 1), 1 + 2 * r(2, 2) - tr], -1
+            ),
+        ],
+        1,
+    )  # M[i, j] = 4 q_i q_j
     k = np.argmax(np.diagonal(M, axis1=1, axis2=2), axis=1)
     rows = np.arange(len(R))
     q = M[rows, k] / (2.0 * np.sqrt(M[rows, k, k]))[:, None]
@@ -144,11 +157,20 @@ def q2r(q) -> np.ndarray:
     """
     q, single = _unit(q, "q")
     w, x, y, z = q.T
-    R = np.stack([
-        1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
-        2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
-        2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y),
-    ], -1).reshape(-1, 3, 3)
+    R = np.stack(
+        [
+            1 - 2 * (y * y + z * z),
+            2 * (x * y - w * z),
+            2 * (x * z + w * y),
+            2 * (x * y + w * z),
+            1 - 2 * (x * x + z * z),
+            2 * (y * z - w * x),
+            2 * (x * z - w * y),
+            2 * (y * z + w * x),
+            1 - 2 * (x * x + y * y),
+        ],
+        -1,
+    ).reshape(-1, 3, 3)
     return like(R, single)
 
 
@@ -184,7 +206,7 @@ def slerp(q0, q1, s, shortest: bool = True) -> np.ndarray:
         b = -b
     # half the angle between the 4-vectors, accurate for tiny and large angles
     theta = 2.0 * np.arctan2(np.linalg.norm(a - b), np.linalg.norm(a + b))
-    den = np.sinc(theta / np.pi)                     # sin(theta) / theta
+    den = np.sinc(theta / np.pi)  # sin(theta) / theta
     if den < 1e-12:
         raise ValueError("q1 = -q0 with shortest=False: the long path is a full turn, undefined")
     w0 = (1 - s) * np.sinc((1 - s) * theta / np.pi) / den
@@ -205,8 +227,9 @@ def trinterp(T0, T1, s, shortest: bool = True) -> np.ndarray:
     array([0.5, 1. , 1.5])
     """
     if np.shape(T0) != (4, 4) or np.shape(T1) != (4, 4):
-        raise ValueError(f"T0 and T1 must have shape (4, 4), got {np.shape(T0)} and "
-                         f"{np.shape(T1)}")
+        raise ValueError(
+            f"T0 and T1 must have shape (4, 4), got {np.shape(T0)} and {np.shape(T1)}"
+        )
     A, B = homogeneous(T0, "T0")[0][0], homogeneous(T1, "T1")[0][0]
     s, single = _fraction(s)
     q = slerp(r2q(A[:3, :3]), r2q(B[:3, :3]), s, shortest)
@@ -219,8 +242,9 @@ def trinterp(T0, T1, s, shortest: bool = True) -> np.ndarray:
 
 def _vex_asym(M: np.ndarray) -> np.ndarray:
     """``vex`` of the skew part ``(M - M^T) / 2`` of (N, 3, 3) -> (N, 3)."""
-    return 0.5 * np.stack([M[:, 2, 1] - M[:, 1, 2], M[:, 0, 2] - M[:, 2, 0],
-                           M[:, 1, 0] - M[:, 0, 1]], -1)
+    return 0.5 * np.stack(
+        [M[:, 2, 1] - M[:, 1, 2], M[:, 0, 2] - M[:, 2, 0], M[:, 1, 0] - M[:, 0, 1]], -1
+    )
 
 
 def _pair(T0, T1):

@@ -23,6 +23,7 @@ holding torque exceeds its band most. A budget of phases (``max_events``) and of
 >>> float(t[-1]), float(x[-1, 6])          # joint 1 feels no gravity torque: it stays stuck
 (0.5, 0.0)
 """
+
 from __future__ import annotations
 
 import time
@@ -58,8 +59,9 @@ class Rhs:
         n = self.n
         tau = np.array(self.torque(t, x[:n], x[n:]), dtype=float).reshape(-1)
         if tau.shape != (n,) or not np.all(np.isfinite(tau)):
-            raise ValueError(f"torque(t, q, qd) must return {n} finite values (N m), got "
-                             f"{tau!r} at t={t:.6g} s")
+            raise ValueError(
+                f"torque(t, q, qd) must return {n} finite values (N m), got {tau!r} at t={t:.6g} s"
+            )
         return tau
 
     def __call__(self, t, x):
@@ -76,11 +78,15 @@ class Rhs:
     def fail(self, status, t, x):
         if status == -1:
             i = int(np.argmax(np.abs(x)))
-            raise RuntimeError(f"fdyn: the motion diverged (non-finite acceleration) at "
-                               f"t={t:.6g} s; largest state component x[{i}] = {x[i]:g}")
+            raise RuntimeError(
+                f"fdyn: the motion diverged (non-finite acceleration) at "
+                f"t={t:.6g} s; largest state component x[{i}] = {x[i]:g}"
+            )
         j = -2 - status
-        raise ValueError(f"fdyn: the mass matrix is singular: joint {j + 1} moves no mass or "
-                         "inertia (all links from it on are massless and Jm = 0)")
+        raise ValueError(
+            f"fdyn: the mass matrix is singular: joint {j + 1} moves no mass or "
+            "inertia (all links from it on are massless and Jm = 0)"
+        )
 
     def holding(self, t, x):
         """Holding torques r (n,) of the stuck joints at (t, x)."""
@@ -100,7 +106,7 @@ def _stuck_set(rhs: Rhs, t, x, coulomb, lo, hi, force):
     qd = x[n:]
     rhs.stuck[:] = coulomb & (qd == 0.0)
     rhs.sgn[:] = np.sign(qd).astype(np.int64) * coulomb
-    for j, s in force.items():                      # joints that just broke away
+    for j, s in force.items():  # joints that just broke away
         rhs.stuck[j], rhs.sgn[j] = 0, s
     while rhs.stuck.any():
         r = rhs.holding(t, x)
@@ -111,8 +117,9 @@ def _stuck_set(rhs: Rhs, t, x, coulomb, lo, hi, force):
         rhs.stuck[j], rhs.sgn[j] = 0, (1 if r[j] > hi[j] else -1)
 
 
-def integrate(robot, span, x0, torque, t_eval, *, rtol, atol, method, max_step, max_time,
-              max_events):
+def integrate(
+    robot, span, x0, torque, t_eval, *, rtol, atol, method, max_step, max_time, max_events
+):
     """Hybrid stick-slip integration; returns (t (M,), x (M, 2n)). See the module docstring."""
     from scipy.integrate import solve_ivp  # deferred: scipy.integrate is slow to import
 
@@ -129,12 +136,23 @@ def integrate(robot, span, x0, torque, t_eval, *, rtol, atol, method, max_step, 
         events = _events(rhs, coulomb, lo, hi)
         te = None if t_eval is None else t_eval[(t_eval > t) & (t_eval <= span[1])]
         try:
-            sol = solve_ivp(rhs, (t, span[1]), x, method=method, t_eval=te, rtol=rtol, atol=atol,
-                            max_step=max_step, events=events or None)
+            sol = solve_ivp(
+                rhs,
+                (t, span[1]),
+                x,
+                method=method,
+                t_eval=te,
+                rtol=rtol,
+                atol=atol,
+                max_step=max_step,
+                events=events or None,
+            )
         except _Budget as stop:
-            raise RuntimeError(f"fdyn: wall-time budget max_time={max_time:g} s exceeded at "
-                               f"t={float(stop.args[0]):.6g} s of {span[1]:g} s ({rhs.calls} "
-                               "evaluations); raise max_time or loosen rtol/atol") from None
+            raise RuntimeError(
+                f"fdyn: wall-time budget max_time={max_time:g} s exceeded at "
+                f"t={float(stop.args[0]):.6g} s of {span[1]:g} s ({rhs.calls} "
+                "evaluations); raise max_time or loosen rtol/atol"
+            ) from None
         if sol.status < 0:
             where = sol.t[-1] if sol.t.size else t
             raise RuntimeError(f"fdyn: integration failed at t={where:.6g} s: {sol.message}")
@@ -152,12 +170,14 @@ def integrate(robot, span, x0, torque, t_eval, *, rtol, atol, method, max_step, 
         kind, j = events[k].kind, events[k].joint
         force = {}
         if kind == "rest":
-            x[n + j] = 0.0                              # came to rest: maybe stick
+            x[n + j] = 0.0  # came to rest: maybe stick
         else:
-            force = {j: 1 if kind == "hi" else -1}      # left the friction band: break away
+            force = {j: 1 if kind == "hi" else -1}  # left the friction band: break away
     else:
-        raise RuntimeError(f"fdyn: more than max_events={max_events} stick-slip events before "
-                           f"t={span[1]:g} s (stopped at t={t:.6g} s); raise max_events")
+        raise RuntimeError(
+            f"fdyn: more than max_events={max_events} stick-slip events before "
+            f"t={span[1]:g} s (stopped at t={t:.6g} s); raise max_events"
+        )
     return np.concatenate(ts), np.concatenate(xs)
 
 
@@ -167,8 +187,10 @@ def _events(rhs: Rhs, coulomb, lo, hi) -> list:
     for j in np.flatnonzero(coulomb):
         if rhs.stuck[j]:
             for kind, bound, direction in (("hi", hi[j], 1.0), ("lo", lo[j], -1.0)):
+
                 def ev(t, x, j=j, bound=bound):
                     return rhs.holding(t, x)[j] - bound
+
                 ev.terminal, ev.direction, ev.kind, ev.joint = True, direction, kind, j
                 out.append(ev)
         else:
@@ -176,6 +198,7 @@ def _events(rhs: Rhs, coulomb, lo, hi) -> list:
 
             def ev(t, x, j=j, s=s):
                 return s * x[n + j]
+
             ev.terminal, ev.direction, ev.kind, ev.joint = True, -1.0, "rest", j
             out.append(ev)
     return out

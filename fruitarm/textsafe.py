@@ -13,6 +13,7 @@ with the value.
 >>> shorten("line one\\nline two" + "x" * 500, 40)
 'line one line two ... xxxxxxxxxxxxxxxxxx'
 """
+
 from __future__ import annotations
 
 import reprlib
@@ -33,12 +34,12 @@ class _Repr(reprlib.Repr):
         self.maxstring = self.maxother = self.maxlong = max(limit, 12)
 
     def repr_int(self, x, level):
-        if x.bit_length() > 3 * self.maxlong:         # repr of a huge int is slow, or refused
+        if x.bit_length() > 3 * self.maxlong:  # repr of a huge int is slow, or refused
             return f"<int of {x.bit_length()} bits>"
         return super().repr_int(x, level)
 
     def repr_bytes(self, x, level):
-        s = repr(x[:self.maxstring])
+        s = repr(x[: self.maxstring])
         return s if len(x) <= self.maxstring else s[:-1] + "...'"
 
     repr_bytearray = repr_bytes
@@ -46,9 +47,9 @@ class _Repr(reprlib.Repr):
     def repr_instance(self, x, level):
         try:
             s = repr(x)
-        except Exception:                             # a repr that fails: name the type
+        except Exception:  # a repr that fails: name the type
             return f"<{type(x).__name__}>"
-        return s if len(s) <= self.maxother else s[:self.maxother - 3] + "..."
+        return s if len(s) <= self.maxother else s[: self.maxother - 3] + "..."
 
 
 def _cut(text: str, limit: int) -> str:
@@ -56,7 +57,7 @@ def _cut(text: str, limit: int) -> str:
     if len(text) <= limit:
         return text
     head = max((limit - 5) // 2, 1)
-    return text[:head] + " ... " + text[len(text) - max(limit - 5 - head, 0):]
+    return text[:head] + " ... " + text[len(text) - max(limit - 5 - head, 0) :]
 
 
 def short(value, limit: int = VALUE_CHARS) -> str:
@@ -67,7 +68,7 @@ def short(value, limit: int = VALUE_CHARS) -> str:
     """
     try:
         s = _Repr(limit).repr(value)
-    except Exception:                                 # pragma: no cover - defensive
+    except Exception:  # pragma: no cover - defensive
         s = f"<{type(value).__name__}>"
     return shorten(s, limit)
 
@@ -80,6 +81,6 @@ def label(key, limit: int = 60) -> str:
 def shorten(text: str, limit: int = LINE_CHARS) -> str:
     """``text`` on one line (line breaks and other control characters become spaces) and in at
     most ``limit`` characters (the middle cut out)."""
-    text = _cut(str(text), limit + 64)       # bound the work before cleaning
+    text = _cut(str(text), limit + 64)  # bound the work before cleaning
     text = "".join(c if c.isprintable() else " " for c in text)
     return _cut(text, limit)

@@ -16,6 +16,7 @@ last 1.96 s, not the 2 s the text says; ``q(36, :)`` is the last sample:
 >>> len(t), round(float(t[-1]), 12)
 (36, 1.96)
 """
+
 from __future__ import annotations
 
 import math
@@ -68,15 +69,19 @@ def _timebase(t, name: str = "t") -> tuple[np.ndarray, float, bool]:
         m = int(a)
         return np.arange(m, dtype=float), float(m - 1), True
     if a.ndim != 1:
-        raise ValueError(f"{name} must be a number of steps or a time vector (N,), got shape {a.shape}")
+        raise ValueError(
+            f"{name} must be a number of steps or a time vector (N,), got shape {a.shape}"
+        )
     if len(a) < 2:
         raise ValueError(f"{name} as a time vector needs at least 2 samples, got {len(a)}")
     if not np.all(np.isfinite(a)):
         raise ValueError(f"{name} must be finite, got {a[~np.isfinite(a)][0]}")
     if np.any(np.diff(a) <= 0):
         i = int(np.argmax(np.diff(a) <= 0))
-        raise ValueError(f"{name} must be strictly increasing: {name}[{i}] = {a[i]} s, "
-                         f"{name}[{i + 1}] = {a[i + 1]} s")
+        raise ValueError(
+            f"{name} must be strictly increasing: {name}[{i}] = {a[i]} s, "
+            f"{name}[{i + 1}] = {a[i + 1]} s"
+        )
     if a[0] < 0:
         raise ValueError(f"{name} starts at {a[0]} s, before the motion's start at 0 s")
     return a, float(a[-1]), False
@@ -87,7 +92,9 @@ def _values(x, name: str) -> np.ndarray:
     if a.ndim > 1:
         raise ValueError(f"{name} must be a scalar or a vector (n,), got shape {a.shape}")
     if not np.all(np.isfinite(a)):
-        raise ValueError(f"{name} must be finite, got {np.atleast_1d(a)[~np.isfinite(np.atleast_1d(a))][0]}")
+        raise ValueError(
+            f"{name} must be finite, got {np.atleast_1d(a)[~np.isfinite(np.atleast_1d(a))][0]}"
+        )
     return a
 
 
@@ -137,8 +144,12 @@ def quintic(s0, s1, t, sd0=0.0, sd1=0.0) -> tuple[np.ndarray, np.ndarray, np.nda
     s = (((A * x + B) * x + C) * x * x + E) * x + q0
     sd = (((5 * A * x + 4 * B) * x + 3 * C) * x * x + E) / tscal
     sdd = ((20 * A * x + 12 * B) * x + 6 * C) * x / tscal**2
-    end = tau == 1.0       # the polynomial meets the end conditions exactly; floating point leaves
-    s[end], sd[end], sdd[end] = q1, v1, 0.0   # ~1e-16 residues that would switch Coulomb friction on
+    end = tau == 1.0  # the polynomial meets the end conditions exactly; floating point leaves
+    s[end], sd[end], sdd[end] = (
+        q1,
+        v1,
+        0.0,
+    )  # ~1e-16 residues that would switch Coulomb friction on
     return s, sd, sdd
 
 
@@ -162,8 +173,10 @@ def jtraj(q0, q1, t, qd0=None, qd1=None) -> tuple[np.ndarray, np.ndarray, np.nda
     """
     a0, a1 = _values(q0, "q0"), _values(q1, "q1")
     if a0.ndim != 1 or a1.shape != a0.shape:
-        raise ValueError(f"q0 and q1 must be vectors (n,) of equal length, got {np.shape(q0)} "
-                         f"and {np.shape(q1)}")
+        raise ValueError(
+            f"q0 and q1 must be vectors (n,) of equal length, got {np.shape(q0)} "
+            f"and {np.shape(q1)}"
+        )
     n = len(a0)
     vel = []
     for name, v in (("qd0", qd0), ("qd1", qd1)):
@@ -210,16 +223,21 @@ def lspb(q0, q1, t, V=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         if np.any(bad):
             i = np.unravel_index(np.argmax(bad), bad.shape)
             unit = "per step" if steps else "per s"
-            raise ValueError(f"V = {float(np.abs(b[2])[i]):.6g} is infeasible for q0 = {float(a0[i]):.6g}, "
-                             f"q1 = {float(a1[i]):.6g}, tf = {tf:g}: need {float(lo[i]):.6g} < |V| <= "
-                             f"{float(hi[i]):.6g} ({unit})")
-    v = np.where(moving, v, 1.0)                     # placeholder speed for stationary joints
+            raise ValueError(
+                f"V = {float(np.abs(b[2])[i]):.6g} is infeasible for q0 = {float(a0[i]):.6g}, "
+                f"q1 = {float(a1[i]):.6g}, tf = {tf:g}: need {float(lo[i]):.6g} < |V| <= "
+                f"{float(hi[i]):.6g} ({unit})"
+            )
+    v = np.where(moving, v, 1.0)  # placeholder speed for stationary joints
     tb = (a0 - a1 + v * tf) / v
     acc = v / tb
     x = times.reshape((-1,) + (1,) * a0.ndim)
     first, last = x <= tb, x > tf - tb
-    q = np.where(first, a0 + acc / 2 * x**2,
-                 np.where(last, a1 - acc / 2 * (tf - x) ** 2, (a1 + a0 - v * tf) / 2 + v * x))
+    q = np.where(
+        first,
+        a0 + acc / 2 * x**2,
+        np.where(last, a1 - acc / 2 * (tf - x) ** 2, (a1 + a0 - v * tf) / 2 + v * x),
+    )
     qd = np.where(first, acc * x, np.where(last, acc * (tf - x), v))
     qdd = np.where(first, acc, np.where(last, -acc, 0.0))
     q = np.where(moving, q, a0)
@@ -250,7 +268,9 @@ def ctraj(T0, T1, t=None, s="lspb") -> np.ndarray:
     ((5, 4, 4), array([ 0.207 , -0.1015,  0.2985]))
     """
     if np.shape(T0) != (4, 4) or np.shape(T1) != (4, 4):
-        raise ValueError(f"T0 and T1 must have shape (4, 4), got {np.shape(T0)} and {np.shape(T1)}")
+        raise ValueError(
+            f"T0 and T1 must have shape (4, 4), got {np.shape(T0)} and {np.shape(T1)}"
+        )
     homogeneous(T0, "T0")
     homogeneous(T1, "T1")
     if isinstance(s, str):
@@ -262,7 +282,9 @@ def ctraj(T0, T1, t=None, s="lspb") -> np.ndarray:
             times, tf, _ = _timebase(t)
             frac = times / tf
         else:
-            raise ValueError(f"s must be 'lspb', 'linear' or an array of path fractions, got {s!r}")
+            raise ValueError(
+                f"s must be 'lspb', 'linear' or an array of path fractions, got {s!r}"
+            )
     else:
         frac = reals(s, "s")
         if frac.ndim != 1 or len(frac) < 1:

@@ -34,6 +34,7 @@ Limits: a revolute joint with ``qlim = (-inf, inf)`` is ``continuous`` (Pinocchi
 ``+-UNBOUNDED``. fruitarm has no torque or speed limits; URDF requires them, so ``effort`` and
 ``velocity`` default to :data:`UNLIMITED` (named in the comment).
 """
+
 from __future__ import annotations
 
 import os
@@ -81,7 +82,7 @@ def rpy(R) -> np.ndarray:
     yaw = np.arctan2(R[1, 0], R[0, 0]) if cp > 1e-300 else 0.0
     cy, sy, c, s = np.cos(yaw), np.sin(yaw), np.cos(pitch), np.sin(pitch)
     Rzy = np.array([[cy * c, -sy, cy * s], [sy * c, cy, sy * s], [-s, 0.0, c]])
-    M = Rzy.T @ R                                              # Rx(roll), up to rounding
+    M = Rzy.T @ R  # Rx(roll), up to rounding
     roll = np.arctan2(M[2, 1] - M[1, 2], M[1, 1] + M[2, 2])
     return np.array([roll, pitch, yaw])
 
@@ -95,16 +96,21 @@ def _check_name(name) -> str:
         raise TypeError(f"name must be a str, got {type(name).__name__} {name!r}")
     bad = _BAD_CHARS.search(name)
     if bad:
-        raise ValueError(f"name must not hold control or non-XML characters, got {bad.group()!r} "
-                         f"at index {bad.start()} of {name!r}")
+        raise ValueError(
+            f"name must not hold control or non-XML characters, got {bad.group()!r} "
+            f"at index {bad.start()} of {name!r}"
+        )
     if not name.strip():
         raise ValueError(f"name must be a non-empty robot name, got {name!r}")
     return name
 
 
 def _per_joint(value, n: int, what: str) -> np.ndarray:
-    v = np.broadcast_to(np.asarray(value, dtype=float), (n,)) if np.ndim(value) == 0 \
+    v = (
+        np.broadcast_to(np.asarray(value, dtype=float), (n,))
+        if np.ndim(value) == 0
         else np.asarray(value, dtype=float)
+    )
     if v.shape != (n,) or not np.all(np.isfinite(v)) or np.any(v <= 0):
         raise ValueError(f"{what} must be a finite value > 0 or {n} of them, got {value!r}")
     return v
@@ -134,46 +140,69 @@ def joint_friction(robot: Robot) -> tuple[np.ndarray, np.ndarray, list[str]]:
         if k_visc[j] >= 0:
             damping[j] = k_visc[j]
         else:
-            notes.append(f"{joint}: viscous term {_f(k_visc[j])} * qd aids the motion "
-                         f"(friction_model {robot.friction_model!r}, G = {_f(robot.G[j])})")
+            notes.append(
+                f"{joint}: viscous term {_f(k_visc[j])} * qd aids the motion "
+                f"(friction_model {robot.friction_model!r}, G = {_f(robot.G[j])})"
+            )
         up, down = k_coul[j]
         if up >= 0 and np.isclose(down, -up, rtol=1e-12, atol=0.0):
             friction[j] = up
         elif up != 0 or down != 0:
             kind = "is asymmetric" if up >= 0 >= down else "aids the motion"
-            notes.append(f"{joint}: Coulomb {_f(up)} for qd > 0, {_f(down)} for qd < 0 {kind} "
-                         f"(friction_model {robot.friction_model!r}, G = {_f(robot.G[j])})")
+            notes.append(
+                f"{joint}: Coulomb {_f(up)} for qd > 0, {_f(down)} for qd < 0 {kind} "
+                f"(friction_model {robot.friction_model!r}, G = {_f(robot.G[j])})"
+            )
     return damping, friction, notes
 
 
 def _comment(robot: Robot, notes: list[str], effort, velocity) -> list[str]:
-    lines = ["Written by fruitarm.urdf from a standard D-H model; frame 'tool' is fkine(q).",
-             "link{j} is D-H frame j-1 moved by joint j; D-H frame j = link{j} Tz(d) Tx(a) "
-             "Rx(alpha) (Tx(a) Rx(alpha) at a prismatic joint).",
-             f"Not held by URDF: gravity, the world-frame acceleration g = ({_vec(robot.gravity)})"
-             " m/s^2 (Pinocchio's default is 0 0 -9.81)."]
+    lines = [
+        "Written by fruitarm.urdf from a standard D-H model; frame 'tool' is fkine(q).",
+        "link{j} is D-H frame j-1 moved by joint j; D-H frame j = link{j} Tz(d) Tx(a) "
+        "Rx(alpha) (Tx(a) Rx(alpha) at a prismatic joint).",
+        f"Not held by URDF: gravity, the world-frame acceleration g = ({_vec(robot.gravity)})"
+        " m/s^2 (Pinocchio's default is 0 0 -9.81).",
+    ]
     if np.any(robot.Jm != 0):
-        lines.append("Not held by URDF: armature (motor rotor inertia at the joint, Jm G^2, "
-                     "kg m^2; kg at a prismatic joint):")
-        lines += [f"  joint{j + 1}: Jm = {_f(robot.Jm[j])} G = {_f(robot.G[j])} "
-                  f"armature = {_f(robot.armature[j])}" for j in range(robot.n)]
+        lines.append(
+            "Not held by URDF: armature (motor rotor inertia at the joint, Jm G^2, "
+            "kg m^2; kg at a prismatic joint):"
+        )
+        lines += [
+            f"  joint{j + 1}: Jm = {_f(robot.Jm[j])} G = {_f(robot.G[j])} "
+            f"armature = {_f(robot.armature[j])}"
+            for j in range(robot.n)
+        ]
     if robot.friction_model == "rtb8" and np.any(robot.B != 0):
-        lines.append("friction_model 'rtb8' (Robotics Toolbox 7/8): the joint-side viscous "
-                     "term is G B qd (not G^2 B); damping below is G B where G > 0.")
+        lines.append(
+            "friction_model 'rtb8' (Robotics Toolbox 7/8): the joint-side viscous "
+            "term is G B qd (not G^2 B); damping below is G B where G > 0."
+        )
     if notes:
         lines.append("Not held by URDF (friction):")
         lines += [f"  {note}" for note in notes]
     if np.any(effort == UNLIMITED) or np.any(velocity == UNLIMITED):
         lines.append(f"effort/velocity {_f(UNLIMITED)} means no limit (fruitarm models none).")
     if np.any(np.isinf(robot.qlim)):
-        lines.append(f"An infinite joint limit is 'continuous' (revolute, both bounds) or "
-                     f"+-{_f(UNBOUNDED)}.")
+        lines.append(
+            f"An infinite joint limit is 'continuous' (revolute, both bounds) or "
+            f"+-{_f(UNBOUNDED)}."
+        )
     text = "\n       ".join(line.replace("--", "- -") for line in lines)
     return [f"  <!-- {text} -->"]
 
 
-def _joint(robot: Robot, j: int, origin: np.ndarray, parent: str, effort: float,
-           velocity: float, damping: float, friction: float) -> list[str]:
+def _joint(
+    robot: Robot,
+    j: int,
+    origin: np.ndarray,
+    parent: str,
+    effort: float,
+    velocity: float,
+    damping: float,
+    friction: float,
+) -> list[str]:
     lo, hi = robot.qlim[j]
     if robot.prismatic[j]:
         kind = "prismatic"
@@ -183,9 +212,14 @@ def _joint(robot: Robot, j: int, origin: np.ndarray, parent: str, effort: float,
     if kind != "continuous":
         lo, hi = (-UNBOUNDED if np.isinf(lo) else lo), (UNBOUNDED if np.isinf(hi) else hi)
         limit = f'lower="{_f(lo)}" upper="{_f(hi)}" ' + limit
-    out = [f'  <joint name="joint{j + 1}" type="{kind}">',
-           f'    <parent link="{parent}"/>', f'    <child link="link{j + 1}"/>',
-           f"    {_origin(origin)}", '    <axis xyz="0 0 1"/>', f"    <limit {limit}/>"]
+    out = [
+        f'  <joint name="joint{j + 1}" type="{kind}">',
+        f'    <parent link="{parent}"/>',
+        f'    <child link="link{j + 1}"/>',
+        f"    {_origin(origin)}",
+        '    <axis xyz="0 0 1"/>',
+        f"    <limit {limit}/>",
+    ]
     if damping or friction:
         out.append(f'    <dynamics damping="{_f(damping)}" friction="{_f(friction)}"/>')
     return out + ["  </joint>"]
@@ -197,16 +231,29 @@ def _link(name: str, robot: Robot | None = None, j: int = 0, rest=None) -> list[
     T = rest.copy()
     T[:3, 3] = rest[:3, :3] @ robot.com[j] + rest[:3, 3]
     I = robot.link_inertia[j]
-    inertia = " ".join(f'i{k}="{_f(I[a, b])}"' for k, (a, b) in
-                       {"xx": (0, 0), "xy": (0, 1), "xz": (0, 2), "yy": (1, 1), "yz": (1, 2),
-                        "zz": (2, 2)}.items())
-    return [f'  <link name="{name}">', "    <inertial>", f"      {_origin(T)}",
-            f'      <mass value="{_f(robot.mass[j])}"/>', f"      <inertia {inertia}/>",
-            "    </inertial>", "  </link>"]
+    inertia = " ".join(
+        f'i{k}="{_f(I[a, b])}"'
+        for k, (a, b) in {
+            "xx": (0, 0),
+            "xy": (0, 1),
+            "xz": (0, 2),
+            "yy": (1, 1),
+            "yz": (1, 2),
+            "zz": (2, 2),
+        }.items()
+    )
+    return [
+        f'  <link name="{name}">',
+        "    <inertial>",
+        f"      {_origin(T)}",
+        f'      <mass value="{_f(robot.mass[j])}"/>',
+        f"      <inertia {inertia}/>",
+        "    </inertial>",
+        "  </link>",
+    ]
 
 
-def to_urdf(robot: Robot, name: str | None = None, *, effort=UNLIMITED,
-            velocity=UNLIMITED) -> str:
+def to_urdf(robot: Robot, name: str | None = None, *, effort=UNLIMITED, velocity=UNLIMITED) -> str:
     """The URDF document of a D-H robot (a ``str``); see the module docstring for the mapping.
 
     Parameters
@@ -241,17 +288,28 @@ def to_urdf(robot: Robot, name: str | None = None, *, effort=UNLIMITED,
     out = ['<?xml version="1.0"?>', f"<robot name={quoteattr(name)}>"]
     out += _comment(robot, notes, effort, velocity)
     out += _link("world") + _link("base_link")
-    out += ['  <joint name="base_joint" type="fixed">', '    <parent link="world"/>',
-            '    <child link="base_link"/>', f"    {_origin(robot.base)}", "  </joint>"]
+    out += [
+        '  <joint name="base_joint" type="fixed">',
+        '    <parent link="world"/>',
+        '    <child link="base_link"/>',
+        f"    {_origin(robot.base)}",
+        "  </joint>",
+    ]
     parent = "base_link"
     origins, rests = joint_placements(robot)
     for j in range(robot.n):
-        out += _joint(robot, j, origins[j], parent, effort[j], velocity[j], damping[j],
-                      friction[j])
+        out += _joint(
+            robot, j, origins[j], parent, effort[j], velocity[j], damping[j], friction[j]
+        )
         out += _link(f"link{j + 1}", robot, j, rests[j])
         parent = f"link{j + 1}"
-    out += ['  <joint name="tool_joint" type="fixed">', f'    <parent link="{parent}"/>',
-            '    <child link="tool"/>', f"    {_origin(rests[-1] @ robot.tool)}", "  </joint>"]
+    out += [
+        '  <joint name="tool_joint" type="fixed">',
+        f'    <parent link="{parent}"/>',
+        '    <child link="tool"/>',
+        f"    {_origin(rests[-1] @ robot.tool)}",
+        "  </joint>",
+    ]
     out += _link("tool") + ["</robot>", ""]
     return "\n".join(out)
 
@@ -268,7 +326,7 @@ def write_urdf(robot: Robot, path, name: str | None = None, **kw) -> Path:
     ...     p.name, p.read_text().count("<joint ")
     ('puma.urdf', 8)
     """
-    text = to_urdf(robot, name, **kw)                 # errors before anything is written
+    text = to_urdf(robot, name, **kw)  # errors before anything is written
     path = Path(os.fspath(path))
     folder = path.parent
     if not folder.is_dir():

@@ -6,6 +6,7 @@ The browser is started with no network beyond the local test server: host-name l
 mapped to nothing (``--host-resolver-rules``), background networking, component updates and sync
 are off, and the profile is a fresh temporary folder. WebGL runs on SwiftShader.
 """
+
 from __future__ import annotations
 
 import base64
@@ -24,19 +25,32 @@ import time
 CHROMIUM = "/usr/bin/chromium"
 
 FLAGS = [
-    "--headless=new", "--no-sandbox", "--disable-gpu-sandbox",
-    "--enable-unsafe-swiftshader", "--use-angle=swiftshader",
-    '--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1',
-    "--disable-background-networking", "--disable-component-update", "--disable-sync",
-    "--disable-default-apps", "--disable-extensions", "--disable-domain-reliability",
-    "--no-first-run", "--no-default-browser-check", "--metrics-recording-only",
-    "--disable-dev-shm-usage", "--hide-scrollbars", "--mute-audio",
+    "--headless=new",
+    "--no-sandbox",
+    "--disable-gpu-sandbox",
+    "--enable-unsafe-swiftshader",
+    "--use-angle=swiftshader",
+    "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--disable-default-apps",
+    "--disable-extensions",
+    "--disable-domain-reliability",
+    "--no-first-run",
+    "--no-default-browser-check",
+    "--metrics-recording-only",
+    "--disable-dev-shm-usage",
+    "--hide-scrollbars",
+    "--mute-audio",
     "--remote-debugging-pipe",
 ]
 
 
-_TRAMPOLINE = ("import os, sys; os.dup2(int(sys.argv[1]), 3); os.dup2(int(sys.argv[2]), 4); "
-               "os.execv(sys.argv[3], sys.argv[3:])")
+_TRAMPOLINE = (
+    "import os, sys; os.dup2(int(sys.argv[1]), 3); os.dup2(int(sys.argv[2]), 4); "
+    "os.execv(sys.argv[3], sys.argv[3:])"
+)
 
 
 class Browser:
@@ -47,12 +61,22 @@ class Browser:
         self.profile = tempfile.mkdtemp(prefix="fruitarm-chromium-")
         to_chrome_r, self._to_chrome = os.pipe()
         self._from_chrome, from_chrome_w = os.pipe()
-        argv = [exe, *FLAGS, f"--user-data-dir={self.profile}", f"--window-size={width},{height}", "about:blank"]
+        argv = [
+            exe,
+            *FLAGS,
+            f"--user-data-dir={self.profile}",
+            f"--window-size={width},{height}",
+            "about:blank",
+        ]
         # a tiny trampoline moves the pipe ends to fds 3 and 4, then becomes chromium (execv)
         self.proc = subprocess.Popen(
             [sys.executable, "-c", _TRAMPOLINE, str(to_chrome_r), str(from_chrome_w), *argv],
-            pass_fds=(to_chrome_r, from_chrome_w), stdin=subprocess.DEVNULL,
-            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+            pass_fds=(to_chrome_r, from_chrome_w),
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+            start_new_session=True,
+        )
         os.close(to_chrome_r)
         os.close(from_chrome_w)
         self._buf = b""
@@ -73,8 +97,13 @@ class Browser:
         raw, self._buf = self._buf.split(b"\0", 1)
         return json.loads(raw)
 
-    def send(self, method: str, params: dict | None = None, session: str | None = None,
-             timeout: float = 30.0) -> dict:
+    def send(
+        self,
+        method: str,
+        params: dict | None = None,
+        session: str | None = None,
+        timeout: float = 30.0,
+    ) -> dict:
         """Send a command and wait for its result (events seen meanwhile are kept)."""
         self._next_id += 1
         msg = {"id": self._next_id, "method": method, "params": params or {}}
@@ -118,11 +147,16 @@ class Browser:
     def open(self, url: str, settle: float = 2.0, timeout: float = 60.0) -> "Page":
         """Open ``url`` in a new tab, wait for the load event and ``settle`` s more."""
         target = self.send("Target.createTarget", {"url": "about:blank"})["targetId"]
-        session = self.send("Target.attachToTarget", {"targetId": target, "flatten": True})["sessionId"]
+        session = self.send("Target.attachToTarget", {"targetId": target, "flatten": True})[
+            "sessionId"
+        ]
         for domain in ("Page", "Runtime", "Log", "Network"):
             self.send(f"{domain}.enable", session=session)
-        self.send("Emulation.setDeviceMetricsOverride", {"width": self.width, "height": self.height,
-                  "deviceScaleFactor": 1, "mobile": False}, session=session)
+        self.send(
+            "Emulation.setDeviceMetricsOverride",
+            {"width": self.width, "height": self.height, "deviceScaleFactor": 1, "mobile": False},
+            session=session,
+        )
         start = len(self.events)
         self.send("Page.navigate", {"url": url}, session=session)
         self.wait_event("Page.loadEventFired", session, timeout=timeout)
@@ -164,8 +198,11 @@ class Page:
 
     def events(self, method: str | None = None) -> list[dict]:
         """Events of this tab since navigation (only those named ``method`` if given)."""
-        return [e for e in self.browser.events[self._start:]
-                if e.get("sessionId") == self.session and method in (None, e.get("method"))]
+        return [
+            e
+            for e in self.browser.events[self._start :]
+            if e.get("sessionId") == self.session and method in (None, e.get("method"))
+        ]
 
     def console_errors(self) -> list[str]:
         """Console errors, uncaught exceptions and error log entries (e.g. failed loads)."""
@@ -173,10 +210,17 @@ class Page:
         for e in self.events():
             m, p = e["method"], e.get("params", {})
             if m == "Runtime.consoleAPICalled" and p.get("type") in ("error", "assert"):
-                out.append("console: " + " ".join(str(a.get("value", a.get("description", ""))) for a in p.get("args", [])))
+                out.append(
+                    "console: "
+                    + " ".join(
+                        str(a.get("value", a.get("description", ""))) for a in p.get("args", [])
+                    )
+                )
             elif m == "Runtime.exceptionThrown":
                 d = p.get("exceptionDetails", {})
-                out.append("exception: " + str(d.get("exception", {}).get("description", d.get("text"))))
+                out.append(
+                    "exception: " + str(d.get("exception", {}).get("description", d.get("text")))
+                )
             elif m == "Log.entryAdded" and p.get("entry", {}).get("level") == "error":
                 out.append("log: " + p["entry"].get("text", "") + " " + p["entry"].get("url", ""))
         return out
@@ -187,19 +231,28 @@ class Page:
 
     def failed_requests(self) -> list[str]:
         """Requests that failed or answered with an HTTP error status."""
-        ids = {e["params"]["requestId"]: e["params"]["request"]["url"]
-               for e in self.events("Network.requestWillBeSent")}
-        out = [f"{ids.get(e['params']['requestId'], '?')}: {e['params'].get('errorText')}"
-               for e in self.events("Network.loadingFailed")]
-        out += [f"{e['params']['response']['url']}: HTTP {e['params']['response']['status']}"
-                for e in self.events("Network.responseReceived")
-                if e["params"]["response"].get("status", 200) >= 400]
+        ids = {
+            e["params"]["requestId"]: e["params"]["request"]["url"]
+            for e in self.events("Network.requestWillBeSent")
+        }
+        out = [
+            f"{ids.get(e['params']['requestId'], '?')}: {e['params'].get('errorText')}"
+            for e in self.events("Network.loadingFailed")
+        ]
+        out += [
+            f"{e['params']['response']['url']}: HTTP {e['params']['response']['status']}"
+            for e in self.events("Network.responseReceived")
+            if e["params"]["response"].get("status", 200) >= 400
+        ]
         return out
 
     def evaluate(self, expression: str):
         """Value of a JavaScript expression (JSON-serialisable), awaiting promises."""
-        res = self.browser.send("Runtime.evaluate", {"expression": expression, "returnByValue": True,
-                                "awaitPromise": True}, session=self.session)
+        res = self.browser.send(
+            "Runtime.evaluate",
+            {"expression": expression, "returnByValue": True, "awaitPromise": True},
+            session=self.session,
+        )
         if "exceptionDetails" in res:
             raise RuntimeError(f"JavaScript error: {res['exceptionDetails']}")
         return res["result"].get("value")
@@ -215,13 +268,18 @@ class Page:
             self.browser.pump(poll)
 
     def _capture(self) -> bytes:
-        data = self.browser.send("Page.captureScreenshot", {"format": "png"}, session=self.session)["data"]
+        data = self.browser.send(
+            "Page.captureScreenshot", {"format": "png"}, session=self.session
+        )["data"]
         return base64.b64decode(data)
 
     def _viewport(self, height: int) -> None:
         b = self.browser
-        b.send("Emulation.setDeviceMetricsOverride", {"width": b.width, "height": int(height),
-               "deviceScaleFactor": 1, "mobile": False}, session=self.session)
+        b.send(
+            "Emulation.setDeviceMetricsOverride",
+            {"width": b.width, "height": int(height), "deviceScaleFactor": 1, "mobile": False},
+            session=self.session,
+        )
 
     def screenshot(self, full_page: bool = False, chunk: int = 8000) -> bytes:
         """PNG bytes of the viewport, or of the whole page. A whole page is captured with the
@@ -230,8 +288,11 @@ class Page:
         if not full_page:
             return self._capture()
         from PIL import Image
+
         b = self.browser
-        total = int(b.send("Page.getLayoutMetrics", session=self.session)["cssContentSize"]["height"])
+        total = int(
+            b.send("Page.getLayoutMetrics", session=self.session)["cssContentSize"]["height"]
+        )
         view = min(max(total, b.height), chunk)
         self._viewport(view)
         pieces = []
@@ -241,7 +302,9 @@ class Page:
                 b.pump(0.5)
                 shown = int(self.evaluate("window.scrollY"))
                 img = Image.open(io.BytesIO(self._capture()))
-                pieces.append(img.crop((0, top - shown, img.width, min(img.height, total - shown))))
+                pieces.append(
+                    img.crop((0, top - shown, img.width, min(img.height, total - shown)))
+                )
         finally:
             self.evaluate("window.scrollTo(0, 0)")
             self._viewport(b.height)

@@ -1,4 +1,5 @@
 """Shared helpers of the symbolic tests: evaluate sympy matrices at many numeric states."""
+
 import numpy as np
 import sympy as sp
 
@@ -16,4 +17,8 @@ def evaluate(M, symbols, values):
 def states(n, N, seed):
     """N random states (q, qd, qdd), each (N, n): angles in [-pi, pi], rates in [-3, 3]."""
     rng = np.random.default_rng(seed)
-    return rng.uniform(-np.pi, np.pi, (N, n)), rng.uniform(-3, 3, (N, n)), rng.uniform(-3, 3, (N, n))
+    return (
+        rng.uniform(-np.pi, np.pi, (N, n)),
+        rng.uniform(-3, 3, (N, n)),
+        rng.uniform(-3, 3, (N, n)),
+    )

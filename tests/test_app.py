@@ -1,6 +1,7 @@
 """The designer app's server (``fruitarm.app.designer_app``) without a browser: its JSON agrees
 with ``design_arm``, bad input is a message naming the field, bad requests never stop it, and it
 listens on 127.0.0.1 only."""
+
 import json
 import socket
 import subprocess
@@ -43,8 +44,10 @@ def test_bound_to_loopback_only():
         server.server_close()
 
 
-@pytest.mark.parametrize("case, rule", [("peach", "thesis"), ("citrus", "thesis"),
-                                        ("hedge", "thesis"), ("citrus", "text")])
+@pytest.mark.parametrize(
+    "case, rule",
+    [("peach", "thesis"), ("citrus", "thesis"), ("hedge", "thesis"), ("citrus", "text")],
+)
 def test_design_matches_design_arm(url, case, rule):
     fr = load_fruits(case).as_dict()
     fr["front"][0] += 0.05
@@ -61,8 +64,9 @@ def test_design_matches_design_arm(url, case, rule):
         np.testing.assert_allclose(doc["motors"]["peak_torque"], mot.peak_torque, atol=1e-3)
     peaks = ref.max_torque_array()
     for f, row in zip(FRUIT_NAMES, peaks):
-        assert doc["peaks"][f] == [None if not np.isfinite(v) else pytest.approx(v, abs=0.06)
-                                   for v in row]
+        assert doc["peaks"][f] == [
+            None if not np.isfinite(v) else pytest.approx(v, abs=0.06) for v in row
+        ]
     assert doc["result"]["a"] == ref.a
 
 
@@ -71,21 +75,26 @@ def test_warnings_name_the_fruit(url):
     start = "elbow below ground: picking the lowest fruit"
     assert any(w.startswith(start) for w in doc["warnings"])
     fr = load_fruits("citrus").as_dict()
-    fr["highest"] = [0.0, 0.69, 2.642]            # far up and to the side: off the sized span
+    fr["highest"] = [0.0, 0.69, 2.642]  # far up and to the side: off the sized span
     doc = json.loads(post(url, "/api/design", {"fruits": fr})[1])
     ref = design_arm(fr)
-    assert [w for w in doc["warnings"] if w.startswith("unreachable")] == \
-        [w for w in doc["warnings"]
-         if any(f"unreachable fruit: {n} " in w for n in ref.unreachable())]
+    assert [w for w in doc["warnings"] if w.startswith("unreachable")] == [
+        w
+        for w in doc["warnings"]
+        if any(f"unreachable fruit: {n} " in w for n in ref.unreachable())
+    ]
     assert bool(ref.unreachable()) == any(w.startswith("unreachable") for w in doc["warnings"])
 
 
-@pytest.mark.parametrize("field, value, msg", [
-    ("lowest.z", "abc", "lowest.z: 'abc' is not a number"),
-    ("lowest.z", "nan", "lowest.z: must be a finite number"),
-    ("lowest.z", "", "is not a number"),
-    ("lowest.z", "3", "lowest fruit z=3 m is above the highest z=2.012 m"),
-])
+@pytest.mark.parametrize(
+    "field, value, msg",
+    [
+        ("lowest.z", "abc", "lowest.z: 'abc' is not a number"),
+        ("lowest.z", "nan", "lowest.z: must be a finite number"),
+        ("lowest.z", "", "is not a number"),
+        ("lowest.z", "3", "lowest fruit z=3 m is above the highest z=2.012 m"),
+    ],
+)
 def test_invalid_input_is_a_field_message(url, field, value, msg):
     fr = load_fruits("peach").as_dict()
     name, ax = field.split(".")
@@ -93,7 +102,7 @@ def test_invalid_input_is_a_field_message(url, field, value, msg):
     status, body = post(url, "/api/design", {"fruits": fr})
     doc = json.loads(body)
     assert status == 200 and doc["ok"] is False
-    (key, text), = doc["errors"].items()
+    ((key, text),) = doc["errors"].items()
     assert key.split(".")[0] == name and msg in text
 
 
@@ -104,7 +113,7 @@ def test_bad_requests_do_not_stop_the_server(url):
     assert json.loads(post(url, "/api/design", {"fruits": 5})[1])["ok"] is False
     assert json.loads(post(url, "/api/design", {"fruits": {}, "rule": "magic"})[1])["ok"] is False
     host, port = url.split("//")[1].split(":")
-    with socket.create_connection((host, int(port))) as s:   # a lying Content-Length
+    with socket.create_connection((host, int(port))) as s:  # a lying Content-Length
         s.sendall(b"POST /api/design HTTP/1.1\r\nHost: x\r\nContent-Length: 999999999\r\n\r\n")
         assert b"413" in s.recv(200)
     status, body = post(url, "/api/design", {"fruits": load_fruits("peach").as_dict()})
@@ -130,6 +139,7 @@ def test_report_and_orchard_endpoints(url):
     text = data_path("orchards", "sample.csv").read_text()
     doc = json.loads(post(url, "/api/orchard", {"text": text, "format": "csv", "cover": 0.9})[1])
     from fruitarm.designer.orchard import design_orchard, read_orchard
+
     ref = design_orchard(read_orchard(data_path("orchards", "sample.csv")), cover=0.9)
     assert doc["ok"] and doc["average"]["a"] == pytest.approx(ref.average.a)
     assert doc["cover"]["a"] == pytest.approx(ref.cover.a)
@@ -148,15 +158,19 @@ def test_urdf_endpoint(url):
 
 
 def test_cli_app_port_error():
-    p = subprocess.run([sys.executable, "-m", "fruitarm", "app", "--port", "70000"],
-                       capture_output=True, text=True, timeout=60)
+    p = subprocess.run(
+        [sys.executable, "-m", "fruitarm", "app", "--port", "70000"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert p.returncode == 2 and p.stderr.count("\n") == 1 and "--port" in p.stderr
 
 
 def test_animation_endpoint_is_self_contained(url):
     status, page = post(url, "/api/animation", {"fruits": load_fruits("citrus").as_dict()})
     assert status == 200 and "MeshCat.Viewer" in page
-    assert "src=\"http" not in page and "href=\"http" not in page
+    assert 'src="http' not in page and 'href="http' not in page
 
 
 def test_show_serves_on_loopback_for_jupyter():

@@ -7,6 +7,7 @@ while the last good design stays, that uploads (fruits YAML, orchard CSV) and do
 no console error and no request leaving 127.0.0.1. It saves the screenshot the book links to,
 ``book/images/app_screenshot.png``. Skipped only if ``/usr/bin/chromium`` is missing.
 """
+
 from __future__ import annotations
 
 import json
@@ -27,21 +28,28 @@ from fruitarm.io import data_path
 ROOT = Path(__file__).resolve().parent.parent
 SCREENSHOT = ROOT / "book" / "images" / "app_screenshot.png"
 
-pytestmark = pytest.mark.skipif(not os.access(CHROMIUM, os.X_OK),
-                                reason=f"{CHROMIUM} is missing (make browser installs it)")
+pytestmark = pytest.mark.skipif(
+    not os.access(CHROMIUM, os.X_OK), reason=f"{CHROMIUM} is missing (make browser installs it)"
+)
 
 
 @pytest.fixture(scope="module")
 def app():
     """Base URL of ``python -m fruitarm app --port 0`` (its first line names the port)."""
     env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
-    proc = subprocess.Popen([sys.executable, "-m", "fruitarm", "app", "--port", "0"], cwd=ROOT,
-                            env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "fruitarm", "app", "--port", "0"],
+        cwd=ROOT,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     try:
         ready = select.select([proc.stdout], [], [], 60)[0]
         line = proc.stdout.readline() if ready else ""
         assert "http://127.0.0.1:" in line, f"the app did not start: {line!r} {proc.poll()}"
-        yield line[line.index("http"):].split()[0]
+        yield line[line.index("http") :].split()[0]
     finally:
         stop(proc)
 
@@ -58,25 +66,33 @@ def page(app):
 def type_into(page, field_id: str, text: str, state: str = "ok") -> None:
     """Select the field's text and type ``text`` (real key input events); wait for the answer."""
     seq = page.evaluate("Number(document.body.dataset.seq || 0)")
-    page.evaluate(f"document.getElementById('{field_id}').focus(); "
-                  f"document.getElementById('{field_id}').select()")
+    page.evaluate(
+        f"document.getElementById('{field_id}').focus(); "
+        f"document.getElementById('{field_id}').select()"
+    )
     page.browser.send("Input.insertText", {"text": text}, session=page.session)
     if state == "ok":
-        assert page.wait_for(f"Number(document.body.dataset.seq) > {seq} && "
-                             "document.body.dataset.state === 'ok'", timeout=20), "no update"
+        assert page.wait_for(
+            f"Number(document.body.dataset.seq) > {seq} && document.body.dataset.state === 'ok'",
+            timeout=20,
+        ), "no update"
     else:
         assert page.wait_for(f"document.body.dataset.state === '{state}'", timeout=20)
 
 
 def shown(page) -> dict:
-    return page.evaluate("Object.fromEntries(['a','b','d'].map(k => [k, {text: "
-                         "document.getElementById('out-' + k).textContent, value: "
-                         "Number(document.getElementById('out-' + k).dataset.value)}]))")
+    return page.evaluate(
+        "Object.fromEntries(['a','b','d'].map(k => [k, {text: "
+        "document.getElementById('out-' + k).textContent, value: "
+        "Number(document.getElementById('out-' + k).dataset.value)}]))"
+    )
 
 
 def page_fruits(page) -> dict:
-    return {f: [float(page.evaluate(f"document.getElementById('in-{f}-{ax}').value"))
-                for ax in "xyz"] for f in FRUIT_NAMES}
+    return {
+        f: [float(page.evaluate(f"document.getElementById('in-{f}-{ax}').value")) for ax in "xyz"]
+        for f in FRUIT_NAMES
+    }
 
 
 def check_abd(page, fruits) -> None:
@@ -96,10 +112,12 @@ def check_clean(page, base: str) -> None:
 
 def set_file(page, input_id: str, path: Path) -> None:
     expr = f"document.getElementById('{input_id}')"
-    obj = page.browser.send("Runtime.evaluate", {"expression": expr},
-                            session=page.session)["result"]["objectId"]
-    page.browser.send("DOM.setFileInputFiles", {"files": [str(path)], "objectId": obj},
-                      session=page.session)
+    obj = page.browser.send("Runtime.evaluate", {"expression": expr}, session=page.session)[
+        "result"
+    ]["objectId"]
+    page.browser.send(
+        "DOM.setFileInputFiles", {"files": [str(path)], "objectId": obj}, session=page.session
+    )
 
 
 def test_typing_a_coordinate_redesigns_the_arm(app, page):
@@ -116,17 +134,20 @@ def test_typing_a_coordinate_redesigns_the_arm(app, page):
     assert page.evaluate("document.getElementById('plot-angles').innerHTML") != angles
     assert page.evaluate("document.querySelectorAll('#plot-torques path').length") == 3
     assert page.evaluate("document.querySelectorAll('#motors tr').length") == 4
-    assert latency < 2.0          # with the 150 ms debounce and polling; benchmarks/app.py times it
+    assert latency < 2.0  # with the 150 ms debounce and polling; benchmarks/app.py times it
     type_into(page, "in-highest-z", "2.4")
     check_abd(page, page_fruits(page))
     check_clean(page, app)
 
 
-@pytest.mark.parametrize("field, text, message", [
-    ("in-lowest-z", "abc", "lowest.z: 'abc' is not a number"),
-    ("in-lowest-z", "NaN", "lowest.z: must be a finite number"),
-    ("in-lowest-z", "3", "lowest fruit z=3 m is above the highest"),
-])
+@pytest.mark.parametrize(
+    "field, text, message",
+    [
+        ("in-lowest-z", "abc", "lowest.z: 'abc' is not a number"),
+        ("in-lowest-z", "NaN", "lowest.z: must be a finite number"),
+        ("in-lowest-z", "3", "lowest fruit z=3 m is above the highest"),
+    ],
+)
 def test_invalid_entry_shows_its_message_and_keeps_the_design(app, page, field, text, message):
     type_into(page, "in-lowest-z", "0.356")
     before = shown(page)
@@ -143,14 +164,18 @@ def test_invalid_entry_shows_its_message_and_keeps_the_design(app, page, field, 
 
 def test_uploads_and_downloads(app, page):
     set_file(page, "upload", data_path("trees", "citrus.yaml"))
-    assert page.wait_for("document.getElementById('in-highest-z').value == '2.642' && "
-                         "document.body.dataset.state === 'ok'", timeout=20)
+    assert page.wait_for(
+        "document.getElementById('in-highest-z').value == '2.642' && "
+        "document.body.dataset.state === 'ok'",
+        timeout=20,
+    )
     page.browser.pump(1.0)
     check_abd(page, load_fruits("citrus").as_dict())
     result = json.loads(page.evaluate("JSON.stringify(last.result)"))
     assert result["a"] == pytest.approx(design_arm(load_fruits("citrus")).a)
-    report = page.evaluate("post('/api/report', {fruits: last.result.fruits, rule: 'thesis'})"
-                           ".then(r => r.text())")
+    report = page.evaluate(
+        "post('/api/report', {fruits: last.result.fruits, rule: 'thesis'}).then(r => r.text())"
+    )
     assert "<h1>Fruit picking arm</h1>" in report
     orchard = data_path("orchards", "sample.csv")
     set_file(page, "orchard", orchard)
@@ -162,11 +187,16 @@ def test_uploads_and_downloads(app, page):
 
 
 def test_screenshot_for_the_book(app, page):
-    page.evaluate("document.getElementById('tree').value = 'peach'; "
-                  "document.getElementById('tree').dispatchEvent(new Event('change'))")
+    page.evaluate(
+        "document.getElementById('tree').value = 'peach'; "
+        "document.getElementById('tree').dispatchEvent(new Event('change'))"
+    )
     page.browser.pump(0.3)
-    assert page.wait_for("document.body.dataset.state === 'ok' && "
-                         "document.getElementById('in-front-x').value == '0.603'", timeout=20)
+    assert page.wait_for(
+        "document.body.dataset.state === 'ok' && "
+        "document.getElementById('in-front-x').value == '0.603'",
+        timeout=20,
+    )
     page.browser.pump(0.5)
     check_abd(page, load_fruits("peach").as_dict())
     SCREENSHOT.parent.mkdir(parents=True, exist_ok=True)

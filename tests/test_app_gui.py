@@ -1,4 +1,5 @@
 """The ipywidgets GUI of Figure 5-4 builds without a kernel and reacts to its buttons."""
+
 import ipywidgets as w
 import pytest
 

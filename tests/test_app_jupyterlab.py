@@ -4,6 +4,7 @@ token on a free port in a temporary folder, a notebook whose one cell is
 headless Chromium and driven as in tests/test_app_browser.py: a typed coordinate gives
 ``design_arm``'s a, b, d and a new torque plot, an invalid entry its message; no request leaves
 127.0.0.1. Skipped if /usr/bin/chromium or JupyterLab (requirements.txt) is missing."""
+
 from __future__ import annotations
 
 import json
@@ -25,16 +26,29 @@ ROOT = Path(__file__).resolve().parent.parent
 
 pytestmark = [
     pytest.mark.skipif(not os.access(CHROMIUM, os.X_OK), reason=f"{CHROMIUM} is missing"),
-    pytest.mark.skipif(subprocess.run([sys.executable, "-c", "import jupyterlab"]).returncode != 0,
-                       reason="JupyterLab is not installed (requirements.txt pins it)"),
+    pytest.mark.skipif(
+        subprocess.run([sys.executable, "-c", "import jupyterlab"]).returncode != 0,
+        reason="JupyterLab is not installed (requirements.txt pins it)",
+    ),
 ]
 
-NOTEBOOK = {"cells": [{"cell_type": "code", "execution_count": None, "id": "app", "metadata": {},
-                       "outputs": [], "source": "from fruitarm.app.designer_app import show\n"
-                                                 "show()"}],
-            "metadata": {"kernelspec": {"display_name": "Python 3", "language": "python",
-                                        "name": "python3"}},
-            "nbformat": 4, "nbformat_minor": 5}
+NOTEBOOK = {
+    "cells": [
+        {
+            "cell_type": "code",
+            "execution_count": None,
+            "id": "app",
+            "metadata": {},
+            "outputs": [],
+            "source": "from fruitarm.app.designer_app import show\nshow()",
+        }
+    ],
+    "metadata": {
+        "kernelspec": {"display_name": "Python 3", "language": "python", "name": "python3"}
+    },
+    "nbformat": 4,
+    "nbformat_minor": 5,
+}
 
 
 class Frame(Page):
@@ -45,8 +59,12 @@ class Frame(Page):
         self.context = context
 
     def evaluate(self, expression: str):
-        params = {"expression": expression, "returnByValue": True, "awaitPromise": True,
-                  "contextId": self.context}
+        params = {
+            "expression": expression,
+            "returnByValue": True,
+            "awaitPromise": True,
+            "contextId": self.context,
+        }
         res = self.browser.send("Runtime.evaluate", params, session=self.session)
         if "exceptionDetails" in res:
             raise RuntimeError(f"JavaScript error: {res['exceptionDetails']}")
@@ -64,19 +82,39 @@ def lab(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("lab")
     (tmp / "designer.ipynb").write_text(json.dumps(NOTEBOOK))
     port, token = free_port(), secrets.token_hex(16)
-    env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""),
-               JUPYTER_CONFIG_DIR=str(tmp / ".cfg"), JUPYTER_RUNTIME_DIR=str(tmp / ".rt"),
-               JUPYTERLAB_WORKSPACES_DIR=str(tmp / ".ws"), HOME=str(tmp))
+    env = dict(
+        os.environ,
+        PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""),
+        JUPYTER_CONFIG_DIR=str(tmp / ".cfg"),
+        JUPYTER_RUNTIME_DIR=str(tmp / ".rt"),
+        JUPYTERLAB_WORKSPACES_DIR=str(tmp / ".ws"),
+        HOME=str(tmp),
+    )
     log = open(tmp / "lab.log", "w")
-    proc = subprocess.Popen([sys.executable, "-m", "jupyter", "lab", "--ip", "127.0.0.1",
-                             "--no-browser", f"--port={port}", "--ServerApp.port_retries=0",
-                             f"--IdentityProvider.token={token}", f"--ServerApp.root_dir={tmp}",
-                             "--LabApp.expose_app_in_browser=True",
-                             "--LabApp.news_url=", "--LabApp.check_for_updates_class="
-                             "jupyterlab.NeverCheckForUpdate",
-                             "--LabApp.extension_manager=readonly",
-                             *(["--allow-root"] if os.geteuid() == 0 else [])],
-                            cwd=tmp, env=env, stdout=log, stderr=subprocess.STDOUT)
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "jupyter",
+            "lab",
+            "--ip",
+            "127.0.0.1",
+            "--no-browser",
+            f"--port={port}",
+            "--ServerApp.port_retries=0",
+            f"--IdentityProvider.token={token}",
+            f"--ServerApp.root_dir={tmp}",
+            "--LabApp.expose_app_in_browser=True",
+            "--LabApp.news_url=",
+            "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate",
+            "--LabApp.extension_manager=readonly",
+            *(["--allow-root"] if os.geteuid() == 0 else []),
+        ],
+        cwd=tmp,
+        env=env,
+        stdout=log,
+        stderr=subprocess.STDOUT,
+    )
     base = f"http://127.0.0.1:{port}"
     try:
         deadline = time.monotonic() + 120
@@ -98,13 +136,16 @@ def test_the_gui_inside_jupyterlab(lab):
     base, token = lab
     with Browser() as b:
         page = b.open(f"{base}/lab/tree/designer.ipynb?token={token}", settle=2.0, timeout=120)
-        kernel = ("(() => { const w = window.jupyterapp && jupyterapp.shell.currentWidget;"
-                  " const k = w && w.sessionContext && w.sessionContext.session &&"
-                  " w.sessionContext.session.kernel; return !!k && k.status === 'idle'; })()")
+        kernel = (
+            "(() => { const w = window.jupyterapp && jupyterapp.shell.currentWidget;"
+            " const k = w && w.sessionContext && w.sessionContext.session &&"
+            " w.sessionContext.session.kernel; return !!k && k.status === 'idle'; })()"
+        )
         assert page.wait_for(kernel, timeout=120), "the notebook's kernel did not start"
         page.evaluate("jupyterapp.commands.execute('notebook:run-all-cells').then(() => true)")
-        src = page.wait_for("(document.querySelector('.jp-OutputArea iframe') || {}).src",
-                            timeout=120)
+        src = page.wait_for(
+            "(document.querySelector('.jp-OutputArea iframe') || {}).src", timeout=120
+        )
         assert src and src.startswith("http://127.0.0.1:"), src
         frames = []
         deadline = time.monotonic() + 60
@@ -112,10 +153,14 @@ def test_the_gui_inside_jupyterlab(lab):
             assert time.monotonic() < deadline, f"no app frame: {frames}"
             b.pump(0.5)
             frames = b.send("Page.getFrameTree", session=page.session)["frameTree"].get(
-                "childFrames", [])
+                "childFrames", []
+            )
         frame_id = next(f["frame"]["id"] for f in frames if f["frame"]["url"].startswith(src))
-        ctx = b.send("Page.createIsolatedWorld", {"frameId": frame_id, "worldName": "test"},
-                     session=page.session)["executionContextId"]
+        ctx = b.send(
+            "Page.createIsolatedWorld",
+            {"frameId": frame_id, "worldName": "test"},
+            session=page.session,
+        )["executionContextId"]
         app = Frame(page, ctx)
         assert app.wait_for("document.body && document.body.dataset.state === 'ok'", timeout=60)
         torque = app.evaluate("document.getElementById('plot-torques').innerHTML")
@@ -125,10 +170,14 @@ def test_the_gui_inside_jupyterlab(lab):
         before = shown(app)
         type_into(app, "in-lowest-z", "abc", state="invalid")
         assert "lowest.z: 'abc' is not a number" in app.evaluate(
-            "document.getElementById('err-lowest').textContent")
+            "document.getElementById('err-lowest').textContent"
+        )
         assert shown(app) == before
-        foreign = [u for u in page.requests()
-                   if not u.startswith(("http://127.0.0.1:", "data:", "blob:", "about:"))]
+        foreign = [
+            u
+            for u in page.requests()
+            if not u.startswith(("http://127.0.0.1:", "data:", "blob:", "about:"))
+        ]
         assert foreign == [], f"requests leaving 127.0.0.1: {foreign}"
         assert page.console_errors() == []
         page.close()

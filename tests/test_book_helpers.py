@@ -1,5 +1,6 @@
 """The helpers the book's chapters 2, 5, 6, the reproduction report and the validation appendix
 call: equations, tables, designer scenes and the review data."""
+
 import numpy as np
 import pytest
 import sympy as sp
@@ -24,11 +25,16 @@ def peach():
 def test_harvesting_manipulators_data():
     t = read_table(data_path("thesis", "harvesting_manipulators.csv"), {"dof": "1"})
     names = list(t["manipulator"])
-    assert names[:5] == ["MAGALI", "Harrell citrus robot", "Sivaraman citrus manipulator",
-                         "Kubota orange harvester", "Okayama tomato harvester"]
+    assert names[:5] == [
+        "MAGALI",
+        "Harrell citrus robot",
+        "Sivaraman citrus manipulator",
+        "Kubota orange harvester",
+        "Okayama tomato harvester",
+    ]
     for joints, dof, src in zip(t["joints"], t["dof"], t["source"]):
         assert src.startswith(("Ch. 2:", "Ch. 3:"))
-        if "R" in joints and "(" not in joints:          # "2 R + 1 P": the counts add up to the DOF
+        if "R" in joints and "(" not in joints:  # "2 R + 1 P": the counts add up to the DOF
             assert sum(int(p.split()[0]) for p in joints.split("+")) == dof, joints
         else:
             assert joints.startswith(str(int(dof))), joints
@@ -40,7 +46,10 @@ def test_harvesting_manipulators_data():
 def test_equations_latex_and_text():
     q = sp.Symbol("q1")
     e = Equations((r"\tau_1", 0.123456789 * sp.cos(q), "2-7"), ("x", r"\alpha", None), digits=3)
-    assert e._repr_latex_() == r"$$\begin{aligned}\tau_1 &= 0.123 \cos{\left(q_{1} \right)} && \text{(2-7)} \\ x &= \alpha\end{aligned}$$"
+    assert (
+        e._repr_latex_()
+        == r"$$\begin{aligned}\tau_1 &= 0.123 \cos{\left(q_{1} \right)} && \text{(2-7)} \\ x &= \alpha\end{aligned}$$"
+    )
     assert repr(e) == "tau1 = 0.123*cos(q1)   (2-7)\nx = \\alpha"
     with pytest.raises(ValueError, match="at least one"):
         Equations()
@@ -56,13 +65,24 @@ def test_equations_latex_and_text():
 
 def test_equations_collect_split_wrap():
     x, y, qd1, qdd2 = sp.symbols("x y qd1 qdd2")
-    e = Equations((r"\tau", sp.Matrix([x * qdd2 + y * qdd2 + qd1 ** 2 * x, 2 * qd1]), "2-7"),
-                  collect=[qdd2, qd1 ** 2], split="joints", wrap=1)
+    e = Equations(
+        (r"\tau", sp.Matrix([x * qdd2 + y * qdd2 + qd1**2 * x, 2 * qd1]), "2-7"),
+        collect=[qdd2, qd1**2],
+        split="joints",
+        wrap=1,
+    )
     assert repr(e) == "(tau)1 = qd1**2*x + qdd2*(x + y)   (2-7)\n(tau)2 = 2*qd1"
     tex = e._repr_latex_()
-    assert r"\left(\tau\right)_1 &= \dot{q}_{1}^{2} x && \text{(2-7)} \\ &\quad + \ddot{q}_{2} \left(x + y\right)" in tex
+    assert (
+        r"\left(\tau\right)_1 &= \dot{q}_{1}^{2} x && \text{(2-7)} \\ &\quad + \ddot{q}_{2} \left(x + y\right)"
+        in tex
+    )
     v = Equations(("v", sp.Matrix([x, 0, y]), None), split="xyz")
-    assert [r[0] for r in v.rows] == [r"\left(v\right)_x", r"\left(v\right)_y", r"\left(v\right)_z"]
+    assert [r[0] for r in v.rows] == [
+        r"\left(v\right)_x",
+        r"\left(v\right)_y",
+        r"\left(v\right)_z",
+    ]
     f = Equations(("G", 224.86 * x + 0.5 * x * y, None), collect=[x])
     assert repr(f) == "G = x*(0.5*y + 224.86)"
 
@@ -73,12 +93,12 @@ def test_designer_tables(peach):
     t = td.design_table(d, "Peach.")
     assert [r[0] for r in t.rows] == list(d.names)
     assert t.rows[1][5] == f"{d.max_torque_array()[1, 1]:.1f}"
-    assert float(t.rows[1][-1]) < 0                        # the lowest peach: elbow below ground
+    assert float(t.rows[1][-1]) < 0  # the lowest peach: elbow below ground
     m = td.motor_sizing_table(motor_sizing(c, robot=d.robot), "Motors.")
     assert m.rows[1][1] == f"{np.abs(c.tau[:, 1]).max():.1f}"
     rules = td.rules_table(rp.compare_rules(), "Rules.")
     assert [r[:2] for r in rules.rows[:2]] == [("peach", "thesis"), ("peach", "text")]
-    peach_a = f"{thesis_results()['ch5.peach.a']['value']:.3f}"              # printed 1.651
+    peach_a = f"{thesis_results()['ch5.peach.a']['value']:.3f}"  # printed 1.651
     assert rules.rows[0][2] == rules.rows[0][5] == peach_a
 
 
@@ -87,7 +107,10 @@ def test_table_5_1_and_5_2_builders():
     t51, p51 = rp.reproduce_table_5_1(), rp.thesis_table_5_1()
     ours, theirs = td.table_5_1(t51, "Table 5-1."), td.printed_table_5_1(p51, "Table 5-1 printed.")
     assert len(ours.rows) == len(theirs.rows) == 10 and len(ours.header) == 11
-    assert theirs.rows[1][-1] == f"{p51['side_j3'][1]:.0f}" and ours.rows[1][-1] == f"{t51.torque[1, 2, 2]:.1f}"
+    assert (
+        theirs.rows[1][-1] == f"{p51['side_j3'][1]:.0f}"
+        and ours.rows[1][-1] == f"{t51.torque[1, 2, 2]:.1f}"
+    )
     dev = td.deviation_table_5_1(cells, "Deviations.")
     starred = sum(cell.endswith("*") for row in dev.rows for cell in row)
     assert starred == len(rp.documented_deviations())
@@ -102,8 +125,12 @@ def test_report_tables():
     t = tr.reproduction_table(rows, "Reproduction report.")
     assert len(t.rows) == len(rows) and len(t.header) == 7
     fk = next(r for r in t.rows if r[0] == "ch3.fk.p.x")
-    assert fk[1].endswith("[m]") and fk[2] == report_rows.printed_values()["ch3.fk.p.x"] and fk[6] == "reproduced"
-    assert fk[3] == "0.49999"                                # ours, one digit more than printed
+    assert (
+        fk[1].endswith("[m]")
+        and fk[2] == report_rows.printed_values()["ch3.fk.p.x"]
+        and fk[6] == "reproduced"
+    )
+    assert fk[3] == "0.49999"  # ours, one digit more than printed
     ready = next(r for r in t.rows if r[0] == "ch3.qready.2")
     assert ready[2] == "-0.785398" and ready[5] == "given" and ready[6] == "input"
     noted = tr.reproduction_table(rows, "Reproduction report.", notes=True)
@@ -111,7 +138,10 @@ def test_report_tables():
     assert side[6] == "differs: explained" and "one-digit slip" in side[7]
     diff = tr.differences_table(rows, "Differences.")
     assert len(diff.rows) == report_rows.counts(rows)["differs: explained"]
-    assert diff.rows[-1][:3] == ("T5-1.r2.side_j3", "235", "264.6") and "one-digit slip" in diff.rows[-1][5]
+    assert (
+        diff.rows[-1][:3] == ("T5-1.r2.side_j3", "235", "264.6")
+        and "one-digit slip" in diff.rows[-1][5]
+    )
     c = tr.counts_table(report_rows.counts_by_group(rows), "Counts.")
     assert c.rows[-1][0] == "all" and c.rows[-1][-1] == str(len(rows))
     a = tr.agreement_table({"thesis": {"fkine": 1.23e-16}}, "Agreement.", units={"fkine": "m"})
@@ -161,5 +191,5 @@ def test_documented_and_maxima_tables():
     t51, printed = rp.reproduce_table_5_1(), rp.thesis_table_5_1()
     m = td.maxima_table(t51, printed, "Maxima.")
     assert all(r[1] == r[2] == "side" and r[5] == r[6] == "lowest" for r in m.rows)
-    assert [r[3] for r in m.rows] == [r[4] for r in m.rows]          # joint 2: reproduced = printed
+    assert [r[3] for r in m.rows] == [r[4] for r in m.rows]  # joint 2: reproduced = printed
     assert m.rows[0][3] == "highest" and m.rows[-1][3] == "side"

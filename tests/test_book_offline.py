@@ -1,6 +1,7 @@
 """The built book (``_build/html``, from ``make book``) loads nothing from a network: no
 ``<script>`` or ``<link>`` refers to an http(s) or protocol-relative URL, inline scripts name no
 remote URL, and MathJax is served from the build itself. Skipped when the book is not built."""
+
 from __future__ import annotations
 
 import re
@@ -16,8 +17,9 @@ REMOTE = re.compile(r"^\s*(https?:)?//", re.I)
 # namespace identifiers (not requests) that libraries write as URLs
 NAMESPACES = ("http://www.w3.org/",)
 
-pytestmark = pytest.mark.skipif(not (HTML / "index.html").is_file(),
-                                reason="_build/html is not built (run `make book`)")
+pytestmark = pytest.mark.skipif(
+    not (HTML / "index.html").is_file(), reason="_build/html is not built (run `make book`)"
+)
 
 
 class _Tags(HTMLParser):
@@ -60,7 +62,9 @@ def test_the_build_has_pages():
     assert {"index.html", "book/intro.html"} <= names
 
 
-@pytest.mark.parametrize("page", _pages() if HTML.is_dir() else [], ids=lambda p: p.relative_to(HTML).as_posix())
+@pytest.mark.parametrize(
+    "page", _pages() if HTML.is_dir() else [], ids=lambda p: p.relative_to(HTML).as_posix()
+)
 def test_no_remote_scripts_or_styles(page):
     tags = _parse(page)
     remote = [(t, k, v) for t, k, v in tags.refs if REMOTE.match(v)]
@@ -74,7 +78,13 @@ def test_local_references_exist():
     missing = []
     for page in _pages():
         for tag, key, ref in _parse(page).refs:
-            if REMOTE.match(ref) or ref.startswith(("data:", "#", "mailto:")) or tag == "link" and key == "href" and ref.endswith(".html"):
+            if (
+                REMOTE.match(ref)
+                or ref.startswith(("data:", "#", "mailto:"))
+                or tag == "link"
+                and key == "href"
+                and ref.endswith(".html")
+            ):
                 continue
             target = (page.parent / ref.split("?")[0].split("#")[0]).resolve()
             if not target.exists():

@@ -3,6 +3,7 @@ solution removed. Built here from the committed notebook outputs (no execution, 
 then every exercise of every chapter must be in its HTML and no solution may be: no solution
 admonition, no solution title and no line of a solution's code.
 """
+
 from __future__ import annotations
 
 import re
@@ -33,26 +34,34 @@ def _exercises(path):
         elif c.cell_type == "markdown" and c.source.lstrip().startswith("```{solution-end}"):
             inside = False
         elif inside and c.cell_type == "code":
-            lines += [ln.strip() for ln in c.source.splitlines() if ln.strip().startswith("assert ")]
+            lines += [
+                ln.strip() for ln in c.source.splitlines() if ln.strip().startswith("assert ")
+            ]
     return labels, lines
 
 
 @pytest.fixture(scope="module")
 def student():
-    subprocess.run([sys.executable, str(ROOT / "tools" / "build_student.py")], check=True, cwd=ROOT,
-                   timeout=900)
+    subprocess.run(
+        [sys.executable, str(ROOT / "tools" / "build_student.py")],
+        check=True,
+        cwd=ROOT,
+        timeout=900,
+    )
     assert (STUDENT / "book" / "intro.html").is_file()
     return STUDENT
 
 
 def test_strip_solutions_removes_gated_cells_only():
-    nb = nbformat.v4.new_notebook(cells=[
-        nbformat.v4.new_markdown_cell("```{exercise} E\n:label: ex-a\n\nDo it.\n```"),
-        nbformat.v4.new_markdown_cell("```{solution-start} ex-a\n:class: dropdown\n```\nHow."),
-        nbformat.v4.new_code_cell("assert 1 + 1 == 2"),
-        nbformat.v4.new_markdown_cell("```{solution-end}\n```"),
-        nbformat.v4.new_markdown_cell("Text after."),
-    ])
+    nb = nbformat.v4.new_notebook(
+        cells=[
+            nbformat.v4.new_markdown_cell("```{exercise} E\n:label: ex-a\n\nDo it.\n```"),
+            nbformat.v4.new_markdown_cell("```{solution-start} ex-a\n:class: dropdown\n```\nHow."),
+            nbformat.v4.new_code_cell("assert 1 + 1 == 2"),
+            nbformat.v4.new_markdown_cell("```{solution-end}\n```"),
+            nbformat.v4.new_markdown_cell("Text after."),
+        ]
+    )
     assert build_student.strip_solutions(nb) == 3
     assert [c.source[:14] for c in nb.cells] == ["```{exercise} ", "Text after."]
 

@@ -12,6 +12,7 @@ renders the committed notebook outputs (nbval checks those outputs against fresh
 Chromium is installed by ``make browser``; without it the test fails, unless we are not root and
 cannot install it, in which case it is skipped with that reason.
 """
+
 from __future__ import annotations
 
 import functools
@@ -35,37 +36,68 @@ ARTIFACTS = Path(__file__).resolve().parent / "artifacts"
 #: Captions each chapter page must show, with the thesis's numbers (chapters not listed here are
 #: only checked for a clean load).
 EXPECTED = {
-    "book/ch3_kinematics": ["Table 3-1.", "Figure 3-4.", "Figure 3-5.", "Figure 3-6.", "Figure 3-7.",
-                            "Figure 3-8.", "Figure 3-9.", "Figure 3-10."],
-    "book/ch4_dynamics": ["Table 4-1.", "Table 4-2.", "Table 4-3.", "Figure 4-1.", "Figure 4-2.",
-                          "Figure 4-3.", "Figure 4-4.", "Figure 4-5."],
-    "book/ch5_designer": ["Table 5-1.", "Table 5-2.", "Figure 5-6.", "Figure 5-9.", "Figure 5-11.",
-                          "Figure 5-13.", "Figure 5-15.", "Figure B-10."],
+    "book/ch3_kinematics": [
+        "Table 3-1.",
+        "Figure 3-4.",
+        "Figure 3-5.",
+        "Figure 3-6.",
+        "Figure 3-7.",
+        "Figure 3-8.",
+        "Figure 3-9.",
+        "Figure 3-10.",
+    ],
+    "book/ch4_dynamics": [
+        "Table 4-1.",
+        "Table 4-2.",
+        "Table 4-3.",
+        "Figure 4-1.",
+        "Figure 4-2.",
+        "Figure 4-3.",
+        "Figure 4-4.",
+        "Figure 4-5.",
+    ],
+    "book/ch5_designer": [
+        "Table 5-1.",
+        "Table 5-2.",
+        "Figure 5-6.",
+        "Figure 5-9.",
+        "Figure 5-11.",
+        "Figure 5-13.",
+        "Figure 5-15.",
+        "Figure B-10.",
+    ],
 }
 #: Pages whose full-page screenshot is kept.
 SCREENSHOTS = ("book/ch3_kinematics", "book/ch5_designer")
 
-_CAPTIONS_JS = ("Array.from(document.querySelectorAll('figcaption, caption'))"
-                ".map(e => e.textContent.replace(/\\s+/g, ' ').trim())")
-_BROKEN_IMAGES_JS = ("Array.from(document.images).filter(i => !(i.complete && i.naturalWidth > 0))"
-                     ".map(i => i.src)")
+_CAPTIONS_JS = (
+    "Array.from(document.querySelectorAll('figcaption, caption'))"
+    ".map(e => e.textContent.replace(/\\s+/g, ' ').trim())"
+)
+_BROKEN_IMAGES_JS = (
+    "Array.from(document.images).filter(i => !(i.complete && i.naturalWidth > 0)).map(i => i.src)"
+)
 #: Display equations and code (notebook inputs, Markdown code blocks; not printed outputs) wider
 #: than their box, i.e. scrolling horizontally, and the rendered height of the page (px).
-_OVERFLOW_JS = ("(() => { const sel = 'mjx-container[display=\"true\"], div.math, "
-                "div.cell_input pre, div.highlight pre';"
-                " const bad = Array.from(document.querySelectorAll(sel))"
-                ".filter(e => !e.closest('.cell_output') && e.scrollWidth > e.clientWidth + 1)"
-                ".map(e => (e.closest('[id]') || {id: '?'}).id + ': ' + e.textContent.slice(0, 60));"
-                " return {bad: bad, height: document.documentElement.scrollHeight}; })()")
+_OVERFLOW_JS = (
+    '(() => { const sel = \'mjx-container[display="true"], div.math, '
+    "div.cell_input pre, div.highlight pre';"
+    " const bad = Array.from(document.querySelectorAll(sel))"
+    ".filter(e => !e.closest('.cell_output') && e.scrollWidth > e.clientWidth + 1)"
+    ".map(e => (e.closest('[id]') || {id: '?'}).id + ': ' + e.textContent.slice(0, 60));"
+    " return {bad: bad, height: document.documentElement.scrollHeight}; })()"
+)
 #: Largest rendered height at 1280 px (px). Chapter 5 was 25,000 px before issue 10 put its
 #: reproduction evidence into collapsed cells, 16,371 px before that evidence moved to the
 #: reproduction report; the cap is half of the former height.
 MAX_HEIGHT = {"book/ch5_designer": 12_500}
 #: Rendered heights measured at 1280 px (px), written by the test for the report.
 HEIGHTS: dict[str, int] = {}
-_CANVAS_JS = ("(() => { const c = document.querySelector('canvas'); if (!c) return null;"
-              " return {w: c.width, h: c.height,"
-              " webgl: !!(c.getContext('webgl2') || c.getContext('webgl'))}; })()")
+_CANVAS_JS = (
+    "(() => { const c = document.querySelector('canvas'); if (!c) return null;"
+    " return {w: c.width, h: c.height,"
+    " webgl: !!(c.getContext('webgl2') || c.getContext('webgl'))}; })()"
+)
 
 
 def _toc_pages() -> list[str]:
@@ -78,6 +110,7 @@ def _toc_pages() -> list[str]:
                 pages.append(e["file"])
             walk(e.get("sections"))
             walk(e.get("chapters"))
+
     walk(toc.get("chapters"))
     for part in toc.get("parts") or []:
         walk(part.get("chapters"))
@@ -86,7 +119,9 @@ def _toc_pages() -> list[str]:
 
 def _build_without_execution() -> None:
     """``tools/build_html.py``: the book from the committed outputs (``make test`` runs it first)."""
-    subprocess.run([sys.executable, str(ROOT / "tools" / "build_html.py")], check=True, cwd=ROOT, timeout=900)
+    subprocess.run(
+        [sys.executable, str(ROOT / "tools" / "build_html.py")], check=True, cwd=ROOT, timeout=900
+    )
 
 
 @pytest.fixture(scope="module")
@@ -94,19 +129,26 @@ def site():
     """Base URL of the built book served on 127.0.0.1 (ephemeral port)."""
     if not os.access(CHROMIUM, os.X_OK):
         if os.geteuid() != 0:
-            pytest.skip(f"{CHROMIUM} is missing and we are not root, so `make browser` cannot install it")
-        pytest.fail(f"{CHROMIUM} is missing: `make browser` (apt-get install chromium) should have installed it")
+            pytest.skip(
+                f"{CHROMIUM} is missing and we are not root, so `make browser` cannot install it"
+            )
+        pytest.fail(
+            f"{CHROMIUM} is missing: `make browser` (apt-get install chromium) should have installed it"
+        )
     if not (HTML / "index.html").is_file():
         if not (ROOT / ".venv" / "mathjax" / "extra" / "_mathjax" / "tex-chtml.js").is_file():
-            pytest.fail("the local MathJax copy is missing: run `make mathjax` (part of `make browser`)")
+            pytest.fail(
+                "the local MathJax copy is missing: run `make mathjax` (part of `make browser`)"
+            )
         _build_without_execution()
 
     class Quiet(http.server.SimpleHTTPRequestHandler):
         def log_message(self, *args):
             pass
 
-    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0),
-                                             functools.partial(Quiet, directory=str(HTML)))
+    server = http.server.ThreadingHTTPServer(
+        ("127.0.0.1", 0), functools.partial(Quiet, directory=str(HTML))
+    )
     with serving(server) as base:
         yield base + "/"
 
@@ -132,10 +174,14 @@ def test_page_loads_cleanly(site, browser, page_name):
         assert page.evaluate(_BROKEN_IMAGES_JS) == []
         assert page.evaluate("document.title")
         captions = page.evaluate(_CAPTIONS_JS)
-        missing = [c for c in EXPECTED.get(page_name, []) if not any(x.startswith(c) for x in captions)]
+        missing = [
+            c for c in EXPECTED.get(page_name, []) if not any(x.startswith(c) for x in captions)
+        ]
         assert missing == [], f"captions missing on {page_name}: {missing}; found {captions}"
         if page_name in EXPECTED:
-            assert page.wait_for("document.querySelectorAll('mjx-container').length") > 0, "MathJax did not render"
+            assert page.wait_for("document.querySelectorAll('mjx-container').length") > 0, (
+                "MathJax did not render"
+            )
         if page_name in EXPECTED or "ch" in page_name:
             page.wait_for("document.querySelectorAll('mjx-container').length || 1")
         fit = page.evaluate(_OVERFLOW_JS)
@@ -145,10 +191,14 @@ def test_page_loads_cleanly(site, browser, page_name):
             log.write(f"{page_name}\theight {fit['height']} px\toverflow {len(fit['bad'])}\n")
             log.writelines(f"    {b}\n" for b in fit["bad"])
         assert fit["bad"] == [], f"{page_name}: scrolls horizontally at 1280 px: {fit['bad']}"
-        assert fit["height"] <= MAX_HEIGHT.get(page_name, 30_000), f"{page_name}: {fit['height']} px tall"
+        assert fit["height"] <= MAX_HEIGHT.get(page_name, 30_000), (
+            f"{page_name}: {fit['height']} px tall"
+        )
         if page_name in SCREENSHOTS:
             ARTIFACTS.mkdir(exist_ok=True)
-            (ARTIFACTS / (Path(page_name).name + ".png")).write_bytes(page.screenshot(full_page=True))
+            (ARTIFACTS / (Path(page_name).name + ".png")).write_bytes(
+                page.screenshot(full_page=True)
+            )
     finally:
         page.close()
 
@@ -174,13 +224,17 @@ def test_animation_renders_webgl(site, browser, name):
     page = browser.open(site + "_animations/" + name, settle=1.0)
     try:
         canvas = page.evaluate(_CANVAS_JS)
-        assert canvas is not None and canvas["webgl"] and canvas["w"] > 100 and canvas["h"] > 100, canvas
+        assert (
+            canvas is not None and canvas["webgl"] and canvas["w"] > 100 and canvas["h"] > 100
+        ), canvas
         deadline = time.monotonic() + 20
-        while True:                       # the scene arrives by promises: wait until it is drawn
+        while True:  # the scene arrives by promises: wait until it is drawn
             png = page.screenshot()
             colours = Image.open(io.BytesIO(png)).convert("RGB").getcolors(1 << 24)
             # the links are orange (0xE69F00 under Lambert shading): red well above blue
-            orange = sum(n for n, (r, g, b) in colours if r > 120 and r - b > 100 and 0.3 * r < g < 0.9 * r)
+            orange = sum(
+                n for n, (r, g, b) in colours if r > 120 and r - b > 100 and 0.3 * r < g < 0.9 * r
+            )
             if orange > 100 or time.monotonic() > deadline:
                 break
             browser.pump(0.5)

@@ -1,4 +1,5 @@
 """Beyond the thesis: canopy coverage, torque map, motor sizing, pick-duration trade-off."""
+
 from types import SimpleNamespace
 
 import numpy as np
@@ -6,8 +7,16 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fruitarm.designer import (FRUIT_NAMES, design_arm, ellipsoid, hedge_strip, load_fruits,
-                               peak_torques, read_fruits_csv, sphere)
+from fruitarm.designer import (
+    FRUIT_NAMES,
+    design_arm,
+    ellipsoid,
+    hedge_strip,
+    load_fruits,
+    peak_torques,
+    read_fruits_csv,
+    sphere,
+)
 from fruitarm.designer.coverage import coverage
 from fruitarm.designer.cycle import approach
 from fruitarm.designer.motors import motor_sizing
@@ -43,8 +52,15 @@ def test_canopy_inside_the_rule_cylinder_is_covered():
     """The sizing rule's guarantee, over a whole hedge strip (depth a, |y|, |z-b| <= R/sqrt2)."""
     d = design_arm(load_fruits("hedge"))
     R = d.sizing.radius
-    P = hedge_strip(d.fruits.front[0], d.a, 2 * R / np.sqrt(2), 2 * R / np.sqrt(2), 3000, rng=4,
-                    z0=d.b - R / np.sqrt(2))
+    P = hedge_strip(
+        d.fruits.front[0],
+        d.a,
+        2 * R / np.sqrt(2),
+        2 * R / np.sqrt(2),
+        3000,
+        rng=4,
+        z0=d.b - R / np.sqrt(2),
+    )
     assert coverage(d, P).reachable.all()
 
 
@@ -101,7 +117,9 @@ def test_motor_sizing(citrus):
     # the pick cycle's peak is that of the approach legs, which the design computes on its own
     # path (jtraj legs only, no pause or return): the thesis's max(abs(tau)) per joint
     np.testing.assert_allclose(m.peak_torque, citrus.max_torque_array().max(axis=0), rtol=1e-12)
-    assert np.all(m.rms_torque <= m.peak_torque) and np.all(m.peak_power <= m.peak_torque * m.peak_speed + 1e-9)
+    assert np.all(m.rms_torque <= m.peak_torque) and np.all(
+        m.peak_power <= m.peak_torque * m.peak_speed + 1e-9
+    )
     assert np.allclose(m.gear, np.abs(citrus.robot.G))
     assert np.allclose(m.motor_peak_torque * m.gear, m.peak_torque)
     assert np.allclose(m.motor_peak_speed, m.peak_speed * m.gear)
@@ -117,8 +135,10 @@ def test_duration_tradeoff(citrus):
     tr = citrus.duration_tradeoff([0.8, T0, 4.0, 1e4])
     assert tr.peak.shape == (4, 5, 3) and tr.names == tuple(FRUIT_NAMES)
     assert np.allclose(tr.peak[1], citrus.max_torque_array(), rtol=1e-12)
-    assert np.all(np.diff(tr.worst()[:3], axis=0) <= 1e-9) and np.all(tr.worst()[0] > tr.worst()[1])
-    q = approach(citrus.reach.q, citrus.t)[0]                     # quasi-static limit
+    assert np.all(np.diff(tr.worst()[:3], axis=0) <= 1e-9) and np.all(
+        tr.worst()[0] > tr.worst()[1]
+    )
+    q = approach(citrus.reach.q, citrus.t)[0]  # quasi-static limit
     static = np.abs(gravload(citrus.robot, q.reshape(-1, 3))).reshape(q.shape).max(axis=1)
     assert np.allclose(tr.peak[3], static, rtol=1e-5, atol=1e-6)
     with pytest.raises(ValueError, match="durations must be positive"):

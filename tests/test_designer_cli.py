@@ -1,4 +1,5 @@
 """``python -m fruitarm design``: outputs, exit codes, one-line errors, no partial files."""
+
 import base64
 import json
 import re
@@ -15,8 +16,13 @@ RES = thesis_results()
 
 
 def run(*args, cwd=None):
-    p = subprocess.run([sys.executable, "-m", "fruitarm", *map(str, args)], capture_output=True,
-                       text=True, cwd=cwd, timeout=120)
+    p = subprocess.run(
+        [sys.executable, "-m", "fruitarm", *map(str, args)],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        timeout=120,
+    )
     return p.returncode, p.stdout, p.stderr
 
 
@@ -77,15 +83,18 @@ def _args_with(name, values):
     return args
 
 
-@pytest.mark.parametrize("args, field, needle", [
-    (_args_with("front", None), "front", "fruit is missing"),
-    (_args_with("lowest", [0.589, "abc", 0.356]), "lowest.y", "'abc' is not a number"),
-    (_args_with("left", [0.298, "nan", 1.123]), "left.y", "must be a finite number"),
-    (_args_with("lowest", [0.589, 0.018, 2.5]), "lowest", "is above the highest"),
-    (_args_with("front", [-0.2, -0.419, 1.812]), "front", "behind the tree frame's origin"),
-    (["design", "--highest", "1", "2"], "--highest", "expected 3 arguments"),
-    (["design", "--fruits", "peach", "--bogus"], "--bogus", "unrecognized arguments"),
-])
+@pytest.mark.parametrize(
+    "args, field, needle",
+    [
+        (_args_with("front", None), "front", "fruit is missing"),
+        (_args_with("lowest", [0.589, "abc", 0.356]), "lowest.y", "'abc' is not a number"),
+        (_args_with("left", [0.298, "nan", 1.123]), "left.y", "must be a finite number"),
+        (_args_with("lowest", [0.589, 0.018, 2.5]), "lowest", "is above the highest"),
+        (_args_with("front", [-0.2, -0.419, 1.812]), "front", "behind the tree frame's origin"),
+        (["design", "--highest", "1", "2"], "--highest", "expected 3 arguments"),
+        (["design", "--fruits", "peach", "--bogus"], "--bogus", "unrecognized arguments"),
+    ],
+)
 def test_bad_input_one_line(tmp_path, args, field, needle):
     args = args if args[0] == "design" else ["design", *args]
     out_dir = tmp_path / "report"
@@ -98,9 +107,14 @@ def test_bad_input_one_line(tmp_path, args, field, needle):
     assert not out_dir.exists() and list(tmp_path.iterdir()) == []
 
 
-@pytest.mark.parametrize("text, needle", [("- [1, 2, 3]\n", "not a mapping"),
-                                          ("highest: [0, 0\n", "not valid YAML"),
-                                          ("{}\n", "highest: fruit is missing")])
+@pytest.mark.parametrize(
+    "text, needle",
+    [
+        ("- [1, 2, 3]\n", "not a mapping"),
+        ("highest: [0, 0\n", "not valid YAML"),
+        ("{}\n", "highest: fruit is missing"),
+    ],
+)
 def test_bad_yaml(tmp_path, text, needle):
     f = tmp_path / "tree.yaml"
     f.write_text(text)
@@ -127,7 +141,7 @@ def test_report(tmp_path):
         assert base64.b64decode(b64)[:8] == b"\x89PNG\r\n\x1a\n"
     assert (out_dir / "pick_cycle.png").read_bytes() == base64.b64decode(imgs[0])
     assert "src=" in page and "http://" not in page.split("<iframe")[0]
-    assert [p.name for p in tmp_path.iterdir()] == ["rep"]          # no temporary folder left
+    assert [p.name for p in tmp_path.iterdir()] == ["rep"]  # no temporary folder left
 
 
 def test_report_into_a_file_is_refused(tmp_path):
@@ -145,6 +159,7 @@ def test_no_command():
 
 def test_cli_main_in_process(capsys):
     from fruitarm.app.cli import main
+
     assert main(["design", "--fruits", "hedge", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
     assert np.isclose(doc["d"], RES["ch5.hedge.d"]["value"], atol=RES["ch5.hedge.d"]["tolerance"])
@@ -152,8 +167,13 @@ def test_cli_main_in_process(capsys):
 
 def test_report_with_an_unreachable_fruit(tmp_path):
     """The report is still written; the pick cycle covers the reachable fruits; a warning line."""
-    fr = {"highest": [0.0, 1.5, 3.0], "lowest": [0.0, 0.0, 0.0], "left": [0.0, -1.5, 1.5],
-          "right": [0.0, 1.5, 1.5], "front": [1.0, 0.0, 1.5]}
+    fr = {
+        "highest": [0.0, 1.5, 3.0],
+        "lowest": [0.0, 0.0, 0.0],
+        "left": [0.0, -1.5, 1.5],
+        "right": [0.0, 1.5, 1.5],
+        "front": [1.0, 0.0, 1.5],
+    }
     rc, out, err = run("design", *fruit_args(fr), "--report", tmp_path / "r", "--json")
     assert rc == 0
     assert "warning" in err and "highest" in err and len(err.strip().splitlines()) == 1
@@ -166,10 +186,20 @@ def test_report_with_an_unreachable_fruit(tmp_path):
 
 def test_closed_pipe_ends_quietly():
     """``python -m fruitarm design ... | head -1``: no BrokenPipeError traceback."""
-    proc = subprocess.Popen([sys.executable, "-m", "fruitarm", "design", "--fruits",
-                             str(data_path("trees", "peach.yaml")), "--json"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-    proc.stdout.close()                           # the reader goes away before the output comes
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "fruitarm",
+            "design",
+            "--fruits",
+            str(data_path("trees", "peach.yaml")),
+            "--json",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
+    proc.stdout.close()  # the reader goes away before the output comes
     err = proc.stderr.read().decode()
     proc.wait(timeout=60)
     assert "Traceback" not in err and proc.returncode == 0
@@ -179,10 +209,30 @@ def test_closed_pipe_ends_quietly():
 def test_coordinates_beyond_the_designers_range(value, tmp_path):
     from fruitarm.designer.fruits import MAX_COORDINATE
 
-    args = ["--highest", "0", "0", value, "--lowest", "0", "0", "0", "--left", "0", "-1", "1",
-            "--right", "0", "1", "1", "--front", "0.5", "0", "1"]
+    args = [
+        "--highest",
+        "0",
+        "0",
+        value,
+        "--lowest",
+        "0",
+        "0",
+        "0",
+        "--left",
+        "0",
+        "-1",
+        "1",
+        "--right",
+        "0",
+        "1",
+        "1",
+        "--front",
+        "0.5",
+        "0",
+        "1",
+    ]
     if value.startswith("-"):
-        args[1:4] = ["0", value, "3"]                   # a y of -60 m
+        args[1:4] = ["0", value, "3"]  # a y of -60 m
     rc, out, err = run("design", *args, "--report", tmp_path / "r")
     assert rc == 2 and out == "" and not (tmp_path / "r").exists()
     assert err.count("\n") == 1 and f"+-{MAX_COORDINATE:g} m" in err and "highest." in err

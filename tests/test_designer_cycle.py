@@ -1,4 +1,5 @@
 """Scaled arm, closed-form reach and the pick cycle of the designed arm (thesis Ch. 5)."""
+
 import json
 
 import numpy as np
@@ -8,8 +9,16 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from fruitarm import puma560
-from fruitarm.designer import (FRUIT_NAMES, QREADY3, bundled_trees, design_arm, load_fruits,
-                               peak_torques, reach_angles, scaled_arm)
+from fruitarm.designer import (
+    FRUIT_NAMES,
+    QREADY3,
+    bundled_trees,
+    design_arm,
+    load_fruits,
+    peak_torques,
+    reach_angles,
+    scaled_arm,
+)
 from fruitarm.models import thesis_pause, thesis_time
 from fruitarm.designer.arm import LONG_AXIS
 from fruitarm.designer.cycle import approach_torques, ik_path, pick_cycle
@@ -42,7 +51,7 @@ def test_unit_scale_is_the_puma_forearm_geometry():
     q = np.array([[0.3, -0.5, 0.7], [1.0, 0.2, -0.4]])
     p6 = PUMA.replace(d=[0, 0, 0, PUMA.d[3], 0, 0], a=[0, PUMA.a[1], 0, 0, 0, 0])
     q6 = np.column_stack([q, np.zeros((2, 3))])
-    want = p6.fkine(q6)[:, :3, 3] * [-1, -1, 1]             # the designed base faces -x
+    want = p6.fkine(q6)[:, :3, 3] * [-1, -1, 1]  # the designed base faces -x
     assert np.allclose(r.fkine(q)[:, :3, 3], want, atol=1e-12)
 
 
@@ -50,6 +59,7 @@ def test_unit_scale_is_the_puma_forearm_geometry():
 def test_joint1_torque_on_the_axis(offsets, zero):
     """A fruit straight ahead (y = 0): joint 1 carries no torque only without Puma offsets."""
     from fruitarm.io import thesis_results
+
     res = thesis_results()
     r = scaled_arm(*(res[f"ch5.hedge.{k}"]["value"] for k in "abd"), offsets=offsets)
     d = design_arm(load_fruits("hedge"), offsets=offsets)
@@ -85,11 +95,13 @@ def test_reach_angles_invert_fkine(s, az, el):
     # s >= 1e-3: a target at the shoulder itself folds the elbow flat, a singular pose where the
     # elbow's acos keeps only half the digits (hypothesis found s = 1e-8 off by 6e-9 m)
     r = scaled_arm(1.2, 1.4, 2.0)
-    p = r.base[:3, 3] + 2.4 * s * np.array([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)])
+    p = r.base[:3, 3] + 2.4 * s * np.array(
+        [np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)]
+    )
     res = reach_angles(r, p)
     assert res.reachable[0]
     assert np.allclose(r.fkine(res.q[0])[:3, 3], p, atol=1e-9)
-    assert -np.pi / 2 - 1e-12 <= res.q[0, 2] <= np.pi / 2 + 1e-12          # the ready pose's elbow
+    assert -np.pi / 2 - 1e-12 <= res.q[0, 2] <= np.pi / 2 + 1e-12  # the ready pose's elbow
 
 
 def test_out_of_reach_is_nan():
@@ -152,13 +164,19 @@ def test_design_outputs_are_json(peach):
     assert list(doc["max_torque"]) == list(FRUIT_NAMES)
     assert doc["max_torque"]["right"] == pytest.approx(list(d.max_torques()["right"]))
     from fruitarm.io import thesis_results
+
     assert f"a = {thesis_results()['ch5.peach.a']['value']:.3f} m" in d.summary()
 
 
 def test_unreachable_fruit_is_reported():
     """A highest fruit far to the side lies off the rule's reach cylinder."""
-    fr = {"highest": [0.0, 1.5, 3.0], "lowest": [0.0, 0.0, 0.0], "left": [0.0, -1.5, 1.5],
-          "right": [0.0, 1.5, 1.5], "front": [1.0, 0.0, 1.5]}
+    fr = {
+        "highest": [0.0, 1.5, 3.0],
+        "lowest": [0.0, 0.0, 0.0],
+        "left": [0.0, -1.5, 1.5],
+        "right": [0.0, 1.5, 1.5],
+        "front": [1.0, 0.0, 1.5],
+    }
     d = design_arm(fr)
     assert d.unreachable() == ["highest"]
     assert np.isnan(d.max_torques()["highest"]).all()
@@ -170,6 +188,7 @@ def test_unreachable_fruit_is_reported():
 def test_lowest_elbow():
     """Beyond the thesis: the peach arm's elbow goes below ground for the lowest fruit."""
     from fruitarm.kinematics import fkine_all
+
     d = design_arm(load_fruits("peach"))
     low = d.lowest_elbow()
     elbow_end = fkine_all(d.robot, d.reach.q)[:, 2, 2, 3]
@@ -182,22 +201,23 @@ def test_lowest_elbow():
 def test_peach_narrative(peach):
     """What the text reads off Figure 5-9 (data/thesis/results.csv, ch5.peach.*)."""
     from fruitarm.io import thesis_results
+
     res = thesis_results()
     d, c = peach
     peak = np.abs(c.tau).max(axis=0)
     for j in range(3):
         ref = res[f"ch5.peach.taumax.{j + 1}"]
         assert abs(peak[j] - ref["value"]) <= ref["tolerance"], (j, peak[j])
-    turn = np.degrees(np.abs(c.qreach - QREADY3))            # (fruit, joint) rotation from ready
+    turn = np.degrees(np.abs(c.qreach - QREADY3))  # (fruit, joint) rotation from ready
     side = [FRUIT_NAMES.index("left"), FRUIT_NAMES.index("right")]
     axis = [FRUIT_NAMES.index("highest"), FRUIT_NAMES.index("lowest")]
     ref = res["ch5.peach.q1.side"]
     assert abs(turn[side, 0].max() - ref["value"]) <= ref["tolerance"]
-    assert turn[axis, 0].max() < 0.25 * turn[side, 0].min()   # "joint 1 does not rotate much"
+    assert turn[axis, 0].max() < 0.25 * turn[side, 0].min()  # "joint 1 does not rotate much"
     others = [i for i in range(5) if i not in axis]
-    assert turn[axis, 1].min() > turn[others, 1].max()         # joint 2: highest and lowest
+    assert turn[axis, 1].min() > turn[others, 1].max()  # joint 2: highest and lowest
     others = [i for i in range(5) if i not in side]
-    assert turn[side, 2].min() > turn[others, 2].max()         # joint 3: left and right
+    assert turn[side, 2].min() > turn[others, 2].max()  # joint 3: left and right
 
 
 def test_solve_reach_rejects_bad_points():

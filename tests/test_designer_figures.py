@@ -1,10 +1,16 @@
 """Figure functions of chapter 5 draw what they are given."""
+
 import numpy as np
 import pytest
 from matplotlib.figure import Figure
 
 from fruitarm.designer import design_arm, load_fruits
-from fruitarm.thesis.ch5 import reproduce_table_5_1, reproduce_table_5_2, thesis_table_5_1, thesis_table_5_2
+from fruitarm.thesis.ch5 import (
+    reproduce_table_5_1,
+    reproduce_table_5_2,
+    thesis_table_5_1,
+    thesis_table_5_2,
+)
 from fruitarm.viz import figures_designer as F
 from fruitarm.viz import style
 
@@ -26,14 +32,14 @@ def test_pick_figures_plot_the_cycle(citrus, fig):
         assert np.allclose(ik.lines[j].get_ydata(), np.degrees(c.q_ik[:, j]))
         assert np.allclose(idyn.lines[j].get_xdata(), c.t)
         assert np.allclose(idyn.lines[j].get_ydata(), c.tau[:, j])
-    g = fig(d)                                    # a Design works too
+    g = fig(d)  # a Design works too
     assert np.allclose(g.axes[1].lines[1].get_ydata(), c.tau[:, 1])
 
 
 def test_fig_5_13_and_5_15_draw_tables():
     t1, t2 = reproduce_table_5_1(), reproduce_table_5_2()
     f = F.fig_5_13(t1, thesis_table_5_1())
-    line = f.axes[0].lines[2]                     # joint 2 (joint 1 and its thesis markers first)
+    line = f.axes[0].lines[2]  # joint 2 (joint 1 and its thesis markers first)
     order = np.argsort(t1.a)
     assert np.allclose(line.get_ydata(), t1.torque.max(axis=1)[order, 1])
     f = F.fig_5_15(t2, thesis_table_5_2())

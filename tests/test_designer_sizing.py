@@ -1,4 +1,5 @@
 """Sizing rule and fruit input of the Fruit Picking Arm Designer (thesis Ch. 5)."""
+
 import math
 import warnings
 
@@ -7,8 +8,17 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from fruitarm.designer import (FRUIT_NAMES, READY_REACH, REACH_FACTOR, FruitError, design_arm,
-                               fruit_set, load_fruits, reach_angles, size_arm)
+from fruitarm.designer import (
+    FRUIT_NAMES,
+    READY_REACH,
+    REACH_FACTOR,
+    FruitError,
+    design_arm,
+    fruit_set,
+    load_fruits,
+    reach_angles,
+    size_arm,
+)
 from fruitarm.io import thesis_results
 
 RES = thesis_results()
@@ -88,7 +98,11 @@ def covered_fruits(draw):
     }
     rad = draw(u) * R
     ang = draw(st.floats(0, 2 * math.pi))
-    fr["front"] = [xf, min(max(rad * math.cos(ang), yl), yr), min(max(b + rad * math.sin(ang), b - h), b + h)]
+    fr["front"] = [
+        xf,
+        min(max(rad * math.cos(ang), yl), yr),
+        min(max(b + rad * math.sin(ang), b - h), b + h),
+    ]
     return fr
 
 
@@ -105,8 +119,13 @@ def test_designed_arm_reaches_all_five(fruits):
 @given(st.floats(0.1, 3.0), st.floats(0.0, 2.0), st.floats(0.0, 2 * math.pi))
 def test_guarantee_is_tight(R, xf, ang):
     """A point at depth x_front - a and R off-axis is at exactly 2a from the shoulder."""
-    fr = {"highest": [xf, 0, 2 * R + 0.5], "lowest": [xf, 0, 0.5], "left": [xf, -R, R + 0.5],
-          "right": [xf, R, R + 0.5], "front": [xf, 0, R + 0.5]}
+    fr = {
+        "highest": [xf, 0, 2 * R + 0.5],
+        "lowest": [xf, 0, 0.5],
+        "left": [xf, -R, R + 0.5],
+        "right": [xf, R, R + 0.5],
+        "front": [xf, 0, R + 0.5],
+    }
     d = design_arm(fr)
     p = np.array([xf - d.a, R * math.cos(ang), d.b + R * math.sin(ang)])
     shoulder = d.robot.base[:3, 3]
@@ -115,8 +134,13 @@ def test_guarantee_is_tight(R, xf, ang):
 
 
 # ------------------------------------------------------------------------------- bad input
-GOOD = {"highest": [0.4, -0.1, 2.0], "lowest": [0.6, 0.0, 0.4], "left": [0.3, -1.6, 1.1],
-        "right": [0.5, 1.7, 1.5], "front": [0.7, -0.4, 1.8]}
+GOOD = {
+    "highest": [0.4, -0.1, 2.0],
+    "lowest": [0.6, 0.0, 0.4],
+    "left": [0.3, -1.6, 1.1],
+    "right": [0.5, 1.7, 1.5],
+    "front": [0.7, -0.4, 1.8],
+}
 
 
 def _with(name, value):
@@ -128,19 +152,46 @@ def _with(name, value):
     return fr
 
 
-@pytest.mark.parametrize("fruits, field, text", [
-    (_with("front", None), "front", "front: fruit is missing"),
-    (_with("lowest", [0.6, "abc", 0.4]), "lowest.y", "lowest.y: 'abc' is not a number"),
-    (_with("left", [0.3, float("nan"), 1.1]), "left.y", "left.y: must be a finite number of metres, got nan"),
-    (_with("lowest", [0.6, 0.0, 2.5]), "lowest", "lowest fruit z=2.5 m is above the highest z=2 m"),
-    (_with("highest", [-0.2, -0.1, 2.0]), "highest.x", "highest fruit x=-0.2 m is behind the tree frame's origin"),
-    (_with("front", [0.7, -0.4]), "front", "front: expected 3 numbers (x, y, z) in m, got 2"),
-    (_with("top", [0, 0, 1]), "top", "top: unknown fruit"),
-    (_with("front", [0.45, -0.4, 1.8]), "front", "front fruit x=0.45 m is not the front-most: the lowest fruit has x=0.6 m"),
-    (_with("left", [0.3, 1.8, 1.1]), "left", "left fruit y=1.8 m is to the right of the right fruit y=1.7 m"),
-    (_with("lowest", [0.6, 0.0, -0.1]), "lowest.z", "lowest fruit z=-0.1 m is below the ground"),
-    ([1, 2, 3], "fruits", "fruits: expected a mapping"),
-])
+@pytest.mark.parametrize(
+    "fruits, field, text",
+    [
+        (_with("front", None), "front", "front: fruit is missing"),
+        (_with("lowest", [0.6, "abc", 0.4]), "lowest.y", "lowest.y: 'abc' is not a number"),
+        (
+            _with("left", [0.3, float("nan"), 1.1]),
+            "left.y",
+            "left.y: must be a finite number of metres, got nan",
+        ),
+        (
+            _with("lowest", [0.6, 0.0, 2.5]),
+            "lowest",
+            "lowest fruit z=2.5 m is above the highest z=2 m",
+        ),
+        (
+            _with("highest", [-0.2, -0.1, 2.0]),
+            "highest.x",
+            "highest fruit x=-0.2 m is behind the tree frame's origin",
+        ),
+        (_with("front", [0.7, -0.4]), "front", "front: expected 3 numbers (x, y, z) in m, got 2"),
+        (_with("top", [0, 0, 1]), "top", "top: unknown fruit"),
+        (
+            _with("front", [0.45, -0.4, 1.8]),
+            "front",
+            "front fruit x=0.45 m is not the front-most: the lowest fruit has x=0.6 m",
+        ),
+        (
+            _with("left", [0.3, 1.8, 1.1]),
+            "left",
+            "left fruit y=1.8 m is to the right of the right fruit y=1.7 m",
+        ),
+        (
+            _with("lowest", [0.6, 0.0, -0.1]),
+            "lowest.z",
+            "lowest fruit z=-0.1 m is below the ground",
+        ),
+        ([1, 2, 3], "fruits", "fruits: expected a mapping"),
+    ],
+)
 def test_bad_fruits(fruits, field, text):
     with pytest.raises(FruitError) as e:
         design_arm(fruits)
@@ -168,8 +219,13 @@ def test_zero_span_is_rejected():
 def test_a_spot_is_not_a_tree(eps):
     """Five fruits within less than MIN_SPAN of each other: one clear error naming the span and
     the limit, for both rules, and no numpy warning on the way (issue 12)."""
-    tiny = {"highest": (0, 0, 1 + 2 * eps), "lowest": (0, 0, 1), "left": (0, -eps, 1 + eps),
-            "right": (0, eps, 1 + eps), "front": (eps, 0, 1 + eps)}
+    tiny = {
+        "highest": (0, 0, 1 + 2 * eps),
+        "lowest": (0, 0, 1),
+        "left": (0, -eps, 1 + eps),
+        "right": (0, eps, 1 + eps),
+        "front": (eps, 0, 1 + eps),
+    }
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         for rule in ("thesis", "text"):
@@ -177,9 +233,14 @@ def test_a_spot_is_not_a_tree(eps):
                 design_arm(tiny, rule=rule)
 
 
-@pytest.mark.parametrize("text, msg", [("- 1\n- 2\n", "holds a list, not a mapping"),
-                                        ("", "holds nothing, not a mapping"),
-                                        ("a: [1\n", "not valid YAML")])
+@pytest.mark.parametrize(
+    "text, msg",
+    [
+        ("- 1\n- 2\n", "holds a list, not a mapping"),
+        ("", "holds nothing, not a mapping"),
+        ("a: [1\n", "not valid YAML"),
+    ],
+)
 def test_bad_fruit_files(tmp_path, text, msg):
     p = tmp_path / "f.yaml"
     p.write_text(text)

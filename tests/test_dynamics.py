@@ -1,4 +1,5 @@
 """Properties of the dynamics and the Toolbox's motor-inertia / friction behaviour."""
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -41,7 +42,9 @@ def test_gravload_is_rne_at_rest(q):
 def test_rne_decomposes(q, qd, qdd):
     """rne = M qdd + C qd + G + friction (eq. 2-7 plus the motor terms)."""
     tau = PUMA.rne(q, qd, qdd)
-    parts = PUMA.inertia(q) @ qdd + PUMA.coriolis(q, qd) @ qd + PUMA.gravload(q) + PUMA.friction(qd)
+    parts = (
+        PUMA.inertia(q) @ qdd + PUMA.coriolis(q, qd) @ qd + PUMA.gravload(q) + PUMA.friction(qd)
+    )
     np.testing.assert_allclose(tau, parts, atol=1e-9)
 
 
@@ -49,9 +52,13 @@ def test_armature_is_jm_g_squared():
     q = fa.QREADY
     qdd = np.eye(6)[1]
     z = np.zeros(6)
-    diff = PUMA.nofriction("all").rne(q, z, qdd, gravity=z[:3]) - PUMA.nomotor().rne(q, z, qdd, gravity=z[:3])
+    diff = PUMA.nofriction("all").rne(q, z, qdd, gravity=z[:3]) - PUMA.nomotor().rne(
+        q, z, qdd, gravity=z[:3]
+    )
     np.testing.assert_allclose(diff, PUMA.Jm * PUMA.G**2 * qdd, rtol=1e-12)
-    assert PUMA.armature[1] == pytest.approx(PUMA.Jm[1] * PUMA.G[1] ** 2) and PUMA.armature[1] > 2.3
+    assert (
+        PUMA.armature[1] == pytest.approx(PUMA.Jm[1] * PUMA.G[1] ** 2) and PUMA.armature[1] > 2.3
+    )
 
 
 def test_friction_models_toolbox_conventions():
@@ -76,7 +83,9 @@ def test_nofriction_removes_coulomb_only_by_default():
     nf = PUMA.nofriction()
     assert np.all(nf.Tc == 0) and np.array_equal(nf.B, PUMA.B) and np.array_equal(nf.Jm, PUMA.Jm)
     assert np.all(PUMA.nofriction("all").B == 0)
-    assert np.all(PUMA.nofriction("viscous").B == 0) and np.array_equal(PUMA.nofriction("viscous").Tc, PUMA.Tc)
+    assert np.all(PUMA.nofriction("viscous").B == 0) and np.array_equal(
+        PUMA.nofriction("viscous").Tc, PUMA.Tc
+    )
     with pytest.raises(ValueError, match="which"):
         PUMA.nofriction("some")
     assert PUMA.Tc.any(), "the original is untouched"
@@ -104,7 +113,9 @@ def test_energy_balance_along_fdyn():
     """For the frictionless robot d/dt(T + V) = qd . tau: integrate the power and compare."""
     robot = fa.puma560().nofriction("all")
     t = np.linspace(0, 0.5, 501)
-    law = lambda time, q, qd: np.array([2.0, -3.0 * np.sin(5 * time), 1.0, 0.1, -0.1, 0.05]) - 2.0 * qd
+    law = lambda time, q, qd: (
+        np.array([2.0, -3.0 * np.sin(5 * time), 1.0, 0.1, -0.1, 0.05]) - 2.0 * qd
+    )
     res = robot.fdyn(t, fa.QREADY, np.zeros(6), torque=law, rtol=1e-11, atol=1e-12)
     E = dy.kinetic_energy(robot, res.q, res.qd) + dy.potential_energy(robot, res.q)
     power = np.array([law(ti, qi, qdi) @ qdi for ti, qi, qdi in zip(res.t, res.q, res.qd)])
@@ -124,17 +135,24 @@ def test_free_motion_conserves_energy():
 def test_potential_energy_gradient_is_gravload():
     q = np.array([0.3, -0.4, 0.5, 0.1, 0.7, -0.2])
     h = 1e-6
-    grad = np.array([(dy.potential_energy(PUMA, q + h * e) - dy.potential_energy(PUMA, q - h * e)) / (2 * h)
-                     for e in np.eye(6)])
+    grad = np.array(
+        [
+            (dy.potential_energy(PUMA, q + h * e) - dy.potential_energy(PUMA, q - h * e)) / (2 * h)
+            for e in np.eye(6)
+        ]
+    )
     np.testing.assert_allclose(grad, PUMA.gravload(q), atol=1e-6)
 
 
-@pytest.mark.parametrize("bad, match", [
-    (dict(q=np.zeros(5)), r"q must have shape \(6,\)"),
-    (dict(qd=np.full(6, np.nan)), "qd must be finite"),
-    (dict(qdd=np.array([0, 0, np.inf, 0, 0, 0])), "qdd must be finite"),
-    (dict(q=np.zeros((3, 6)), qd=np.zeros((2, 6))), "qd has 2 samples"),
-])
+@pytest.mark.parametrize(
+    "bad, match",
+    [
+        (dict(q=np.zeros(5)), r"q must have shape \(6,\)"),
+        (dict(qd=np.full(6, np.nan)), "qd must be finite"),
+        (dict(qdd=np.array([0, 0, np.inf, 0, 0, 0])), "qdd must be finite"),
+        (dict(q=np.zeros((3, 6)), qd=np.zeros((2, 6))), "qd has 2 samples"),
+    ],
+)
 def test_bad_input_names_the_argument(bad, match):
     args = dict(q=np.zeros(6), qd=np.zeros(6), qdd=np.zeros(6)) | bad
     with pytest.raises(ValueError, match=match):

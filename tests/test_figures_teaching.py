@@ -1,6 +1,7 @@
 """The teaching diagrams of fruitarm.viz.figures_teaching read back: one triad per D-H frame at
 the origin that fkine_all gives, the labels x_i, z_i, a_i, d_i, alpha_i, the p* and r* vectors
 between the right points, and the designer's a, b, d."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -64,8 +65,13 @@ def test_fig_b_2_draws_pstar_and_rstar_between_the_right_points():
     arrows = [(np.asarray(a.xy), np.asarray(a.xyann)) for a in ax.texts if hasattr(a, "xyann")]
     for i in (1, 2):
         com = F[i, :3, :3] @ arm.com[i - 1] + F[i, :3, 3]
-        assert any(np.allclose(tip, F[i, :2, 3]) and np.allclose(tail, F[i - 1, :2, 3]) for tip, tail in arrows)
-        assert any(np.allclose(tip, com[:2]) and np.allclose(tail, F[i, :2, 3]) for tip, tail in arrows)
+        assert any(
+            np.allclose(tip, F[i, :2, 3]) and np.allclose(tail, F[i - 1, :2, 3])
+            for tip, tail in arrows
+        )
+        assert any(
+            np.allclose(tip, com[:2]) and np.allclose(tail, F[i, :2, 3]) for tip, tail in arrows
+        )
         dot = [ln for ln in ax.get_lines() if ln.get_gid() == f"com{i}"][0]
         assert np.allclose(np.ravel(dot.get_data()), com[:2])
     texts = _texts(fig)
@@ -77,7 +83,9 @@ def test_fig_b_3_marks_a_b_d_and_the_tree_frame():
     from fruitarm.designer import design_arm, load_fruits
 
     peach = design_arm(load_fruits("peach"))
-    fig = ft.fig_b_3(peach.robot, peach.qready, peach.a, peach.b, peach.d, peach.points(), peach.names)
+    fig = ft.fig_b_3(
+        peach.robot, peach.qready, peach.a, peach.b, peach.d, peach.points(), peach.names
+    )
     ax = fig.axes[0]
     texts = [t.strip() for t in _texts(fig)]
     assert {"a", "b", "d", "$x_{0}$", "$z_{0}$"} <= set(texts)
@@ -98,11 +106,13 @@ def test_dh_frames_scene_has_a_triad_at_every_dh_frame():
 
     robot, q = puma560(), QREADY
     html = mc.static_html(scenes_teaching.dh_frames_scene(robot, q))
-    blobs = re.findall(r'data:application/octet-binary;base64,([A-Za-z0-9+/=]+)', html)
+    blobs = re.findall(r"data:application/octet-binary;base64,([A-Za-z0-9+/=]+)", html)
     cmds = [umsgpack.unpackb(base64.b64decode(b)) for b in blobs]
     triads = {c["path"] for c in cmds if c["type"] == "set_object" and "/frames/" in c["path"]}
     assert triads == {f"/meshcat/frames/frame{i}" for i in range(robot.n + 1)}
-    poses = {c["path"]: np.reshape(c["matrix"], (4, 4)).T for c in cmds if c["type"] == "set_transform"}
+    poses = {
+        c["path"]: np.reshape(c["matrix"], (4, 4)).T for c in cmds if c["type"] == "set_transform"
+    }
     F = fkine_all(robot, q)
     for i in range(robot.n + 1):
         assert np.allclose(poses[f"/meshcat/frames/frame{i}"], F[i], atol=1e-6)
@@ -114,10 +124,12 @@ def test_fig_3_4_carries_a_triad_per_frame_and_joint_labels():
     """Figure 3-4 with frames: every D-H frame's triad at its fkine_all origin, J1 ... J6."""
     from fruitarm.kinematics import fkine_all
     from fruitarm.viz import figures, skeleton
+
     puma = fa.puma560()
     poses = (fa.QREADY, fa.QZERO)
-    fig = figures.fig_3_4(*(skeleton.skeleton(puma, q) for q in poses),
-                          frames=[fkine_all(puma, q) for q in poses])
+    fig = figures.fig_3_4(
+        *(skeleton.skeleton(puma, q) for q in poses), frames=[fkine_all(puma, q) for q in poses]
+    )
     for ax, q in zip(fig.axes, poses):
         F = fkine_all(puma, q)
         x_lines = {ln.get_gid(): ln for ln in ax.lines if (ln.get_gid() or "").endswith("-x")}
@@ -127,5 +139,8 @@ def test_fig_3_4_carries_a_triad_per_frame_and_joint_labels():
             np.testing.assert_allclose([xs[0], ys[0], zs[0]], F[i, :3, 3], atol=1e-12)
         assert {t.get_text() for t in ax.texts} >= {f"J{j}" for j in range(1, puma.n + 1)}
     with pytest.raises(ValueError, match="frames"):
-        figures.fig_3_4(skeleton.skeleton(puma, fa.QZERO), skeleton.skeleton(puma, fa.QZERO),
-                        frames=[fkine_all(puma, fa.QZERO)])
+        figures.fig_3_4(
+            skeleton.skeleton(puma, fa.QZERO),
+            skeleton.skeleton(puma, fa.QZERO),
+            frames=[fkine_all(puma, fa.QZERO)],
+        )

@@ -2,6 +2,7 @@
 most one stderr line of at most 500 characters; a few seconds and a few hundred MB at most; no
 output file written on failure. Named cases run the CLI in a subprocess whose time and peak memory
 are measured; hypothesis feeds random YAML structures, text and bytes to the CLI in-process."""
+
 from __future__ import annotations
 
 import contextlib
@@ -22,9 +23,9 @@ from fruitarm.app.cli import main
 from fruitarm.designer.fruits import FRUIT_NAMES, TEXT_KEYS, FruitError, fruit_set, load_fruits
 from fruitarm.io import YAML_LIMITS, DataError, read_yaml
 
-LINE = 500                      # longest stderr line (characters)
-SECONDS = 5.0                   # longest run of one case
-RSS_MB = 500                    # largest peak resident memory of one CLI process
+LINE = 500  # longest stderr line (characters)
+SECONDS = 5.0  # longest run of one case
+RSS_MB = 500  # largest peak resident memory of one CLI process
 
 
 def laughs(levels: int = 9, key: str = "notes") -> str:
@@ -38,25 +39,35 @@ def laughs(levels: int = 9, key: str = "notes") -> str:
 #: The child: ``python -m fruitarm`` that writes its own peak resident memory (``VmHWM``, counted
 #: from its exec, unlike ``ru_maxrss``, which a child forked from a large test process inherits)
 #: to the file named by its first argument when it exits.
-_CHILD = ("import atexit, runpy, sys\n"
-          "path = sys.argv.pop(1)\n"
-          "def peak():\n"
-          "    with open('/proc/self/status') as f, open(path, 'w') as o:\n"
-          "        o.write(next(ln for ln in f if ln.startswith('VmHWM')))\n"
-          "atexit.register(peak)\n"
-          "runpy.run_module('fruitarm', run_name='__main__', alter_sys=True)\n")
+_CHILD = (
+    "import atexit, runpy, sys\n"
+    "path = sys.argv.pop(1)\n"
+    "def peak():\n"
+    "    with open('/proc/self/status') as f, open(path, 'w') as o:\n"
+    "        o.write(next(ln for ln in f if ln.startswith('VmHWM')))\n"
+    "atexit.register(peak)\n"
+    "runpy.run_module('fruitarm', run_name='__main__', alter_sys=True)\n"
+)
 
 
 def run_measured(args, cwd, timeout=60.0):
     """``python -m fruitarm ARGS`` in a subprocess: ``(status, stdout, stderr, seconds, peak MB)``
     (the peak resident memory of that one process, from its ``/proc/self/status``)."""
     env = dict(os.environ, PYTHONPATH=str(Path(__file__).resolve().parent.parent))
-    with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err, \
-            tempfile.TemporaryDirectory() as tmp:
+    with (
+        tempfile.TemporaryFile() as out,
+        tempfile.TemporaryFile() as err,
+        tempfile.TemporaryDirectory() as tmp,
+    ):
         hwm = Path(tmp) / "hwm"
         t0 = time.monotonic()
-        p = subprocess.Popen([sys.executable, "-c", _CHILD, str(hwm), *map(str, args)],
-                             stdout=out, stderr=err, cwd=cwd, env=env)
+        p = subprocess.Popen(
+            [sys.executable, "-c", _CHILD, str(hwm), *map(str, args)],
+            stdout=out,
+            stderr=err,
+            cwd=cwd,
+            env=env,
+        )
         try:
             p.wait(timeout)
         except subprocess.TimeoutExpired:
@@ -66,8 +77,13 @@ def run_measured(args, cwd, timeout=60.0):
         out.seek(0)
         err.seek(0)
         peak = float(hwm.read_text().split()[1]) / 1024 if hwm.is_file() else float("inf")
-        return (p.returncode, out.read().decode(), err.read().decode(errors="replace"),
-                seconds, peak)
+        return (
+            p.returncode,
+            out.read().decode(),
+            err.read().decode(errors="replace"),
+            seconds,
+            peak,
+        )
 
 
 def run_inproc(argv):
@@ -76,7 +92,7 @@ def run_inproc(argv):
     with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
         try:
             rc = main([str(a) for a in argv])
-        except SystemExit as exc:                   # argparse
+        except SystemExit as exc:  # argparse
             rc = exc.code
     return rc, out.getvalue(), err.getvalue()
 
@@ -84,7 +100,7 @@ def run_inproc(argv):
 def check_one_line(rc, err):
     assert rc in (0, 2), (rc, err[:LINE])
     lines = err.splitlines()
-    assert len(lines) <= 1 and all(len(ln) <= LINE for ln in lines), err[:2 * LINE]
+    assert len(lines) <= 1 and all(len(ln) <= LINE for ln in lines), err[: 2 * LINE]
     assert "Traceback" not in err and "internal error" not in err
     if rc == 2:
         assert len(lines) == 1
@@ -105,6 +121,7 @@ def _file(name, text):
         p = d / name
         p.write_bytes(text if isinstance(text, bytes) else text.encode())
         return p
+
     return make
 
 
@@ -113,8 +130,10 @@ CASES = {
     "billion laughs": (_file("lol.yaml", laughs()), "values (aliases expanded)"),
     "laughs ten deep": (_file("lol10.yaml", laughs(10)), "values (aliases expanded)"),
     "10 MB string": (_file("big.yaml", "highest: " + "a" * (10 * 2**20)), "the limit"),
-    "200,000-key mapping": (_file("keys.yaml", "highest: {" + ", ".join(
-        f"k{i}: 0" for i in range(200_000)) + "}\n"), "the limit"),
+    "200,000-key mapping": (
+        _file("keys.yaml", "highest: {" + ", ".join(f"k{i}: 0" for i in range(200_000)) + "}\n"),
+        "the limit",
+    ),
     "100,000 nested [": (_file("deep.yaml", "[" * 100_000), "levels deep"),
     "self alias": (_file("self.yaml", "highest: &a [*a, 1, 2]\n"), "refers to the value"),
     "directory": (_dir, "is a directory"),
@@ -135,15 +154,16 @@ def test_hostile_file_in_a_subprocess(case, option, tmp_path):
         pytest.skip("the orchard reader's case is the same")
     if option == "--orchard" and case == "/dev/zero":
         path = src / "zero.yaml"
-        path.symlink_to("/dev/zero")                   # the reader wants a .csv or .yaml name
+        path.symlink_to("/dev/zero")  # the reader wants a .csv or .yaml name
     extra = ["--report", tmp_path / "out"] if option == "--fruits" else []
     rc, out, err, seconds, rss = run_measured(
-        ["design", option, path, "--json", "--urdf", tmp_path / "arm.urdf", *extra], tmp_path)
+        ["design", option, path, "--json", "--urdf", tmp_path / "arm.urdf", *extra], tmp_path
+    )
     check_one_line(rc, err)
     assert rc == 2 and out == ""
     assert option in err and needle in err, err
     assert seconds < SECONDS and rss < RSS_MB, (seconds, rss)
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["in"]       # nothing written
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["in"]  # nothing written
 
 
 def test_a_good_file_in_a_subprocess_is_measured_too(tmp_path):
@@ -155,9 +175,17 @@ def test_a_good_file_in_a_subprocess_is_measured_too(tmp_path):
     assert seconds < SECONDS and rss < RSS_MB
 
 
-@pytest.mark.parametrize("value", ["a" * (10 * 2**20), {f"k{i}": 0 for i in range(200_000)},
-                                   [[[[1] * 10] * 10] * 10] * 10, 10 ** 5000, b"\0" * 2**20],
-                         ids=["10 MB string", "200,000 keys", "nested lists", "huge int", "bytes"])
+@pytest.mark.parametrize(
+    "value",
+    [
+        "a" * (10 * 2**20),
+        {f"k{i}": 0 for i in range(200_000)},
+        [[[[1] * 10] * 10] * 10] * 10,
+        10**5000,
+        b"\0" * 2**20,
+    ],
+    ids=["10 MB string", "200,000 keys", "nested lists", "huge int", "bytes"],
+)
 def test_values_are_echoed_shortened(value):
     fr = load_fruits("peach").as_dict()
     fr["highest"] = value
@@ -201,19 +229,37 @@ def test_the_limits_hold_exactly(tmp_path):
 
 
 # ----------------------------------------------------------------------------- hypothesis
-_SCALARS = (st.none() | st.booleans() | st.integers() | st.floats(allow_nan=True)
-            | st.text(max_size=30) | st.sampled_from(["1e400", "nan", "-0", "0x10", "1_000"]))
+_SCALARS = (
+    st.none()
+    | st.booleans()
+    | st.integers()
+    | st.floats(allow_nan=True)
+    | st.text(max_size=30)
+    | st.sampled_from(["1e400", "nan", "-0", "0x10", "1_000"])
+)
 _KEYS = st.sampled_from(FRUIT_NAMES + TEXT_KEYS + ("x", "y", "z")) | st.text(max_size=10)
-_TREES = st.recursive(_SCALARS, lambda kids: st.lists(kids, max_size=6)
-                      | st.dictionaries(_KEYS, kids, max_size=7), max_leaves=40)
+_TREES = st.recursive(
+    _SCALARS,
+    lambda kids: st.lists(kids, max_size=6) | st.dictionaries(_KEYS, kids, max_size=7),
+    max_leaves=40,
+)
 _COORD = st.floats(-60, 60) | st.integers(-3, 60) | st.sampled_from(["1.5", "abc", None, "inf"])
 _FRUITS = st.fixed_dictionaries(
-    {n: st.lists(_COORD, min_size=2, max_size=4) | st.fixed_dictionaries(
-        {"x": _COORD, "y": _COORD, "z": _COORD}) for n in FRUIT_NAMES})
+    {
+        n: st.lists(_COORD, min_size=2, max_size=4)
+        | st.fixed_dictionaries({"x": _COORD, "y": _COORD, "z": _COORD})
+        for n in FRUIT_NAMES
+    }
+)
 #: FRUITARM_FUZZ_EXAMPLES=5000 for a longer, random (not derandomized) run.
 _LONG = int(os.environ.get("FRUITARM_FUZZ_EXAMPLES", "0"))
-_SETTINGS = settings(max_examples=_LONG or 200, deadline=None, derandomize=not _LONG,
-                     database=None, suppress_health_check=[HealthCheck.too_slow])
+_SETTINGS = settings(
+    max_examples=_LONG or 200,
+    deadline=None,
+    derandomize=not _LONG,
+    database=None,
+    suppress_health_check=[HealthCheck.too_slow],
+)
 _SHORT = settings(_SETTINGS, max_examples=_LONG or 60)
 
 
@@ -224,8 +270,9 @@ def _check_cli_on(data: bytes, name: str = "tree.yaml"):
         out = d / "out"
         out.mkdir()
         t0 = time.monotonic()
-        rc, stdout, err = run_inproc(["design", "--fruits", d / name, "--json",
-                                      "--urdf", out / "arm.urdf"])
+        rc, stdout, err = run_inproc(
+            ["design", "--fruits", d / name, "--json", "--urdf", out / "arm.urdf"]
+        )
         assert time.monotonic() - t0 < SECONDS
         check_one_line(rc, err)
         if rc == 2:
@@ -269,10 +316,36 @@ def test_random_bytes(data):
 
 
 @_SHORT
-@given(st.lists(st.sampled_from(["[", "{", "&a ", "*a", "- ", "a: ", ", ", "]", "}", "\n", "  ",
-                                 "!!binary ", "!!set ", "? ", "'", '"', "2024-13-45", "1" * 5000,
-                                 "%YAML 1.1\n", "---\n", "!!python/object:os.system "]),
-                max_size=60))
+@given(
+    st.lists(
+        st.sampled_from(
+            [
+                "[",
+                "{",
+                "&a ",
+                "*a",
+                "- ",
+                "a: ",
+                ", ",
+                "]",
+                "}",
+                "\n",
+                "  ",
+                "!!binary ",
+                "!!set ",
+                "? ",
+                "'",
+                '"',
+                "2024-13-45",
+                "1" * 5000,
+                "%YAML 1.1\n",
+                "---\n",
+                "!!python/object:os.system ",
+            ]
+        ),
+        max_size=60,
+    )
+)
 def test_random_yaml_tokens(tokens):
     _check_cli_on("".join(tokens).encode())
 

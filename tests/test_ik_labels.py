@@ -15,6 +15,7 @@ The Toolbox's ``ikine6s``/``ikine560`` (MATLAB) and ``ikine_a`` (Python) use the
 this meaning: ``'r'`` is ``theta1 = atan2(py, px) + asin(d3 / r)``, which at ``qz`` gives
 ``theta1 = 0`` with the wrist centre at ``y0 = -D``, right of the trunk facing +x0.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -25,7 +26,7 @@ from fruitarm.ikine_analytic import BRANCHES, branch_index, ikine_config
 from fruitarm.kinematics import fkine, fkine_all
 
 PUMAS = {p: puma560(p) for p in ("thesis", "consensus")}
-AMBIGUOUS = 1e-9          # m or m^2: below this a geometric sign is not read
+AMBIGUOUS = 1e-9  # m or m^2: below this a geometric sign is not read
 
 
 def _dot(a, b):
@@ -37,20 +38,20 @@ def geometric_labels(robot, Q) -> np.ndarray:
     ``"?"`` for a part whose geometric sign is within :data:`AMBIGUOUS` of zero (singular)."""
     Q = np.asarray(Q, dtype=float)
     F = fkine_all(robot, Q.reshape(-1, robot.n)).reshape(Q.shape[:-1] + (robot.n + 1, 4, 4))
-    F = np.linalg.inv(robot.base) @ F                              # (..., 7, 4, 4), base frame
+    F = np.linalg.inv(robot.base) @ F  # (..., 7, 4, 4), base frame
     o1, z1, x1 = F[..., 1, :3, 3], F[..., 1, :3, 2], F[..., 1, :3, 0]
-    w = F[..., 4, :3, 3] - o1                                      # wrist centre from the shoulder
-    e = F[..., 2, :3, 3] - o1                                      # elbow from the shoulder
+    w = F[..., 4, :3, 3] - o1  # wrist centre from the shoulder
+    e = F[..., 2, :3, 3] - o1  # elbow from the shoulder
     z0 = np.array([0.0, 0.0, 1.0])
     offset = _dot(w, z1)[..., None] * z1
     side = _dot(np.cross(offset, w), z0)
-    no_offset = np.abs(_dot(w, z1)) < 1e-12                         # D = 0: right is x1 >= 0
+    no_offset = np.abs(_dot(w, z1)) < 1e-12  # D = 0: right is x1 >= 0
     right = np.where(no_offset, _dot(w, x1) >= 0, side > 0)
     sure_side = no_offset | (np.abs(side) > AMBIGUOUS)
-    ws, es = w - _dot(w, z1)[..., None] * z1, e - _dot(e, z1)[..., None] * z1   # in the arm plane
+    ws, es = w - _dot(w, z1)[..., None] * z1, e - _dot(e, z1)[..., None] * z1  # in the arm plane
     u = ws / np.linalg.norm(ws, axis=-1, keepdims=True)
-    height = _dot(es - _dot(es, u)[..., None] * u, z0)              # elbow above the line
-    lean = _dot(F[..., 5, :3, 2], F[..., 4, :3, 0])                # z5 . x4
+    height = _dot(es - _dot(es, u)[..., None] * u, z0)  # elbow above the line
+    lean = _dot(F[..., 5, :3, 2], F[..., 4, :3, 0])  # z5 . x4
     out = np.empty(np.shape(Q)[:-1], dtype=object)
     for i in np.ndindex(out.shape):
         s = ("right" if right[i] else "left") if sure_side[i] else "?"
@@ -74,7 +75,7 @@ def random_poses(robot, n: int, seed: int) -> np.ndarray:
 def test_every_branch_label_matches_the_geometry(params):
     robot = PUMAS[params]
     T = random_poses(robot, 500, seed=12)
-    Q = ikine_all(robot, T)                                        # (500, 8, 6)
+    Q = ikine_all(robot, T)  # (500, 8, 6)
     assert not np.isnan(Q).any()
     assert np.allclose(fkine(robot, Q.reshape(-1, 6)).reshape(-1, 8, 4, 4), T[:, None], atol=1e-9)
     labels = geometric_labels(robot, Q)
@@ -92,9 +93,14 @@ def test_toolbox_letters_select_the_geometric_branch(params):
     for s in "lr":
         for e in "ud":
             for w in "nf":
-                q = ikine_config(robot, T, s + e + w)              # (200, 6)
-                want = "/".join((dict(l="left", r="right")[s], dict(u="up", d="down")[e],
-                                 dict(n="noflip", f="flip")[w]))
+                q = ikine_config(robot, T, s + e + w)  # (200, 6)
+                want = "/".join(
+                    (
+                        dict(l="left", r="right")[s],
+                        dict(u="up", d="down")[e],
+                        dict(n="noflip", f="flip")[w],
+                    )
+                )
                 got = geometric_labels(robot, q)
                 assert all(agrees(g, want) for g in got), (s + e + w, set(got))
 
@@ -121,12 +127,16 @@ def test_thesis_reach_pose_is_right_down_flip():
     robot = PUMAS["thesis"]
     q36 = np.array([-0.1244, 0.3955, -0.4354, 0.0, 0.0399, 0.1244])
     assert geometric_labels(robot, q36) == "right/down/flip"
-    assert geometric_labels(robot, QREADY) == "right/down/?"        # singular wrist at qready
+    assert geometric_labels(robot, QREADY) == "right/down/?"  # singular wrist at qready
 
 
 def test_no_shoulder_offset_right_is_the_wrist_on_plus_x1():
-    r = dh_robot(alpha=[np.pi / 2, 0, -np.pi / 2, np.pi / 2, -np.pi / 2, 0],
-                 a=[0, 0.43, 0.02, 0, 0, 0], d=[0.6, 0, 0, 0.43, 0, 0.05], name="no offset")
+    r = dh_robot(
+        alpha=[np.pi / 2, 0, -np.pi / 2, np.pi / 2, -np.pi / 2, 0],
+        a=[0, 0.43, 0.02, 0, 0, 0],
+        d=[0.6, 0, 0, 0.43, 0, 0.05],
+        name="no offset",
+    )
     q = np.array([0.4, 0.3, -0.2, 0.5, 0.6, 0.1])
     Q = ikine_all(r, fkine(r, q))
     labels = geometric_labels(r, Q)

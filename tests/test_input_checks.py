@@ -1,6 +1,7 @@
 """Input hardening (issue 12): rigid base and tool, real-number joint and pose arrays, one pose
 validator (:func:`fruitarm.checks.homogeneous`) used by the model, se3 and the inverse
 kinematics."""
+
 from __future__ import annotations
 
 import warnings
@@ -24,15 +25,21 @@ Q6 = np.array([0.1, -0.4, 0.6, 0.2, 0.5, -0.3])
 SHEAR = np.eye(4)
 SHEAR[0, 1] = 0.2
 NON_RIGID = {
-    "scale": (np.diag([2.0, 2.0, 2.0, 1.0]),
-              r"not orthonormal .*max \|R\^T R - I\| = 3 exceeds 1e-06"),
+    "scale": (
+        np.diag([2.0, 2.0, 2.0, 1.0]),
+        r"not orthonormal .*max \|R\^T R - I\| = 3 exceeds 1e-06",
+    ),
     "shear": (SHEAR, r"not orthonormal .*= 0\.2 exceeds 1e-06"),
     "reflection": (np.diag([1.0, 1.0, -1.0, 1.0]), r"reflection.*det R = -1, must be \+1"),
-    "last row scale": (np.diag([1.0, 1.0, 1.0, 2.0]),
-                       r"bottom row \[0 0 0 1\].*\[0\.0, 0\.0, 0\.0, 2\.0\]"
-                       r".*deviation 1 exceeds 1e-06"),
-    "projective row": (np.array([[1.0, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0.1, 0, 0, 1]]),
-                       r"bottom row .*deviation 0\.1 exceeds 1e-06"),
+    "last row scale": (
+        np.diag([1.0, 1.0, 1.0, 2.0]),
+        r"bottom row \[0 0 0 1\].*\[0\.0, 0\.0, 0\.0, 2\.0\]"
+        r".*deviation 1 exceeds 1e-06",
+    ),
+    "projective row": (
+        np.array([[1.0, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0.1, 0, 0, 1]]),
+        r"bottom row .*deviation 0\.1 exceeds 1e-06",
+    ),
 }
 
 
@@ -43,7 +50,7 @@ def test_robot_rejects_a_non_rigid_base_or_tool(field, kind):
     T, match = NON_RIGID[kind]
     with pytest.raises(ValueError, match=match) as err:
         PUMA.replace(**{field: T})
-    assert str(err.value).startswith((f"rotation of {field} ", f"{field} "))   # names the field
+    assert str(err.value).startswith((f"rotation of {field} ", f"{field} "))  # names the field
     with pytest.raises(ValueError, match=match):
         dh_robot(alpha=[0, 0], a=[1.0, 1.0], d=[0, 0], **{field: T})
 
@@ -52,7 +59,7 @@ def test_scaled_base_no_longer_doubles_gravity():
     """The issue's example: a base of diag(2, 2, 2, 1) used to scale the gravity torques."""
     with pytest.raises(ValueError, match="rotation of base is not orthonormal"):
         PUMA.replace(base=np.diag([2.0, 2.0, 2.0, 1.0]))
-    turned = PUMA.replace(base=rt2tr(rotx(0.0), [0.3, 0.0, 0.0]))    # a shift changes nothing
+    turned = PUMA.replace(base=rt2tr(rotx(0.0), [0.3, 0.0, 0.0]))  # a shift changes nothing
     np.testing.assert_allclose(gravload(turned, Q6), gravload(PUMA, Q6), atol=1e-12)
 
 
@@ -72,9 +79,13 @@ point = st.tuples(*[st.floats(-10.0, 10.0, allow_nan=False)] * 3)
 
 def rigid(q, p) -> np.ndarray:
     w, x, y, z = np.asarray(q) / np.linalg.norm(q)
-    R = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-                  [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-                  [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+    R = np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
     return rt2tr(R, p)
 
 
@@ -88,18 +99,23 @@ def test_any_rigid_transform_is_accepted(q, p, q2, p2):
     assert homogeneous(np.stack([T, T2]), "T")[0].shape == (2, 4, 4)
     assert rotations(T[:3, :3])[1]
     Tq = fkine(r, Q6)
-    assert np.allclose(fkine(r, ikine_all(r, Tq)), Tq, atol=1e-8)     # base and tool undone
+    assert np.allclose(fkine(r, ikine_all(r, Tq)), Tq, atol=1e-8)  # base and tool undone
 
 
 def test_pose_validator_is_the_one_used_everywhere():
     import fruitarm.ikine_analytic as ia
     import fruitarm.se3 as se3
+
     assert se3.homogeneous is homogeneous and se3.rotations is rotations
     assert not hasattr(ia, "check_rotations")
     bad = np.diag([1.0, 1.0, -1.0, 1.0])
-    for call in (lambda: ikine_all(PUMA, bad), lambda: ikine(PUMA, bad),
-                 lambda: trinterp(np.eye(4), bad, 0.5), lambda: ctraj(bad, np.eye(4), 3),
-                 lambda: PUMA.replace(tool=bad)):
+    for call in (
+        lambda: ikine_all(PUMA, bad),
+        lambda: ikine(PUMA, bad),
+        lambda: trinterp(np.eye(4), bad, 0.5),
+        lambda: ctraj(bad, np.eye(4), 3),
+        lambda: PUMA.replace(tool=bad),
+    ):
         with pytest.raises(ValueError, match=r"reflection, not a rotation .*det R = -1"):
             call()
 
@@ -145,19 +161,25 @@ def test_joint_arrays_must_be_real_numbers(call, kind):
     if kind == "ragged":
         x = [list(Q6), list(Q6[:5])]
     with warnings.catch_warnings():
-        warnings.simplefilter("error")                     # no ComplexWarning on the way
+        warnings.simplefilter("error")  # no ComplexWarning on the way
         with pytest.raises(NotRealError, match=rf"^{name} must .*{what}"):
             fn(x)
 
 
 @pytest.mark.parametrize("kind", ["complex", "strings", "objects"])
 def test_poses_must_be_real_numbers(kind):
-    T = {"complex": np.eye(4) + 0j, "strings": np.eye(4).astype(str),
-         "objects": np.eye(4).astype(object)}[kind]
-    for fn, name in ((lambda: ikine_all(PUMA, T), "T"), (lambda: ikine(PUMA, T), "T"),
-                     (lambda: ctraj(T, np.eye(4), 3), "T0"),
-                     (lambda: PUMA.replace(tool=T), "tool"),
-                     (lambda: trinterp(np.eye(4), T, 0.5), "T1")):
+    T = {
+        "complex": np.eye(4) + 0j,
+        "strings": np.eye(4).astype(str),
+        "objects": np.eye(4).astype(object),
+    }[kind]
+    for fn, name in (
+        (lambda: ikine_all(PUMA, T), "T"),
+        (lambda: ikine(PUMA, T), "T"),
+        (lambda: ctraj(T, np.eye(4), 3), "T0"),
+        (lambda: PUMA.replace(tool=T), "tool"),
+        (lambda: trinterp(np.eye(4), T, 0.5), "T1"),
+    ):
         with pytest.raises(NotRealError, match=rf"^{name} must hold real numbers"):
             fn()
 
@@ -169,9 +191,15 @@ def test_not_real_error_is_a_type_and_a_value_error():
 
 
 def test_real_inputs_of_every_numeric_type_are_accepted():
-    for q in (np.zeros(6, dtype=int), np.zeros(6, dtype=np.float32), [0] * 6, Q6.tolist(),
-              np.zeros(6, dtype=">f8"), np.asfortranarray(np.zeros((3, 6))),
-              np.zeros((10, 12))[:, ::2]):
+    for q in (
+        np.zeros(6, dtype=int),
+        np.zeros(6, dtype=np.float32),
+        [0] * 6,
+        Q6.tolist(),
+        np.zeros(6, dtype=">f8"),
+        np.asfortranarray(np.zeros((3, 6))),
+        np.zeros((10, 12))[:, ::2],
+    ):
         a, _ = joints(q, 6)
         assert a.dtype == np.float64
         assert np.allclose(fkine(PUMA, q), fkine(PUMA, np.asarray(q, dtype=float)))
@@ -184,8 +212,8 @@ def test_non_finite_entries_are_named_after_the_fast_check():
     q[4] = np.nan
     with pytest.raises(ValueError, match=r"qd must be finite, got nan at index \(4,\)"):
         rne(PUMA, Q6, q, np.zeros(6))
-    big = np.full(6, 1e200)                                   # squares overflow, entries finite
-    with np.errstate(over="ignore"):                          # (numpy notes the overflow)
+    big = np.full(6, 1e200)  # squares overflow, entries finite
+    with np.errstate(over="ignore"):  # (numpy notes the overflow)
         assert joints(big, 6)[0].shape == (1, 6)
     T = np.stack([np.eye(4), np.eye(4)])
     T[1, 0, 3] = np.inf
@@ -201,8 +229,9 @@ def test_transl_and_rotations_reject_complex():
 
 
 # -------------------------------------------- trajectory inputs: q0, q1 and t
-@pytest.mark.parametrize("args", [(Q6 + 1e-3j, Q6, 5), (Q6, Q6, "5"), (Q6, Q6, ["0", "1"]),
-                                  (Q6.astype(object), Q6, 5)])
+@pytest.mark.parametrize(
+    "args", [(Q6 + 1e-3j, Q6, 5), (Q6, Q6, "5"), (Q6, Q6, ["0", "1"]), (Q6.astype(object), Q6, 5)]
+)
 def test_jtraj_rejects_non_real_input(args):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")

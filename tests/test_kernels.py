@@ -1,5 +1,6 @@
 """The compiled kernels: any robot of 1 ... 12 joints against Pinocchio, one sample equals that
 sample inside a batch, empty batches, and the errors for bad input."""
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -31,12 +32,21 @@ def random_robot(n: int, seed: int, joint: str | None = None):
         R = pin.rpy.rpyToMatrix(*rng.uniform(-np.pi, np.pi, 3))
         inertia.append(R @ np.diag(rng.uniform(0.05, 0.1, 3)) @ R.T)
     return fa.dh_robot(
-        alpha=rng.uniform(-np.pi, np.pi, n), a=rng.uniform(-0.5, 0.5, n),
-        d=rng.uniform(-0.5, 0.5, n), offset=rng.uniform(-1, 1, n), joint=joint,
-        theta=rng.uniform(-np.pi, np.pi, n), mass=rng.uniform(0.5, 5, n),
-        com=rng.uniform(-0.2, 0.2, (n, 3)), inertia=np.array(inertia),
-        Jm=rng.uniform(0, 1e-3, n), G=rng.uniform(-50, 50, n), base=_transform(rng),
-        tool=_transform(rng), name=f"random {joint}")
+        alpha=rng.uniform(-np.pi, np.pi, n),
+        a=rng.uniform(-0.5, 0.5, n),
+        d=rng.uniform(-0.5, 0.5, n),
+        offset=rng.uniform(-1, 1, n),
+        joint=joint,
+        theta=rng.uniform(-np.pi, np.pi, n),
+        mass=rng.uniform(0.5, 5, n),
+        com=rng.uniform(-0.2, 0.2, (n, 3)),
+        inertia=np.array(inertia),
+        Jm=rng.uniform(0, 1e-3, n),
+        G=rng.uniform(-50, 50, n),
+        base=_transform(rng),
+        tool=_transform(rng),
+        name=f"random {joint}",
+    )
 
 
 def _close(ours, ref, rtol=1e-9):
@@ -58,12 +68,14 @@ def test_any_robot_agrees_with_pinocchio(n, seed):
     _close(robot.inertia(q), np.triu(M) + np.triu(M, 1).transpose(0, 2, 1))
     _close(robot.accel(q, qd, qdd), pin_batch(pin.aba, model, q, qd, qdd), rtol=1e-7)
     nle = pin_batch(pin.nonLinearEffects, model, q, qd) - pin_batch(
-        pin.computeGeneralizedGravity, model, q)
+        pin.computeGeneralizedGravity, model, q
+    )
     _close(np.einsum("nij,nj->ni", robot.coriolis(q, qd), qd), nle)
     _close(robot.fkine(q), fkine_pin(model, q))
     data, fid = model.createData(), model.getFrameId("tool")
-    J = np.array([pin.computeFrameJacobian(model, data, qi, fid, pin.LOCAL_WORLD_ALIGNED)
-                  for qi in q])
+    J = np.array(
+        [pin.computeFrameJacobian(model, data, qi, fid, pin.LOCAL_WORLD_ALIGNED) for qi in q]
+    )
     _close(robot.jacob0(q), J.reshape(5, 6, n))
     F = robot.fkine_all(q)
     assert F.shape == (5, n + 1, 4, 4)
@@ -126,8 +138,7 @@ def test_shapes_and_dtypes_are_checked_before_the_kernel():
     # other dtypes and layouts are converted, not rejected
     q = np.arange(12, dtype=np.float32).reshape(2, 6)[:, ::-1]
     np.testing.assert_array_equal(PUMA.gravload(q), PUMA.gravload(np.array(q, dtype=float)))
-    np.testing.assert_array_equal(PUMA.gravload([0, 1, 2, 3, 4, 5]),
-                                  PUMA.gravload(np.arange(6.0)))
+    np.testing.assert_array_equal(PUMA.gravload([0, 1, 2, 3, 4, 5]), PUMA.gravload(np.arange(6.0)))
 
 
 def test_read_only_input_is_accepted():
@@ -139,18 +150,21 @@ def test_read_only_input_is_accepted():
 @pytest.mark.parametrize("fun", ["rne", "accel"])
 def test_overflow_is_an_error_naming_the_input(fun):
     q, qd = np.zeros(6), np.full(6, 1e200)
-    call = {"rne": lambda: PUMA.rne(q, qd, np.zeros(6)),
-            "accel": lambda: PUMA.accel(q, qd, np.zeros(6)),
-            "coriolis": lambda: PUMA.coriolis(q, qd)}[fun]
+    call = {
+        "rne": lambda: PUMA.rne(q, qd, np.zeros(6)),
+        "accel": lambda: PUMA.accel(q, qd, np.zeros(6)),
+        "coriolis": lambda: PUMA.coriolis(q, qd),
+    }[fun]
     with pytest.raises(ValueError, match=r"overflowed .* input qd\[0\] = 1e\+200 is too large"):
         call()
 
 
 def test_massless_robot_accel_names_the_joint():
-    robot = random_robot(3, 11, joint="RRR").replace(mass=[1.0, 2.0, 0.0],
-                                                     link_inertia=np.zeros((3, 3, 3)) + np.stack(
-                                                         [np.eye(3), np.eye(3), np.zeros((3, 3))]),
-                                                     Jm=np.zeros(3))
+    robot = random_robot(3, 11, joint="RRR").replace(
+        mass=[1.0, 2.0, 0.0],
+        link_inertia=np.zeros((3, 3, 3)) + np.stack([np.eye(3), np.eye(3), np.zeros((3, 3))]),
+        Jm=np.zeros(3),
+    )
     with pytest.raises(ValueError, match="singular at sample 0: joint 3 moves no mass"):
         robot.accel(np.zeros(3), np.zeros(3), np.zeros(3))
     with pytest.raises(ValueError, match="singular at sample 0: joint 3"):
@@ -170,10 +184,12 @@ def test_import_does_not_load_numba():
     import pathlib
     import subprocess
     import sys
+
     code = "import sys, fruitarm; print('numba' in sys.modules)"
     root = pathlib.Path(__file__).resolve().parents[1]
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=root,
-                         check=True).stdout.strip()
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, cwd=root, check=True
+    ).stdout.strip()
     assert out == "False"
 
 
@@ -183,13 +199,17 @@ def test_per_call_kernels_compile_on_their_first_call():
     import pathlib
     import subprocess
     import sys
-    code = ("import numpy as np, fruitarm as fa; from fruitarm import kernels; "
-            "r = fa.puma560(); r.fkine(np.zeros(6)); k = d = kernels.one; "
-            "a = (type(k.fkine1).__name__, type(d.rne1).__name__); r.rne(*np.zeros((3, 6))); "
-            "print(*a, type(d.rne1).__name__, type(d.gravload1).__name__)")
+
+    code = (
+        "import numpy as np, fruitarm as fa; from fruitarm import kernels; "
+        "r = fa.puma560(); r.fkine(np.zeros(6)); k = d = kernels.one; "
+        "a = (type(k.fkine1).__name__, type(d.rne1).__name__); r.rne(*np.zeros((3, 6))); "
+        "print(*a, type(d.rne1).__name__, type(d.gravload1).__name__)"
+    )
     root = pathlib.Path(__file__).resolve().parents[1]
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=root,
-                         check=True).stdout.split()
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, cwd=root, check=True
+    ).stdout.split()
     assert out == ["CPUDispatcher", "_Entry", "CPUDispatcher", "_Entry"]
 
 
@@ -207,8 +227,12 @@ def test_inertia_is_the_toolboxs_columns_of_rne(n, seed):
     np.testing.assert_array_equal(M, M.T)
 
 
-FAST = {"rne": lambda r, q: dy.rne(r, q, q, q), "gravload": lambda r, q: dy.gravload(r, q),
-        "inertia": lambda r, q: dy.inertia(r, q), "accel": lambda r, q: dy.accel(r, q, q, q)}
+FAST = {
+    "rne": lambda r, q: dy.rne(r, q, q, q),
+    "gravload": lambda r, q: dy.gravload(r, q),
+    "inertia": lambda r, q: dy.inertia(r, q),
+    "accel": lambda r, q: dy.accel(r, q, q, q),
+}
 
 
 @pytest.mark.parametrize("name", list(FAST))
@@ -223,11 +247,15 @@ def test_one_sample_path_converts_or_explains_what_it_cannot_take(name):
     strided = np.repeat(q, 2)[::2]
     for other in (ro, strided, list(q), q.reshape(1, 6)[0]):
         np.testing.assert_array_equal(f(PUMA, other), ref)
-    np.testing.assert_allclose(f(PUMA, q.astype(np.float32)), f(PUMA, q.astype(np.float32)
-                                                                  .astype(float)), rtol=0)
+    np.testing.assert_allclose(
+        f(PUMA, q.astype(np.float32)), f(PUMA, q.astype(np.float32).astype(float)), rtol=0
+    )
     for wrong in (np.zeros(5), np.zeros(7)):
-        with pytest.raises(ValueError, match=rf"must have shape \(6,\) or \(N, 6\), got "
-                                             rf"\({wrong.size},\)"):
+        with pytest.raises(
+            ValueError,
+            match=rf"must have shape \(6,\) or \(N, 6\), got "
+            rf"\({wrong.size},\)",
+        ):
             f(PUMA, wrong)
     bad = q.copy()
     bad[2] = np.inf
@@ -246,10 +274,13 @@ def test_one_sample_accel_of_a_massless_joint_names_it():
 def test_link_inertia_must_be_symmetric():
     I = np.eye(3)
     I[0, 1] = 0.2
-    with pytest.raises(ValueError, match=r"link_inertia\[0\] must be symmetric, got \[0, 1\] = "
-                                         r"0.2 and \[1, 0\] = 0"):
+    with pytest.raises(
+        ValueError,
+        match=r"link_inertia\[0\] must be symmetric, got \[0, 1\] = "
+        r"0.2 and \[1, 0\] = 0",
+    ):
         fa.dh_robot(alpha=[0.0], a=[1.0], d=[0.0], inertia=[I])
-    I[0, 1] = 1e-17                                   # rounding of R D R^T: accepted
+    I[0, 1] = 1e-17  # rounding of R D R^T: accepted
     fa.dh_robot(alpha=[0.0], a=[1.0], d=[0.0], inertia=[I])
 
 

@@ -1,6 +1,7 @@
 """The library's layers point one way (README, "Layout"): every import of every module, at module
 level or inside a function, goes to its own layer or one below; an import inside a function
 defers a heavy optional dependency and says so; importing the package reads no file."""
+
 from __future__ import annotations
 
 import ast
@@ -14,10 +15,36 @@ ROOT = Path(__file__).resolve().parent.parent
 PKG = ROOT / "fruitarm"
 
 #: Layer of each top-level part of the package (module or sub-package); higher imports lower.
-CORE = ("checks", "se3", "dh", "kinematics", "ikine", "ikine_analytic", "trajectory", "rne",
-        "dynamics", "fastmath", "io", "textsafe", "pinocchio", "urdf", "kernels", "stickslip", "lazy")
-LAYERS = {**{m: 0 for m in CORE}, "models": 1, "designer": 2, "symbolic": 2, "thesis": 3,
-          "viz": 4, "app": 5, "__main__": 5, "__init__": 1}
+CORE = (
+    "checks",
+    "se3",
+    "dh",
+    "kinematics",
+    "ikine",
+    "ikine_analytic",
+    "trajectory",
+    "rne",
+    "dynamics",
+    "fastmath",
+    "io",
+    "textsafe",
+    "pinocchio",
+    "urdf",
+    "kernels",
+    "stickslip",
+    "lazy",
+)
+LAYERS = {
+    **{m: 0 for m in CORE},
+    "models": 1,
+    "designer": 2,
+    "symbolic": 2,
+    "thesis": 3,
+    "viz": 4,
+    "app": 5,
+    "__main__": 5,
+    "__init__": 1,
+}
 #: Parts of one layer that must not import each other.
 SIBLINGS = {("designer", "symbolic"), ("symbolic", "designer")}
 #: What a function may import, deferred (heavy or optional), and why.
@@ -51,8 +78,10 @@ def _target(path: Path, node, root: Path = ROOT) -> str:
         return node.names[0].name
     if node.level == 0:
         return node.module or ""
-    package = list(path.relative_to(root).with_suffix("").parts)[:-1]   # a/b/c.py, a/b/__init__.py: a.b
-    base = package[:len(package) - (node.level - 1)]
+    package = list(path.relative_to(root).with_suffix("").parts)[
+        :-1
+    ]  # a/b/c.py, a/b/__init__.py: a.b
+    base = package[: len(package) - (node.level - 1)]
     return ".".join(base + ([node.module] if node.module else []))
 
 
@@ -66,7 +95,7 @@ def _imports(path: Path, root: Path = ROOT):
             f = in_func or isinstance(child, (ast.FunctionDef, ast.AsyncFunctionDef, ast.Lambda))
             if isinstance(child, (ast.Import, ast.ImportFrom)):
                 targets = [_target(path, child, root)]
-                if isinstance(child, ast.ImportFrom):           # from a import b: a.b
+                if isinstance(child, ast.ImportFrom):  # from a import b: a.b
                     targets = [f"{targets[0]}.{a.name}" for a in child.names]
                 out.extend((t, child.lineno, in_func) for t in targets)
             walk(child, f)
@@ -96,8 +125,10 @@ def test_imports_point_down(path):
         if p != path or dst not in LAYERS:
             continue
         if LAYERS[dst] > LAYERS[src] or (src, dst) in SIBLINGS:
-            bad.append(f"{path.relative_to(ROOT)}:{line} ({src}, layer {LAYERS[src]}) imports "
-                       f"{target} ({dst}, layer {LAYERS[dst]})")
+            bad.append(
+                f"{path.relative_to(ROOT)}:{line} ({src}, layer {LAYERS[src]}) imports "
+                f"{target} ({dst}, layer {LAYERS[dst]})"
+            )
     assert not bad, "\n".join(bad)
 
 
@@ -108,12 +139,15 @@ def test_function_level_imports_defer_a_heavy_dependency(path):
     for target, line, in_func in _imports(path):
         if not in_func:
             continue
-        ok = any(target == d or target.startswith(d if d.endswith("_") else d + ".")
-                 for d in DEFERRABLE)
+        ok = any(
+            target == d or target.startswith(d if d.endswith("_") else d + ".") for d in DEFERRABLE
+        )
         text = lines[line - 1] + " " + (lines[line - 2] if line >= 2 else "")
         if not ok or "deferred" not in text:
-            bad.append(f"{path.relative_to(ROOT)}:{line} imports {target} inside a function "
-                       + ("without a '# deferred: why' comment" if ok else "(not deferrable)"))
+            bad.append(
+                f"{path.relative_to(ROOT)}:{line} imports {target} inside a function "
+                + ("without a '# deferred: why' comment" if ok else "(not deferrable)")
+            )
     assert not bad, "\n".join(bad)
 
 
@@ -125,27 +159,31 @@ def test_the_checker_sees_a_bad_edge(tmp_path):
     core.write_text("from .designer import design_arm\n\ndef f():\n    import json\n")
     found = [(t, inside) for t, _, inside in _imports(core, tmp_path)]
     assert ("fruitarm.designer.design_arm", False) in found and ("json", True) in found
-    init = tmp_path / "fruitarm" / "models" / "__init__.py"      # relative to a package
+    init = tmp_path / "fruitarm" / "models" / "__init__.py"  # relative to a package
     init.parent.mkdir()
     init.write_text("from ..viz import figures\nfrom .puma560 import puma560\n")
-    assert [t for t, _, _ in _imports(init, tmp_path)] == ["fruitarm.viz.figures",
-                                                          "fruitarm.models.puma560.puma560"]
+    assert [t for t, _, _ in _imports(init, tmp_path)] == [
+        "fruitarm.viz.figures",
+        "fruitarm.models.puma560.puma560",
+    ]
 
 
 def test_import_reads_no_data_and_is_quick():
-    code = ("import sys, time\n"
-            "opened = []\n"
-            "sys.addaudithook(lambda e, a: opened.append(str(a[0])) if e == 'open' else None)\n"
-            "t = time.perf_counter()\n"
-            "import fruitarm\n"
-            "dt = time.perf_counter() - t\n"
-            "data = [p for p in opened if '/data/' in p and not p.endswith('.py')]\n"
-            "print(dt, data)\n"
-            "assert not data, data\n"
-            "import fruitarm.designer, fruitarm.thesis, fruitarm.app.cli\n"
-            "data = [p for p in opened if '/data/' in p and not p.endswith('.py')]\n"
-            "assert not data, data\n")
+    code = (
+        "import sys, time\n"
+        "opened = []\n"
+        "sys.addaudithook(lambda e, a: opened.append(str(a[0])) if e == 'open' else None)\n"
+        "t = time.perf_counter()\n"
+        "import fruitarm\n"
+        "dt = time.perf_counter() - t\n"
+        "data = [p for p in opened if '/data/' in p and not p.endswith('.py')]\n"
+        "print(dt, data)\n"
+        "assert not data, data\n"
+        "import fruitarm.designer, fruitarm.thesis, fruitarm.app.cli\n"
+        "data = [p for p in opened if '/data/' in p and not p.endswith('.py')]\n"
+        "assert not data, data\n"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd="/")
     assert out.returncode == 0, out.stderr
     dt = float(out.stdout.split()[0])
-    assert dt < 2.0, f"import fruitarm took {dt:.2f} s"     # 0.5 s target, margin for a busy CI
+    assert dt < 2.0, f"import fruitarm took {dt:.2f} s"  # 0.5 s target, margin for a busy CI

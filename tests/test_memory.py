@@ -1,6 +1,7 @@
 """Batch functions allocate only their output: peak memory at 2e5 samples, in a fresh process.
 
 tracemalloc sees numpy's allocations; the kernels' own scratch (numba) is a few n-sized arrays."""
+
 import json
 import pathlib
 import subprocess
@@ -34,12 +35,19 @@ print(json.dumps({"peak": tracemalloc.get_traced_memory()[1], "out": out.nbytes}
 """
 
 
-@pytest.mark.parametrize("name", ["coriolis", "inertia", "accel", "rne", "fkine_all", "jacob0",
-                                  "gravload", "ikine_all"])
+@pytest.mark.parametrize(
+    "name", ["coriolis", "inertia", "accel", "rne", "fkine_all", "jacob0", "gravload", "ikine_all"]
+)
 def test_peak_memory_is_the_output(name):
     N = 200_000
-    res = subprocess.run([sys.executable, "-c", CODE, name, str(N)], capture_output=True,
-                         text=True, cwd=ROOT, check=True, timeout=120)
+    res = subprocess.run(
+        [sys.executable, "-c", CODE, name, str(N)],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        check=True,
+        timeout=120,
+    )
     got = json.loads(res.stdout.strip().splitlines()[-1])
     # the output itself plus at most one input-sized temporary (a dtype conversion or a copy);
     # ikine_all works in chunks of CHUNK poses, each with temporaries of ~3 kB a pose

@@ -1,4 +1,5 @@
 """The D-H model, the thesis's Puma 560 built from data/, and the data reader's checks."""
+
 import numpy as np
 import pytest
 
@@ -33,8 +34,10 @@ def test_puma_parameters_come_from_the_listing():
     np.testing.assert_array_equal(r.link_inertia[:, 1, 1], links["Iyy"])
     diff = read_table(fa.io.data_path("puma560", "text_vs_code.csv"))
     text = fa.puma560("thesis-text")
-    got = {"Iyy[kg*m^2]": (r.link_inertia[3, 1, 1], text.link_inertia[3, 1, 1]),
-           "rz[m]": (r.com[5, 2], text.com[5, 2])}
+    got = {
+        "Iyy[kg*m^2]": (r.link_inertia[3, 1, 1], text.link_inertia[3, 1, 1]),
+        "rz[m]": (r.com[5, 2], text.com[5, 2]),
+    }
     for link, col, t, c in zip(diff["link"], diff["column"], diff["text"], diff["code"]):
         assert got[col] == (float(c), float(t)), (link, col)
     mot = read_table(fa.io.data_path("puma560", "motors.csv"))
@@ -87,15 +90,18 @@ def test_robot_is_frozen_and_replace_copies():
     assert r.mass[0] == 4.43 and r2.mass[0] == 1.0
 
 
-@pytest.mark.parametrize("kw, match", [
-    (dict(alpha=[], a=[], d=[]), "alpha"),
-    (dict(alpha=[0, 0], a=[1.0], d=[0, 0]), r"a must have shape \(2,\)"),
-    (dict(alpha=[0], a=[np.nan], d=[0]), "a must be finite"),
-    (dict(alpha=[0], a=[1], d=[0], joint="X"), "joint"),
-    (dict(alpha=[0], a=[1], d=[0], mass=[-1.0]), "mass"),
-    (dict(alpha=[0], a=[1], d=[0], qlim=[[1.0, -1.0]]), "qlim"),
-    (dict(alpha=[0], a=[1], d=[0], friction_model="rtb5"), "friction_model"),
-])
+@pytest.mark.parametrize(
+    "kw, match",
+    [
+        (dict(alpha=[], a=[], d=[]), "alpha"),
+        (dict(alpha=[0, 0], a=[1.0], d=[0, 0]), r"a must have shape \(2,\)"),
+        (dict(alpha=[0], a=[np.nan], d=[0]), "a must be finite"),
+        (dict(alpha=[0], a=[1], d=[0], joint="X"), "joint"),
+        (dict(alpha=[0], a=[1], d=[0], mass=[-1.0]), "mass"),
+        (dict(alpha=[0], a=[1], d=[0], qlim=[[1.0, -1.0]]), "qlim"),
+        (dict(alpha=[0], a=[1], d=[0], friction_model="rtb5"), "friction_model"),
+    ],
+)
 def test_bad_robot_definitions(kw, match):
     with pytest.raises(ValueError, match=match):
         fa.dh_robot(**kw)

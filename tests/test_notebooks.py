@@ -1,6 +1,7 @@
 """House rules of the book's notebooks (book/*.ipynb), checked statically: notebooks call the
 library and show (no def/class/lambda), are committed executed, tag meshcat cells
 ``nbval-ignore-output``, caption every figure with the thesis's number, and are all in _toc.yml."""
+
 from __future__ import annotations
 
 import ast
@@ -29,8 +30,9 @@ def _python(src: str) -> str:
 def test_notebook_holds_no_logic_of_its_own(path):
     for cell in _code_cells(path):
         for node in ast.walk(ast.parse(_python(cell.source))):
-            assert not isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef, ast.Lambda)), \
-                f"{path.name}: define functions in the library, not in the notebook:\n{cell.source}"
+            assert not isinstance(
+                node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef, ast.Lambda)
+            ), f"{path.name}: define functions in the library, not in the notebook:\n{cell.source}"
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
@@ -38,7 +40,9 @@ def test_notebook_is_committed_executed_in_order(path):
     cells = _code_cells(path)
     counts = [c.execution_count for c in cells]
     assert None not in counts, f"{path.name} has unexecuted cells"
-    assert counts == sorted(counts) and len(set(counts)) == len(counts), f"{path.name}: run top to bottom"
+    assert counts == sorted(counts) and len(set(counts)) == len(counts), (
+        f"{path.name}: run top to bottom"
+    )
     for c in cells:
         assert not [o for o in c.outputs if o.output_type == "error"], f"{path.name}: error output"
         assert "execution" not in c.metadata, f"{path.name}: stored execution timings (strip them)"
@@ -48,7 +52,9 @@ def test_notebook_is_committed_executed_in_order(path):
 def test_meshcat_cells_are_not_compared_by_nbval(path):
     for c in _code_cells(path):
         if re.search(r"\bmc\.(recorder|live_viewer|book_animation)\(", c.source):
-            assert "nbval-ignore-output" in c.metadata.get("tags", []), f"{path.name}: tag\n{c.source}"
+            assert "nbval-ignore-output" in c.metadata.get("tags", []), (
+                f"{path.name}: tag\n{c.source}"
+            )
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
@@ -56,7 +62,9 @@ def test_every_figure_output_has_a_numbered_caption(path):
     for c in _code_cells(path):
         if any("image/png" in o.get("data", {}) for o in c.outputs):
             caption = c.metadata.get("mystnb", {}).get("figure", {}).get("caption", "")
-            assert CAPTION.match(caption), f"{path.name}: figure without a 'Figure N-M' caption:\n{c.source}"
+            assert CAPTION.match(caption), (
+                f"{path.name}: figure without a 'Figure N-M' caption:\n{c.source}"
+            )
 
 
 #: a numbered caption: "Figure 5-9. ..." or "Table 5-1. ..." (not "Figure 5-9, animated: ...")
@@ -69,7 +77,9 @@ def _captions(path):
     """The captions of a notebook: figure cells', Markdown figures' and the HTML tables'."""
     for c in nbformat.read(path, as_version=4).cells:
         if c.cell_type == "markdown":
-            yield from re.findall(r"^```\{figure\}[^\n]*\n(?::[^\n]*\n)*\n?([^\n]+)", c.source, re.M)
+            yield from re.findall(
+                r"^```\{figure\}[^\n]*\n(?::[^\n]*\n)*\n?([^\n]+)", c.source, re.M
+            )
             continue
         yield c.metadata.get("mystnb", {}).get("figure", {}).get("caption", "")
         for o in c.outputs:
@@ -88,8 +98,16 @@ def test_every_number_is_the_caption_of_one_figure_or_table():
                 seen.setdefault(f"{m.group(1)} {m.group(2)}", []).append(path.name)
     twice = {k: v for k, v in seen.items() if len(v) > 1}
     assert twice == {}, f"numbers captioned more than once: {twice}"
-    for number in ("Table 5-1", "Table 5-2", "Figure 5-6", "Figure 5-9", "Figure 5-11",
-                   "Figure 5-13", "Figure 5-15", "Figure B-10"):
+    for number in (
+        "Table 5-1",
+        "Table 5-2",
+        "Figure 5-6",
+        "Figure 5-9",
+        "Figure 5-11",
+        "Figure 5-13",
+        "Figure 5-15",
+        "Figure B-10",
+    ):
         assert seen.get(number) == ["ch5_designer.ipynb"], f"{number}: {seen.get(number)}"
 
 
@@ -99,13 +117,15 @@ def test_every_notebook_is_in_the_toc():
     for path in NOTEBOOKS:
         assert f"book/{path.stem}" in files, f"{path.name} is not in _toc.yml"
     for f in files:
-        assert any((ROOT / f).with_suffix(s).is_file() for s in (".ipynb", ".md")), f"_toc.yml lists missing {f}"
+        assert any((ROOT / f).with_suffix(s).is_file() for s in (".ipynb", ".md")), (
+            f"_toc.yml lists missing {f}"
+        )
 
 
 def test_intro_chapter_map_names_every_page_of_the_toc():
     toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
     intro = (ROOT / "book" / "intro.md").read_text()
-    chapter_map = intro[intro.index("## How the chapters map to the thesis"):]
+    chapter_map = intro[intro.index("## How the chapters map to the thesis") :]
     for entry in toc["chapters"]:
         page = Path(entry["file"])
         suffix = ".ipynb" if (ROOT / page).with_suffix(".ipynb").is_file() else ".md"
@@ -113,7 +133,9 @@ def test_intro_chapter_map_names_every_page_of_the_toc():
     assert "will be added" not in intro
 
 
-@pytest.mark.parametrize("path", [p for p in NOTEBOOKS if re.match(r"ch[2-5]_", p.name)], ids=lambda p: p.name)
+@pytest.mark.parametrize(
+    "path", [p for p in NOTEBOOKS if re.match(r"ch[2-5]_", p.name)], ids=lambda p: p.name
+)
 def test_chapter_teaches(path):
     """Learning goals at the top, a summary and >= 5 exercises, each with a solution that runs
     in the notebook and asserts its result."""
@@ -124,10 +146,15 @@ def test_chapter_teaches(path):
     labels = [m for s in md for m in re.findall(r"^```\{exercise\}.*\n:label: (\S+)", s, re.M)]
     assert len(labels) >= 5, f"{path.name}: {len(labels)} exercises"
     for label in labels:
-        i = next(i for i, c in enumerate(cells) if c.cell_type == "markdown"
-                 and c.source.startswith("```{solution-start} " + label))
+        i = next(
+            i
+            for i, c in enumerate(cells)
+            if c.cell_type == "markdown" and c.source.startswith("```{solution-start} " + label)
+        )
         code = cells[i + 1]
-        assert code.cell_type == "code" and "assert " in code.source, f"{label}: no asserting solution"
+        assert code.cell_type == "code" and "assert " in code.source, (
+            f"{label}: no asserting solution"
+        )
         assert cells[i + 2].source.startswith("```{solution-end}"), label
 
 
@@ -138,13 +165,19 @@ def test_equations_of_chapter_2_are_labelled_once_and_linked():
     tags: dict[str, int] = {}
     for path in NOTEBOOKS:
         for c in nbformat.read(path, as_version=4).cells:
-            texts = [c.source] if c.cell_type == "markdown" else [
-                "".join(o.get("data", {}).get("text/latex", "")) for o in c.outputs]
+            texts = (
+                [c.source]
+                if c.cell_type == "markdown"
+                else ["".join(o.get("data", {}).get("text/latex", "")) for o in c.outputs]
+            )
             for t in texts:
                 for n in re.findall(r"\\text\{\((2-\d+)\)\}", t):
                     tags[n] = tags.get(n, 0) + 1
-    ch2 = "\n".join(c.source for c in nbformat.read(ROOT / "book" / "ch2_background.ipynb",
-                                                   as_version=4).cells if c.cell_type == "markdown")
+    ch2 = "\n".join(
+        c.source
+        for c in nbformat.read(ROOT / "book" / "ch2_background.ipynb", as_version=4).cells
+        if c.cell_type == "markdown"
+    )
     labels = re.findall(r"^\(eq-(2-\d+)\)=\n\$\$.*\\text\{\(\1\)\} \$\$$", ch2, re.M)
     assert len(labels) == len(set(labels)), "duplicate equation labels"
     assert {n for n, k in tags.items() if k > 1} == set(), f"tags shown more than once: {tags}"

@@ -1,6 +1,7 @@
 """Orchard mode (``fruitarm.designer.orchard``, ``python -m fruitarm design --orchard``), checked
 against independent references: ``design_arm`` of the mean fruits, the thesis's numbers of the
 bundled trees, forward kinematics of the reached fruits, and line-numbered file errors."""
+
 import json
 import subprocess
 import sys
@@ -23,8 +24,9 @@ SAMPLE = data_path("orchards", "sample.csv")
 def csv_text(trees: dict) -> str:
     rows = ["tree,fruit,x,y,z"]
     for name, fr in trees.items():
-        rows += [f"{name},{f},{p[0]!r},{p[1]!r},{p[2]!r}"
-                 for f, p in fr.items() if f in FRUIT_NAMES]
+        rows += [
+            f"{name},{f},{p[0]!r},{p[1]!r},{p[2]!r}" for f, p in fr.items() if f in FRUIT_NAMES
+        ]
     return "\n".join(rows) + "\n"
 
 
@@ -77,12 +79,14 @@ def test_per_tree_designs_are_design_arm(mixed, mixed_result):
     for name in mixed_result.orchard.names[::7]:
         j = mixed_result.orchard.names.index(name)
         ref = design_arm(mixed[name])
-        assert (mixed_result.a[j], mixed_result.b[j], mixed_result.d[j]) == \
-            pytest.approx((ref.a, ref.b, ref.d), abs=1e-12)
+        assert (mixed_result.a[j], mixed_result.b[j], mixed_result.d[j]) == pytest.approx(
+            (ref.a, ref.b, ref.d), abs=1e-12
+        )
         own = [f for f, m in zip(FRUIT_NAMES, mixed_result.own_misses[j]) if m]
         assert own == ref.unreachable()
-        np.testing.assert_allclose(mixed_result.own_peak[j],
-                                   np.nanmax(ref.max_torque_array(), axis=0), rtol=1e-9)
+        np.testing.assert_allclose(
+            mixed_result.own_peak[j], np.nanmax(ref.max_torque_array(), axis=0), rtol=1e-9
+        )
 
 
 def _reached_by_fk(design, tree) -> list[bool]:
@@ -126,6 +130,7 @@ def test_cover_property(seed, cover):
 
 def test_yaml_and_csv_agree(mixed, tmp_path):
     import yaml
+
     sub = dict(list(mixed.items())[:6])
     (tmp_path / "o.yaml").write_text(yaml.safe_dump({"trees": sub}))
     (tmp_path / "o.csv").write_text(csv_text(sub))
@@ -143,8 +148,12 @@ BAD_CSV = [
     ("tree,fruit,x,y,z\nt,highest,0,0,nan\n", 2, "must be finite"),
     ("tree,fruit,x,y,z\nt,highest,0,0,1\nt,highest,0,0,2\n", 3, "second highest fruit"),
     ("tree,fruit,x,y,z\nt,highest,0,0,1\n", 2, "lacks the lowest, left, right, front fruit"),
-    ("tree,fruit,x,y,z\nt,highest,0,0,1\nt,lowest,0,0,2\nt,left,0,-1,1\nt,right,0,1,1\n"
-     "t,front,1,0,1\n", 3, "lowest fruit z=2 m is above the highest z=1 m"),
+    (
+        "tree,fruit,x,y,z\nt,highest,0,0,1\nt,lowest,0,0,2\nt,left,0,-1,1\nt,right,0,1,1\n"
+        "t,front,1,0,1\n",
+        3,
+        "lowest fruit z=2 m is above the highest z=1 m",
+    ),
 ]
 
 
@@ -178,8 +187,12 @@ def test_size_limits(tmp_path, monkeypatch):
 
 
 def run(*args):
-    p = subprocess.run([sys.executable, "-m", "fruitarm", *map(str, args)], capture_output=True,
-                       text=True, timeout=120)
+    p = subprocess.run(
+        [sys.executable, "-m", "fruitarm", *map(str, args)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     return p.returncode, p.stdout, p.stderr
 
 
@@ -190,7 +203,7 @@ def test_cli_orchard_json():
     ref = O.design_orchard(O.read_orchard(SAMPLE), cover=0.9)
     assert doc["trees"] == 24 and doc["average"]["a"] == pytest.approx(ref.average.a)
     assert doc["cover"]["share"] >= 0.9
-    peach = design_arm(load_fruits("peach"))          # the sample's tree peach-0 is the thesis's
+    peach = design_arm(load_fruits("peach"))  # the sample's tree peach-0 is the thesis's
     assert doc["per_tree"][0]["a"] == pytest.approx(peach.a)
 
 
@@ -200,13 +213,16 @@ def test_cli_orchard_text():
     assert "Orchard of 24 trees" in out and "average (thesis)" in out and "cover 0.9" in out
 
 
-@pytest.mark.parametrize("args, msg", [
-    (("--orchard", "nope.csv"), "--orchard: cannot read nope.csv"),
-    (("--orchard", SAMPLE, "--cover", "1.5"), "--cover: must be a share"),
-    (("--orchard", SAMPLE, "--cover", "abc"), "--cover: 'abc' is not a number"),
-    (("--cover", "0.9", "--fruits", "peach"), "--cover needs --orchard"),
-    (("--orchard", SAMPLE, "--fruits", "peach"), "cannot be combined with --fruits"),
-])
+@pytest.mark.parametrize(
+    "args, msg",
+    [
+        (("--orchard", "nope.csv"), "--orchard: cannot read nope.csv"),
+        (("--orchard", SAMPLE, "--cover", "1.5"), "--cover: must be a share"),
+        (("--orchard", SAMPLE, "--cover", "abc"), "--cover: 'abc' is not a number"),
+        (("--cover", "0.9", "--fruits", "peach"), "--cover needs --orchard"),
+        (("--orchard", SAMPLE, "--fruits", "peach"), "cannot be combined with --fruits"),
+    ],
+)
 def test_cli_orchard_errors_are_one_line(args, msg, tmp_path):
     rc, out, err = run("design", *args)
     assert rc == 2 and out == ""
@@ -215,7 +231,9 @@ def test_cli_orchard_errors_are_one_line(args, msg, tmp_path):
 
 @pytest.mark.parametrize("extra", (("--fruits", "peach"), ("--orchard", SAMPLE)))
 def test_cli_urdf(extra, tmp_path):
-    pytest.importorskip("fruitarm.urdf", reason="fruitarm.urdf (the URDF export) is not merged yet")
+    pytest.importorskip(
+        "fruitarm.urdf", reason="fruitarm.urdf (the URDF export) is not merged yet"
+    )
     path = tmp_path / "arm.urdf"
     rc, out, err = run("design", *extra, "--urdf", path)
     assert rc == 0, err

@@ -1,4 +1,5 @@
 """The README's example runs and prints what its comments promise."""
+
 import contextlib
 import io
 import re
@@ -18,7 +19,7 @@ def test_readme_example_runs_and_reproduces_fk_example():
     assert len(code.strip().splitlines()) <= 12
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
-        exec(compile(code, str(README), "exec"), {})   # our own README, not user input
+        exec(compile(code, str(README), "exec"), {})  # our own README, not user input
     lines = out.getvalue().splitlines()
     assert lines[0] == "[0.5 0.6 0.3]"
     assert len(lines) == 2

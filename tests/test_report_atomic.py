@@ -1,5 +1,6 @@
 """``--report DIR`` writes every file or none (issue 12): staged inside DIR (the same filesystem,
 so a mount point works), moved file by file, and rolled back when a move fails part-way."""
+
 from __future__ import annotations
 
 import os
@@ -37,21 +38,28 @@ def failing_after(n: int, monkeypatch):
             raise OSError(28, "No space left on device (injected)")
         moves.append(dst)
         real(src, dst)
+
     monkeypatch.setattr(H, "_move", move)
     return moves
 
 
 def run(*args, cwd=None):
     env = dict(os.environ, PYTHONPATH=str(ROOT))
-    p = subprocess.run([sys.executable, "-m", "fruitarm", *map(str, args)], capture_output=True,
-                       text=True, cwd=cwd, timeout=300, env=env)
+    p = subprocess.run(
+        [sys.executable, "-m", "fruitarm", *map(str, args)],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        timeout=300,
+        env=env,
+    )
     return p.returncode, p.stdout, p.stderr
 
 
 def test_a_failure_after_the_first_file_restores_the_old_report(design, tmp_path, monkeypatch):
     d = tmp_path / "rep"
     d.mkdir()
-    (d / "pick_cycle.png").write_bytes(b"old plot")           # the first file moved
+    (d / "pick_cycle.png").write_bytes(b"old plot")  # the first file moved
     (d / "report.html").write_text("old page")
     (d / "notes.txt").write_text("mine")
     before = snapshot(d)
@@ -59,7 +67,7 @@ def test_a_failure_after_the_first_file_restores_the_old_report(design, tmp_path
     with pytest.raises(H.ReportError, match="injected") as exc:
         H.write_report(design, d)
     assert exc.value.status == 1 and len(moves) == 1
-    assert snapshot(d) == before                              # as it was: no hidden folder either
+    assert snapshot(d) == before  # as it was: no hidden folder either
 
 
 @pytest.mark.parametrize("after", [0, 1, 3])
@@ -82,6 +90,7 @@ def test_any_exception_while_moving_rolls_back(design, tmp_path, monkeypatch):
             raise KeyboardInterrupt
         calls.append(dst)
         real(src, dst)
+
     monkeypatch.setattr(H, "_move", move)
     with pytest.raises(KeyboardInterrupt):
         H.write_report(design, d)
@@ -108,8 +117,9 @@ def test_a_directory_named_report_html_is_refused_and_nothing_changes(tmp_path):
     assert snapshot(d) == before
 
 
-def test_a_directory_named_report_html_stops_the_move_and_rolls_back(design, tmp_path,
-                                                                       monkeypatch):
+def test_a_directory_named_report_html_stops_the_move_and_rolls_back(
+    design, tmp_path, monkeypatch
+):
     """Without the up-front check, the move into the directory fails after three PNGs: they are
     taken back."""
     d = tmp_path / "rep"
@@ -124,8 +134,9 @@ def test_a_directory_named_report_html_stops_the_move_and_rolls_back(design, tmp
 def _can_mount() -> str | None:
     if not shutil.which("unshare") or not shutil.which("mount"):
         return "unshare or mount not installed"
-    p = subprocess.run(["unshare", "-m", "sh", "-c", "mount -t tmpfs none /mnt"],
-                       capture_output=True, text=True)
+    p = subprocess.run(
+        ["unshare", "-m", "sh", "-c", "mount -t tmpfs none /mnt"], capture_output=True, text=True
+    )
     return None if p.returncode == 0 else f"cannot mount a tmpfs: {p.stderr.strip()}"
 
 
@@ -138,12 +149,15 @@ def test_report_into_a_mount_point(tmp_path):
     d = tmp_path / "mnt"
     d.mkdir()
     py = f"{sys.executable} -m fruitarm design --fruits peach --report {d}"
-    script = (f"mount -t tmpfs none {d} && echo old > {d}/report.html && "
-              f"PYTHONPATH={ROOT} {py} > /dev/null; echo rc=$?; "
-              f"stat -f -c %T {d}; ls -A {d}; head -c 15 {d}/report.html")
-    p = subprocess.run(["unshare", "-m", "sh", "-c", script], capture_output=True, text=True,
-                       timeout=300)
+    script = (
+        f"mount -t tmpfs none {d} && echo old > {d}/report.html && "
+        f"PYTHONPATH={ROOT} {py} > /dev/null; echo rc=$?; "
+        f"stat -f -c %T {d}; ls -A {d}; head -c 15 {d}/report.html"
+    )
+    p = subprocess.run(
+        ["unshare", "-m", "sh", "-c", script], capture_output=True, text=True, timeout=300
+    )
     lines = p.stdout.split()
     assert lines[:2] == ["rc=0", "tmpfs"], p.stdout + p.stderr
     assert lines[2:6] == NAMES and lines[6] == "<!DOCTYPE", p.stdout
-    assert list(d.iterdir()) == []                 # the mount lived in the namespace only
+    assert list(d.iterdir()) == []  # the mount lived in the namespace only

@@ -1,5 +1,6 @@
 """The generated closed-form Puma 560 module: equal to the symbolic expressions and to the numeric
 dynamics, in sync with its generator, vectorised as documented."""
+
 import importlib.util
 import math
 import subprocess
@@ -43,8 +44,12 @@ def test_generated_equals_numeric_rne(batch):
 def test_generated_matrices_reassemble_tau(batch):
     q, qd, qdd = batch
     qq = np.stack([qd[:, j] * qd[:, k] for j, k in gen.PAIRS], axis=1)
-    tau = (np.einsum("nij,nj->ni", gen.A(q), qdd) + np.einsum("nik,nk->ni", gen.B(q), qq)
-           + np.einsum("nij,nj->ni", gen.C(q), qd**2) + gen.G(q))
+    tau = (
+        np.einsum("nij,nj->ni", gen.A(q), qdd)
+        + np.einsum("nik,nk->ni", gen.B(q), qq)
+        + np.einsum("nij,nj->ni", gen.C(q), qd**2)
+        + gen.G(q)
+    )
     np.testing.assert_allclose(tau, gen.tau(q, qd, qdd), rtol=0, atol=1e-10)
 
 
@@ -53,8 +58,9 @@ def test_generated_equals_symbolic_expressions(matrices, batch):
     for name, M in zip("ABCG", matrices):
         want = evaluate(M, Q, q)
         got = getattr(gen, name)(q)
-        np.testing.assert_allclose(got, want[:, :, 0] if name == "G" else want, rtol=0, atol=1e-11,
-                                   err_msg=name)
+        np.testing.assert_allclose(
+            got, want[:, :, 0] if name == "G" else want, rtol=0, atol=1e-11, err_msg=name
+        )
 
 
 def test_single_sample_and_broadcasting(batch):
@@ -64,17 +70,30 @@ def test_single_sample_and_broadcasting(batch):
         assert f(q[0]).shape == shape and f(q).shape == (5,) + shape
         np.testing.assert_allclose(f(q[0]), f(q)[0], rtol=0, atol=1e-13)
     assert gen.tau(q[0], qd[0], qdd[0]).shape == (6,)
-    np.testing.assert_allclose(gen.tau(q[0], qd, qdd), gen.tau(np.tile(q[0], (5, 1)), qd, qdd), atol=1e-13)
-    np.testing.assert_allclose(gen.tau(q, qd[0], qdd[:1]), RIGID.rne(q, np.tile(qd[0], (5, 1)),
-                                                                   np.tile(qdd[0], (5, 1))), atol=1e-9)
-    np.testing.assert_allclose(gen.tau(q[0], qd[0], qdd[0]), RIGID.rne(q[0], qd[0], qdd[0]), atol=1e-9)
+    np.testing.assert_allclose(
+        gen.tau(q[0], qd, qdd), gen.tau(np.tile(q[0], (5, 1)), qd, qdd), atol=1e-13
+    )
+    np.testing.assert_allclose(
+        gen.tau(q, qd[0], qdd[:1]),
+        RIGID.rne(q, np.tile(qd[0], (5, 1)), np.tile(qdd[0], (5, 1))),
+        atol=1e-9,
+    )
+    np.testing.assert_allclose(
+        gen.tau(q[0], qd[0], qdd[0]), RIGID.rne(q[0], qd[0], qdd[0]), atol=1e-9
+    )
 
 
-@pytest.mark.parametrize("args, message", [
-    ((np.zeros(5), np.zeros(6), np.zeros(6)), r"q must have shape \(6,\)"),
-    ((np.zeros(6), np.zeros((2, 6)), np.zeros((3, 6))), "qdd has 3 samples, expected 1 or 3|qd has 2"),
-    ((np.full(6, np.nan), np.zeros(6), np.zeros(6)), "q must be finite"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        ((np.zeros(5), np.zeros(6), np.zeros(6)), r"q must have shape \(6,\)"),
+        (
+            (np.zeros(6), np.zeros((2, 6)), np.zeros((3, 6))),
+            "qdd has 3 samples, expected 1 or 3|qd has 2",
+        ),
+        ((np.full(6, np.nan), np.zeros(6), np.zeros(6)), "q must be finite"),
+    ],
+)
 def test_generated_rejects_bad_input(args, message):
     with pytest.raises(ValueError, match=message):
         gen.tau(*args)
@@ -86,8 +105,12 @@ def test_regeneration_reproduces_the_committed_file():
 
 
 def test_generate_check_command():
-    out = subprocess.run([sys.executable, "-m", "fruitarm.symbolic.generate", "--check"],
-                         capture_output=True, text=True, timeout=300)
+    out = subprocess.run(
+        [sys.executable, "-m", "fruitarm.symbolic.generate", "--check"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert out.returncode == 0, out.stdout + out.stderr
     assert "up to date" in out.stdout
 
@@ -111,10 +134,15 @@ def test_straight_line_tau_drops_what_the_torques_do_not_need():
     stmts, joints = straight.tau_statements(as_table(lop))
     assert not straight.symmetric_last(as_table(lop)) and joints == [1, 2, 3, 4, 5]
     ns = {}
-    exec("def f(" + ", ".join(f"{x}{j + 1}" for j in joints for x in "sc") + ", u, w):\n"
-         + "    u0, u1, u2, u3, u4, u5 = u\n    w0, w1, w2, w3, w4, w5 = w\n"
-         + "\n".join(straight.print_lines(stmts, {f"tau{j}" for j in range(6)}))
-         + "\n    return [tau0, tau1, tau2, tau3, tau4, tau5]\n", ns)
+    exec(
+        "def f("
+        + ", ".join(f"{x}{j + 1}" for j in joints for x in "sc")
+        + ", u, w):\n"
+        + "    u0, u1, u2, u3, u4, u5 = u\n    w0, w1, w2, w3, w4, w5 = w\n"
+        + "\n".join(straight.print_lines(stmts, {f"tau{j}" for j in range(6)}))
+        + "\n    return [tau0, tau1, tau2, tau3, tau4, tau5]\n",
+        ns,
+    )
     q, qd, qdd = states(6, 50, seed=24)
     trig = [f(q[:, j]) for j in joints for f in (np.sin, np.cos)]
     got = np.stack(ns["f"](*trig, list(qd.T.copy()), list(qdd.T.copy())), axis=1)
@@ -131,19 +159,28 @@ def _load(path):
 
 def test_codegen_for_a_general_arm(tmp_path):
     """Any numeric revolute D-H arm: twists off quarter turns, offsets, two parallel joints."""
-    r = fa.dh_robot(alpha=[0.3, 0.0, -math.pi / 2, 1.1], a=[0.1, 0.5, 0.2, 0.05], d=[0.3, 0.02, 0.0, 0.1],
-                    offset=[0.2, -0.4, math.pi / 2, 0.0], mass=[3.0, 2.0, 1.5, 0.5],
-                    com=[(0.01, 0.02, -0.05), (-0.2, 0.0, 0.03), (0.0, 0.05, 0.1), (0.0, 0.0, 0.02)],
-                    inertia=[[0.1, 0.2, 0.15, 0.01, -0.02, 0.005], [0.05, 0.3, 0.3, 0, 0, 0.01],
-                             [0.02, 0.02, 0.01, 0.001, 0, 0], [0.001, 0.001, 0.002, 0, 0, 0]],
-                    gravity=[0.5, -1.0, -9.7])
+    r = fa.dh_robot(
+        alpha=[0.3, 0.0, -math.pi / 2, 1.1],
+        a=[0.1, 0.5, 0.2, 0.05],
+        d=[0.3, 0.02, 0.0, 0.1],
+        offset=[0.2, -0.4, math.pi / 2, 0.0],
+        mass=[3.0, 2.0, 1.5, 0.5],
+        com=[(0.01, 0.02, -0.05), (-0.2, 0.0, 0.03), (0.0, 0.05, 0.1), (0.0, 0.0, 0.02)],
+        inertia=[
+            [0.1, 0.2, 0.15, 0.01, -0.02, 0.005],
+            [0.05, 0.3, 0.3, 0, 0, 0.01],
+            [0.02, 0.02, 0.01, 0.001, 0, 0],
+            [0.001, 0.001, 0.002, 0, 0, 0],
+        ],
+        gravity=[0.5, -1.0, -9.7],
+    )
     path = tmp_path / "arm4.py"
     path.write_text(codegen.module_source(sy.armstrong(r), title="test arm", source="test"))
     mod = _load(path)
     q, qd, qdd = states(4, 200, seed=22)
     np.testing.assert_allclose(mod.tau(q, qd, qdd), r.rne(q, qd, qdd), rtol=0, atol=1e-9)
     np.testing.assert_allclose(mod.A(q), r.inertia(q), rtol=0, atol=1e-9)
-    assert mod.ANGLES[:3] == ((0,), (1,), (1, 2))          # joints 2 and 3 are parallel (alpha2 = 0)
+    assert mod.ANGLES[:3] == ((0,), (1,), (1, 2))  # joints 2 and 3 are parallel (alpha2 = 0)
 
 
 def test_codegen_for_a_constant_inertia_arm(tmp_path):
@@ -161,6 +198,8 @@ def test_codegen_for_a_constant_inertia_arm(tmp_path):
 def test_codegen_needs_a_numeric_revolute_table():
     L = sp.Symbol("L")
     with pytest.raises(ValueError, match="numeric table of revolute joints"):
-        codegen.module_source(sy.armstrong(sy.dh_table([0, 0], [L, L], [0, 0], mass=[1, 1])), "t", "s")
+        codegen.module_source(
+            sy.armstrong(sy.dh_table([0, 0], [L, L], [0, 0], mass=[1, 1])), "t", "s"
+        )
     with pytest.raises(ValueError, match="form must be one of"):
         codegen.optimise(sy.armstrong(PUMA), form="fourier")

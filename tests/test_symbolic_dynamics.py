@@ -1,5 +1,6 @@
 """Symbolic Newton-Euler (both forms of chapter 2) and Armstrong's model (eq. 2-7) against the
 numeric dynamics, Pinocchio-checked elsewhere, and against textbook closed forms."""
+
 import math
 
 import numpy as np
@@ -73,8 +74,9 @@ def test_pairs_is_the_thesis_ordering():
 def test_motor_inertia_goes_on_the_diagonal(arm):
     Am = sy.armstrong_form(PUMA, motor=True)[0]
     diff = (Am - arm[1][0]).applyfunc(sp.nsimplify)
-    assert diff == sp.diag(*[sp.nsimplify(float(x)) for x in PUMA.armature]) or \
-        np.allclose(np.array(diff, dtype=float), np.diag(PUMA.armature), rtol=1e-14, atol=0)
+    assert diff == sp.diag(*[sp.nsimplify(float(x)) for x in PUMA.armature]) or np.allclose(
+        np.array(diff, dtype=float), np.diag(PUMA.armature), rtol=1e-14, atol=0
+    )
     q = states(6, 50, seed=14)[0]
     np.testing.assert_allclose(evaluate(Am, Q, q), PUMA.inertia(q), rtol=0, atol=1e-9)
 
@@ -85,7 +87,7 @@ def test_link_and_base_frame_forms_give_the_same_torques():
     alg = Algebra(sy.from_robot(PUMA), rates=True)
     link, base = rne_link(alg), rne_base(alg)
     assert all(a == b for a, b in zip(link, base))
-    assert sum(len(p) for p in link) > 1000                   # a real, large comparison
+    assert sum(len(p) for p in link) > 1000  # a real, large comparison
 
 
 def test_full_symbolic_rne_equals_armstrong_form(arm):
@@ -96,7 +98,7 @@ def test_full_symbolic_rne_equals_armstrong_form(arm):
 def test_differentiation_gives_the_same_matrices(arm):
     d = sy.armstrong(PUMA, method="diff", frame="base").matrices(sums=False)
     s = arm[0].matrices(sums=False)
-    assert all(x == y for x, y in zip(d, s))             # canonical forms: structurally equal
+    assert all(x == y for x, y in zip(d, s))  # canonical forms: structurally equal
 
 
 def _rpr():
@@ -104,12 +106,21 @@ def _rpr():
     L1, L3, m1, m2, m3, g = sp.symbols("L1 L3 m1 m2 m3 g", positive=True)
     I3 = sp.Symbol("I3")
     return sy.dh_table(
-        alpha=[math.pi / 2, -math.pi / 2, 0.0], a=[0, 0, L3], d=[L1, 0, 0], theta=[0, 0.3, 0],
-        offset=[0, 0.1, 0], joint="RPR", mass=[m1, m2, m3],
+        alpha=[math.pi / 2, -math.pi / 2, 0.0],
+        a=[0, 0, L3],
+        d=[L1, 0, 0],
+        theta=[0, 0.3, 0],
+        offset=[0, 0.1, 0],
+        joint="RPR",
+        mass=[m1, m2, m3],
         com=[(0, -L1 / 2, 0), (0, 0, sp.Rational(-1, 5)), (-L3 / 2, 0, 0)],
-        inertia=[[(0, 0, 0)] * 3, [[sp.Rational(1, 100), 0, 0], [0, sp.Rational(1, 100), 0], [0, 0, 0]],
-                 [[0, 0, 0], [0, I3, 0], [0, 0, I3]]],
-        gravity=(0, 0, -g)), (L1, L3, m1, m2, m3, g, I3)
+        inertia=[
+            [(0, 0, 0)] * 3,
+            [[sp.Rational(1, 100), 0, 0], [0, sp.Rational(1, 100), 0], [0, 0, 0]],
+            [[0, 0, 0], [0, I3, 0], [0, 0, I3]],
+        ],
+        gravity=(0, 0, -g),
+    ), (L1, L3, m1, m2, m3, g, I3)
 
 
 def test_symbolic_prismatic_arm_both_forms_and_numeric():
@@ -117,10 +128,17 @@ def test_symbolic_prismatic_arm_both_forms_and_numeric():
     alg = Algebra(table, rates=True)
     assert all(a == b for a, b in zip(rne_link(alg), rne_base(alg)))
     values = {L1: 0.4, L3: 0.3, m1: 2.0, m2: 1.5, m3: 1.2, g: 9.81, I3: 0.02}
-    robot = fa.dh_robot(alpha=[math.pi / 2, -math.pi / 2, 0.0], a=[0, 0, 0.3], d=[0.4, 0, 0],
-                        theta=[0, 0.3, 0], offset=[0, 0.1, 0], joint="RPR", mass=[2.0, 1.5, 1.2],
-                        com=[(0, -0.2, 0), (0, 0, -0.2), (-0.15, 0, 0)],
-                        inertia=[np.zeros(3 * 2), [0.01, 0.01, 0, 0, 0, 0], [0, 0.02, 0.02, 0, 0, 0]])
+    robot = fa.dh_robot(
+        alpha=[math.pi / 2, -math.pi / 2, 0.0],
+        a=[0, 0, 0.3],
+        d=[0.4, 0, 0],
+        theta=[0, 0.3, 0],
+        offset=[0, 0.1, 0],
+        joint="RPR",
+        mass=[2.0, 1.5, 1.2],
+        com=[(0, -0.2, 0), (0, 0, -0.2), (-0.15, 0, 0)],
+        inertia=[np.zeros(3 * 2), [0.01, 0.01, 0, 0, 0, 0], [0, 0.02, 0.02, 0, 0, 0]],
+    )
     tau = sy.rne(table).subs(values)
     q, qd, qdd = states(3, 100, seed=15)
     q3 = sy.joint_symbols(3)
@@ -136,14 +154,19 @@ def test_planar_two_link_textbook_closed_form():
     q1, q2 = sy.joint_symbols(2)[0]
     c2, s2 = sp.cos(q2), sp.sin(q2)
     a12 = m2 * (L2**2 + L1 * L2 * c2)
-    expected_A = sp.Matrix([[m1 * L1**2 + m2 * (L1**2 + L2**2 + 2 * L1 * L2 * c2), a12],
-                            [a12, m2 * L2**2]])
+    expected_A = sp.Matrix(
+        [[m1 * L1**2 + m2 * (L1**2 + L2**2 + 2 * L1 * L2 * c2), a12], [a12, m2 * L2**2]]
+    )
     h = m2 * L1 * L2 * s2
     assert sp.expand(A - expected_A).is_zero_matrix
     assert sp.expand(B - sp.Matrix([[-2 * h], [0]])).is_zero_matrix
     assert sp.expand(C - sp.Matrix([[0, -h], [h, 0]])).is_zero_matrix
-    expected_G = sp.Matrix([(m1 + m2) * g * L1 * sp.cos(q1) + m2 * g * L2 * sp.cos(q1 + q2),
-                            m2 * g * L2 * sp.cos(q1 + q2)])
+    expected_G = sp.Matrix(
+        [
+            (m1 + m2) * g * L1 * sp.cos(q1) + m2 * g * L2 * sp.cos(q1 + q2),
+            m2 * g * L2 * sp.cos(q1 + q2),
+        ]
+    )
     assert sp.expand(sp.expand_trig(G - expected_G)).is_zero_matrix
 
 

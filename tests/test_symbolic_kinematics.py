@@ -1,4 +1,5 @@
 """Symbolic D-H tables and kinematics (thesis eqs. 2-1 ... 2-3) against the numeric model."""
+
 import math
 
 import numpy as np
@@ -44,13 +45,25 @@ def test_t6_readable_form():
     names = {s.name for s in short.free_symbols}
     assert {"s_23", "c_23", "s_2", "c_2"} <= names
     assert not names & {"s_3", "c_3"}
-    assert {s.name for s in short[:3, 3].free_symbols} == {"a2", "a3", "d2", "d4", "s_1", "c_1",
-                                                           "s_2", "c_2", "s_23", "c_23"}
+    assert {s.name for s in short[:3, 3].free_symbols} == {
+        "a2",
+        "a3",
+        "d2",
+        "d4",
+        "s_1",
+        "c_1",
+        "s_2",
+        "c_2",
+        "s_23",
+        "c_23",
+    }
     a2, a3, d2, d4 = sp.symbols("a2 a3 d2 d4")
     s2, c2, s23, c23 = sp.symbols("s_2 c_2 s_23 c_23")
     assert sp.expand(short[2, 3] - (a2 * s2 + a3 * s23 + d4 * c23)) == 0
-    values = {sp.Symbol(k): float(v) for k, v in
-              (("a2", PUMA.a[1]), ("a3", PUMA.a[2]), ("d2", PUMA.d[1]), ("d4", PUMA.d[3]))}
+    values = {
+        sp.Symbol(k): float(v)
+        for k, v in (("a2", PUMA.a[1]), ("a3", PUMA.a[2]), ("d2", PUMA.d[1]), ("d4", PUMA.d[3]))
+    }
     q = np.random.default_rng(4).uniform(-np.pi, np.pi, (50, 6))
     np.testing.assert_allclose(evaluate(T.subs(values), Q, q), PUMA.fkine(q), atol=1e-12)
 
@@ -64,7 +77,7 @@ def test_simplified_equals_plain_product(T6):
 
 def test_link_transform_is_eq_2_2_with_exact_twists():
     th, d, a = sp.symbols("theta d a")
-    A = sy.link_transform(th, d, a, math.pi / 2)       # a float twist becomes exact
+    A = sy.link_transform(th, d, a, math.pi / 2)  # a float twist becomes exact
     assert A[2, 1] == 1 and A[2, 2] == 0 and A[0, 1] == 0
     R = A[:3, :3]
     assert sp.simplify(R.T * R - sp.eye(3)) == sp.zeros(3)
@@ -73,8 +86,16 @@ def test_link_transform_is_eq_2_2_with_exact_twists():
     assert G[0, 1] == -sp.sin(th) * sp.cos(al) and G[1, 3] == a * sp.sin(th) and G[2, 3] == d
 
 
-@pytest.mark.parametrize("angle, expected", [(0.0, (1, 0)), (math.pi / 2, (0, 1)), (-math.pi / 2, (0, -1)),
-                                             (math.pi, (-1, 0)), (3 * math.pi / 2 + 1e-13, (0, -1))])
+@pytest.mark.parametrize(
+    "angle, expected",
+    [
+        (0.0, (1, 0)),
+        (math.pi / 2, (0, 1)),
+        (-math.pi / 2, (0, -1)),
+        (math.pi, (-1, 0)),
+        (3 * math.pi / 2 + 1e-13, (0, -1)),
+    ],
+)
 def test_exact_trig_snaps_multiples_of_quarter_turns(angle, expected):
     assert exact_trig(sp.Float(angle)) == expected
 
@@ -87,28 +108,50 @@ def test_exact_trig_keeps_other_angles():
 
 def test_prismatic_and_offsets_match_numeric():
     """An R-P-R arm with joint offsets and a prismatic joint's constant angle, against dh_robot."""
-    r = fa.dh_robot(alpha=[math.pi / 2, -math.pi / 2, 0.3], a=[0.1, 0.0, 0.25], d=[0.2, 0.0, 0.05],
-                    offset=[0.4, 0.15, -math.pi / 2], theta=[0.0, 0.7, 0.0], joint="RPR")
+    r = fa.dh_robot(
+        alpha=[math.pi / 2, -math.pi / 2, 0.3],
+        a=[0.1, 0.0, 0.25],
+        d=[0.2, 0.0, 0.05],
+        offset=[0.4, 0.15, -math.pi / 2],
+        theta=[0.0, 0.7, 0.0],
+        joint="RPR",
+    )
     q = np.random.default_rng(6).uniform(-1, 1, (100, 3))
     T = sy.fkine(r)
     np.testing.assert_allclose(evaluate(T, sy.joint_symbols(3)[0], q), r.fkine(q), atol=1e-12)
 
 
-@pytest.mark.parametrize("kw, message", [
-    (dict(alpha=[0, 0], a=[1.0], d=[0, 0]), "a must have 2 entries"),
-    (dict(alpha=[0, 0], a=[1.0, "0.5"], d=[0, 0]), r"a\[2\] must be a real number"),
-    (dict(alpha=[0, 0], a=[1.0, None], d=[0, 0]), r"a\[2\] must be a real number"),
-    (dict(alpha=[0, 0], a=[1.0, 1.0], d=[0, float("nan")]), r"d\[2\] must be finite"),
-    (dict(alpha=[0, 0], a=[1.0, 1.0], d=[0, 0], mass=[1.0, True]), r"mass\[2\]"),
-    (dict(alpha=[0, 0], a=[1.0, 1.0], d=[0, 0], joint="RX"), "joint must give 'R' or 'P'"),
-    (dict(alpha=[0, 0], a=[1.0, 1.0], d=[0, 0], com=[(0, 0, 0)]), "com must have 2 entries"),
-    (dict(alpha=[0, 0], a=[1.0, 1.0], d=[0, 0], com=[(0, 0), (0, 0, 0)]), r"com\[1\] must have 3"),
-    (dict(alpha=[0, 0], a=[1.0, 1.0], d=[0, 0], inertia=[np.eye(3), [[1, 2, 0], [0, 1, 0], [0, 0, 1]]]),
-     r"inertia\[2\] must be symmetric"),
-    (dict(alpha=[0, 0], a=[1.0, sp.I], d=[0, 0]), r"a\[2\] must be finite and real"),
-    (dict(alpha=[], a=[], d=[]), "alpha must be a non-empty list"),
-    (dict(alpha=[0, 0], a=[1.0, 1.0], d=[0, 0], gravity=(0, -9.81)), "gravity must have 3 entries"),
-])
+@pytest.mark.parametrize(
+    "kw, message",
+    [
+        (dict(alpha=[0, 0], a=[1.0], d=[0, 0]), "a must have 2 entries"),
+        (dict(alpha=[0, 0], a=[1.0, "0.5"], d=[0, 0]), r"a\[2\] must be a real number"),
+        (dict(alpha=[0, 0], a=[1.0, None], d=[0, 0]), r"a\[2\] must be a real number"),
+        (dict(alpha=[0, 0], a=[1.0, 1.0], d=[0, float("nan")]), r"d\[2\] must be finite"),
+        (dict(alpha=[0, 0], a=[1.0, 1.0], d=[0, 0], mass=[1.0, True]), r"mass\[2\]"),
+        (dict(alpha=[0, 0], a=[1.0, 1.0], d=[0, 0], joint="RX"), "joint must give 'R' or 'P'"),
+        (dict(alpha=[0, 0], a=[1.0, 1.0], d=[0, 0], com=[(0, 0, 0)]), "com must have 2 entries"),
+        (
+            dict(alpha=[0, 0], a=[1.0, 1.0], d=[0, 0], com=[(0, 0), (0, 0, 0)]),
+            r"com\[1\] must have 3",
+        ),
+        (
+            dict(
+                alpha=[0, 0],
+                a=[1.0, 1.0],
+                d=[0, 0],
+                inertia=[np.eye(3), [[1, 2, 0], [0, 1, 0], [0, 0, 1]]],
+            ),
+            r"inertia\[2\] must be symmetric",
+        ),
+        (dict(alpha=[0, 0], a=[1.0, sp.I], d=[0, 0]), r"a\[2\] must be finite and real"),
+        (dict(alpha=[], a=[], d=[]), "alpha must be a non-empty list"),
+        (
+            dict(alpha=[0, 0], a=[1.0, 1.0], d=[0, 0], gravity=(0, -9.81)),
+            "gravity must have 3 entries",
+        ),
+    ],
+)
 def test_bad_tables_raise_naming_the_field(kw, message):
     with pytest.raises(ValueError, match=message):
         sy.dh_table(**kw)
@@ -116,8 +159,18 @@ def test_bad_tables_raise_naming_the_field(kw, message):
 
 def test_bad_inputs_elsewhere():
     with pytest.raises(ValueError, match="prismatic must hold booleans"):
-        sy.SymbolicDH(alpha=[0], a=[1], d=[0], offset=[0], theta=[0], prismatic=["R"], mass=[0],
-                      com=[(0, 0, 0)], inertia=[np.zeros((3, 3))], armature=[0])
+        sy.SymbolicDH(
+            alpha=[0],
+            a=[1],
+            d=[0],
+            offset=[0],
+            theta=[0],
+            prismatic=["R"],
+            mass=[0],
+            com=[(0, 0, 0)],
+            inertia=[np.zeros((3, 3))],
+            armature=[0],
+        )
     with pytest.raises(ValueError, match="robot must be a fruitarm.dh.Robot or a SymbolicDH"):
         sy.fkine("puma560")
     with pytest.raises(ValueError, match="lengths must be"):

@@ -1,5 +1,6 @@
 """fruitarm.thesis.agreement: the appendix's agreement numbers are small for the right reference and
 large for a wrong one; the timing helpers measure what they claim."""
+
 import time
 
 import numpy as np
@@ -20,7 +21,7 @@ def test_agreement_detects_a_different_model():
     puma = fa.puma560()
     heavier = puma.replace(mass=puma.mass * 1.05)
     out = v.pinocchio_agreement(puma, N=50, rng=1, reference=heavier)
-    assert out["fkine"] < 1e-12 and out["jacob0"] < 1e-12          # same kinematics
+    assert out["fkine"] < 1e-12 and out["jacob0"] < 1e-12  # same kinematics
     for k in ("rne, rigid links", "rne, with motor inertia", "gravload", "inertia", "accel"):
         assert out[k] > 1e-3, k
     with pytest.raises(ValueError, match="reference must have 6 joints"):

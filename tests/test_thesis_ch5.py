@@ -1,11 +1,20 @@
 """Tables 5-1 and 5-2 regenerated and compared cell by cell with the thesis."""
+
 import numpy as np
 import pytest
 
 from fruitarm.designer import design_arm, load_fruits, size_arm
-from fruitarm.thesis.ch5 import (ABS_TORQUE, REL, compare_tables, documented_deviations,
-                                            model_evidence, reproduce_table_5_1, reproduce_table_5_2,
-                                            thesis_table_5_1, typical_trees)
+from fruitarm.thesis.ch5 import (
+    ABS_TORQUE,
+    REL,
+    compare_tables,
+    documented_deviations,
+    model_evidence,
+    reproduce_table_5_1,
+    reproduce_table_5_2,
+    thesis_table_5_1,
+    typical_trees,
+)
 
 CELLS = compare_tables()
 
@@ -29,8 +38,13 @@ def test_documented_deviations_are_needed_and_exist():
 
 def test_joint_2_and_3_target():
     """The issue's target: every joint-2/3 cell within 3 % or 3 N m, except the documented one."""
-    bad = [c for c in CELLS if c.unit == "N*m" and not c.column.endswith("j1")
-           and abs(c.deviation) > max(REL * abs(c.thesis), ABS_TORQUE)]
+    bad = [
+        c
+        for c in CELLS
+        if c.unit == "N*m"
+        and not c.column.endswith("j1")
+        and abs(c.deviation) > max(REL * abs(c.thesis), ABS_TORQUE)
+    ]
     assert [(c.table, c.row, c.column) for c in bad] == [("5-1", 2, "side_j3")]
 
 
@@ -72,6 +86,7 @@ def test_chosen_model_is_the_best_supported():
 def test_compare_rules():
     """The book's rule table: the thesis rule hits the reported arms, the text's formula does not."""
     from fruitarm.thesis.ch5 import ASSUMPTIONS, compare_rules
+
     rows = compare_rules()
     assert len(rows) == 6 and len(ASSUMPTIONS) >= 8
     for r in rows:

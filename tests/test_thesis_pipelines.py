@@ -1,6 +1,7 @@
 """fruitarm.thesis: the chapter-3 and chapter-4 examples reproduce the numbers the thesis prints
 (data/thesis/results.csv, to half a unit of the last printed digit) and are consistent with the
 library functions they chain."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -64,9 +65,11 @@ def test_ik_example_follows_the_straight_lines():
     np.testing.assert_allclose(PUMA.fkine(IK.q_reach), IK.path_reach, atol=1e-9)
     np.testing.assert_allclose(PUMA.fkine(IK.q_return), IK.path_return, atol=1e-9)
     np.testing.assert_allclose(IK.T1[:3, 3], [RES[k]["value"] for k in _ids("ch3.ik.p")])
-    np.testing.assert_allclose(IK.T1[:3, :3], np.eye(3))         # transl(preach): no rotation
-    p = IK.path_reach[:, :3, 3]                                   # constant speed: equal steps
-    np.testing.assert_allclose(np.diff(p, axis=0), np.diff(p, axis=0)[:1].repeat(len(p) - 1, 0), atol=1e-12)
+    np.testing.assert_allclose(IK.T1[:3, :3], np.eye(3))  # transl(preach): no rotation
+    p = IK.path_reach[:, :3, 3]  # constant speed: equal steps
+    np.testing.assert_allclose(
+        np.diff(p, axis=0), np.diff(p, axis=0)[:1].repeat(len(p) - 1, 0), atol=1e-12
+    )
 
 
 def test_ik_pick_cycle_reach_pause_return():
@@ -74,7 +77,9 @@ def test_ik_pick_cycle_reach_pause_return():
     assert IK.t_cycle.shape == (2 * n,) and IK.q_cycle.shape == (2 * n, 6)
     assert np.all(np.diff(IK.t_cycle) > 0)
     assert IK.t_pause == pytest.approx((IK.t[-1], IK.t[-1] + 1.0))
-    np.testing.assert_allclose(IK.q_cycle[n - 1], IK.q_cycle[n], atol=1e-6)   # same branch at the goal
+    np.testing.assert_allclose(
+        IK.q_cycle[n - 1], IK.q_cycle[n], atol=1e-6
+    )  # same branch at the goal
     np.testing.assert_allclose(PUMA.fkine(IK.q_cycle[-1]), IK.T0, atol=1e-9)
     np.testing.assert_allclose(IK.p_cycle, PUMA.fkine(IK.q_cycle)[:, :3, 3], atol=1e-9)
 
@@ -123,7 +128,9 @@ def test_id_example_chain():
     np.testing.assert_array_equal(ID.q, q)
     np.testing.assert_allclose(ID.tau, rne(PUMA, q, qd, qdd), atol=1e-12)
     np.testing.assert_allclose(ID.tau_nf, rne(PUMA.nofriction(), q, qd, qdd), atol=1e-12)
-    np.testing.assert_allclose(ID.tau_g, rne(PUMA, q, 0 * q, 0 * q), atol=1e-9)   # gravload = rne at rest
+    np.testing.assert_allclose(
+        ID.tau_g, rne(PUMA, q, 0 * q, 0 * q), atol=1e-9
+    )  # gravload = rne at rest
     np.testing.assert_array_equal(ID.taufmax, np.abs(ID.tau[:, :3]).max(axis=0))
     np.testing.assert_array_equal(ID.tau0fmax, np.abs(ID.tau_nf[:, :3]).max(axis=0))
     # at rest (first sample, qd = 0 exactly) Coulomb friction is zero: all three torques agree
@@ -140,7 +147,10 @@ def test_id_example_chain():
 
 
 def test_id_example_duration_scales_time():
-    a, b = thesis.id_example(PUMA, duration=2.0, qreach=ID.qreach), thesis.id_example(PUMA, duration=4.0, qreach=ID.qreach)
+    a, b = (
+        thesis.id_example(PUMA, duration=2.0, qreach=ID.qreach),
+        thesis.id_example(PUMA, duration=4.0, qreach=ID.qreach),
+    )
     assert a.t.shape == (36,) and a.t[-1] == 2.0
     np.testing.assert_allclose(a.q, b.q, atol=1e-12)
     np.testing.assert_allclose(2.0 * a.qd, 4.0 * b.qd, atol=1e-12)
@@ -156,14 +166,14 @@ def test_max_torque_vs_duration_repeats_the_example():
     one = thesis.id_example(PUMA, duration=1.96, qreach=ID.qreach)
     np.testing.assert_allclose(fmax[1], one.taufmax)
     np.testing.assert_allclose(nfmax[1], one.tau0fmax)
-    assert np.all(fmax[0] > fmax[2])                # a fast pick needs more torque on every joint
+    assert np.all(fmax[0] > fmax[2])  # a fast pick needs more torque on every joint
     with pytest.raises(ValueError, match="durations"):
         thesis.max_torque_vs_duration([1.0, -1.0])
 
 
 def test_gravity_share():
     s = thesis.gravity_share(ID.tau, ID.tau_g)
-    assert s.shape == (6,) and 0.5 < s[1] < 1.0      # gravity dominates joint 2 (thesis, Figure 4-4)
+    assert s.shape == (6,) and 0.5 < s[1] < 1.0  # gravity dominates joint 2 (thesis, Figure 4-4)
     with pytest.raises(ValueError, match="tau and tau_g"):
         thesis.gravity_share(ID.tau, ID.tau_g[:, :3])
 
@@ -173,7 +183,7 @@ def test_gravity_share():
 def test_fit_degree_finds_the_polynomial_degree(deg, coef):
     t = np.linspace(0.0, 2.0, 36)
     c = np.array(coef[: deg + 1])
-    c[0] = 1.0 + abs(c[0])                            # a leading coefficient that matters
+    c[0] = 1.0 + abs(c[0])  # a leading coefficient that matters
     y = np.polyval(c, t)
     assert thesis.fit_degree(t, y) == deg
 

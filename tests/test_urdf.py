@@ -1,5 +1,6 @@
 """URDF export (fruitarm.urdf): Pinocchio's and yourdfpy's parsers read what to_urdf writes, and
 the model they build has fruitarm's kinematics and rigid-body dynamics."""
+
 import io
 import logging
 import os
@@ -33,14 +34,25 @@ def _mixed_robot():
     A = rng.normal(size=(5, 3, 3))
     inertia = np.einsum("nij,nkj->nik", A, A) * 0.01
     return dh_robot(
-        alpha=[np.pi / 2, 0.3, -np.pi / 2, np.pi / 2, 0.0], a=[0.1, 0.5, 0.0, 0.2, 0.05],
-        d=[0.4, 0.0, 0.1, 0.0, 0.07], offset=[0.2, 0.1, np.pi / 2, -0.3, 0.05],
-        theta=[0.0, 0.4, 0.0, 0.0, 0.0], joint="RPRRP",
+        alpha=[np.pi / 2, 0.3, -np.pi / 2, np.pi / 2, 0.0],
+        a=[0.1, 0.5, 0.0, 0.2, 0.05],
+        d=[0.4, 0.0, 0.1, 0.0, 0.07],
+        offset=[0.2, 0.1, np.pi / 2, -0.3, 0.05],
+        theta=[0.0, 0.4, 0.0, 0.0, 0.0],
+        joint="RPRRP",
         qlim=[[-2, 2], [0, 0.8], [-np.inf, 1.0], [-np.inf, np.inf], [-np.inf, np.inf]],
-        mass=[3.0, 2.0, 1.5, 0.8, 0.3], com=rng.normal(scale=0.1, size=(5, 3)), inertia=inertia,
-        Jm=[1e-4, 2e-4, 0, 3e-5, 1e-5], G=[50, -20, 30, -10, 5], B=[1e-3, 2e-3, 0, 1e-4, 0],
+        mass=[3.0, 2.0, 1.5, 0.8, 0.3],
+        com=rng.normal(scale=0.1, size=(5, 3)),
+        inertia=inertia,
+        Jm=[1e-4, 2e-4, 0, 3e-5, 1e-5],
+        G=[50, -20, 30, -10, 5],
+        B=[1e-3, 2e-3, 0, 1e-4, 0],
         Tc=[[0.1, -0.1], [0.2, -0.2], [0, 0], [0.01, -0.01], [0.0, 0.0]],
-        base=base, tool=tool, name="mixed RPRRP", friction_model="rtb9")
+        base=base,
+        tool=tool,
+        name="mixed RPRRP",
+        friction_model="rtb9",
+    )
 
 
 ROBOTS = {
@@ -94,12 +106,11 @@ def test_pinocchio_rnea_and_tool_frame_match_fruitarm(key):
     robot = ROBOTS[key]
     model = pin.buildModelFromXML(to_urdf(robot))
     assert model.nv == robot.n
-    assert np.allclose(model.gravity.linear, robot.gravity)            # all use the default
+    assert np.allclose(model.gravity.linear, robot.gravity)  # all use the default
     q, qd, qdd = _states(robot, np.random.default_rng(2014))
     data = model.createData()
-    tau_pin = np.array([pin.rnea(model, data, *s).copy()
-                        for s in zip(_pin_q(model, q), qd, qdd)])
-    tau = robot.nomotor().rne(q, qd, qdd)                               # rigid links only
+    tau_pin = np.array([pin.rnea(model, data, *s).copy() for s in zip(_pin_q(model, q), qd, qdd)])
+    tau = robot.nomotor().rne(q, qd, qdd)  # rigid links only
     assert np.abs(tau_pin - tau).max() < RNE_TOL
     assert np.abs(_pin_tool(model, q) - robot.fkine(q)).max() < FKINE_TOL
 
@@ -116,14 +127,16 @@ def test_joint_limits_damping_and_friction_reach_pinocchio(key):
     for j, jm in enumerate(model.joints[1:]):
         lo, hi = robot.qlim[j]
         if jm.nq == 1:
-            assert (model.lowerPositionLimit[jm.idx_q], model.upperPositionLimit[jm.idx_q]) == \
-                _written_limits(lo, hi)
+            assert (
+                model.lowerPositionLimit[jm.idx_q],
+                model.upperPositionLimit[jm.idx_q],
+            ) == _written_limits(lo, hi)
         else:
             assert not robot.prismatic[j] and np.isinf(lo) and np.isinf(hi)
 
 
 def test_written_friction_is_fruitarm_friction_where_urdf_can_hold_it():
-    robot = ROBOTS["mixed RPRRP"]                  # rtb9 and symmetric Coulomb: all representable
+    robot = ROBOTS["mixed RPRRP"]  # rtb9 and symmetric Coulomb: all representable
     damping, friction, notes = joint_friction(robot)
     assert notes == []
     qd = np.random.default_rng(3).normal(size=(200, robot.n))
@@ -135,7 +148,7 @@ def test_gravity_with_a_turned_base_is_the_world_frame_field():
     xml = to_urdf(robot)
     assert "g = (1.0 -2.0 -9.0) m/s^2" in xml
     model = pin.buildModelFromXML(xml)
-    model.gravity.linear = robot.gravity                           # URDF holds no gravity
+    model.gravity.linear = robot.gravity  # URDF holds no gravity
     q, qd, qdd = _states(robot, np.random.default_rng(5), 50)
     data = model.createData()
     tau_pin = np.array([pin.rnea(model, data, *s).copy() for s in zip(_pin_q(model, q), qd, qdd)])
@@ -143,25 +156,30 @@ def test_gravity_with_a_turned_base_is_the_world_frame_field():
 
 
 def _comment_of(xml):
-    return xml[xml.index("<!--"):xml.index("-->")]
+    return xml[xml.index("<!--") : xml.index("-->")]
 
 
 def test_comment_names_armature_and_unwritten_friction():
     puma = puma560("thesis")
     comment = _comment_of(to_urdf(puma))
     assert "armature" in comment and f"armature = {float(puma.armature[1])!r}" in comment
-    assert "rtb8" in comment and "joint1: viscous term" in comment       # G < 0 in rtb8
-    assert "joint2: Coulomb 13.58469 for qd > 0, -7.654864999999999 for qd < 0 is asymmetric" \
+    assert "rtb8" in comment and "joint1: viscous term" in comment  # G < 0 in rtb8
+    assert (
+        "joint2: Coulomb 13.58469 for qd > 0, -7.654864999999999 for qd < 0 is asymmetric"
         in comment
+    )
     assert "armature" not in _comment_of(to_urdf(puma.nomotor()))
     assert "Coulomb" not in _comment_of(to_urdf(puma.nomotor()))
-    ET.fromstring(to_urdf(puma.replace(name="a--b")).encode())       # '--' never in a comment
+    ET.fromstring(to_urdf(puma.replace(name="a--b")).encode())  # '--' never in a comment
 
 
-@pytest.mark.parametrize("change", [
-    ("</robot>", '<link name="orphan"/></robot>'),                    # logs a warning
-    (' velocity="1000000.0"/>', "/>"),                                # fails validate()
-])
+@pytest.mark.parametrize(
+    "change",
+    [
+        ("</robot>", '<link name="orphan"/></robot>'),  # logs a warning
+        (' velocity="1000000.0"/>', "/>"),  # fails validate()
+    ],
+)
 def test_the_yourdfpy_check_hears_a_warning(change, caplog):
     with pytest.raises(AssertionError):
         _read_yourdfpy(to_urdf(puma560()).replace(*change), caplog)
@@ -180,52 +198,63 @@ def _read_yourdfpy(xml, caplog):
 @pytest.mark.parametrize("key", ROBOTS)
 def test_yourdfpy_reads_it_without_warnings(key, caplog):
     robot = ROBOTS[key]
-    urdf = _read_yourdfpy(to_urdf(robot, name=f"{key} <&> \"é\""), caplog)
+    urdf = _read_yourdfpy(to_urdf(robot, name=f'{key} <&> "é"'), caplog)
     names = [f"joint{j + 1}" for j in range(robot.n)]
-    assert urdf.robot.name == f"{key} <&> \"é\"" and urdf.base_link == "world"
+    assert urdf.robot.name == f'{key} <&> "é"' and urdf.base_link == "world"
     assert urdf.actuated_joint_names == names
     assert urdf.joint_names == ["base_joint"] + names + ["tool_joint"]
     for j, name in enumerate(names):
         joint, (lo, hi) = urdf.joint_map[name], robot.qlim[j]
-        want = "prismatic" if robot.prismatic[j] else (
-            "continuous" if np.isinf(lo) and np.isinf(hi) else "revolute")
+        want = (
+            "prismatic"
+            if robot.prismatic[j]
+            else ("continuous" if np.isinf(lo) and np.isinf(hi) else "revolute")
+        )
         assert joint.type == want and np.array_equal(joint.axis, [0, 0, 1])
         if want != "continuous":
-            assert (joint.limit.lower, joint.limit.upper) == \
-                _written_limits(lo, hi)
+            assert (joint.limit.lower, joint.limit.upper) == _written_limits(lo, hi)
     q = _states(robot, np.random.default_rng(11), 20)[0]
     for qi in q:
         urdf.update_cfg(qi)
         assert np.abs(urdf.get_transform("tool", "world") - robot.fkine(qi)).max() < FKINE_TOL
 
 
-@pytest.mark.parametrize("bad, error, match", [
-    ("not a robot", TypeError, "robot must be a fruitarm.dh.Robot, got str"),
-    (None, TypeError, "got NoneType"),
-])
+@pytest.mark.parametrize(
+    "bad, error, match",
+    [
+        ("not a robot", TypeError, "robot must be a fruitarm.dh.Robot, got str"),
+        (None, TypeError, "got NoneType"),
+    ],
+)
 def test_bad_robot(bad, error, match):
     with pytest.raises(error, match=match):
         to_urdf(bad)
 
 
-@pytest.mark.parametrize("name, error, match", [
-    (3, TypeError, "name must be a str, got int"),
-    ("", ValueError, "non-empty"),
-    ("   ", ValueError, "non-empty"),
-    ("a\x00b", ValueError, "control or non-XML characters"),
-    ("line\nbreak", ValueError, "control or non-XML characters"),
-    ("\ud800", ValueError, "control or non-XML characters"),
-])
+@pytest.mark.parametrize(
+    "name, error, match",
+    [
+        (3, TypeError, "name must be a str, got int"),
+        ("", ValueError, "non-empty"),
+        ("   ", ValueError, "non-empty"),
+        ("a\x00b", ValueError, "control or non-XML characters"),
+        ("line\nbreak", ValueError, "control or non-XML characters"),
+        ("\ud800", ValueError, "control or non-XML characters"),
+    ],
+)
 def test_bad_name(name, error, match):
     with pytest.raises(error, match=match):
         to_urdf(puma560(), name=name)
 
 
-@pytest.mark.parametrize("kw, match", [
-    ({"effort": 0.0}, "effort must be a finite value > 0"),
-    ({"effort": [1.0, 2.0]}, "effort must be a finite value > 0 or 6 of them"),
-    ({"velocity": np.inf}, "velocity must be"),
-])
+@pytest.mark.parametrize(
+    "kw, match",
+    [
+        ({"effort": 0.0}, "effort must be a finite value > 0"),
+        ({"effort": [1.0, 2.0]}, "effort must be a finite value > 0 or 6 of them"),
+        ({"velocity": np.inf}, "velocity must be"),
+    ],
+)
 def test_bad_limits(kw, match):
     with pytest.raises(ValueError, match=match):
         to_urdf(puma560(), **kw)
@@ -253,11 +282,11 @@ def test_write_urdf_is_atomic_and_keeps_permissions(tmp_path):
     model = pin.buildModelFromUrdf(str(path))
     assert model.nv == 5
     with pytest.raises(TypeError):
-        write_urdf("nope", path)                       # fails before anything is written
+        write_urdf("nope", path)  # fails before anything is written
     assert path.read_text(encoding="utf-8") == to_urdf(ROBOTS["mixed RPRRP"])
     with pytest.raises(FileNotFoundError, match="does not exist"):
         write_urdf(puma560(), tmp_path / "missing" / "arm.urdf")
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["arm.urdf"]   # no temp file left
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["arm.urdf"]  # no temp file left
 
 
 angles = st.floats(-np.pi, np.pi)
@@ -278,15 +307,26 @@ def dh_robots(draw):
     n = draw(st.integers(1, 6))
     length = st.floats(-1.0, 1.0)
     joint = "".join(draw(st.lists(st.sampled_from("RP"), min_size=n, max_size=n)))
-    vec = lambda s: draw(st.lists(s, min_size=n, max_size=n))             # noqa: E731
+    vec = lambda s: draw(st.lists(s, min_size=n, max_size=n))  # noqa: E731
     twist = st.one_of(angles, st.sampled_from([0.0, np.pi / 2, -np.pi / 2, np.pi]))
-    pose = lambda: rt2tr(rotz(draw(angles)) @ roty(draw(twist)) @ rotx(draw(angles)),  # noqa: E731
-                         [draw(length), draw(length), draw(length)])
+    pose = lambda: rt2tr(
+        rotz(draw(angles)) @ roty(draw(twist)) @ rotx(draw(angles)),  # noqa: E731
+        [draw(length), draw(length), draw(length)],
+    )
     A = np.reshape(draw(st.lists(length, min_size=9 * n, max_size=9 * n)), (n, 3, 3))
-    return dh_robot(alpha=vec(twist), a=vec(length), d=vec(length), offset=vec(twist),
-                    theta=vec(twist), joint=joint, base=pose(), tool=pose(),
-                    mass=vec(st.floats(0.0, 5.0)), com=np.array([vec(length) for _ in range(3)]).T,
-                    inertia=A @ A.transpose(0, 2, 1))
+    return dh_robot(
+        alpha=vec(twist),
+        a=vec(length),
+        d=vec(length),
+        offset=vec(twist),
+        theta=vec(twist),
+        joint=joint,
+        base=pose(),
+        tool=pose(),
+        mass=vec(st.floats(0.0, 5.0)),
+        com=np.array([vec(length) for _ in range(3)]).T,
+        inertia=A @ A.transpose(0, 2, 1),
+    )
 
 
 @given(dh_robots(), st.integers(0, 2**32 - 1))
@@ -305,6 +345,7 @@ def test_urdf_placements_put_the_tool_where_fkine_does(a):
     """The arm read back from its URDF (Pinocchio's parser, as the book's scene draws it)."""
     from fruitarm.designer import scaled_arm
     from fruitarm.pinocchio import urdf_placements
+
     arm = scaled_arm(a, 1.2, 1.8)
     q = np.array([0.3, -0.7, 0.9])
     names, T = urdf_placements(to_urdf(arm), q)
@@ -318,8 +359,9 @@ def test_urdf_placements_put_the_tool_where_fkine_does(a):
 def test_chain_scene_draws_every_frame():
     from fruitarm.viz import meshcat as mc
     from fruitarm.viz import scenes
+
     T = np.tile(np.eye(4), (3, 1, 1))
-    T[1, 0, 3], T[2, 0, 3] = 1.0, 1.0                  # two distinct origins: one segment
+    T[1, 0, 3], T[2, 0, 3] = 1.0, 1.0  # two distinct origins: one segment
     vis = mc.recorder()
     scenes.add_chain(vis, T)
     chain = vis.window.tree["meshcat"]["chain"]
@@ -336,6 +378,7 @@ def test_joint_placements_compose_to_fkine(robot, seed):
     Pinocchio bridge share (fruitarm.kinematics.joint_placements)."""
     from fruitarm.kinematics import joint_placements
     from fruitarm.se3 import transl
+
     origins, rests = joint_placements(robot)
     q = np.random.default_rng(seed).uniform(-2, 2, robot.n)
     T = robot.base.copy()

@@ -1,6 +1,7 @@
 """fruitarm.viz: figures draw exactly the arrays they are given, the style leaves no run-dependent
 metadata, tables format the data, meshcat scenes are recorded without a server into a
 self-contained page, and the live viewer listens on 127.0.0.1 only."""
+
 from __future__ import annotations
 
 import base64
@@ -34,6 +35,7 @@ def _lines(ax):
 # ----------------------------------------------------------------------------- style
 def test_figure_is_agg_and_unknown_to_pyplot():
     import matplotlib.pyplot as plt
+
     before = plt.get_fignums()
     fig, axes = style.figure(2, 3)
     assert isinstance(fig, Figure) and len(axes) == 6
@@ -55,10 +57,11 @@ def test_saved_files_are_reproducible_and_carry_no_dates(tmp_path, suffix):
 
 def test_styled_applies_the_project_rc_only_inside():
     import matplotlib
+
     before = dict(matplotlib.rcParams)
     fig = F.fig_3_5(T, Q)
     assert fig.axes[0].title.get_fontsize() == style.RC["axes.titlesize"]
-    assert dict(matplotlib.rcParams) == before                     # the caller's rc is untouched
+    assert dict(matplotlib.rcParams) == before  # the caller's rc is untouched
     with matplotlib.rc_context({"axes.titlesize": 30.0}):
         assert F.fig_3_5(T, Q).axes[0].title.get_fontsize() == style.RC["axes.titlesize"]
         assert matplotlib.rcParams["axes.titlesize"] == 30.0
@@ -114,14 +117,16 @@ def test_fig_3_4_draws_both_poses():
 
 
 def test_fig_3_6_draws_initial_final_and_every_fifth_pose():
-    pts = sk.skeleton(PUMA, Q)                                   # (12, 14, 3)
+    pts = sk.skeleton(PUMA, Q)  # (12, 14, 3)
     (ax,) = F.fig_3_6(pts, every=5).axes
     lines = _lines(ax)
-    assert len(lines) == len(range(5, N - 1, 5)) + 3            # greys, initial, final, path
+    assert len(lines) == len(range(5, N - 1, 5)) + 3  # greys, initial, final, path
     labelled = {ln.get_label(): ln for ln in lines}
     np.testing.assert_array_equal(np.column_stack(labelled["initial pose"].get_data_3d()), pts[0])
     np.testing.assert_array_equal(np.column_stack(labelled["final pose"].get_data_3d()), pts[-1])
-    np.testing.assert_array_equal(np.column_stack(labelled["end-effector path"].get_data_3d()), pts[:, -1])
+    np.testing.assert_array_equal(
+        np.column_stack(labelled["end-effector path"].get_data_3d()), pts[:, -1]
+    )
     with pytest.raises(ValueError, match="every"):
         F.fig_3_6(pts, every=0)
 
@@ -133,7 +138,9 @@ def test_fig_ikine_all_one_panel_per_solution():
     visible = [ax for ax in fig.axes if ax.get_visible()]
     assert [ax.get_title() for ax in visible] == titles
     for ax, q in zip(visible, Q8):
-        np.testing.assert_array_equal(np.column_stack(_lines(ax)[0].get_data_3d()), sk.skeleton(PUMA, q))
+        np.testing.assert_array_equal(
+            np.column_stack(_lines(ax)[0].get_data_3d()), sk.skeleton(PUMA, q)
+        )
     with pytest.raises(ValueError, match="titles"):
         F.fig_ikine_all(sk.skeleton(PUMA, Q8), titles[:3])
 
@@ -225,7 +232,9 @@ def test_dh_table_shows_table_3_1_from_data():
     t = tables.dh_parameter_table(dh)
     assert t.caption.startswith("Table 3-1.")
     assert [r[1] for r in t.rows] == [("0" if a == 0 else f"{a:.6f}") for a in dh["alpha"]]
-    assert t.rows[1][3] == f"{dh['d'][1]:g}" and t.rows[0][1] == f"{dh['alpha'][0]:.6f}"   # Table 3-1's print
+    assert (
+        t.rows[1][3] == f"{dh['d'][1]:g}" and t.rows[0][1] == f"{dh['alpha'][0]:.6f}"
+    )  # Table 3-1's print
     html = t._repr_html_()
     assert "<caption>Table 3-1. D-H parameters of Puma 560.</caption>" in html
     assert html.count("<tr>") == 7
@@ -261,7 +270,7 @@ def test_fmt_never_shows_negative_zero():
 
 
 # ----------------------------------------------------------------------------- meshcat
-_BLOB = re.compile(r'data:application/octet-binary;base64,([A-Za-z0-9+/=]+)')
+_BLOB = re.compile(r"data:application/octet-binary;base64,([A-Za-z0-9+/=]+)")
 
 
 def _commands(html: str) -> list[dict]:
@@ -285,10 +294,17 @@ def test_static_html_holds_the_scene_and_makes_no_network_request():
     objects = {c["path"] for c in cmds if c["type"] == "set_object"}
     for j in range(1, 7):
         assert f"/meshcat/robot/link{j}/joint" in objects
-    assert {"/meshcat/fruits/fruit0", "/meshcat/fruits/fruit1", "/meshcat/canopy", "/meshcat/path"} <= objects
+    assert {
+        "/meshcat/fruits/fruit0",
+        "/meshcat/fruits/fruit1",
+        "/meshcat/canopy",
+        "/meshcat/path",
+    } <= objects
     transforms = {c["path"]: c["matrix"] for c in cmds if c["type"] == "set_transform"}
     F_ready = sk.link_frames(PUMA, fa.QREADY)
-    np.testing.assert_allclose(np.reshape(transforms["/meshcat/robot/link3"], (4, 4)).T, F_ready[3], atol=1e-6)
+    np.testing.assert_allclose(
+        np.reshape(transforms["/meshcat/robot/link3"], (4, 4)).T, F_ready[3], atol=1e-6
+    )
     (anim,) = [c for c in cmds if c["type"] == "set_animation"]
     clips = {a["path"]: a["clip"] for a in anim["animations"]}
     assert set(clips) == {f"/meshcat/robot/link{j}" for j in range(7)}
@@ -321,8 +337,10 @@ def test_camera_shifts_the_scene_and_places_the_camera():
     cmds = _commands(mc.static_html(vis))
     cam = [c for c in cmds if c["type"] == "set_property"][0]
     assert cam["path"] == "/Cameras/default/rotated/<object>" and cam["property"] == "position"
-    np.testing.assert_allclose(cam["value"], [0.5, 2.5, -1.5])     # y-up frame: (x, z, -y)
-    shifts = {c["path"]: np.reshape(c["matrix"], (4, 4)).T for c in cmds if c["type"] == "set_transform"}
+    np.testing.assert_allclose(cam["value"], [0.5, 2.5, -1.5])  # y-up frame: (x, z, -y)
+    shifts = {
+        c["path"]: np.reshape(c["matrix"], (4, 4)).T for c in cmds if c["type"] == "set_transform"
+    }
     for path in ("/meshcat", "/Grid", "/Axes"):
         np.testing.assert_allclose(shifts[path][:3, 3], [-0.5, -0.5, -0.5])
     with pytest.raises(ValueError, match="distinct"):
@@ -349,7 +367,7 @@ def test_bad_scene_input_is_rejected():
 
 
 def test_book_animation_writes_the_page_and_an_iframe(tmp_path, monkeypatch):
-    monkeypatch.chdir(tmp_path / "..")                  # the page goes where the caller says
+    monkeypatch.chdir(tmp_path / "..")  # the page goes where the caller says
     out = mc.book_animation(_scene(), tmp_path / "pages", "demo", "Figure 0-0. A demo & more.")
     assert not (tmp_path / ".." / "_extra").exists()
     page = tmp_path / "pages" / "demo.html"
@@ -363,7 +381,9 @@ def test_book_animation_writes_the_page_and_an_iframe(tmp_path, monkeypatch):
 def test_static_html_needs_a_recorder():
     class Window:
         pass
+
     import meshcat
+
     with pytest.raises(ValueError, match="recorder"):
         mc.static_html(meshcat.Visualizer(window=Window()))
 
@@ -371,7 +391,9 @@ def test_static_html_needs_a_recorder():
 def _listening(pid: int) -> list[str]:
     psutil = pytest.importorskip("psutil")
     proc = psutil.Process(pid)
-    return sorted({c.laddr.ip for c in proc.net_connections(kind="inet") if c.status == psutil.CONN_LISTEN})
+    return sorted(
+        {c.laddr.ip for c in proc.net_connections(kind="inet") if c.status == psutil.CONN_LISTEN}
+    )
 
 
 def test_live_viewer_listens_on_localhost_only():
@@ -380,9 +402,11 @@ def test_live_viewer_listens_on_localhost_only():
     except RuntimeError as exc:
         pytest.skip(f"the meshcat server could not start here: {exc}")
     try:
-        assert live.web_url.startswith("http://127.0.0.1:") and live.zmq_url.startswith("tcp://127.0.0.1:")
+        assert live.web_url.startswith("http://127.0.0.1:") and live.zmq_url.startswith(
+            "tcp://127.0.0.1:"
+        )
         assert _listening(live.process.pid) == ["127.0.0.1"]
-        mc.add_robot(live.vis, PUMA, fa.QREADY)            # the server answers commands
+        mc.add_robot(live.vis, PUMA, fa.QREADY)  # the server answers commands
     finally:
         live.close()
     assert live.process.poll() is not None

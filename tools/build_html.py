@@ -5,6 +5,7 @@
 tests/test_browser.py), so that they check the book as committed — nbval checks separately that
 the committed outputs are what the notebooks compute. ``make book`` executes every notebook.
 """
+
 from __future__ import annotations
 
 import os
@@ -26,9 +27,23 @@ def build_without_execution(root: Path = ROOT) -> None:
         yaml.safe_dump(config, fh)
     try:
         jb = Path(sys.executable).parent / "jupyter-book"
-        subprocess.run([str(jb), "build", "--all", "-W", "-n", "--keep-going", str(root),
-                        "--config", fh.name], check=True, cwd=root, stdout=subprocess.DEVNULL,
-                       timeout=900)
+        subprocess.run(
+            [
+                str(jb),
+                "build",
+                "--all",
+                "-W",
+                "-n",
+                "--keep-going",
+                str(root),
+                "--config",
+                fh.name,
+            ],
+            check=True,
+            cwd=root,
+            stdout=subprocess.DEVNULL,
+            timeout=900,
+        )
     finally:
         os.unlink(fh.name)
 

@@ -7,6 +7,7 @@ The sources are copied to ``_build/student/src`` with every solution removed fro
 sphinx-exercise's ``hide_solutions: true`` drops any ``{solution}`` directive left in Markdown
 pages. Like tools/build_html.py, it renders the committed outputs (``execute_notebooks: off``).
 """
+
 from __future__ import annotations
 
 import os
@@ -53,7 +54,9 @@ def prepare(src: Path = OUT / "src") -> Path:
             shutil.copytree(p, src / name)
         elif p.is_file():
             shutil.copy2(p, src / name)
-    shutil.copytree(ROOT / "book", src / "book", ignore=shutil.ignore_patterns(".ipynb_checkpoints"))
+    shutil.copytree(
+        ROOT / "book", src / "book", ignore=shutil.ignore_patterns(".ipynb_checkpoints")
+    )
     os.symlink(ROOT / ".venv", src / ".venv")
     for path in sorted((src / "book").glob("*.ipynb")):
         nb = nbformat.read(path, as_version=4)
@@ -70,8 +73,13 @@ def prepare(src: Path = OUT / "src") -> Path:
 def build() -> Path:
     src = prepare()
     jb = Path(sys.executable).parent / "jupyter-book"
-    subprocess.run([str(jb), "build", "--all", "-W", "-n", "--keep-going", str(src)], check=True,
-                   cwd=src, stdout=subprocess.DEVNULL, timeout=900)
+    subprocess.run(
+        [str(jb), "build", "--all", "-W", "-n", "--keep-going", str(src)],
+        check=True,
+        cwd=src,
+        stdout=subprocess.DEVNULL,
+        timeout=900,
+    )
     html = OUT / "html"
     if html.exists():
         shutil.rmtree(html)

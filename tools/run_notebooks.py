@@ -5,6 +5,7 @@ cell's ``execution`` metadata, so that re-running an unchanged notebook rewrites
 (tests/test_notebooks.py checks the result is committed executed). Without arguments: every
 notebook listed under book/.
 """
+
 from __future__ import annotations
 
 import sys
@@ -18,8 +19,13 @@ BOOK = Path(__file__).resolve().parent.parent / "book"
 
 def run(path: Path) -> None:
     nb = nbformat.read(path, as_version=4)
-    NotebookClient(nb, timeout=600, kernel_name="python3", record_timing=False,
-                   resources={"metadata": {"path": str(BOOK)}}).execute()
+    NotebookClient(
+        nb,
+        timeout=600,
+        kernel_name="python3",
+        record_timing=False,
+        resources={"metadata": {"path": str(BOOK)}},
+    ).execute()
     for cell in nb.cells:
         cell.get("metadata", {}).pop("execution", None)
     nbformat.write(nb, path)

@@ -25,6 +25,7 @@ the report cannot be written. Input files must be regular files (a directory, de
 named as such) within the readers' documented limits (``fruitarm.io.YAML_LIMITS`` for
 ``--fruits``, ``fruitarm.designer.orchard.MAX_BYTES`` and ``YAML_LIMITS`` for ``--orchard``).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -44,7 +45,7 @@ PROG = "fruitarm"
 class _Parser(argparse.ArgumentParser):
     """argparse with one-line errors (exit 2) instead of usage + message."""
 
-    def error(self, message):                      # noqa: D102 - argparse API
+    def error(self, message):  # noqa: D102 - argparse API
         self.exit(2, shorten(f"{self.prog}: error: {message}", LINE_CHARS) + "\n")
 
 
@@ -55,17 +56,26 @@ def _error(message: str) -> None:
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``python -m fruitarm``."""
-    p = _Parser(prog=PROG, description="Executable companion to Zhang (2014), "
-                "Kinematics and Dynamics of Fruit Picking Robotic Manipulator.")
+    p = _Parser(
+        prog=PROG,
+        description="Executable companion to Zhang (2014), "
+        "Kinematics and Dynamics of Fruit Picking Robotic Manipulator.",
+    )
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    d = sub.add_parser("design", help="design a fruit picking arm for five fruits (thesis Ch. 5)",
-                       description="Design a fruit picking arm (link length a, base height b, "
-                       "base distance d) for five fruits given in the tree frame (m), and report "
-                       "the peak joint torques of picking them.")
+    d = sub.add_parser(
+        "design",
+        help="design a fruit picking arm for five fruits (thesis Ch. 5)",
+        description="Design a fruit picking arm (link length a, base height b, "
+        "base distance d) for five fruits given in the tree frame (m), and report "
+        "the peak joint torques of picking them.",
+    )
     for name in FRUIT_NAMES:
         d.add_argument(f"--{name}", nargs=3, metavar=("X", "Y", "Z"), help=f"{name} fruit (m)")
-    d.add_argument("--fruits", metavar="FILE", help="YAML file of the five fruits, or a bundled "
-                   f"tree: {', '.join(bundled_trees())}")
+    d.add_argument(
+        "--fruits",
+        metavar="FILE",
+        help=f"YAML file of the five fruits, or a bundled tree: {', '.join(bundled_trees())}",
+    )
     d.add_argument("--rule", choices=RULES, default="thesis", help="sizing rule (default: thesis)")
     d.add_argument("--json", action="store_true", help="print the result as JSON")
     d.add_argument("--report", metavar="DIR", help="write PNG plots and report.html into DIR")
@@ -103,7 +113,7 @@ def main(argv=None) -> int:
         return _run_orchard(args)
     try:
         design = _design(args)
-    except ValueError as exc:                     # FruitError and the sizing rule's errors
+    except ValueError as exc:  # FruitError and the sizing rule's errors
         _error(f"{PROG} design: error: {exc}")
         return 2
     bad = design.unreachable()
@@ -112,6 +122,7 @@ def main(argv=None) -> int:
     if args.report:
         # deferred: the report writer imports matplotlib, too slow to load for every command
         from .html_report import ReportError, write_report
+
         try:
             write_report(design, args.report)
         except ReportError as exc:
@@ -131,21 +142,36 @@ def main(argv=None) -> int:
 # ----------------------------------------------------------------------------- app and orchard
 def _add_app_options(sub, design_parser) -> None:
     """The ``app`` subcommand; the ``--orchard``, ``--cover``, ``--urdf`` options of ``design``."""
-    a = sub.add_parser("app", help="start the designer in the browser (127.0.0.1 only)",
-                       description="Serve the Fruit Picking Arm Designer on "
-                       "http://127.0.0.1:PORT/ (never on other interfaces); Ctrl-C stops it.")
+    a = sub.add_parser(
+        "app",
+        help="start the designer in the browser (127.0.0.1 only)",
+        description="Serve the Fruit Picking Arm Designer on "
+        "http://127.0.0.1:PORT/ (never on other interfaces); Ctrl-C stops it.",
+    )
     a.add_argument("--port", type=int, default=8765, help="port (default 8765; 0: any free port)")
     a.add_argument("--verbose", action="store_true", help="log every request on stderr")
-    design_parser.add_argument("--orchard", metavar="FILE", help="CSV (tree,fruit,x,y,z) or YAML "
-                               "of many trees' five fruits: per-tree, average and cover designs")
-    design_parser.add_argument("--cover", metavar="F", help="with --orchard: share of the trees "
-                               "whose every fruit the cover design reaches (default 0.9)")
-    design_parser.add_argument("--urdf", metavar="FILE", help="write the designed arm as URDF "
-                               "(with --orchard: the cover design)")
+    design_parser.add_argument(
+        "--orchard",
+        metavar="FILE",
+        help="CSV (tree,fruit,x,y,z) or YAML "
+        "of many trees' five fruits: per-tree, average and cover designs",
+    )
+    design_parser.add_argument(
+        "--cover",
+        metavar="F",
+        help="with --orchard: share of the trees "
+        "whose every fruit the cover design reaches (default 0.9)",
+    )
+    design_parser.add_argument(
+        "--urdf",
+        metavar="FILE",
+        help="write the designed arm as URDF (with --orchard: the cover design)",
+    )
 
 
 def _run_app(args) -> int:
     from .designer_app import serve  # deferred: the server's page and http modules
+
     if not 0 <= args.port <= 65535:
         _error(f"{PROG} app: error: --port: {args.port} is not a port (0 ... 65535)")
         return 2
@@ -161,10 +187,9 @@ def _write_urdf(design, path) -> bool:
     try:
         write_urdf(design.robot, path, name="fruit_picking_arm")
     except OSError as exc:
-        _error(f"{PROG} design: error: --urdf: cannot write {shorten(path, 200)}: "
-               f"{exc.strerror}")
+        _error(f"{PROG} design: error: --urdf: cannot write {shorten(path, 200)}: {exc.strerror}")
         return True
-    except ValueError as exc:                     # e.g. a name or path the writer refuses
+    except ValueError as exc:  # e.g. a name or path the writer refuses
         _error(f"{PROG} design: error: --urdf: {exc}")
         return True
     return False
@@ -176,14 +201,18 @@ def _run_orchard(args) -> int:
         return 2
     given = [f"--{n}" for n in FRUIT_NAMES if getattr(args, n) is not None]
     if args.fruits or given or args.report:
-        other = ", ".join((["--fruits"] if args.fruits else []) + given +
-                          (["--report"] if args.report else []))
+        other = ", ".join(
+            (["--fruits"] if args.fruits else []) + given + (["--report"] if args.report else [])
+        )
         _error(f"{PROG} design: error: --orchard cannot be combined with {other}")
         return 2
     try:
-        result = design_orchard(read_orchard(args.orchard),
-                                cover=0.9 if args.cover is None else args.cover, rule=args.rule)
-    except ValueError as exc:                     # OrchardError: names the line or the option
+        result = design_orchard(
+            read_orchard(args.orchard),
+            cover=0.9 if args.cover is None else args.cover,
+            rule=args.rule,
+        )
+    except ValueError as exc:  # OrchardError: names the line or the option
         _error(f"{PROG} design: error: {exc}")
         return 2
     if args.urdf and _write_urdf(result.cover.design, args.urdf):

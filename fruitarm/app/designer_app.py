@@ -29,6 +29,7 @@ message}}`` with status 200, a bad request 400/413, a bug 500 - the server keeps
 >>> round(p["a"], 3), round(p["b"], 3), round(p["d"], 3), len(p["cycle"]["t"])
 (1.651, 1.184, 1.77, 450)
 """
+
 from __future__ import annotations
 
 import json
@@ -41,8 +42,15 @@ from pathlib import Path
 import numpy as np
 
 from .. import urdf
-from ..designer import (FRUIT_NAMES, RULES, FruitError, bundled_trees, design_arm, load_fruits,
-                        motor_sizing)
+from ..designer import (
+    FRUIT_NAMES,
+    RULES,
+    FruitError,
+    bundled_trees,
+    design_arm,
+    load_fruits,
+    motor_sizing,
+)
 from ..designer.cycle import pick_cycle
 from ..designer.fruits import fruits_from_text
 from ..designer.orchard import MAX_BYTES, design_orchard, parse_orchard
@@ -59,21 +67,27 @@ MAX_BODY = MAX_BYTES
 MAX_YAML = 64 * 1024
 #: Nothing but this server, inline code and data/blob URLs; framed only by local pages
 #: (JupyterLab).
-CSP = ("default-src 'self' 'unsafe-inline' data: blob:; "
-       "frame-ancestors 'self' http://127.0.0.1:* http://localhost:*")
-_RENDER = threading.Lock()          # matplotlib's rc_context (used by the report) is global state
+CSP = (
+    "default-src 'self' 'unsafe-inline' data: blob:; "
+    "frame-ancestors 'self' http://127.0.0.1:* http://localhost:*"
+)
+_RENDER = threading.Lock()  # matplotlib's rc_context (used by the report) is global state
 
 
 def _r(x, nd=4):
     """Rounded nested lists for JSON (NaN -> None)."""
     a = np.round(np.asarray(x, dtype=float), nd)
-    return [None if not np.isfinite(v) else float(v) for v in a] if a.ndim == 1 else \
-        [_r(row, nd) for row in a]
+    return (
+        [None if not np.isfinite(v) else float(v) for v in a]
+        if a.ndim == 1
+        else [_r(row, nd) for row in a]
+    )
 
 
 def _warnings(design) -> list[str]:
-    return ([f"unreachable fruit: {n} ({why})" for n, why in design.unreachable_reasons().items()]
-            + [f"elbow below ground: {w}" for w in design.elbow_warnings()])
+    return [
+        f"unreachable fruit: {n} ({why})" for n, why in design.unreachable_reasons().items()
+    ] + [f"elbow below ground: {w}" for w in design.elbow_warnings()]
 
 
 def design_payload(fruits, rule: str = "thesis") -> dict:
@@ -92,28 +106,66 @@ def design_payload(fruits, rule: str = "thesis") -> dict:
     cycle = motors = None
     if np.any(ok):
         try:
-            cycle = pick_cycle(d.robot, d.points()[ok], np.array(FRUIT_NAMES)[ok].tolist(),
-                               t=d.t, pause=d.pause, qready=d.qready, ik="closed")
+            cycle = pick_cycle(
+                d.robot,
+                d.points()[ok],
+                np.array(FRUIT_NAMES)[ok].tolist(),
+                t=d.t,
+                pause=d.pause,
+                qready=d.qready,
+                ik="closed",
+            )
             motors = motor_sizing(cycle, robot=d.robot)
-        except ValueError as exc:                 # the numerical ikine path fails for a fruit
+        except ValueError as exc:  # the numerical ikine path fails for a fruit
             warnings.append(f"pick cycle: {exc}")
     pts = d.points()
     poses = [skeleton(d.robot, q) for q in d.reach.q[ok]]
-    result = d.to_dict() | {"rule": rule, "fruits": d.fruits.as_dict(), "warnings": warnings,
-                            "lowest_elbow": dict(zip(FRUIT_NAMES, _r(d.lowest_elbow())))}
-    out = {"ok": True, "a": d.a, "b": d.b, "d": d.d, "rule": rule, "warnings": warnings,
-           "peaks": {n: _r(row, 1) for n, row in zip(FRUIT_NAMES, d.max_torque_array())},
-           "scene": {"fruits": _r(pts), "names": list(FRUIT_NAMES),
-                     "ready": _r(skeleton(d.robot, d.qready)), "poses": [_r(p) for p in poses],
-                     "base": [d.d, 0.0, d.b], "trunk": float(max(pts[:, 2].max(), d.b))},
-           "cycle": None, "motors": None}
+    result = d.to_dict() | {
+        "rule": rule,
+        "fruits": d.fruits.as_dict(),
+        "warnings": warnings,
+        "lowest_elbow": dict(zip(FRUIT_NAMES, _r(d.lowest_elbow()))),
+    }
+    out = {
+        "ok": True,
+        "a": d.a,
+        "b": d.b,
+        "d": d.d,
+        "rule": rule,
+        "warnings": warnings,
+        "peaks": {n: _r(row, 1) for n, row in zip(FRUIT_NAMES, d.max_torque_array())},
+        "scene": {
+            "fruits": _r(pts),
+            "names": list(FRUIT_NAMES),
+            "ready": _r(skeleton(d.robot, d.qready)),
+            "poses": [_r(p) for p in poses],
+            "base": [d.d, 0.0, d.b],
+            "trunk": float(max(pts[:, 2].max(), d.b)),
+        },
+        "cycle": None,
+        "motors": None,
+    }
     if cycle is not None:
-        out["cycle"] = {"t": _r(cycle.t, 3), "q": _r(np.degrees(cycle.q_ik), 2),
-                        "tau": _r(cycle.tau, 2), "names": list(cycle.names),
-                        "fruit": cycle.fruit.astype(int).tolist()}
-        out["motors"] = {k: _r(getattr(motors, k), 3) for k in (
-            "peak_torque", "rms_torque", "peak_speed", "peak_power", "gear",
-            "motor_peak_torque", "motor_rms_torque", "motor_peak_rpm")}
+        out["cycle"] = {
+            "t": _r(cycle.t, 3),
+            "q": _r(np.degrees(cycle.q_ik), 2),
+            "tau": _r(cycle.tau, 2),
+            "names": list(cycle.names),
+            "fruit": cycle.fruit.astype(int).tolist(),
+        }
+        out["motors"] = {
+            k: _r(getattr(motors, k), 3)
+            for k in (
+                "peak_torque",
+                "rms_torque",
+                "peak_speed",
+                "peak_power",
+                "gear",
+                "motor_peak_torque",
+                "motor_rms_torque",
+                "motor_peak_rpm",
+            )
+        }
         result["motors"] = out["motors"]
     out["result"] = result
     return out
@@ -121,8 +173,11 @@ def design_payload(fruits, rule: str = "thesis") -> dict:
 
 def trees_payload() -> dict:
     """``{"trees": {name: {fruit: [x, y, z]}}, "rules": [...], "fruits": [...]}``."""
-    return {"trees": {n: load_fruits(n).as_dict() for n in bundled_trees()},
-            "rules": list(RULES), "fruits": list(FRUIT_NAMES)}
+    return {
+        "trees": {n: load_fruits(n).as_dict() for n in bundled_trees()},
+        "rules": list(RULES),
+        "fruits": list(FRUIT_NAMES),
+    }
 
 
 def fruits_from_yaml(text: str) -> dict:
@@ -148,11 +203,19 @@ def urdf_text(fruits, rule: str = "thesis") -> str:
 
 def animation_html(fruits, rule: str = "thesis") -> str:
     """The pick cycle as a self-contained meshcat page (meshcat imported only here: heavy)."""
-    from ..viz import meshcat as mc   # deferred: meshcat is heavy, only for the animation
+    from ..viz import meshcat as mc  # deferred: meshcat is heavy, only for the animation
+
     d = design_arm(fruits, rule=rule)
     ok = d.reach.within_limits
-    c = pick_cycle(d.robot, d.points()[ok], np.array(FRUIT_NAMES)[ok].tolist(), t=d.t,
-                   pause=d.pause, qready=d.qready, ik="closed")
+    c = pick_cycle(
+        d.robot,
+        d.points()[ok],
+        np.array(FRUIT_NAMES)[ok].tolist(),
+        t=d.t,
+        pause=d.pause,
+        qready=d.qready,
+        ik="closed",
+    )
     vis = mc.recorder()
     mc.add_robot(vis, d.robot, c.q[0], ground=0.0)
     mc.add_fruits(vis, d.points())
@@ -175,7 +238,7 @@ class _Handler(BaseHTTPRequestHandler):
     server_version = "fruitarm-designer"
     protocol_version = "HTTP/1.1"
 
-    def log_message(self, fmt, *args):            # quiet unless the server is verbose
+    def log_message(self, fmt, *args):  # quiet unless the server is verbose
         if getattr(self.server, "verbose", False):
             super().log_message(fmt, *args)
 
@@ -189,7 +252,7 @@ class _Handler(BaseHTTPRequestHandler):
         self.end_headers()
         self.wfile.write(data)
 
-    def do_GET(self):                             # noqa: N802 - http.server API
+    def do_GET(self):  # noqa: N802 - http.server API
         path = self.path.split("?", 1)[0]
         if path in ("/", "/index.html"):
             self._send(200, PAGE, "text/html")
@@ -204,8 +267,15 @@ class _Handler(BaseHTTPRequestHandler):
         except ValueError:
             n = -1
         if n < 0 or n > MAX_BODY:
-            self._send(413, {"ok": False, "errors": {"input": f"request body of {n} bytes: the "
-                             f"limit is {MAX_BODY} bytes"}})
+            self._send(
+                413,
+                {
+                    "ok": False,
+                    "errors": {
+                        "input": f"request body of {n} bytes: the limit is {MAX_BODY} bytes"
+                    },
+                },
+            )
             self.close_connection = True
             return None
         raw = self.rfile.read(n).decode("utf-8", errors="replace")
@@ -221,11 +291,14 @@ class _Handler(BaseHTTPRequestHandler):
             return None
         return body
 
-    def do_POST(self):                            # noqa: N802 - http.server API
+    def do_POST(self):  # noqa: N802 - http.server API
         path = self.path.split("?", 1)[0]
-        routes = {"/api/design": (design_payload, None), "/api/report": (report_html, "text/html"),
-                  "/api/urdf": (urdf_text, "application/xml"),
-                  "/api/animation": (animation_html, "text/html")}
+        routes = {
+            "/api/design": (design_payload, None),
+            "/api/report": (report_html, "text/html"),
+            "/api/urdf": (urdf_text, "application/xml"),
+            "/api/animation": (animation_html, "text/html"),
+        }
         if path not in routes and path not in ("/api/fruits", "/api/orchard"):
             self._send(404, {"ok": False, "errors": {"path": f"no such endpoint: {path}"}})
             return
@@ -236,20 +309,30 @@ class _Handler(BaseHTTPRequestHandler):
             if path == "/api/fruits":
                 self._send(200, {"ok": True, "fruits": fruits_from_yaml(body)})
             elif path == "/api/orchard":
-                self._send(200, {"ok": True, **orchard_payload(
-                    str(body.get("text", "")), str(body.get("format", "csv")),
-                    body.get("cover", 0.9))})
+                self._send(
+                    200,
+                    {
+                        "ok": True,
+                        **orchard_payload(
+                            str(body.get("text", "")),
+                            str(body.get("format", "csv")),
+                            body.get("cover", 0.9),
+                        ),
+                    },
+                )
             else:
                 func, ctype = routes[path]
                 out = func(body.get("fruits"), str(body.get("rule", "thesis")))
                 self._send(200, out) if ctype is None else self._send(200, out, ctype)
-        except ImportError as exc:                 # e.g. fruitarm.urdf not in this build
+        except ImportError as exc:  # e.g. fruitarm.urdf not in this build
             self._send(501, {"ok": False, "errors": {"input": f"not available: {exc}"}})
         except ValueError as exc:
             self._send(200, _error(exc))
-        except Exception as exc:                   # a bug: report it, keep serving
-            self._send(500, {"ok": False, "errors": {"input": f"internal error: "
-                                                              f"{type(exc).__name__}: {exc}"}})
+        except Exception as exc:  # a bug: report it, keep serving
+            self._send(
+                500,
+                {"ok": False, "errors": {"input": f"internal error: {type(exc).__name__}: {exc}"}},
+            )
 
 
 def make_server(port: int = 0, verbose: bool = False) -> ThreadingHTTPServer:
@@ -263,7 +346,8 @@ def make_server(port: int = 0, verbose: bool = False) -> ThreadingHTTPServer:
 def show(port: int = 0, height: int = 1100):
     """In JupyterLab: start the app in a background thread of the kernel (127.0.0.1, a free port
     by default) and return an ``IFrame`` of it (its ``server`` attribute: ``.shutdown()``)."""
-    from IPython.display import IFrame            # deferred: only a Jupyter kernel needs it
+    from IPython.display import IFrame  # deferred: only a Jupyter kernel needs it
+
     server = make_server(port)
     threading.Thread(target=server.serve_forever, daemon=True).start()
     frame = IFrame(f"http://{HOST}:{server.server_address[1]}/", width="100%", height=height)
@@ -274,8 +358,10 @@ def show(port: int = 0, height: int = 1100):
 def serve(port: int = 8765, verbose: bool = False) -> int:
     """Run the app until Ctrl-C; prints its URL first (``python -m fruitarm app``)."""
     server = make_server(port, verbose)
-    print(f"Fruit Picking Arm Designer: http://{HOST}:{server.server_address[1]}/ "
-          "(Ctrl-C stops it)", flush=True)
+    print(
+        f"Fruit Picking Arm Designer: http://{HOST}:{server.server_address[1]}/ (Ctrl-C stops it)",
+        flush=True,
+    )
     try:
         server.serve_forever()
     except KeyboardInterrupt:
@@ -285,5 +371,5 @@ def serve(port: int = 8765, verbose: bool = False) -> int:
     return 0
 
 
-if __name__ == "__main__":                       # pragma: no cover
+if __name__ == "__main__":  # pragma: no cover
     sys.exit(serve())

@@ -15,6 +15,7 @@ running kernel: the module imports, builds and reacts (``gui.generate_button.cli
 Python process, which is how the tests drive it. Bad input shows its one-line message in the
 status line; the outputs are then cleared rather than left stale.
 """
+
 from __future__ import annotations
 
 import html
@@ -26,8 +27,13 @@ from ..designer.design import Design, design_arm
 from ..designer.fruits import FRUIT_NAMES, FruitSet, load_fruits
 from ..viz import figures_designer as F
 
-_LABELS = {"highest": "1. Highest", "lowest": "2. Lowest", "left": "3. Left most",
-           "right": "4. Right most", "front": "5. Front most"}
+_LABELS = {
+    "highest": "1. Highest",
+    "lowest": "2. Lowest",
+    "left": "3. Left most",
+    "right": "4. Right most",
+    "front": "5. Front most",
+}
 
 
 def _png(fig) -> bytes:
@@ -49,16 +55,27 @@ class DesignerGUI:
         start = load_fruits(fruits) if isinstance(fruits, str) else fruits
         self.design: Design | None = None
         self._cycle = None
-        self.inputs = {n: {ax: w.FloatText(description=ax, step=0.001, layout=w.Layout(width="120px"),
-                                           style={"description_width": "14px"})
-                           for ax in "xyz"} for n in FRUIT_NAMES}
+        self.inputs = {
+            n: {
+                ax: w.FloatText(
+                    description=ax,
+                    step=0.001,
+                    layout=w.Layout(width="120px"),
+                    style={"description_width": "14px"},
+                )
+                for ax in "xyz"
+            }
+            for n in FRUIT_NAMES
+        }
         if start is not None:
             self.set_fruits(start)
         self.generate_button = w.Button(description="Generate", button_style="success")
         self.ik_button = w.Button(description="Inverse Kinematics")
         self.id_button = w.Button(description="Inverse Dynamics")
-        self.outputs = {k: w.FloatText(description=f"{k} (m)", disabled=True,
-                                       layout=w.Layout(width="170px")) for k in ("a", "b", "d")}
+        self.outputs = {
+            k: w.FloatText(description=f"{k} (m)", disabled=True, layout=w.Layout(width="170px"))
+            for k in ("a", "b", "d")
+        }
         self.status = w.HTML()
         self.view3d = w.Image(format="png", layout=w.Layout(width="420px"))
         self.ik_image = w.Image(format="png", layout=w.Layout(width="480px"))
@@ -70,18 +87,34 @@ class DesignerGUI:
 
     # ------------------------------------------------------------------ layout
     def _layout(self) -> w.Widget:
-        rows = [w.HBox([w.Label(_LABELS[n], layout=w.Layout(width="100px")),
-                        *self.inputs[n].values()]) for n in FRUIT_NAMES]
-        panel = w.VBox([w.HTML("<b>Fruit positions (m), tree frame: x towards the robot, z up</b>"),
-                        *rows, self.generate_button])
-        out = w.VBox([w.HTML("<b>Fruit picking arm</b>"), *self.outputs.values(),
-                      w.HTML("a: link length, b: base height, d: base distance"), self.status])
+        rows = [
+            w.HBox([w.Label(_LABELS[n], layout=w.Layout(width="100px")), *self.inputs[n].values()])
+            for n in FRUIT_NAMES
+        ]
+        panel = w.VBox(
+            [
+                w.HTML("<b>Fruit positions (m), tree frame: x towards the robot, z up</b>"),
+                *rows,
+                self.generate_button,
+            ]
+        )
+        out = w.VBox(
+            [
+                w.HTML("<b>Fruit picking arm</b>"),
+                *self.outputs.values(),
+                w.HTML("a: link length, b: base height, d: base distance"),
+                self.status,
+            ]
+        )
         top = w.HBox([panel, out, self.view3d])
-        bottom = w.HBox([w.VBox([self.ik_button, self.ik_image]), w.VBox([self.id_button, self.id_image])])
+        bottom = w.HBox(
+            [w.VBox([self.ik_button, self.ik_image]), w.VBox([self.id_button, self.id_image])]
+        )
         return w.VBox([top, bottom])
 
-    def _ipython_display_(self):                           # pragma: no cover - needs a frontend
+    def _ipython_display_(self):  # pragma: no cover - needs a frontend
         from IPython.display import display  # deferred: IPython only in a notebook
+
         display(self.widget)
 
     # ------------------------------------------------------------------ state

@@ -7,6 +7,7 @@ was. The page embeds the PNGs as base64 and, where :mod:`fruitarm.viz.meshcat` i
 the pick cycle as a meshcat animation (a recorded scene in an ``iframe srcdoc``: no server,
 plays offline).
 """
+
 from __future__ import annotations
 
 import base64
@@ -26,10 +27,15 @@ from ..viz import style
 
 #: The PNG files of a report, in page order, with their captions.
 PLOTS = (
-    ("pick_cycle.png", "Pick cycle: joint angles (inverse kinematics) and torques (inverse "
-     "dynamics), cf. thesis Figure 5-9"),
-    ("extended_arm.png", "The sizing rule: fully extended arm reaching the sized span, "
-     "cf. Figure 5-6"),
+    (
+        "pick_cycle.png",
+        "Pick cycle: joint angles (inverse kinematics) and torques (inverse "
+        "dynamics), cf. thesis Figure 5-9",
+    ),
+    (
+        "extended_arm.png",
+        "The sizing rule: fully extended arm reaching the sized span, cf. Figure 5-6",
+    ),
     ("arm_3d.png", "The designed arm, its pose at each fruit and the fruits"),
 )
 
@@ -43,15 +49,17 @@ class ReportError(Exception):
 
 
 def _figures(design, cycle) -> dict:
-    return {"pick_cycle.png": F.fig_5_9(cycle),
-            "extended_arm.png": F.fig_5_6(design, design.extended_poses()),
-            "arm_3d.png": F.fig_arm_3d(design, design.reach.q)}
+    return {
+        "pick_cycle.png": F.fig_5_9(cycle),
+        "extended_arm.png": F.fig_5_6(design, design.extended_poses()),
+        "arm_3d.png": F.fig_arm_3d(design, design.reach.q),
+    }
 
 
 def _animation(design, cycle) -> str | None:
     try:
-        from ..viz import meshcat as mc     # deferred: meshcat is heavy, only for the animation
-    except ImportError:                                   # pragma: no cover - optional helper
+        from ..viz import meshcat as mc  # deferred: meshcat is heavy, only for the animation
+    except ImportError:  # pragma: no cover - optional helper
         return None
     vis = mc.recorder()
     mc.add_robot(vis, design.robot, cycle.q[0], ground=0.0)
@@ -66,8 +74,10 @@ def _table(design) -> str:
         cells = "".join(f"<td>{v:.3f}</td>" for v in p)
         cells += "".join(f"<td>{v:.1f}</td>" if np.isfinite(v) else "<td>-</td>" for v in tq)
         rows.append(f"<tr><th>{n}</th>{cells}</tr>")
-    head = ("<tr><th>fruit</th><th>x (m)</th><th>y (m)</th><th>z (m)</th><th>joint 1 (N m)</th>"
-            "<th>joint 2 (N m)</th><th>joint 3 (N m)</th></tr>")
+    head = (
+        "<tr><th>fruit</th><th>x (m)</th><th>y (m)</th><th>z (m)</th><th>joint 1 (N m)</th>"
+        "<th>joint 2 (N m)</th><th>joint 3 (N m)</th></tr>"
+    )
     return f"<table>{head}{''.join(rows)}</table>"
 
 
@@ -82,17 +92,22 @@ def page(design, pngs: dict[str, bytes], animation: str | None) -> str:
         f"<p>Sizing rule <b>{html.escape(s.rule)}</b> (Zhang 2014, Ch. 5): arm length "
         f"<b>a = {design.a:.3f} m</b>, base height <b>b = {design.b:.3f} m</b>, base distance "
         f"<b>d = {design.d:.3f} m</b>.</p>",
-        "<h2>Fruits and peak joint torques</h2>", _table(design),
+        "<h2>Fruits and peak joint torques</h2>",
+        _table(design),
         "<pre>" + html.escape(design.summary()) + "</pre>",
     ]
     for name, caption in PLOTS:
         data = base64.b64encode(pngs[name]).decode("ascii")
-        parts.append(f"<figure><img alt='{html.escape(caption)}' "
-                     f"src='data:image/png;base64,{data}'>"
-                     f"<figcaption>{html.escape(caption)}</figcaption></figure>")
+        parts.append(
+            f"<figure><img alt='{html.escape(caption)}' "
+            f"src='data:image/png;base64,{data}'>"
+            f"<figcaption>{html.escape(caption)}</figcaption></figure>"
+        )
     if animation is not None:
-        parts.append("<h2>Animation</h2><iframe title='pick cycle' width='100%' height='520' "
-                     f"srcdoc=\"{html.escape(animation, quote=True)}\"></iframe>")
+        parts.append(
+            "<h2>Animation</h2><iframe title='pick cycle' width='100%' height='520' "
+            f'srcdoc="{html.escape(animation, quote=True)}"></iframe>'
+        )
     parts.append("</body></html>")
     return "\n".join(parts)
 
@@ -131,9 +146,9 @@ def _commit(stage: Path, target: Path, names: list[str]) -> None:
             try:
                 if had:
                     os.replace(backup / n, dst)
-                elif (os.path.lexists(dst) and not (stage / n).exists()):
+                elif os.path.lexists(dst) and not (stage / n).exists():
                     os.unlink(dst)
-            except OSError:                           # pragma: no cover - best effort
+            except OSError:  # pragma: no cover - best effort
                 pass
         raise
 
@@ -165,9 +180,15 @@ def write_report(design, directory) -> list[Path]:
     _check_target(target)
     ok = design.reach.reachable
     try:
-        cycle = pick_cycle(design.robot, design.points()[ok], np.array(FRUIT_NAMES)[ok].tolist(),
-                           t=design.t, pause=design.pause, qready=design.qready)
-    except ValueError as exc:                       # e.g. a fruit the pick cycle cannot reach
+        cycle = pick_cycle(
+            design.robot,
+            design.points()[ok],
+            np.array(FRUIT_NAMES)[ok].tolist(),
+            t=design.t,
+            pause=design.pause,
+            qready=design.qready,
+        )
+    except ValueError as exc:  # e.g. a fruit the pick cycle cannot reach
         raise ReportError(str(exc), status=2) from None
     figs = _figures(design, cycle)
     animation = _animation(design, cycle)
@@ -203,5 +224,5 @@ def _rmdir(path: Path) -> None:
     """Remove the directory ``path`` made for the report, if it is empty."""
     try:
         os.rmdir(path)
-    except OSError:                                   # pragma: no cover - someone wrote in it
+    except OSError:  # pragma: no cover - someone wrote in it
         pass

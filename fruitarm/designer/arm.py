@@ -30,6 +30,7 @@ Built from :func:`fruitarm.puma560` (the thesis's parameters), never from litera
 - **base** — ``transl(d, 0, b) Rz(pi)``: the robot stands on the tree frame's +x axis and faces
   the tree (its x axis points to -x of the tree frame).
 """
+
 from __future__ import annotations
 
 import functools
@@ -51,7 +52,7 @@ def qready3() -> np.ndarray:
     return q
 
 
-__getattr__ = lazy_constants(__name__, QREADY3=qready3)   # read from data/ on first access
+__getattr__ = lazy_constants(__name__, QREADY3=qready3)  # read from data/ on first access
 
 
 def _rotz_pi() -> np.ndarray:
@@ -77,8 +78,16 @@ def _check_length(name: str, value: float, positive: bool) -> float:
     return v
 
 
-def scaled_arm(a: float, b: float = 0.0, d: float = 0.0, *, offsets: str = "none",
-               inertia: str = "suspension", motors: bool = True, puma: Robot | None = None) -> Robot:
+def scaled_arm(
+    a: float,
+    b: float = 0.0,
+    d: float = 0.0,
+    *,
+    offsets: str = "none",
+    inertia: str = "suspension",
+    motors: bool = True,
+    puma: Robot | None = None,
+) -> Robot:
     """The designed 3-joint arm of link length ``a`` (m) with its base at ``(d, 0, b)`` (m).
 
     See the module docstring for every assumption. ``puma`` (default ``puma560("thesis")``) is
@@ -93,18 +102,32 @@ def scaled_arm(a: float, b: float = 0.0, d: float = 0.0, *, offsets: str = "none
     b, d = _check_length("b", b, False), _check_length("d", d, False)
     p = puma560("thesis") if puma is None else puma
     k = a / np.array(reference_lengths(p))
-    k[0] = 1.0                                            # link 1: no length, kept as is
-    par = scaled_parameters(p, lambda v, pw, j: v * k[j] ** pw, a, offsets=offsets,
-                            inertia=inertia)
+    k[0] = 1.0  # link 1: no length, kept as is
+    par = scaled_parameters(
+        p, lambda v, pw, j: v * k[j] ** pw, a, offsets=offsets, inertia=inertia
+    )
     mass, com, I = (np.array(par[f], dtype=float) for f in ("mass", "com", "inertia"))
     alink, dlink = np.array(par["a"], dtype=float), np.array(par["d"], dtype=float)
     tool = np.eye(4)
     tool[2, 3] = a
     zeros = np.zeros(3)
     return Robot(
-        alpha=p.alpha[:3], a=alink, d=dlink, offset=p.offset[:3], theta=zeros,
-        prismatic=[False] * 3, qlim=p.qlim[:3], mass=mass, com=com, link_inertia=I,
-        Jm=p.Jm[:3] if motors else zeros, G=p.G[:3] if motors else np.ones(3), B=zeros,
-        Tc=np.zeros((3, 2)), name=f"designed arm a={a:.3f} m", base=base_pose(b, d), tool=tool,
+        alpha=p.alpha[:3],
+        a=alink,
+        d=dlink,
+        offset=p.offset[:3],
+        theta=zeros,
+        prismatic=[False] * 3,
+        qlim=p.qlim[:3],
+        mass=mass,
+        com=com,
+        link_inertia=I,
+        Jm=p.Jm[:3] if motors else zeros,
+        G=p.G[:3] if motors else np.ones(3),
+        B=zeros,
+        Tc=np.zeros((3, 2)),
+        name=f"designed arm a={a:.3f} m",
+        base=base_pose(b, d),
+        tool=tool,
         friction_model=p.friction_model,
     )

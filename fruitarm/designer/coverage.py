@@ -12,6 +12,7 @@ read from a CSV of measured fruit positions (columns ``x[m], y[m], z[m]``, tree 
 :func:`coverage` is vectorised: closed-form joint angles for all fruits, then one batch of
 quintic approach legs and one batch RNE (10,000 fruits in about half a second).
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -43,7 +44,9 @@ def ellipsoid(center, semi_axes, n: int, rng=None, surface: bool = False) -> np.
     """
     c, s = np.asarray(center, dtype=float), np.asarray(semi_axes, dtype=float)
     if c.shape != (3,) or s.shape != (3,) or np.any(~np.isfinite(s)) or np.any(s <= 0):
-        raise ValueError(f"center and semi_axes must be (3,) with semi_axes > 0 m, got {c.tolist()}, {s.tolist()}")
+        raise ValueError(
+            f"center and semi_axes must be (3,) with semi_axes > 0 m, got {c.tolist()}, {s.tolist()}"
+        )
     g = _rng(rng)
     n = _count(n)
     u = g.normal(size=(n, 3))
@@ -57,8 +60,9 @@ def sphere(center, radius: float, n: int, rng=None, surface: bool = False) -> np
     return ellipsoid(center, [radius] * 3, n, rng, surface)
 
 
-def hedge_strip(x: float, depth: float, width: float, height: float, n: int, rng=None,
-                z0: float = 0.0) -> np.ndarray:
+def hedge_strip(
+    x: float, depth: float, width: float, height: float, n: int, rng=None, z0: float = 0.0
+) -> np.ndarray:
     """``n`` fruits (n, 3) m uniform in a hedge box: ``x - depth <= X <= x`` (``x`` the face
     towards the robot), ``|Y| <= width / 2``, ``z0 <= Z <= z0 + height``."""
     for name, v in (("depth", depth), ("width", width), ("height", height)):
@@ -99,7 +103,9 @@ class Coverage(NamedTuple):
     @property
     def fraction_clear(self) -> float:
         """Fraction reached within the joint limits with the elbow above the ground."""
-        return float(np.mean(self.within_limits & (np.nan_to_num(self.lowest_elbow, nan=-1.0) >= 0)))
+        return float(
+            np.mean(self.within_limits & (np.nan_to_num(self.lowest_elbow, nan=-1.0) >= 0))
+        )
 
     def peak_over_canopy(self) -> np.ndarray:
         """Largest peak torque of each joint over the reached fruits (3,) N m."""
@@ -114,13 +120,15 @@ def coverage(design, points, chunk: int = 4096) -> Coverage:
     """
     P = np.atleast_2d(np.asarray(points, dtype=float))
     if P.ndim != 2 or P.shape[1] != 3 or not np.all(np.isfinite(P)):
-        raise ValueError(f"points must be a finite (N, 3) array in m, got shape {np.shape(points)}")
+        raise ValueError(
+            f"points must be a finite (N, 3) array in m, got shape {np.shape(points)}"
+        )
     r = reach_angles(design.robot, P)
     idx = np.flatnonzero(r.within_limits)
     peak = np.full((len(P), 3), np.nan)
     elbow = np.full(len(P), np.nan)
     for s in range(0, idx.size, int(chunk)):
-        k = idx[s:s + int(chunk)]
+        k = idx[s : s + int(chunk)]
         qk = r.q[k]
         peak[k] = np.abs(approach_torques(design.robot, qk, design.t, design.qready)).max(axis=1)
         q = approach(qk, design.t, design.qready)[0]

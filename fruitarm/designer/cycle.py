@@ -19,6 +19,7 @@ pause lasts ``round(1 s / 0.056 s)`` = 18 samples ("it pauses for a second", Ch.
 The peak torque of a pick is that of its approach leg: the return leg is the same motion
 reversed in time (same ``|tau|``) and the pause holds the approach's final, static torque.
 """
+
 from __future__ import annotations
 
 from typing import NamedTuple
@@ -37,8 +38,16 @@ PHASES = ("approach", "pause", "return")
 
 def _time(t) -> np.ndarray:
     t = thesis_time() if t is None else np.asarray(t, dtype=float)
-    if t.ndim != 1 or t.size < 2 or not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0) or t[0] != 0:
-        raise ValueError(f"t must be a strictly increasing time vector from 0 s, got shape {t.shape}")
+    if (
+        t.ndim != 1
+        or t.size < 2
+        or not np.all(np.isfinite(t))
+        or np.any(np.diff(t) <= 0)
+        or t[0] != 0
+    ):
+        raise ValueError(
+            f"t must be a strictly increasing time vector from 0 s, got shape {t.shape}"
+        )
     return t
 
 
@@ -56,7 +65,7 @@ def approach(qreach, t=None, qready=None) -> tuple[np.ndarray, np.ndarray, np.nd
     Q = np.atleast_2d(np.asarray(qreach, dtype=float))
     F, n = Q.shape
     q0 = np.broadcast_to(_ready(qready), (F, n))
-    q, qd, qdd = jtraj(q0.ravel(), Q.ravel(), t)              # one call: F*n independent joints
+    q, qd, qdd = jtraj(q0.ravel(), Q.ravel(), t)  # one call: F*n independent joints
     shape = (t.size, F, n)
     return tuple(x.reshape(shape).transpose(1, 0, 2) for x in (q, qd, qdd))
 
@@ -105,16 +114,18 @@ def solve_reach(robot, points, qready=None, t=None) -> Reach:
     offset-free arm, else the end of the warm-started ``ikine`` path (NaN where it fails)."""
     P = np.atleast_2d(np.asarray(points, dtype=float))
     if P.ndim != 2 or P.shape[1] != 3 or not np.all(np.isfinite(P)):
-        raise ValueError(f"points must be finite (N, 3) positions in m, got shape {np.shape(points)}")
+        raise ValueError(
+            f"points must be finite (N, 3) positions in m, got shape {np.shape(points)}"
+        )
     try:
         return reach_angles(robot, P)
-    except ValueError:                           # an arm with offsets: no closed form, use ikine
+    except ValueError:  # an arm with offsets: no closed form, use ikine
         pass
     q = np.full((len(P), robot.n), np.nan)
     for i, p in enumerate(P):
         try:
             q[i] = ik_path(robot, p, _ready(qready), t)[-1]
-        except IKError:                          # this fruit is out of reach: a NaN row
+        except IKError:  # this fruit is out of reach: a NaN row
             pass
     ok = np.all(np.isfinite(q), axis=1)
     lo, hi = robot.qlim[:, 0], robot.qlim[:, 1]
@@ -144,7 +155,9 @@ class PickCycle(NamedTuple):
 
     def peak(self) -> np.ndarray:
         """Peak ``|tau|`` per fruit and joint (F, n) N m."""
-        return np.array([np.abs(self.tau[self.fruit == i]).max(axis=0) for i in range(len(self.names))])
+        return np.array(
+            [np.abs(self.tau[self.fruit == i]).max(axis=0) for i in range(len(self.names))]
+        )
 
 
 def _ik_legs(robot, p, p_ready, qready, t, ik):
@@ -167,8 +180,9 @@ def _leg(robot, q0, q1, t):
     return q, qd, qdd, rne(robot, q, qd, qdd)
 
 
-def pick_cycle(robot, points, names=None, *, t=None, pause=None, qready=None,
-               ik: str = "numeric") -> PickCycle:
+def pick_cycle(
+    robot, points, names=None, *, t=None, pause=None, qready=None, ik: str = "numeric"
+) -> PickCycle:
     """The Figure 5-9 sequence for fruits ``points`` (F, 3) m in the world frame (see module doc).
 
     ik: how the straight-line paths are solved (:func:`ik_path`); ``"closed"`` falls back to
@@ -195,7 +209,9 @@ def pick_cycle(robot, points, names=None, *, t=None, pause=None, qready=None,
         try:
             ik_go, ik_back = _ik_legs(robot, p, p_ready, qready, t, ik)
         except ValueError as exc:
-            raise ValueError(f"{name}: fruit at {p.round(3).tolist()} m cannot be reached ({exc})") from None
+            raise ValueError(
+                f"{name}: fruit at {p.round(3).tolist()} m cannot be reached ({exc})"
+            ) from None
         qr = ik_go[-1]
         go, back = _leg(robot, qready, qr, t), _leg(robot, qr, qready, t)
         hold_q = np.tile(qr, (n_p, 1))
@@ -211,5 +227,14 @@ def pick_cycle(robot, points, names=None, *, t=None, pause=None, qready=None,
     return PickCycle(qreach=np.array(qreach), names=names, **cat)
 
 
-__all__ = ["IK_METHODS", "PHASES", "PickCycle", "approach", "approach_torques", "ik_path",
-           "peak_torques", "pick_cycle", "solve_reach"]
+__all__ = [
+    "IK_METHODS",
+    "PHASES",
+    "PickCycle",
+    "approach",
+    "approach_torques",
+    "ik_path",
+    "peak_torques",
+    "pick_cycle",
+    "solve_reach",
+]

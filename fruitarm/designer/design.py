@@ -5,6 +5,7 @@
 >>> round(d.a, 3), round(d.b, 3), round(d.d, 3)
 (1.651, 1.184, 1.77)
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -83,16 +84,21 @@ class Design:
         for name, p, ok in zip(FRUIT_NAMES, self.points(), self.reach.within_limits):
             if not ok:
                 dist = float(np.linalg.norm(p - shoulder))
-                out[name] = (f"{dist:.2f} m from the shoulder, beyond its reach of {reach:.2f} m"
-                             if dist > reach else
-                             f"within {reach:.2f} m, outside the joint limits")
+                out[name] = (
+                    f"{dist:.2f} m from the shoulder, beyond its reach of {reach:.2f} m"
+                    if dist > reach
+                    else f"within {reach:.2f} m, outside the joint limits"
+                )
         return out
 
     def elbow_warnings(self) -> list[str]:
         """One line per fruit whose pick takes the elbow below the ground
         (:meth:`lowest_elbow`)."""
-        return [f"picking the {n} fruit takes the elbow {-z:.2f} m below the ground"
-                for n, z in zip(FRUIT_NAMES, self.lowest_elbow()) if z < 0]
+        return [
+            f"picking the {n} fruit takes the elbow {-z:.2f} m below the ground"
+            for n, z in zip(FRUIT_NAMES, self.lowest_elbow())
+            if z < 0
+        ]
 
     @cached_property
     def _peaks(self) -> np.ndarray:
@@ -108,8 +114,9 @@ class Design:
 
     def pick_cycle(self) -> PickCycle:
         """The Figure 5-9 pick sequence (ikine along straight lines, jtraj, rne); see :mod:`.cycle`."""
-        return pick_cycle(self.robot, self.points(), FRUIT_NAMES, t=self.t, pause=self.pause,
-                          qready=self.qready)
+        return pick_cycle(
+            self.robot, self.points(), FRUIT_NAMES, t=self.t, pause=self.pause, qready=self.qready
+        )
 
     def lowest_elbow(self) -> np.ndarray:
         """Lowest height of the elbow (m, tree frame z) during each fruit's pick (5,).
@@ -146,19 +153,27 @@ class Design:
 
     def to_dict(self) -> dict:
         """``{"a", "b", "d", "max_torque": {fruit: [t1, t2, t3]}}`` (m, N m; None if unreachable)."""
+
         def num(x):
             return None if not np.isfinite(x) else float(x)
-        return {"a": self.a, "b": self.b, "d": self.d,
-                "max_torque": {n: [num(v) for v in row] for n, row in zip(FRUIT_NAMES, self._peaks)}}
+
+        return {
+            "a": self.a,
+            "b": self.b,
+            "d": self.d,
+            "max_torque": {n: [num(v) for v in row] for n, row in zip(FRUIT_NAMES, self._peaks)},
+        }
 
     def summary(self) -> str:
         """A readable multi-line summary (what the GUI's output panel shows, and more)."""
-        lines = [f"Fruit picking arm ({self.sizing.rule} rule)",
-                 f"  arm length     a = {self.a:.3f} m",
-                 f"  base height    b = {self.b:.3f} m",
-                 f"  base distance  d = {self.d:.3f} m",
-                 "  peak joint torques of each pick (N m):",
-                 f"    {'fruit':<8} {'x':>7} {'y':>7} {'z':>7}   {'joint 1':>8} {'joint 2':>8} {'joint 3':>8}"]
+        lines = [
+            f"Fruit picking arm ({self.sizing.rule} rule)",
+            f"  arm length     a = {self.a:.3f} m",
+            f"  base height    b = {self.b:.3f} m",
+            f"  base distance  d = {self.d:.3f} m",
+            "  peak joint torques of each pick (N m):",
+            f"    {'fruit':<8} {'x':>7} {'y':>7} {'z':>7}   {'joint 1':>8} {'joint 2':>8} {'joint 3':>8}",
+        ]
         for n, p, row in zip(FRUIT_NAMES, self.points(), self._peaks):
             tq = " ".join(f"{v:8.1f}" if np.isfinite(v) else f"{'-':>8}" for v in row)
             lines.append(f"    {n:<8} {p[0]:7.3f} {p[1]:7.3f} {p[2]:7.3f}   {tq}")
@@ -169,8 +184,16 @@ class Design:
         return "\n".join(lines)
 
 
-def design_arm(fruits, *, rule: str = "thesis", offsets: str = "none", inertia: str = "suspension",
-               motors: bool = True, t=None, pause: float | None = None) -> Design:
+def design_arm(
+    fruits,
+    *,
+    rule: str = "thesis",
+    offsets: str = "none",
+    inertia: str = "suspension",
+    motors: bool = True,
+    t=None,
+    pause: float | None = None,
+) -> Design:
     """Design the arm for five fruits (thesis Ch. 5, "Generate").
 
     fruits: mapping ``{highest, lowest, left, right, front: (x, y, z)}`` m in the tree frame, or a

@@ -7,6 +7,7 @@ For a leg of duration ``T`` the quintic of ``jtraj`` is sampled at the thesis's 
 as ``1/T^2``, so the peak torque falls from the dynamic to the static (gravity) torque as ``T``
 grows: ``tau(T) -> gravload`` for ``T -> infinity``.
 """
+
 from __future__ import annotations
 
 from typing import NamedTuple
@@ -36,10 +37,14 @@ def duration_tradeoff(design, durations, samples: int | None = None) -> Duration
     """
     d = np.atleast_1d(np.asarray(durations, dtype=float))
     if d.ndim != 1 or d.size == 0 or not np.all(np.isfinite(d)) or np.any(d <= 0):
-        raise ValueError(f"durations must be positive times in s, got {np.asarray(durations).tolist()}")
+        raise ValueError(
+            f"durations must be positive times in s, got {np.asarray(durations).tolist()}"
+        )
     m = len(design.t) if samples is None else int(samples)
     if m < 3:
         raise ValueError(f"samples must be >= 3, got {samples!r}")
     q = design.reach.q
-    peak = np.stack([peak_torques(design.robot, q, np.linspace(0.0, T, m), design.qready) for T in d])
+    peak = np.stack(
+        [peak_torques(design.robot, q, np.linspace(0.0, T, m), design.qready) for T in d]
+    )
     return DurationTradeoff(d, peak, tuple(design.names))

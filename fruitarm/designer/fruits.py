@@ -7,6 +7,7 @@ front-most (the one nearest the robot). :func:`fruit_set` checks a mapping of th
 returns a :class:`FruitSet`; every problem raises :class:`FruitError` (a ``ValueError``) whose
 message starts with the field, e.g. ``lowest fruit z=2.5 m is above the highest z=2.0 m``.
 """
+
 from __future__ import annotations
 
 import math
@@ -60,7 +61,7 @@ def _number(value, field: str) -> float:
     if isinstance(value, numbers.Real):
         try:
             x = float(value)
-        except OverflowError:                         # an int beyond float range
+        except OverflowError:  # an int beyond float range
             x = math.inf
     elif isinstance(value, str):
         try:
@@ -94,8 +95,11 @@ def _extreme(pos: dict[str, np.ndarray], name: str, axis: int, sign: int, what: 
     for other, p in pos.items():
         if sign * (p[axis] - mine) > 1e-12:
             ax = _AXES[axis]
-            raise FruitError(name, f"{name} fruit {ax}={mine:g} m is not the {what}: the {other} "
-                                   f"fruit has {ax}={p[axis]:g} m")
+            raise FruitError(
+                name,
+                f"{name} fruit {ax}={mine:g} m is not the {what}: the {other} "
+                f"fruit has {ax}={p[axis]:g} m",
+            )
 
 
 #: Largest fruit coordinate (m) the designer accepts.
@@ -130,12 +134,16 @@ def fruit_set(fruits) -> FruitSet:
     if isinstance(fruits, FruitSet):
         return fruits
     if not isinstance(fruits, Mapping):
-        raise FruitError("fruits", f"fruits: expected a mapping of {', '.join(FRUIT_NAMES)} to "
-                                   f"(x, y, z), got {type(fruits).__name__}")
+        raise FruitError(
+            "fruits",
+            f"fruits: expected a mapping of {', '.join(FRUIT_NAMES)} to "
+            f"(x, y, z), got {type(fruits).__name__}",
+        )
     for key in fruits:
         if key not in FRUIT_NAMES and key not in TEXT_KEYS:
-            raise FruitError(label(key), f"{label(key)}: unknown fruit (expected "
-                                         f"{', '.join(FRUIT_NAMES)})")
+            raise FruitError(
+                label(key), f"{label(key)}: unknown fruit (expected {', '.join(FRUIT_NAMES)})"
+            )
     for name in FRUIT_NAMES:
         if name not in fruits:
             raise FruitError(name, f"{name}: fruit is missing (need {', '.join(FRUIT_NAMES)})")
@@ -143,19 +151,30 @@ def fruit_set(fruits) -> FruitSet:
     for name, p in pos.items():
         for ax, v in zip("xyz", p):
             if abs(v) > MAX_COORDINATE:
-                raise FruitError(f"{name}.{ax}", f"{name}.{ax}: {v:g} m is beyond the designer's "
-                                                 f"range of +-{MAX_COORDINATE:g} m")
+                raise FruitError(
+                    f"{name}.{ax}",
+                    f"{name}.{ax}: {v:g} m is beyond the designer's "
+                    f"range of +-{MAX_COORDINATE:g} m",
+                )
         if p[0] < 0:
-            raise FruitError(f"{name}.x", f"{name} fruit x={p[0]:g} m is behind the tree frame's "
-                                          "origin: the designer needs x >= 0 (the robot's side)")
+            raise FruitError(
+                f"{name}.x",
+                f"{name} fruit x={p[0]:g} m is behind the tree frame's "
+                "origin: the designer needs x >= 0 (the robot's side)",
+            )
         if p[2] < 0:
-            raise FruitError(f"{name}.z", f"{name} fruit z={p[2]:g} m is below the ground (z >= 0)")
+            raise FruitError(
+                f"{name}.z", f"{name} fruit z={p[2]:g} m is below the ground (z >= 0)"
+            )
     hi, lo = pos["highest"][2], pos["lowest"][2]
     if lo > hi:
         raise FruitError("lowest", f"lowest fruit z={lo:g} m is above the highest z={hi:g} m")
     if pos["left"][1] > pos["right"][1]:
-        raise FruitError("left", f"left fruit y={pos['left'][1]:g} m is to the right of the right "
-                                 f"fruit y={pos['right'][1]:g} m")
+        raise FruitError(
+            "left",
+            f"left fruit y={pos['left'][1]:g} m is to the right of the right "
+            f"fruit y={pos['right'][1]:g} m",
+        )
     _extreme(pos, "highest", 2, +1, "highest")
     _extreme(pos, "lowest", 2, -1, "lowest")
     _extreme(pos, "left", 1, -1, "left-most")
@@ -188,14 +207,16 @@ def load_fruits(path_or_name: str | Path) -> FruitSet:
         doc = read_yaml(path)
     except DataError as exc:
         raise FruitError("--fruits", f"--fruits: {exc}") from None
-    except OSError as exc:                            # pragma: no cover - read_yaml wraps these
-        raise FruitError("--fruits", f"--fruits: cannot read {shorten(path, 200)}: "
-                                     f"{exc.strerror}") from None
+    except OSError as exc:  # pragma: no cover - read_yaml wraps these
+        raise FruitError(
+            "--fruits", f"--fruits: cannot read {shorten(path, 200)}: {exc.strerror}"
+        ) from None
     return _from_document(doc, "--fruits", f"--fruits: {shorten(path, 200)}")
 
 
-def fruits_from_text(text: str, field: str = "upload",
-                     name: str = "the uploaded file") -> FruitSet:
+def fruits_from_text(
+    text: str, field: str = "upload", name: str = "the uploaded file"
+) -> FruitSet:
     """:func:`load_fruits` for the text of a fruit file (an upload), within the same
     :data:`fruitarm.io.YAML_LIMITS`; problems raise :class:`FruitError` with ``field``.
 
@@ -213,6 +234,7 @@ def fruits_from_text(text: str, field: str = "upload",
 def _from_document(doc, field: str, name: str) -> FruitSet:
     if not isinstance(doc, Mapping):
         kind = "nothing" if doc is None else f"a {type(doc).__name__}"
-        raise FruitError(field, f"{name} holds {kind}, not a mapping of "
-                                f"{', '.join(FRUIT_NAMES)} to [x, y, z]")
+        raise FruitError(
+            field, f"{name} holds {kind}, not a mapping of {', '.join(FRUIT_NAMES)} to [x, y, z]"
+        )
     return fruit_set(doc)

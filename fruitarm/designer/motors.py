@@ -12,6 +12,7 @@ The joint torques already contain the rotor's share ``Jm G^2 qdd`` of the arm's 
 motors, :func:`~fruitarm.designer.arm.scaled_arm`); choosing another ratio here rescales the
 motor side only, it does not re-run the dynamics with another rotor.
 """
+
 from __future__ import annotations
 
 from typing import NamedTuple
@@ -42,14 +43,18 @@ class MotorSizing(NamedTuple):
 
     def table(self) -> str:
         """A plain-text table, one row per joint."""
-        head = (f"{'joint':>5} {'peak N m':>9} {'RMS N m':>8} {'rad/s':>6} {'peak W':>7} {'|G|':>7} "
-                f"{'motor peak N m':>14} {'motor RMS N m':>13} {'motor rpm':>9}")
+        head = (
+            f"{'joint':>5} {'peak N m':>9} {'RMS N m':>8} {'rad/s':>6} {'peak W':>7} {'|G|':>7} "
+            f"{'motor peak N m':>14} {'motor RMS N m':>13} {'motor rpm':>9}"
+        )
         rows = [head]
         for j in range(len(self.peak_torque)):
-            rows.append(f"{j + 1:>5} {self.peak_torque[j]:9.1f} {self.rms_torque[j]:8.1f} "
-                        f"{self.peak_speed[j]:6.2f} {self.peak_power[j]:7.1f} {self.gear[j]:7.2f} "
-                        f"{self.motor_peak_torque[j]:14.3f} {self.motor_rms_torque[j]:13.3f} "
-                        f"{self.motor_peak_rpm[j]:9.0f}")
+            rows.append(
+                f"{j + 1:>5} {self.peak_torque[j]:9.1f} {self.rms_torque[j]:8.1f} "
+                f"{self.peak_speed[j]:6.2f} {self.peak_power[j]:7.1f} {self.gear[j]:7.2f} "
+                f"{self.motor_peak_torque[j]:14.3f} {self.motor_rms_torque[j]:13.3f} "
+                f"{self.motor_peak_rpm[j]:9.0f}"
+            )
         return "\n".join(rows)
 
 

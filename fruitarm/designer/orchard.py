@@ -33,6 +33,7 @@ the line and echoes values shortened.
 >>> round(r.average.a, 3), round(r.cover.a, 3), r.misses("average"), r.misses("cover")
 (1.651, 0.973, [], [])
 """
+
 from __future__ import annotations
 
 import csv
@@ -61,8 +62,7 @@ MAX_TREES = 100_000
 #: What an orchard YAML file may hold: :data:`MAX_BYTES`, 10,000 aliases, 60,000 values (a tree
 #: is some 27: about 2,200 trees, read in about 2 s by the pure-Python safe loader; larger
 #: orchards as CSV) and 10 levels of nesting (a tree's coordinate is 5 deep).
-YAML_LIMITS = YamlLimits(max_bytes=MAX_BYTES, max_aliases=10_000, max_nodes=60_000,
-                         max_depth=10)
+YAML_LIMITS = YamlLimits(max_bytes=MAX_BYTES, max_aliases=10_000, max_nodes=60_000, max_depth=10)
 _AX = ("x", "y", "z")
 
 
@@ -99,44 +99,56 @@ def _check_trees(names, pts, lines, fruit_lines) -> Orchard:
 
 
 def _parse_csv(text: str) -> Orchard:
-    rows = [(i, ln) for i, ln in enumerate(text.splitlines(), start=1)
-            if ln.strip() and not ln.lstrip().startswith("#")]
+    rows = [
+        (i, ln)
+        for i, ln in enumerate(text.splitlines(), start=1)
+        if ln.strip() and not ln.lstrip().startswith("#")
+    ]
     if not rows:
         raise OrchardError("--orchard: the CSV file is empty (need the header tree,fruit,x,y,z)")
     head_line, head = rows[0]
     cols = [c.strip().lower().replace("[m]", "") for c in next(csv.reader([head]))]
     if cols != ["tree", "fruit", "x", "y", "z"]:
-        raise OrchardError(f"--orchard: line {head_line}: expected the header tree,fruit,x,y,z, "
-                           f"got {short(head.strip())}")
+        raise OrchardError(
+            f"--orchard: line {head_line}: expected the header tree,fruit,x,y,z, "
+            f"got {short(head.strip())}"
+        )
     trees: dict[str, dict] = {}
     first: dict[str, int] = {}
     for i, ln in rows[1:]:
         cells = [c.strip() for c in next(csv.reader([ln]))]
         if len(cells) != 5:
-            raise OrchardError(f"--orchard: line {i}: {len(cells)} cells, expected 5 "
-                               "(tree,fruit,x,y,z)")
+            raise OrchardError(
+                f"--orchard: line {i}: {len(cells)} cells, expected 5 (tree,fruit,x,y,z)"
+            )
         tree, fruit = cells[0], cells[1]
         if not tree:
             raise OrchardError(f"--orchard: line {i}: the tree name is empty")
         if fruit not in FRUIT_NAMES:
-            raise OrchardError(f"--orchard: line {i}: unknown fruit {short(fruit, 80)} (expected "
-                               f"{', '.join(FRUIT_NAMES)})")
+            raise OrchardError(
+                f"--orchard: line {i}: unknown fruit {short(fruit, 80)} (expected "
+                f"{', '.join(FRUIT_NAMES)})"
+            )
         xyz = []
         for ax, c in zip(_AX, cells[2:]):
             try:
                 v = float(c)
             except ValueError:
-                raise OrchardError(f"--orchard: line {i}: {fruit}.{ax}: {short(c)} is not a "
-                                   "number") from None
+                raise OrchardError(
+                    f"--orchard: line {i}: {fruit}.{ax}: {short(c)} is not a number"
+                ) from None
             if not math.isfinite(v):
-                raise OrchardError(f"--orchard: line {i}: {fruit}.{ax}: must be finite, got "
-                                   f"{short(c, 40)}")
+                raise OrchardError(
+                    f"--orchard: line {i}: {fruit}.{ax}: must be finite, got {short(c, 40)}"
+                )
             xyz.append(v)
         t = trees.setdefault(tree, {})
         first.setdefault(tree, i)
         if fruit in t:
-            raise OrchardError(f"--orchard: line {i}: tree {short(tree, 80)} has a second "
-                               f"{fruit} fruit (the first is on line {t[fruit][1]})")
+            raise OrchardError(
+                f"--orchard: line {i}: tree {short(tree, 80)} has a second "
+                f"{fruit} fruit (the first is on line {t[fruit][1]})"
+            )
         t[fruit] = (xyz, i)
         if len(trees) > MAX_TREES:
             raise OrchardError(f"--orchard: more than {MAX_TREES} trees")
@@ -144,8 +156,10 @@ def _parse_csv(text: str) -> Orchard:
     for tree, fr in trees.items():
         missing = [n for n in FRUIT_NAMES if n not in fr]
         if missing:
-            raise OrchardError(f"--orchard: line {first[tree]}: tree {short(tree, 80)} lacks the "
-                               f"{', '.join(missing)} fruit")
+            raise OrchardError(
+                f"--orchard: line {first[tree]}: tree {short(tree, 80)} lacks the "
+                f"{', '.join(missing)} fruit"
+            )
         names.append(tree)
         pts.append([fr[n][0] for n in FRUIT_NAMES])
         lines.append(first[tree])
@@ -163,27 +177,39 @@ def _parse_yaml(text: str) -> Orchard:
     node = next(v for k, v in root.value if k.value == "trees")
     trees = doc["trees"]
     if isinstance(trees, dict):
-        items = [(label(k, 80), v, kn.start_mark.line + 1, vn) for (k, v), (kn, vn)
-                 in zip(trees.items(), node.value)]
+        items = [
+            (label(k, 80), v, kn.start_mark.line + 1, vn)
+            for (k, v), (kn, vn) in zip(trees.items(), node.value)
+        ]
     elif isinstance(trees, list):
-        items = [(label(v.get("name", f"tree {j + 1}"), 80) if isinstance(v, dict)
-                  else f"tree {j + 1}",
-                  v, vn.start_mark.line + 1, vn)
-                 for j, (v, vn) in enumerate(zip(trees, node.value))]
+        items = [
+            (
+                label(v.get("name", f"tree {j + 1}"), 80)
+                if isinstance(v, dict)
+                else f"tree {j + 1}",
+                v,
+                vn.start_mark.line + 1,
+                vn,
+            )
+            for j, (v, vn) in enumerate(zip(trees, node.value))
+        ]
     else:
         raise OrchardError("--orchard: 'trees' must be a mapping or a list of trees")
     names, pts, lines, flines = [], [], [], []
     for name, fr, line, vn in items:
         if not isinstance(fr, dict):
-            raise OrchardError(f"--orchard: line {line}: tree {short(name, 80)} is not a "
-                               "mapping of fruits")
+            raise OrchardError(
+                f"--orchard: line {line}: tree {short(name, 80)} is not a mapping of fruits"
+            )
         fr = {k: v for k, v in fr.items() if k != "name"}
         fl = {k.value: k.start_mark.line + 1 for k, _ in vn.value} if hasattr(vn, "value") else {}
         try:
             f = fruit_set(fr)
         except FruitError as exc:
-            raise OrchardError(f"--orchard: line {fl.get(exc.field.split('.')[0], line)}: tree "
-                               f"{short(name, 80)}: {exc}") from None
+            raise OrchardError(
+                f"--orchard: line {fl.get(exc.field.split('.')[0], line)}: tree "
+                f"{short(name, 80)}: {exc}"
+            ) from None
         names.append(name)
         pts.append(f.array())
         lines.append(line)
@@ -255,7 +281,7 @@ def _evaluate(design: Design, pts: np.ndarray, chunk: int = 4096) -> Evaluation:
     peak = np.full((5 * T, 3), np.nan)
     idx = np.flatnonzero(r.within_limits)
     for s in range(0, idx.size, chunk):
-        k = idx[s:s + chunk]
+        k = idx[s : s + chunk]
         peak[k] = peak_torques(design.robot, r.q[k], design.t, design.qready)
     return Evaluation(design, r.within_limits.reshape(T, 5), peak.reshape(T, 5, 3))
 
@@ -270,8 +296,13 @@ def _quantile_fruits(pts: np.ndarray, q: float) -> dict:
     yl, yr = np.quantile(pts[:, 2, 1], 1.0 - q), np.quantile(pts[:, 3, 1], q)
     xf = np.quantile(pts[:, 4, 0], q)
     ym, zm = (yl + yr) / 2, (zh + zl) / 2
-    return {"highest": [0.0, ym, zh], "lowest": [0.0, ym, zl], "left": [0.0, yl, zm],
-            "right": [0.0, yr, zm], "front": [xf, ym, zm]}
+    return {
+        "highest": [0.0, ym, zh],
+        "lowest": [0.0, ym, zl],
+        "left": [0.0, yl, zm],
+        "right": [0.0, yr, zm],
+        "front": [xf, ym, zm],
+    }
 
 
 def _design(fruits, rule: str, puma) -> Design:
@@ -289,7 +320,7 @@ def _cover_design(pts: np.ndarray, cover: float, rule: str, puma) -> tuple[Desig
     """The cover design and its quantile (see the module doc); > 1: grown past the envelope."""
     need = cover - 1e-12
     top = _design(_quantile_fruits(pts, 1.0), rule, puma)
-    if _full_share(top.robot, pts) < need:       # the envelope of all trees misses too many
+    if _full_share(top.robot, pts) < need:  # the envelope of all trees misses too many
         s0, xf = top.sizing, float(np.max(pts[:, 4, 0]))
         for k in range(1, 41):
             a = s0.a * 1.05**k
@@ -300,10 +331,10 @@ def _cover_design(pts: np.ndarray, cover: float, rule: str, puma) -> tuple[Desig
         return top, 1.0 + 0.05 * k
     lo, hi, best = 0.5, 1.0, (top, 1.0)
     low = _design(_quantile_fruits(pts, lo), rule, puma)
-    if _full_share(low.robot, pts) >= need:      # the median arm is enough: shrink it
+    if _full_share(low.robot, pts) >= need:  # the median arm is enough: shrink it
         s0, xf = low.sizing, float(np.quantile(pts[:, 4, 0], lo))
         lo, hi, best = 0.0, 1.0, (low, lo)
-        for _ in range(20):                      # bisection on the scale of a, to 1e-6
+        for _ in range(20):  # bisection on the scale of a, to 1e-6
             k = (lo + hi) / 2
             a = s0.a * k
             s = Sizing(a, s0.b, base_distance(xf, a), s0.half_height, s0.half_width, "cover")
@@ -313,7 +344,7 @@ def _cover_design(pts: np.ndarray, cover: float, rule: str, puma) -> tuple[Desig
             else:
                 lo = k
         return best
-    for _ in range(20):                          # bisection on the quantile, to 1e-6
+    for _ in range(20):  # bisection on the quantile, to 1e-6
         mid = (lo + hi) / 2
         d = _design(_quantile_fruits(pts, mid), rule, puma)
         if _full_share(d.robot, pts) >= need:
@@ -343,46 +374,85 @@ class OrchardDesign:
     def misses(self, which: str) -> list[tuple[str, list[str]]]:
         """``[(tree, [fruit, ...])]`` the ``"average"`` or ``"cover"`` design misses."""
         ev = getattr(self, which)
-        return [(n, [f for f, ok in zip(FRUIT_NAMES, row) if not ok])
-                for n, row in zip(self.orchard.names, ev.reached) if not row.all()]
+        return [
+            (n, [f for f, ok in zip(FRUIT_NAMES, row) if not ok])
+            for n, row in zip(self.orchard.names, ev.reached)
+            if not row.all()
+        ]
 
     def to_dict(self) -> dict:
         """JSON-ready: per-tree designs and the two orchard designs with what they miss."""
+
         def num(v):
             return [None if not np.isfinite(x) else round(float(x), 4) for x in np.ravel(v)]
 
         def ev(name):
             e = getattr(self, name)
-            return {"a": e.design.a, "b": e.design.b, "d": e.design.d,
-                    "rule": e.design.sizing.rule,
-                    "trees_reached": int(e.trees_reached.sum()),
-                    "share": float(e.trees_reached.mean()), "peak_torque": num(e.peak_torque()),
-                    "misses": [{"tree": t, "fruits": f} for t, f in self.misses(name)]}
-        per = [{"tree": n, "line": ln, "a": float(a), "b": float(b), "d": float(d),
-                "misses": [f for f, m in zip(FRUIT_NAMES, miss) if m], "peak_torque": num(p)}
-               for n, ln, a, b, d, miss, p in zip(self.orchard.names, self.orchard.lines, self.a,
-                                                  self.b, self.d, self.own_misses, self.own_peak)]
-        return {"trees": len(self.orchard.names), "per_tree": per, "average": ev("average"),
-                "cover": ev("cover") | {"cover": self.cover_share,
-                                        "quantile": self.cover_quantile}}
+            return {
+                "a": e.design.a,
+                "b": e.design.b,
+                "d": e.design.d,
+                "rule": e.design.sizing.rule,
+                "trees_reached": int(e.trees_reached.sum()),
+                "share": float(e.trees_reached.mean()),
+                "peak_torque": num(e.peak_torque()),
+                "misses": [{"tree": t, "fruits": f} for t, f in self.misses(name)],
+            }
+
+        per = [
+            {
+                "tree": n,
+                "line": ln,
+                "a": float(a),
+                "b": float(b),
+                "d": float(d),
+                "misses": [f for f, m in zip(FRUIT_NAMES, miss) if m],
+                "peak_torque": num(p),
+            }
+            for n, ln, a, b, d, miss, p in zip(
+                self.orchard.names,
+                self.orchard.lines,
+                self.a,
+                self.b,
+                self.d,
+                self.own_misses,
+                self.own_peak,
+            )
+        ]
+        return {
+            "trees": len(self.orchard.names),
+            "per_tree": per,
+            "average": ev("average"),
+            "cover": ev("cover") | {"cover": self.cover_share, "quantile": self.cover_quantile},
+        }
 
     def summary(self, max_rows: int = 20) -> str:
         """A readable report (what ``python -m fruitarm design --orchard`` prints)."""
         n = len(self.orchard.names)
-        out = [f"Orchard of {n} trees", f"  per-tree designs: a = {self.a.min():.3f} ... "
-               f"{self.a.max():.3f} m, b = {self.b.min():.3f} ... {self.b.max():.3f} m, "
-               f"d = {self.d.min():.3f} ... {self.d.max():.3f} m"]
-        bad = [(t, [f for f, m in zip(FRUIT_NAMES, row) if m])
-               for t, row in zip(self.orchard.names, self.own_misses) if row.any()]
+        out = [
+            f"Orchard of {n} trees",
+            f"  per-tree designs: a = {self.a.min():.3f} ... "
+            f"{self.a.max():.3f} m, b = {self.b.min():.3f} ... {self.b.max():.3f} m, "
+            f"d = {self.d.min():.3f} ... {self.d.max():.3f} m",
+        ]
+        bad = [
+            (t, [f for f, m in zip(FRUIT_NAMES, row) if m])
+            for t, row in zip(self.orchard.names, self.own_misses)
+            if row.any()
+        ]
         out.append(f"  trees whose own design misses a fruit: {len(bad)}")
-        for label, key in (("average (thesis)", "average"),
-                           (f"cover {self.cover_share:g}", "cover")):
+        for label, key in (
+            ("average (thesis)", "average"),
+            (f"cover {self.cover_share:g}", "cover"),
+        ):
             e = getattr(self, key)
             tq = " ".join(f"{v:.1f}" for v in e.peak_torque())
             miss = self.misses(key)
-            out.append(f"  {label:<17} a = {e.a:.3f} m, b = {e.design.b:.3f} m, d = "
-                       f"{e.design.d:.3f} m; reaches all fruits of "
-                       f"{int(e.trees_reached.sum())}/{n} trees; peak torques {tq} N m")
+            out.append(
+                f"  {label:<17} a = {e.a:.3f} m, b = {e.design.b:.3f} m, d = "
+                f"{e.design.d:.3f} m; reaches all fruits of "
+                f"{int(e.trees_reached.sum())}/{n} trees; peak torques {tq} N m"
+            )
             for t, f in miss[:max_rows]:
                 out.append(f"      misses tree {t}: {', '.join(f)}")
             if len(miss) > max_rows:
@@ -400,8 +470,9 @@ def design_orchard(orchard: Orchard, cover: float = 0.9, rule: str = "thesis") -
     except (TypeError, ValueError):
         raise OrchardError(f"--cover: {short(cover, 40)} is not a number", "--cover") from None
     if not (0.0 < cover <= 1.0):
-        raise OrchardError(f"--cover: must be a share of the trees in (0, 1], got {cover:g}",
-                           "--cover")
+        raise OrchardError(
+            f"--cover: must be a share of the trees in (0, 1], got {cover:g}", "--cover"
+        )
     pts = orchard.points
     T = len(pts)
     a, b, d = np.empty(T), np.empty(T), np.empty(T)
@@ -423,5 +494,6 @@ def design_orchard(orchard: Orchard, cover: float = 0.9, rule: str = "thesis") -
             peak[i] = peak_torques(robot, q[i][ok]).max(axis=0)
     mean = _design(dict(zip(FRUIT_NAMES, pts.mean(axis=0))), rule, puma)
     cov_design, q = _cover_design(pts, cover, rule, puma)
-    return OrchardDesign(orchard, a, b, d, miss, peak, _evaluate(mean, pts),
-                         _evaluate(cov_design, pts), cover, q)
+    return OrchardDesign(
+        orchard, a, b, d, miss, peak, _evaluate(mean, pts), _evaluate(cov_design, pts), cover, q
+    )

@@ -16,6 +16,7 @@ from the ready pose along the straight line to the point (the line never crosses
 since the distance to the shoulder is convex along a line); ``tests/test_designer_cycle.py``
 checks the two agree. It lets Tables 5-1/5-2 and canopy maps run in milliseconds.
 """
+
 from __future__ import annotations
 
 from typing import NamedTuple
@@ -35,16 +36,24 @@ class Reach(NamedTuple):
 
 
 def _geometry(robot) -> tuple[float, float]:
-    ok = (robot.n == 3 and not np.any(robot.prismatic)
-          and np.allclose(np.abs(np.sin(robot.alpha)), [1, 0, 1], atol=1e-12)
-          and np.allclose(np.cos(robot.alpha), [0, 1, 0], atol=1e-12)
-          and np.allclose(robot.a[[0, 2]], 0) and np.allclose(robot.d, 0)
-          and np.allclose(robot.offset, 0) and np.allclose(robot.tool[:3, :3], np.eye(3))
-          and np.allclose(robot.tool[:2, 3], 0) and np.sign(np.sin(robot.alpha[0])) == 1
-          and np.sign(np.sin(robot.alpha[2])) == -1)
+    ok = (
+        robot.n == 3
+        and not np.any(robot.prismatic)
+        and np.allclose(np.abs(np.sin(robot.alpha)), [1, 0, 1], atol=1e-12)
+        and np.allclose(np.cos(robot.alpha), [0, 1, 0], atol=1e-12)
+        and np.allclose(robot.a[[0, 2]], 0)
+        and np.allclose(robot.d, 0)
+        and np.allclose(robot.offset, 0)
+        and np.allclose(robot.tool[:3, :3], np.eye(3))
+        and np.allclose(robot.tool[:2, 3], 0)
+        and np.sign(np.sin(robot.alpha[0])) == 1
+        and np.sign(np.sin(robot.alpha[2])) == -1
+    )
     if not ok:
-        raise ValueError(f"reach_angles needs the designed arm without offsets (scaled_arm(..., "
-                         f"offsets='none')), got {robot!r}")
+        raise ValueError(
+            f"reach_angles needs the designed arm without offsets (scaled_arm(..., "
+            f"offsets='none')), got {robot!r}"
+        )
     return float(robot.a[1]), float(robot.tool[2, 3])
 
 

@@ -37,6 +37,7 @@ are not guaranteed; :meth:`fruitarm.designer.Design.unreachable` lists them.
 ``rule="text"`` is the literal reading kept as an alternative: ``(2a)^2 = ((z1 - z2)/2)^2 + d^2``
 solved together with relation 1, ``d = x_front + a / sqrt 2``.
 """
+
 from __future__ import annotations
 
 import functools
@@ -134,17 +135,22 @@ def size_arm(fruits, rule: str = "thesis") -> Sizing:
     if rule == "thesis":
         R = max(half_h, half_w)
         if not R >= MIN_SPAN:
-            raise ValueError(f"fruits span R = {R:.3g} m ((z_high - z_low)/2 = {half_h:.3g} m, "
-                             f"largest |y| of left and right = {half_w:.3g} m): below the "
-                             f"{MIN_SPAN} m an arm is sized for; are they one spot, or in mm?")
+            raise ValueError(
+                f"fruits span R = {R:.3g} m ((z_high - z_low)/2 = {half_h:.3g} m, "
+                f"largest |y| of left and right = {half_w:.3g} m): below the "
+                f"{MIN_SPAN} m an arm is sized for; are they one spot, or in mm?"
+            )
         a = reach_factor() * R
     else:
         if not max(half_h, xf) >= MIN_SPAN:
-            raise ValueError(f"fruits span (z_high - z_low)/2 = {half_h:.3g} m and the front "
-                             f"fruit is at x = {xf:.3g} m: below the {MIN_SPAN} m the text's "
-                             "formula (2a)^2 = ((z1 - z2)/2)^2 + d^2 sizes an arm for")
+            raise ValueError(
+                f"fruits span (z_high - z_low)/2 = {half_h:.3g} m and the front "
+                f"fruit is at x = {xf:.3g} m: below the {MIN_SPAN} m the text's "
+                "formula (2a)^2 = ((z1 - z2)/2)^2 + d^2 sizes an arm for"
+            )
         # (4 - r^2) a^2 - 2 r xf a - (half_h^2 + xf^2) = 0, positive root
         A, B, C = 4.0 - r * r, -2.0 * r * xf, -(half_h**2 + xf**2)
         a = (-B + math.sqrt(B * B - 4.0 * A * C)) / (2.0 * A)
-    return Sizing(a=a, b=b, d=base_distance(xf, a), half_height=half_h, half_width=half_w,
-                  rule=rule)
+    return Sizing(
+        a=a, b=b, d=base_distance(xf, a), half_height=half_h, half_width=half_w, rule=rule
+    )

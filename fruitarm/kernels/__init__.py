@@ -15,6 +15,7 @@ allocate only their output and a few n-sized scratch arrays, so memory stays at 
 >>> P.shape, BT.shape, g.tolist()
 ((6, 24), (2, 4, 4), [0.0, 0.0, 9.81])
 """
+
 from __future__ import annotations
 
 import threading
@@ -24,8 +25,8 @@ import numpy as np
 from ..checks import joints
 
 _ZEROS: dict = {}
-TCP, TCM = 22, 23          # Coulomb-friction columns of P (as in _dynamics)
-PARALLEL_MIN = 4096        # samples below which one thread does all (measured break-even)
+TCP, TCM = 22, 23  # Coulomb-friction columns of P (as in _dynamics)
+PARALLEL_MIN = 4096  # samples below which one thread does all (measured break-even)
 # One sample as float64 (n,) arrays goes straight to a per-call kernel (:mod:`._one`); anything
 # else (a batch, a list, another dtype) takes the checked batch path. The callers check with these
 # two (``type(q) is ND and q.ndim == 1 and q.dtype is F64``) because a kernel given another type
@@ -44,6 +45,7 @@ def jit():
     g = globals()
     if "dyn" not in g:
         from . import _dynamics, _fdyn, _kinematics, _mass, _one  # deferred: numba (~0.3 s)
+
         g.update(dyn=_dynamics, kin=_kinematics, fdyn=_fdyn, mass=_mass, one=_one)
     return g["dyn"], g["kin"], g["fdyn"]
 
@@ -87,8 +89,8 @@ def params(robot) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     P[:, 22], P[:, 23] = G * robot.Tc[:, 0], G * robot.Tc[:, 1]
     BT = np.ascontiguousarray(np.stack([robot.base, robot.tool]), dtype=float)
     g = np.ascontiguousarray(0.0 - robot.base[:3, :3].T @ robot.gravity)
-    out = (P, BT, g)                   # writable (numba's one signature); no kernel writes them
-    object.__setattr__(robot, "_kernel_params", out)   # robots are frozen: cached on the value
+    out = (P, BT, g)  # writable (numba's one signature); no kernel writes them
+    object.__setattr__(robot, "_kernel_params", out)  # robots are frozen: cached on the value
     return out
 
 
@@ -100,7 +102,7 @@ def rows(x, n: int, name: str) -> tuple[np.ndarray, bool]:
     ``joints`` (same errors).
     """
     if type(x) is np.ndarray and x.dtype is F64 and x.flags.c_contiguous:
-        if not x.flags.writeable:                      # one compiled signature: writable arrays
+        if not x.flags.writeable:  # one compiled signature: writable arrays
             x = x.copy()
         if x.ndim == 1 and x.shape[0] == n:
             return x.reshape(1, n), True
@@ -143,7 +145,7 @@ def states(n: int, names: tuple, values: tuple) -> tuple[list, int, bool]:
             if N != 1 and a.shape[0] != N:
                 raise ValueError(f"{name} has {a.shape[0]} samples, expected 1 or {N}")
             N = a.shape[0]
-    for name, a in zip(names, out):                    # the first one fixed N: name the others
+    for name, a in zip(names, out):  # the first one fixed N: name the others
         if a.shape[0] not in (1, N):
             raise ValueError(f"{name} has {a.shape[0]} samples, expected 1 or {N}")
     return out, N, single
@@ -152,6 +154,7 @@ def states(n: int, names: tuple, values: tuple) -> tuple[list, int, bool]:
 def threads() -> int:
     """Threads used for a large batch: numba's setting (``NUMBA_NUM_THREADS``)."""
     import numba  # deferred: numba is heavy (already imported by the kernels)
+
     return numba.get_num_threads()
 
 
@@ -188,8 +191,15 @@ def call(kernel, head: tuple, ins: list, tail: tuple, out: np.ndarray) -> int:
     return 0
 
 
-def fail(status: int, what: str, n: int, names: tuple, ins: list, out: np.ndarray,
-         given: tuple | None = None):
+def fail(
+    status: int,
+    what: str,
+    n: int,
+    names: tuple,
+    ins: list,
+    out: np.ndarray,
+    given: tuple | None = None,
+):
     """Raise the error a kernel's non-zero ``status`` stands for (see :mod:`._dynamics`).
 
     ``given``: the arrays as the caller passed them, so that a bad element of a single sample
@@ -197,19 +207,25 @@ def fail(status: int, what: str, n: int, names: tuple, ins: list, out: np.ndarra
     if status > 0:
         name = names[status - 1]
         bad = ins[status - 1] if given is None else given[status - 1]
-        joints(bad, n, name)                             # raises "name must be finite ..."
-        raise ValueError(f"{name} must be finite")       # pragma: no cover - joints raised
+        joints(bad, n, name)  # raises "name must be finite ..."
+        raise ValueError(f"{name} must be finite")  # pragma: no cover - joints raised
     if status == -1:
         flat = out.reshape(out.shape[0], -1)
         i = int(np.flatnonzero(~np.all(np.isfinite(flat), axis=1))[0])
-        big = [(float(np.max(np.abs(a[i if a.shape[0] > 1 else 0]))), nm, a)
-               for nm, a in zip(names, ins)]
+        big = [
+            (float(np.max(np.abs(a[i if a.shape[0] > 1 else 0]))), nm, a)
+            for nm, a in zip(names, ins)
+        ]
         mag, nm, a = max(big, key=lambda b: b[0])
         row = a[i if a.shape[0] > 1 else 0]
         j = int(np.argmax(np.abs(row)))
-        raise ValueError(f"{what} overflowed to a non-finite result at sample {i}: "
-                         f"input {nm}[{j}] = {row[j]:g} is too large")
+        raise ValueError(
+            f"{what} overflowed to a non-finite result at sample {i}: "
+            f"input {nm}[{j}] = {row[j]:g} is too large"
+        )
     i, j = divmod(-2 - status, n)
-    raise ValueError(f"{what}: the mass matrix is singular at sample {i}: joint {j + 1} moves no "
-                     f"mass or inertia (all links from {j + 1} on have zero mass and inertia "
-                     "about its axis, and Jm = 0)")
+    raise ValueError(
+        f"{what}: the mass matrix is singular at sample {i}: joint {j + 1} moves no "
+        f"mass or inertia (all links from {j + 1} on have zero mass and inertia "
+        "about its axis, and Jm = 0)"
+    )

@@ -17,6 +17,7 @@ The recursion is :mod:`fruitarm.rne`'s (Luh, Walker & Paul; thesis eqs. 2-12 ...
 >>> rne(P, QREADY[None].copy(), z, z, g, False, tau), tau.round(3)[0, :3]
 (0, array([ 0.   , 35.809,  1.28 ]))
 """
+
 from __future__ import annotations
 
 import math
@@ -26,7 +27,21 @@ from numba import njit
 
 # columns of P
 CA, SA, A, D, OFF, THETA, PRIS, MASS, COM, INER, ARM, VISC, TCP, TCM = (
-    0, 1, 2, 3, 4, 5, 6, 7, 8, 11, 20, 21, 22, 23)
+    0,
+    1,
+    2,
+    3,
+    4,
+    5,
+    6,
+    7,
+    8,
+    11,
+    20,
+    21,
+    22,
+    23,
+)
 NCOL = 24
 
 _jit = njit(cache=True, nogil=True, error_model="numpy")
@@ -89,10 +104,10 @@ def rne_core(P, cs, q, qd, qdd, gx, gy, gz, ws, tau):
         d = q[j] + P[j, OFF] if pris else P[j, D]
         px, py, pz = P[j, A], d * sa, d * ca
         qdj, qddj = qd[j], qdd[j]
-        if pris:                                                # eqs. 2-18 ... 2-21
+        if pris:  # eqs. 2-18 ... 2-21
             bx, by, bz = ax, ay, az
             wzz = wz
-        else:                                                   # eqs. 2-12 ... 2-15
+        else:  # eqs. 2-12 ... 2-15
             bx, by, bz = ax + wy * qdj, ay - wx * qdj, az + qddj
             wzz = wz + qdj
         # R^T applied to w, wd and vd (eq. 2-17)
@@ -105,7 +120,7 @@ def rne_core(P, cs, q, qd, qdd, gx, gy, gz, ws, tau):
         x = ct * vx + st * vy
         y = ct * vy - st * vx
         vx, vy, vz = x, ca * y + sa * vz, ca * vz - sa * y
-        if pris:                                                # qdd z + 2 w x (qd z), z = R^T z0
+        if pris:  # qdd z + 2 w x (qd z), z = R^T z0
             vy += qddj * sa + 2.0 * (-wx * qdj * ca)
             vz += qddj * ca + 2.0 * (wx * qdj * sa)
             vx += 2.0 * (wy * qdj * ca - wz * qdj * sa)
@@ -116,19 +131,27 @@ def rne_core(P, cs, q, qd, qdd, gx, gy, gz, ws, tau):
         vz += ax * py - ay * px + wx * cy - wy * cx
         rx, ry, rz = P[j, COM], P[j, COM + 1], P[j, COM + 2]
         cx, cy, cz = wy * rz - wz * ry, wz * rx - wx * rz, wx * ry - wy * rx
-        hx = ay * rz - az * ry + wy * cz - wz * cy + vx         # eq. 2-22
+        hx = ay * rz - az * ry + wy * cz - wz * cy + vx  # eq. 2-22
         hy = az * rx - ax * rz + wz * cx - wx * cz + vy
         hz = ax * ry - ay * rx + wx * cy - wy * cx + vz
         m = P[j, MASS]
-        I0, I1, I2, I3, I4, I5, I6, I7, I8 = (P[j, INER], P[j, INER + 1], P[j, INER + 2],
-                                              P[j, INER + 3], P[j, INER + 4], P[j, INER + 5],
-                                              P[j, INER + 6], P[j, INER + 7], P[j, INER + 8])
+        I0, I1, I2, I3, I4, I5, I6, I7, I8 = (
+            P[j, INER],
+            P[j, INER + 1],
+            P[j, INER + 2],
+            P[j, INER + 3],
+            P[j, INER + 4],
+            P[j, INER + 5],
+            P[j, INER + 6],
+            P[j, INER + 7],
+            P[j, INER + 8],
+        )
         iwx = I0 * wx + I1 * wy + I2 * wz
         iwy = I3 * wx + I4 * wy + I5 * wz
         iwz = I6 * wx + I7 * wy + I8 * wz
         ws[j, 0], ws[j, 1], ws[j, 2] = px, py, pz
-        ws[j, 3], ws[j, 4], ws[j, 5] = m * hx, m * hy, m * hz   # eq. 2-23
-        ws[j, 6] = I0 * ax + I1 * ay + I2 * az + wy * iwz - wz * iwy   # eq. 2-24
+        ws[j, 3], ws[j, 4], ws[j, 5] = m * hx, m * hy, m * hz  # eq. 2-23
+        ws[j, 6] = I0 * ax + I1 * ay + I2 * az + wy * iwz - wz * iwy  # eq. 2-24
         ws[j, 7] = I3 * ax + I4 * ay + I5 * az + wz * iwx - wx * iwz
         ws[j, 8] = I6 * ax + I7 * ay + I8 * az + wx * iwy - wy * iwx
     inward(P, cs, ws, tau)
@@ -141,9 +164,9 @@ def inward(P, cs, ws, tau):
     n = P.shape[0]
     fx = fy = fz = 0.0
     nx = ny = nz = 0.0
-    for j in range(n - 1, -1, -1):                              # eqs. 2-29 ... 2-31
+    for j in range(n - 1, -1, -1):  # eqs. 2-29 ... 2-31
         px, py, pz = ws[j, 0], ws[j, 1], ws[j, 2]
-        if j < n - 1:                                           # R_{j+1} f, R_{j+1} n
+        if j < n - 1:  # R_{j+1} f, R_{j+1} n
             ct, st, ca, sa = cs[j + 1, 0], cs[j + 1, 1], P[j + 1, CA], P[j + 1, SA]
             y = ca * fy - sa * fz
             fx, fy, fz = ct * fx - st * y, st * fx + ct * y, sa * fy + ca * fz
@@ -243,8 +266,9 @@ def rne(P, q, qd, qdd, g, motor, out):
     ws = np.empty((n, 9))
     sq, sv, sa = q.shape[0] > 1, qd.shape[0] > 1, qdd.shape[0] > 1
     for i in range(out.shape[0]):
-        rne_sample(P, q[i if sq else 0], qd[i if sv else 0], qdd[i if sa else 0], g, motor, cs,
-                   ws, out[i])
+        rne_sample(
+            P, q[i if sq else 0], qd[i if sv else 0], qdd[i if sa else 0], g, motor, cs, ws, out[i]
+        )
     return 0 if finite_out(out) else -1
 
 
@@ -277,13 +301,13 @@ def coriolis(P, q, qd, out):
         for k in range(K):
             rne_core(P, cs, qi, U[k], z, 0.0, 0.0, 0.0, ws, h[k])
         C = out[s]
-        for r in range(n):                          # h(e_i): coefficient of qd_i^2
+        for r in range(n):  # h(e_i): coefficient of qd_i^2
             for i in range(n):
                 C[r, i] = h[i, r] * v[i]
         for k in range(n, K):
             i, j = pairs[k, 0], pairs[k, 1]
             for r in range(n):
-                cij = h[k, r] - h[i, r] - h[j, r]   # coefficient of qd_i qd_j
+                cij = h[k, r] - h[i, r] - h[j, r]  # coefficient of qd_i qd_j
                 C[r, i] += 0.5 * cij * v[j]
                 C[r, j] += 0.5 * cij * v[i]
     return 0 if finite_out(out) else -1

@@ -10,6 +10,7 @@ hybrid integration that uses it.
 >>> fdyn_rhs(P, x, np.zeros(6), g, stuck, sgn, dx, r), float(dx[6]), bool(dx[7] < 0)
 (0, 0.0, True)
 """
+
 from __future__ import annotations
 
 import numpy as np

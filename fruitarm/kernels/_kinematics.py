@@ -12,6 +12,7 @@ Imported only through :func:`fruitarm.kernels.jit`. ``P`` is the packed table of
 >>> fkine(P, BT, q, T), T[0, :3, 3].round(4)
 (0, array([0.5, 0.6, 0.3]))
 """
+
 from __future__ import annotations
 
 import math
@@ -40,8 +41,9 @@ def matmul4(X, Y, out):
     """``out = X Y`` for 4x4 matrices (out must not alias X or Y)."""
     for r in range(4):
         for c in range(4):
-            out[r, c] = (X[r, 0] * Y[0, c] + X[r, 1] * Y[1, c] + X[r, 2] * Y[2, c]
-                         + X[r, 3] * Y[3, c])
+            out[r, c] = (
+                X[r, 0] * Y[0, c] + X[r, 1] * Y[1, c] + X[r, 2] * Y[2, c] + X[r, 3] * Y[3, c]
+            )
 
 
 @_jit
@@ -143,7 +145,7 @@ def pose_error(Tt, T, W, e):
     s = math.sqrt(wx * wx + wy * wy + wz * wz)
     c = 0.5 * (R[0, 0] + R[1, 1] + R[2, 2] - 1.0)
     theta = math.atan2(s, c)
-    if c < -0.9:                            # axis from (R + R^T)/2 - c I = (1 - c) a a^T
+    if c < -0.9:  # axis from (R + R^T)/2 - c I = (1 - c) a a^T
         best, k = -np.inf, 0
         for i in range(3):
             if R[i, i] - c > best:
@@ -153,8 +155,11 @@ def pose_error(Tt, T, W, e):
             col[i] = 0.5 * (R[i, k] + R[k, i]) - (c if i == k else 0.0)
         nrm = math.sqrt(col[0] ** 2 + col[1] ** 2 + col[2] ** 2)
         sign = 1.0 if col[0] * wx + col[1] * wy + col[2] * wz >= 0.0 else -1.0
-        rx, ry, rz = (sign * theta * col[0] / nrm, sign * theta * col[1] / nrm,
-                      sign * theta * col[2] / nrm)
+        rx, ry, rz = (
+            sign * theta * col[0] / nrm,
+            sign * theta * col[1] / nrm,
+            sign * theta * col[2] / nrm,
+        )
     else:
         f = theta / s if s > 1e-300 else 1.0
         rx, ry, rz = wx * f, wy * f, wz * f
@@ -192,7 +197,7 @@ def ik_solve(P, BT, Tt, q, W, tol, ilimit, lam, lam_max, lo, hi, info):
             for c in range(n):
                 J[r, c] *= W[r]
         stalled = False
-        while True:                                     # damping up until a step helps
+        while True:  # damping up until a step helps
             for r in range(n):
                 x[r] = 0.0
                 for k in range(6):

@@ -9,14 +9,32 @@ Imported only through :func:`fruitarm.kernels.jit`.
 >>> inertia(P, QREADY[None].copy(), M), float(M[0, 5, 5].round(4))
 (0, 0.1941)
 """
+
 from __future__ import annotations
 
 import math
 
 import numpy as np
 
-from ._dynamics import (ARM, COM, INER, MASS, CA, SA, A, D, OFF, PRIS, _first_bad3, _jit,
-                        finite_out, finite_rows, friction_one, rne_core, trig)
+from ._dynamics import (
+    ARM,
+    COM,
+    INER,
+    MASS,
+    CA,
+    SA,
+    A,
+    D,
+    OFF,
+    PRIS,
+    _first_bad3,
+    _jit,
+    finite_out,
+    finite_rows,
+    friction_one,
+    rne_core,
+    trig,
+)
 
 
 @_jit
@@ -35,27 +53,42 @@ def inertia_one(P, cs, q, ws, M):
     n = P.shape[0]
     for j in range(n):
         d = q[j] + P[j, OFF] if P[j, PRIS] != 0.0 else P[j, D]
-        ws[j, 0], ws[j, 1], ws[j, 2] = P[j, A], d * P[j, SA], d * P[j, CA]   # p* (eq. 2-13)
+        ws[j, 0], ws[j, 1], ws[j, 2] = P[j, A], d * P[j, SA], d * P[j, CA]  # p* (eq. 2-13)
     mc = hx = hy = hz = 0.0
     J00 = J01 = J02 = J11 = J12 = J22 = 0.0
     for j in range(n - 1, -1, -1):
-        if j < n - 1:                     # the body j+1 ... into frame j: h = R h, J = R J R^T
+        if j < n - 1:  # the body j+1 ... into frame j: h = R h, J = R J R^T
             ct, st, ca, sa = cs[j + 1, 0], cs[j + 1, 1], P[j + 1, CA], P[j + 1, SA]
             R00, R01, R02 = ct, -st * ca, st * sa
             R10, R11, R12 = st, ct * ca, -ct * sa
             R21, R22 = sa, ca
-            hx, hy, hz = (R00 * hx + R01 * hy + R02 * hz, R10 * hx + R11 * hy + R12 * hz,
-                          R21 * hy + R22 * hz)
-            A00, A01, A02 = (R00 * J00 + R01 * J01 + R02 * J02, R00 * J01 + R01 * J11 + R02 * J12,
-                             R00 * J02 + R01 * J12 + R02 * J22)
-            A10, A11, A12 = (R10 * J00 + R11 * J01 + R12 * J02, R10 * J01 + R11 * J11 + R12 * J12,
-                             R10 * J02 + R11 * J12 + R12 * J22)
+            hx, hy, hz = (
+                R00 * hx + R01 * hy + R02 * hz,
+                R10 * hx + R11 * hy + R12 * hz,
+                R21 * hy + R22 * hz,
+            )
+            A00, A01, A02 = (
+                R00 * J00 + R01 * J01 + R02 * J02,
+                R00 * J01 + R01 * J11 + R02 * J12,
+                R00 * J02 + R01 * J12 + R02 * J22,
+            )
+            A10, A11, A12 = (
+                R10 * J00 + R11 * J01 + R12 * J02,
+                R10 * J01 + R11 * J11 + R12 * J12,
+                R10 * J02 + R11 * J12 + R12 * J22,
+            )
             A21, A22 = R21 * J11 + R22 * J12, R21 * J12 + R22 * J22
-            J00, J01, J02 = (A00 * R00 + A01 * R01 + A02 * R02, A00 * R10 + A01 * R11 + A02 * R12,
-                             A01 * R21 + A02 * R22)
-            J11, J12, J22 = (A10 * R10 + A11 * R11 + A12 * R12, A11 * R21 + A12 * R22,
-                             A21 * R21 + A22 * R22)
-        tx, ty, tz = ws[j, 0], ws[j, 1], ws[j, 2]     # about o_{j-1}: x -> x + p*
+            J00, J01, J02 = (
+                A00 * R00 + A01 * R01 + A02 * R02,
+                A00 * R10 + A01 * R11 + A02 * R12,
+                A01 * R21 + A02 * R22,
+            )
+            J11, J12, J22 = (
+                A10 * R10 + A11 * R11 + A12 * R12,
+                A11 * R21 + A12 * R22,
+                A21 * R21 + A22 * R22,
+            )
+        tx, ty, tz = ws[j, 0], ws[j, 1], ws[j, 2]  # about o_{j-1}: x -> x + p*
         s = 2.0 * (hx * tx + hy * ty + hz * tz) + mc * (tx * tx + ty * ty + tz * tz)
         J00 += s - 2.0 * tx * hx - mc * tx * tx
         J11 += s - 2.0 * ty * hy - mc * ty * ty
@@ -64,7 +97,7 @@ def inertia_one(P, cs, q, ws, M):
         J02 -= tx * hz + hx * tz + mc * tx * tz
         J12 -= ty * hz + hy * tz + mc * ty * tz
         hx, hy, hz = hx + mc * tx, hy + mc * ty, hz + mc * tz
-        m = P[j, MASS]                                 # link j: centre of mass at p* + r
+        m = P[j, MASS]  # link j: centre of mass at p* + r
         ux, uy, uz = tx + P[j, COM], ty + P[j, COM + 1], tz + P[j, COM + 2]
         uu = ux * ux + uy * uy + uz * uz
         J00 += P[j, INER] + m * (uu - ux * ux)
@@ -84,7 +117,7 @@ def inertia_one(P, cs, q, ws, M):
             fx, fy, fz = zy * hz - zz * hy, zz * hx, -zy * hx
             nx, ny, nz = J01 * zy + J02 * zz, J11 * zy + J12 * zz, J12 * zy + J22 * zz
             M[j, j] = zy * ny + zz * nz + P[j, ARM]
-        for i in range(j - 1, -1, -1):                 # inward, as in rne_core
+        for i in range(j - 1, -1, -1):  # inward, as in rne_core
             ct, st, ca, sa = cs[i + 1, 0], cs[i + 1, 1], P[i + 1, CA], P[i + 1, SA]
             y = ca * fy - sa * fz
             fx, fy, fz = ct * fx - st * y, st * fx + ct * y, sa * fy + ca * fz
@@ -174,8 +207,19 @@ def accel(P, q, qd, tau, g, out):
     M, L = np.empty((n, n)), np.empty((n, n))
     sq, sv, st = q.shape[0] > 1, qd.shape[0] > 1, tau.shape[0] > 1
     for i in range(out.shape[0]):
-        bad = accel_sample(P, q[i if sq else 0], qd[i if sv else 0], tau[i if st else 0], g, cs,
-                           ws, z, M, L, out[i])
+        bad = accel_sample(
+            P,
+            q[i if sq else 0],
+            qd[i if sv else 0],
+            tau[i if st else 0],
+            g,
+            cs,
+            ws,
+            z,
+            M,
+            L,
+            out[i],
+        )
         if bad >= 0:
             return -2 - (i * n + bad)
     return 0 if finite_out(out) else -1

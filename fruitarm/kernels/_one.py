@@ -4,6 +4,7 @@ and :mod:`fruitarm.kinematics`, over the same per-sample functions as the batch 
 
 Imported only through :func:`fruitarm.kernels.jit`.
 """
+
 from __future__ import annotations
 
 import math

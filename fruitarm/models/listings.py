@@ -4,6 +4,7 @@ and the pause at the fruit, read from ``data/thesis/results.csv`` when called.
 Reproduced Toolbox behaviour: ``t = [0:0.056:2]`` is MATLAB's colon range, 36 samples ending at
 1.96 s (:func:`fruitarm.trajectory.matlab_range`), so every motion lasts 1.96 s.
 """
+
 from __future__ import annotations
 
 import numpy as np

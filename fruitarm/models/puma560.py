@@ -3,6 +3,7 @@
 Everything is read from ``data/puma560/``: D-H (Table 3-1), joint limits (chapter-3 listing), link
 inertials (Tables 4-1 ... 4-3 as typed in the chapter-4 listing) and motor data (chapter 4).
 """
+
 from __future__ import annotations
 
 import functools
@@ -16,8 +17,13 @@ from ..lazy import lazy_constants
 PARAMS = ("thesis", "thesis-text", "consensus")
 
 _DH_UNITS = {"alpha": "rad", "a": "m", "d": "m", "offset": "rad"}
-_LINK_UNITS = {"m": "kg", "rx": "m", "ry": "m", "rz": "m", **{k: "kg*m^2" for k in
-               ("Ixx", "Iyy", "Izz", "Ixy", "Iyz", "Ixz")}}
+_LINK_UNITS = {
+    "m": "kg",
+    "rx": "m",
+    "ry": "m",
+    "rz": "m",
+    **{k: "kg*m^2" for k in ("Ixx", "Iyy", "Izz", "Ixy", "Iyz", "Ixz")},
+}
 _MOTOR_UNITS = {"Jm": "kg*m^2", "G": "1", "B": "N*m*s/rad", "Tc_pos": "N*m", "Tc_neg": "N*m"}
 
 #: The zero pose.
@@ -39,7 +45,7 @@ def qready() -> np.ndarray:
     return q
 
 
-__getattr__ = lazy_constants(__name__, QREADY=qready)   # read from data/ on first access
+__getattr__ = lazy_constants(__name__, QREADY=qready)  # read from data/ on first access
 
 
 def _links(folder: str, text: bool):
@@ -87,9 +93,20 @@ def puma560(params: str = "thesis", friction_model: str = "rtb8") -> Robot:
     mass, com, inertia = _links(folder, text=params == "thesis-text")
     mot = read_table(data_path("puma560", "motors.csv"), _MOTOR_UNITS)
     return Robot(
-        alpha=dh["alpha"], a=dh["a"], d=dh["d"], offset=dh["offset"], theta=np.zeros(n),
-        prismatic=[j.strip() == "P" for j in dh["joint"]], qlim=qlim,
-        mass=mass, com=com, link_inertia=inertia, Jm=mot["Jm"], G=mot["G"], B=mot["B"],
+        alpha=dh["alpha"],
+        a=dh["a"],
+        d=dh["d"],
+        offset=dh["offset"],
+        theta=np.zeros(n),
+        prismatic=[j.strip() == "P" for j in dh["joint"]],
+        qlim=qlim,
+        mass=mass,
+        com=com,
+        link_inertia=inertia,
+        Jm=mot["Jm"],
+        G=mot["G"],
+        B=mot["B"],
         Tc=np.column_stack([mot["Tc_pos"], mot["Tc_neg"]]),
-        name=f"Puma 560 ({params})", friction_model=friction_model,
+        name=f"Puma 560 ({params})",
+        friction_model=friction_model,
     )

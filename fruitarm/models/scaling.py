@@ -15,6 +15,7 @@ D-H length and keeps its values, ``k_1 = 1``):
 supplies, so the numeric arm (:func:`fruitarm.designer.scaled_arm`, floats) and the symbolic one
 (:func:`fruitarm.symbolic.designed_arm.designer_arm_table`, a sympy ``L``) share it.
 """
+
 from __future__ import annotations
 
 from typing import Callable
@@ -34,8 +35,9 @@ def reference_lengths(puma) -> tuple[float, float, float]:
     return 1.0, float(puma.a[1]), float(puma.d[3])
 
 
-def scaled_parameters(puma, scale: Callable, length, *, offsets: str = "none",
-                      inertia: str = "suspension") -> dict[str, list]:
+def scaled_parameters(
+    puma, scale: Callable, length, *, offsets: str = "none", inertia: str = "suspension"
+) -> dict[str, list]:
     """The designed arm's D-H lengths and link inertials, from the Puma's by the rule above.
 
     puma: a :class:`fruitarm.dh.Robot` with at least 4 links (``a2``, ``d4`` give ``L0``).
@@ -60,7 +62,7 @@ def scaled_parameters(puma, scale: Callable, length, *, offsets: str = "none",
         mass.append(scale(puma.mass[j], pw, j))
         r = [scale(x, pw, j) for x in puma.com[j]]
         if offsets == "none" and j == 1:
-            r[2] = scale(0.0, pw, j)                    # no lateral offset of link 2's CoG
+            r[2] = scale(0.0, pw, j)  # no lateral offset of link 2's CoG
         com.append(r)
         I = [[scale(x, 3 * pw, j) for x in row] for row in puma.link_inertia[j]]
         ax = LONG_AXIS[j]

@@ -18,6 +18,7 @@ Newton-Euler equations in both frames and Armstrong's explicit model, with code 
 >>> A.shape, B.shape, C.shape, G.shape, A.free_symbols == set(joint_symbols(6)[0][1:5])
 ((6, 6), (6, 15), (6, 6), (6, 1), True)
 """
+
 from .armstrong import Armstrong, armstrong, armstrong_form, pairs, torque, velocity_products  # noqa: F401
 from .codegen import op_counts  # noqa: F401
 from .designed_arm import designer_arm_dynamics, designer_arm_table, length_symbol  # noqa: F401

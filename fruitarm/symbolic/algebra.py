@@ -13,6 +13,7 @@ Newton-Euler forms exactly.
 Floats of the table enter as the decimal fractions they print as (:func:`~.table.rational`); when
 the table held floats, results come back with ``Float`` coefficients, otherwise exact.
 """
+
 from __future__ import annotations
 
 import sympy as sp
@@ -27,7 +28,7 @@ def _table_exprs(t: SymbolicDH) -> list:
     out = list(t.a) + list(t.d) + list(t.mass) + list(t.armature) + list(t.gravity)
     out += [v for row in t.com for v in row] + [v for T in t.inertia for row in T for v in row]
     out += [t.offset[j] for j in range(t.n) if t.prismatic[j]]
-    return [rational(e) for e in out]            # entries are sympy values (SymbolicDH checks them)
+    return [rational(e) for e in out]  # entries are sympy values (SymbolicDH checks them)
 
 
 def constant_angles(t: SymbolicDH) -> list:
@@ -67,9 +68,11 @@ class Algebra:
         names, images = [], []
         for j in range(n):
             if table.prismatic[j]:
-                names.append(f"_q{j}"); images.append(q[j])
+                names.append(f"_q{j}")
+                images.append(q[j])
             else:
-                names += [f"_s{j}", f"_c{j}"]; images += [sp.sin(q[j]), sp.cos(q[j])]
+                names += [f"_s{j}", f"_c{j}"]
+                images += [sp.sin(q[j]), sp.cos(q[j])]
         if rates:
             names += [f"_qd{j}" for j in range(n)] + [f"_qdd{j}" for j in range(n)]
             images += list(qd) + list(qdd)
@@ -97,7 +100,7 @@ class Algebra:
         self._sum_subs = []
         for run in self.runs:
             for prev, j in zip(run, run[1:]):
-                Q = sum(q[k] for k in run[:run.index(j) + 1])
+                Q = sum(q[k] for k in run[: run.index(j) + 1])
                 self.sum_images[index[self.s[j]]] = sp.sin(Q)
                 self.sum_images[index[self.c[j]]] = sp.cos(Q)
                 S, C, Sp, Cp = self.s[j], self.c[j], self.s[prev], self.c[prev]
@@ -106,7 +109,7 @@ class Algebra:
     # ------------------------------------------------------------------ conversion
     def const(self, x) -> object:
         """A table entry (number or expression in the parameters) as a ring element."""
-        e = rational(entry(x, "value"))          # numbers and sympy values only, never text
+        e = rational(entry(x, "value"))  # numbers and sympy values only, never text
         if e.is_Rational:
             return self.ring(QQ(int(e.p), int(e.q)))
         return self.ring.from_expr(e.xreplace(self._psub))
@@ -138,7 +141,9 @@ class Algebra:
                 if not high:
                     break
                 low = self.ring.from_dict({m: v for m, v in p.items() if m[k] < 2})
-                h = self.ring.from_dict({m[:k] + (m[k] - 2,) + m[k + 1:]: v for m, v in high.items()})
+                h = self.ring.from_dict(
+                    {m[:k] + (m[k] - 2,) + m[k + 1 :]: v for m, v in high.items()}
+                )
                 p = low + h - h * c * c
         return p
 
@@ -163,10 +168,9 @@ class Algebra:
         for monom, coeff in sorted(p.items()):
             c = sp.Rational(int(coeff.numerator), int(coeff.denominator))
             c = c if self.exact else sp.Float(float(c))
-            factors = [g ** e for g, e in zip(images, monom) if e]
+            factors = [g**e for g, e in zip(images, monom) if e]
             terms.append(sp.Mul(c, *factors))
         return sp.Add(*terms)
-
 
 
 def parallel_runs(table: SymbolicDH) -> list[list[int]]:
@@ -174,8 +178,11 @@ def parallel_runs(table: SymbolicDH) -> list[list[int]]:
     twist between them is exactly 0 (Puma 560: ``[[1, 2]]``, joints 2 and 3)."""
     runs, cur = [], [0]
     for j in range(1, table.n):
-        if (not table.prismatic[j] and not table.prismatic[j - 1]
-                and exact_trig(table.alpha[j - 1]) == (1, 0)):
+        if (
+            not table.prismatic[j]
+            and not table.prismatic[j - 1]
+            and exact_trig(table.alpha[j - 1]) == (1, 0)
+        ):
             cur.append(j)
         else:
             runs.append(cur)

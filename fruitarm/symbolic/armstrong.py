@@ -15,6 +15,7 @@ recursion with special inputs (``method="special"``, the default and the fast wa
 
 ``method="diff"`` derives the full ``tau(q, qd, qdd)`` once and differentiates it (slower; a check).
 """
+
 from __future__ import annotations
 
 from typing import NamedTuple
@@ -51,17 +52,17 @@ def velocity_products(qd) -> tuple[sp.Matrix, sp.Matrix]:
     [qd3**2]]))
     """
     qd = list(qd)
-    return (sp.Matrix([qd[j] * qd[k] for j, k in pairs(len(qd))]), sp.Matrix([x ** 2 for x in qd]))
+    return (sp.Matrix([qd[j] * qd[k] for j, k in pairs(len(qd))]), sp.Matrix([x**2 for x in qd]))
 
 
 class Armstrong(NamedTuple):
     """The four matrices of eq. 2-7 as ring polynomials (see :class:`~.algebra.Algebra`)."""
 
     alg: Algebra
-    A: list      # n x n
-    B: list      # n x n(n-1)/2
-    C: list      # n x n
-    G: list      # n
+    A: list  # n x n
+    B: list  # n x n(n-1)/2
+    C: list  # n x n
+    G: list  # n
 
     def matrices(self, sums: bool = True) -> tuple[sp.Matrix, sp.Matrix, sp.Matrix, sp.Matrix]:
         """``(A, B, C, G)`` as sympy Matrices (``G`` is (n, 1)); with ``sums``, each entry in
@@ -109,13 +110,20 @@ def _diff(alg: Algebra, frame: str) -> Armstrong:
 
     G = [at_rest(p) for p in tau]
     A = [[at_rest(p.diff(alg.qdd[j])) for j in range(n)] for p in tau]
-    C = [[at_rest(p.diff(alg.qd[j]).diff(alg.qd[j])) * alg.const(sp.Rational(1, 2)) for j in range(n)]
-         for p in tau]
+    C = [
+        [
+            at_rest(p.diff(alg.qd[j]).diff(alg.qd[j])) * alg.const(sp.Rational(1, 2))
+            for j in range(n)
+        ]
+        for p in tau
+    ]
     B = [[at_rest(p.diff(alg.qd[j]).diff(alg.qd[k])) for j, k in pairs(n)] for p in tau]
     return Armstrong(alg, A, B, C, G)
 
 
-def armstrong(robot, motor: bool = False, frame: str = "link", method: str = "special") -> Armstrong:
+def armstrong(
+    robot, motor: bool = False, frame: str = "link", method: str = "special"
+) -> Armstrong:
     """Eq. 2-7 of a robot as ring polynomials; see :func:`armstrong_form` for the arguments."""
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
@@ -124,8 +132,9 @@ def armstrong(robot, motor: bool = False, frame: str = "link", method: str = "sp
     return (_special if method == "special" else _diff)(alg, frame)
 
 
-def armstrong_form(robot, motor: bool = False, frame: str = "link", method: str = "special",
-                   sums: bool = True):
+def armstrong_form(
+    robot, motor: bool = False, frame: str = "link", method: str = "special", sums: bool = True
+):
     """``(A, B, C, G)`` of eq. 2-7 as sympy matrices in the joint symbols ``q1 ... qn``.
 
     robot: a numeric :class:`fruitarm.dh.Robot` or a :class:`~.table.SymbolicDH`.

@@ -10,6 +10,7 @@ one sample) or ``(N, n)`` (one numpy operation per sub-expression over all N sam
 ``tau`` is not assembled from these entries: it is the Newton-Euler recursion written out by
 :mod:`.straight` (fewer operations than ``A qdd + B [qd qd] + C [qd^2] + G``).
 """
+
 from __future__ import annotations
 
 from typing import NamedTuple
@@ -42,8 +43,11 @@ class _Printer(PythonCodePrinter):
         pos.sort(key=sp.default_sort_key)
         neg.sort(key=sp.default_sort_key)
         if not pos:
-            return "-(" + " + ".join(self._print(t) for t in neg) + ")" if len(neg) > 1 \
+            return (
+                "-(" + " + ".join(self._print(t) for t in neg) + ")"
+                if len(neg) > 1
                 else "-" + self.parenthesize(neg[0], 40)
+            )
         out = " + ".join(self.parenthesize(t, 40) for t in pos)
         return out + "".join(" - " + self.parenthesize(t, 40) for t in neg)
 
@@ -152,16 +156,26 @@ def optimise(arm: Armstrong, form: str = "sums", order=None) -> Optimised:
     ent = []
     for name, p in entries(arm):
         if p:
-            q, summed = (p, False) if form == "plain" else (alg.sums(p), True) if form == "sums" \
+            q, summed = (
+                (p, False)
+                if form == "plain"
+                else (alg.sums(p), True)
+                if form == "sums"
                 else alg.shortest(p)
+            )
             ent.append((name, q, summed))
     expanded = [alg.expr(p) for _, p in entries(arm) if p]
     chosen = [alg.expr(q, sums=summed) for _, q, summed in ent]
     nest = [nested(alg, alg.numeric(q), syms[summed], order) for _, q, summed in ent]
-    repl, red = _inline_negations(*sp.cse(nest, symbols=sp.numbered_symbols("x"), order="canonical",
-                                          optimizations="basic"))
-    counts = {"expanded": _count(expanded), "form": _count(chosen), "nested": _count(nest),
-              "cse": _count([v for _, v in repl]) + _count(red)}
+    repl, red = _inline_negations(
+        *sp.cse(nest, symbols=sp.numbered_symbols("x"), order="canonical", optimizations="basic")
+    )
+    counts = {
+        "expanded": _count(expanded),
+        "form": _count(chosen),
+        "nested": _count(nest),
+        "cse": _count([v for _, v in repl]) + _count(red),
+    }
     return Optimised([name for name, _, _ in ent], nest, repl, red, counts)
 
 
@@ -185,7 +199,10 @@ def op_counts(arm: Armstrong, form: str = "sums") -> dict[str, int]:
     """``sympy.count_ops`` of all entries: expanded, in the chosen form, nested, after CSE (see
     :func:`optimise`); and ``"tau"``: the arithmetic operations of the generated torque code (the
     straight-line link-frame recursion of :mod:`.straight`)."""
-    return {**optimise(arm, form).counts, "tau": straight.op_count(straight.tau_statements(arm.alg.table)[0])}
+    return {
+        **optimise(arm, form).counts,
+        "tau": straight.op_count(straight.tau_statements(arm.alg.table)[0]),
+    }
 
 
 def _with_dels(stmts, keep) -> list[str]:
@@ -200,8 +217,10 @@ def _with_dels(stmts, keep) -> list[str]:
     lines = []
     for k, (t, e) in enumerate(stmts):
         lines.append(f"    {t} = {printer.doprint(e)}")
-        dead = sorted((v for v, kk in last.items() if kk == k and v in defined and v not in keep),
-                      key=lambda v: (v[0], len(v), v))
+        dead = sorted(
+            (v for v, kk in last.items() if kk == k and v in defined and v not in keep),
+            key=lambda v: (v[0], len(v), v),
+        )
         if dead:
             lines.append(f"    del {', '.join(dead)}")
     return lines
@@ -212,13 +231,20 @@ def module_source(arm: Armstrong, title: str, source: str, form: str = "sums") -
     alg = arm.alg
     n = alg.table.n
     if alg.params or any(alg.table.prismatic):
-        raise ValueError("code generation needs a numeric table of revolute joints; "
-                         f"free parameters: {alg.params}")
+        raise ValueError(
+            "code generation needs a numeric table of revolute joints; "
+            f"free parameters: {alg.params}"
+        )
     names, nest, repl, red, counts = optimise(arm, form)
     used = set().union(*(v.free_symbols for _, v in repl), *(e.free_symbols for e in red))
-    angles = sorted({js for summed in (False, True) for js, j in
-                     zip(angle_joints(alg, summed), range(n))
-                     if {sp.Symbol(f"s{_label(js)}"), sp.Symbol(f"c{_label(js)}")} & used})
+    angles = sorted(
+        {
+            js
+            for summed in (False, True)
+            for js, j in zip(angle_joints(alg, summed), range(n))
+            if {sp.Symbol(f"s{_label(js)}"), sp.Symbol(f"c{_label(js)}")} & used
+        }
+    )
     args = [f"{f}{_label(js)}" for js in angles for f in "sc"]
     entry_stmts = [(x.name, v) for x, v in repl] + list(zip(names, red))
     tau_stmts, tau_joints = straight.tau_statements(alg.table)
@@ -230,14 +256,23 @@ def module_source(arm: Armstrong, title: str, source: str, form: str = "sums") -
     comma = "," if n == 1 else ""
     rates = "\n    ".join(", ".join(f"{v}{j}" for j in range(n)) + f"{comma} = {v}" for v in "uw")
     return MODULE.format(
-        title=title, source=source, n=n, nm1=n - 1, npairs=len(pairs(n)),
+        title=title,
+        source=source,
+        n=n,
+        nm1=n - 1,
+        npairs=len(pairs(n)),
         counts=", ".join(f"{k} {v}" for k, v in counts.items() if v is not None),
-        pairs=repr(tuple(pairs(n))), gravity=repr(grav), angles=repr(tuple(angles)),
+        pairs=repr(tuple(pairs(n))),
+        gravity=repr(grav),
+        angles=repr(tuple(angles)),
         tau_angles=repr(tuple((j,) for j in tau_joints)),
-        names=_wrap_tuple(names), args=", ".join(args), tau_args=", ".join(tau_args + ["u", "w"]),
+        names=_wrap_tuple(names),
+        args=", ".join(args),
+        tau_args=", ".join(tau_args + ["u", "w"]),
         entries_body="\n".join(_with_dels(entry_stmts, keep)) or "    pass",
         entry_tuple="(" + ", ".join(names) + ("," if len(names) == 1 else "") + ")",
-        unpack=rates, tau_body="\n".join(straight.print_lines(tau_stmts, set(taus))),
+        unpack=rates,
+        tau_body="\n".join(straight.print_lines(tau_stmts, set(taus))),
         taus=", ".join(taus),
     )
 

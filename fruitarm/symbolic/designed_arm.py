@@ -17,6 +17,7 @@ The rule is :func:`fruitarm.models.scaling.scaled_parameters`, the one that
 The forearm length ``d4 = L`` is the tool offset of link 3 and does not enter the dynamics except
 through link 3's centre of gravity.
 """
+
 from __future__ import annotations
 
 import sympy as sp
@@ -37,11 +38,12 @@ def _scaled(value, power: int, L, L0) -> sp.Expr:
     v = float(value)
     if v == 0.0:
         return sp.Integer(0)
-    return sp.Float(v) if power == 0 else sp.Float(v / float(L0) ** power) * L ** power
+    return sp.Float(v) if power == 0 else sp.Float(v / float(L0) ** power) * L**power
 
 
-def designer_arm_table(L=None, *, offsets: str = "none", inertia: str = "suspension",
-                       motor: bool = False, puma=None) -> SymbolicDH:
+def designer_arm_table(
+    L=None, *, offsets: str = "none", inertia: str = "suspension", motor: bool = False, puma=None
+) -> SymbolicDH:
     """The symbolic D-H table of the designed arm with link length ``L`` (default the symbol ``L``).
 
     ``puma`` (default ``puma560("thesis")``) is the model scaled; ``motor=True`` keeps its joint
@@ -53,15 +55,21 @@ def designer_arm_table(L=None, *, offsets: str = "none", inertia: str = "suspens
     """
     puma = puma560("thesis") if puma is None else puma
     L = length_symbol() if L is None else L
-    L0 = reference_lengths(puma)                     # the Puma's length behind each link's scale
-    par = scaled_parameters(puma, lambda v, pw, j: _scaled(v, pw, L, L0[j]), L,
-                            offsets=offsets, inertia=inertia)
+    L0 = reference_lengths(puma)  # the Puma's length behind each link's scale
+    par = scaled_parameters(
+        puma, lambda v, pw, j: _scaled(v, pw, L, L0[j]), L, offsets=offsets, inertia=inertia
+    )
     return dh_table(
-        alpha=[float(x) for x in puma.alpha[:3]], a=par["a"], d=par["d"],
-        offset=[float(x) for x in puma.offset[:3]], mass=par["mass"], com=par["com"],
+        alpha=[float(x) for x in puma.alpha[:3]],
+        a=par["a"],
+        d=par["d"],
+        offset=[float(x) for x in puma.offset[:3]],
+        mass=par["mass"],
+        com=par["com"],
         inertia=par["inertia"],
         armature=[float(x) for x in puma.armature[:3]] if motor else None,
-        gravity=[float(x) for x in puma.gravity], name="designed arm (symbolic L)",
+        gravity=[float(x) for x in puma.gravity],
+        name="designed arm (symbolic L)",
     )
 
 

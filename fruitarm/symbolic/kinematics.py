@@ -6,6 +6,7 @@ consecutive revolute joints with parallel axes (twist 0) are merged first and si
 ``trigsimp``, which turns ``c2 c3 - s2 s3`` into ``cos(q2 + q3)``. :func:`abbreviate` then writes
 the result in the usual short-hand ``s_i, c_i, s_23, c_23``.
 """
+
 from __future__ import annotations
 
 import sympy as sp
@@ -40,10 +41,14 @@ def link_transform(theta, d, a, alpha) -> sp.Matrix:
     theta, d, a = entry(theta, "theta"), entry(d, "d"), entry(a, "a")
     ca, sa = exact_trig(entry(alpha, "alpha"))
     ct, st = sp.cos(theta), sp.sin(theta)
-    return sp.Matrix([[ct, -st * ca, st * sa, a * ct],
-                      [st, ct * ca, -ct * sa, a * st],
-                      [0, sa, ca, d],
-                      [0, 0, 0, 1]])
+    return sp.Matrix(
+        [
+            [ct, -st * ca, st * sa, a * ct],
+            [st, ct * ca, -ct * sa, a * st],
+            [0, sa, ca, d],
+            [0, 0, 0, 1],
+        ]
+    )
 
 
 def _joint_trig(table: SymbolicDH, j: int, q) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
@@ -55,7 +60,7 @@ def _joint_trig(table: SymbolicDH, j: int, q) -> tuple[sp.Expr, sp.Expr, sp.Expr
     co, so = exact_trig(off)
     if so == 0 and co in (1, -1):
         return q[j] + off, co * sp.cos(q[j]), co * sp.sin(q[j])
-    if co == 0 and so in (1, -1):                    # theta = q +- pi/2
+    if co == 0 and so in (1, -1):  # theta = q +- pi/2
         return q[j] + off, -so * sp.sin(q[j]), so * sp.cos(q[j])
     return q[j] + off, sp.cos(q[j] + off), sp.sin(q[j] + off)
 
@@ -76,10 +81,16 @@ def link_transforms(robot, q=None) -> list[sp.Matrix]:
         _, ct, st = _joint_trig(t, j, q)
         d = q[j] + t.offset[j] if t.prismatic[j] else t.d[j]
         a = t.a[j]
-        out.append(sp.Matrix([[ct, -st * ca, st * sa, a * ct],
-                              [st, ct * ca, -ct * sa, a * st],
-                              [0, sa, ca, d],
-                              [0, 0, 0, 1]]))
+        out.append(
+            sp.Matrix(
+                [
+                    [ct, -st * ca, st * sa, a * ct],
+                    [st, ct * ca, -ct * sa, a * st],
+                    [0, sa, ca, d],
+                    [0, 0, 0, 1],
+                ]
+            )
+        )
     return out
 
 
@@ -106,10 +117,14 @@ def fkine(robot, q=None, simplify: bool = True) -> sp.Matrix:
             T = T * A
         return T
     groups, j = [], 0
-    while j < t.n:                                   # runs of revolute joints joined by twist 0
+    while j < t.n:  # runs of revolute joints joined by twist 0
         G, k = As[j], j
-        while (k + 1 < t.n and not t.prismatic[k] and not t.prismatic[k + 1]
-               and exact_trig(t.alpha[k]) == (1, 0)):
+        while (
+            k + 1 < t.n
+            and not t.prismatic[k]
+            and not t.prismatic[k + 1]
+            and exact_trig(t.alpha[k]) == (1, 0)
+        ):
             k += 1
             G = G * As[k]
         groups.append(_simplify_entries(G) if k > j else G)
@@ -127,6 +142,7 @@ def abbreviate(expr, n: int | None = None):
     >>> abbreviate(sp.sin(q1) * sp.cos(q2 + q3) + sp.cos(q1))
     c_1 + c_23*s_1
     """
+
     def index(arg):
         terms = sp.Add.make_args(arg)
         idx = []

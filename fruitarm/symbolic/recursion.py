@@ -18,6 +18,7 @@ acceleration ``-g`` (``vd0``). For prismatic joints the standard Luh-Walker-Paul
 ``z_{i-1}``, where eqs. 2-20 and 2-21 print ``{}^{i-1}z_i``; the torque of eq. 2-31 is
 ``n_i . ({}^iR_{i-1} z_0)``. Motor inertia adds ``armature_i qdd_i`` to ``tau_i``.
 """
+
 from __future__ import annotations
 
 from typing import Callable, NamedTuple
@@ -82,8 +83,11 @@ def scale(ar, a, v):
 def cross(ar, a, b):
     """``a x b``."""
     m = ar.mul
-    return [ar.sub(m(a[1], b[2]), m(a[2], b[1])), ar.sub(m(a[2], b[0]), m(a[0], b[2])),
-            ar.sub(m(a[0], b[1]), m(a[1], b[0]))]
+    return [
+        ar.sub(m(a[1], b[2]), m(a[2], b[1])),
+        ar.sub(m(a[2], b[0]), m(a[0], b[2])),
+        ar.sub(m(a[0], b[1]), m(a[1], b[0])),
+    ]
 
 
 def dot(ar, a, b):
@@ -95,8 +99,9 @@ def matvec(ar, M, v):
 
 
 def matmul(ar, A, B):
-    return [[ar.sum(*(ar.mul(A[i][k], B[k][j]) for k in range(3))) for j in range(3)]
-            for i in range(3)]
+    return [
+        [ar.sum(*(ar.mul(A[i][k], B[k][j]) for k in range(3))) for j in range(3)] for i in range(3)
+    ]
 
 
 def transpose(M):
@@ -106,17 +111,22 @@ def transpose(M):
 def rotation(ar, L: Link) -> list:
     """``{i-1}R_i`` (eq. 2-16) as a 3x3 nested list."""
     m = ar.mul
-    return [[L.ct, ar.sub(ar.zero, m(L.st, L.ca)), m(L.st, L.sa)],
-            [L.st, m(L.ct, L.ca), ar.sub(ar.zero, m(L.ct, L.sa))],
-            [ar.zero, L.sa, L.ca]]
+    return [
+        [L.ct, ar.sub(ar.zero, m(L.st, L.ca)), m(L.st, L.sa)],
+        [L.st, m(L.ct, L.ca), ar.sub(ar.zero, m(L.ct, L.sa))],
+        [ar.zero, L.sa, L.ca],
+    ]
 
 
 def rotate(ar, L: Link, v):
     """``{i-1}R_i v`` (eq. 2-16 applied without forming the matrix)."""
     m = ar.mul
     y = ar.sub(m(L.ca, v[1]), m(L.sa, v[2]))
-    return [ar.sub(m(L.ct, v[0]), m(L.st, y)), ar.add(m(L.st, v[0]), m(L.ct, y)),
-            ar.add(m(L.sa, v[1]), m(L.ca, v[2]))]
+    return [
+        ar.sub(m(L.ct, v[0]), m(L.st, y)),
+        ar.add(m(L.st, v[0]), m(L.ct, y)),
+        ar.add(m(L.sa, v[1]), m(L.ca, v[2])),
+    ]
 
 
 def rotate_back(ar, L: Link, v):
@@ -141,33 +151,57 @@ def link_frame(ar, links, qd, qdd, vd0, record: Callable | None = None) -> list:
     w, wd, vd = [Z, Z, Z], [Z, Z, Z], list(vd0)
     F, N = [], []
     for j, L in enumerate(links):
-        if L.prismatic:                                             # eqs. 2-18 ... 2-21
+        if L.prismatic:  # eqs. 2-18 ... 2-21
             w, wd = rotate_back(ar, L, w), rotate_back(ar, L, wd)
-            zq = [Z, L.sa, L.ca]                                    # {j}R_{j-1} z0
-            vd = vadd(ar, rotate_back(ar, L, vd), scale(ar, qdd[j], zq), cross(ar, wd, L.pstar),
-                      scale(ar, ar.add(qd[j], qd[j]), cross(ar, w, zq)),
-                      cross(ar, w, cross(ar, w, L.pstar)))
-        else:                                                       # eqs. 2-12 ... 2-15
-            wd = rotate_back(ar, L, [ar.add(wd[0], ar.mul(w[1], qd[j])),
-                                     ar.sub(wd[1], ar.mul(w[0], qd[j])), ar.add(wd[2], qdd[j])])
+            zq = [Z, L.sa, L.ca]  # {j}R_{j-1} z0
+            vd = vadd(
+                ar,
+                rotate_back(ar, L, vd),
+                scale(ar, qdd[j], zq),
+                cross(ar, wd, L.pstar),
+                scale(ar, ar.add(qd[j], qd[j]), cross(ar, w, zq)),
+                cross(ar, w, cross(ar, w, L.pstar)),
+            )
+        else:  # eqs. 2-12 ... 2-15
+            wd = rotate_back(
+                ar,
+                L,
+                [
+                    ar.add(wd[0], ar.mul(w[1], qd[j])),
+                    ar.sub(wd[1], ar.mul(w[0], qd[j])),
+                    ar.add(wd[2], qdd[j]),
+                ],
+            )
             w = rotate_back(ar, L, [w[0], w[1], ar.add(w[2], qd[j])])
-            vd = vadd(ar, cross(ar, wd, L.pstar), cross(ar, w, cross(ar, w, L.pstar)),
-                      rotate_back(ar, L, vd))
+            vd = vadd(
+                ar,
+                cross(ar, wd, L.pstar),
+                cross(ar, w, cross(ar, w, L.pstar)),
+                rotate_back(ar, L, vd),
+            )
         w, wd, vd = _tidy(ar, w), _tidy(ar, wd), _tidy(ar, vd)
-        rdd = vadd(ar, cross(ar, wd, L.r), cross(ar, w, cross(ar, w, L.r)), vd)   # eq. 2-22
-        F.append(_tidy(ar, scale(ar, L.m, rdd)))                                # eq. 2-23
+        rdd = vadd(ar, cross(ar, wd, L.r), cross(ar, w, cross(ar, w, L.r)), vd)  # eq. 2-22
+        F.append(_tidy(ar, scale(ar, L.m, rdd)))  # eq. 2-23
         Iw = matvec(ar, L.inertia, w)
         N.append(_tidy(ar, vadd(ar, matvec(ar, L.inertia, wd), cross(ar, w, Iw))))  # eq. 2-24
-        for name, v in (("pstar", L.pstar), ("r", L.r), ("w", w), ("wd", wd), ("vd", vd),
-                        ("rdd", rdd), ("F", F[j]), ("N", N[j])):
+        for name, v in (
+            ("pstar", L.pstar),
+            ("r", L.r),
+            ("w", w),
+            ("wd", wd),
+            ("vd", vd),
+            ("rdd", rdd),
+            ("F", F[j]),
+            ("N", N[j]),
+        ):
             keep(j, name, v)
     tau = [None] * n
     f = nn = [Z, Z, Z]
-    for j in range(n - 1, -1, -1):                                  # eqs. 2-29 ... 2-31
+    for j in range(n - 1, -1, -1):  # eqs. 2-29 ... 2-31
         L = links[j]
         if j < n - 1:
             nxt = links[j + 1]
-            fR = rotate(ar, nxt, f)                                 # {i}R_{i+1} {i+1}f_{i+1}
+            fR = rotate(ar, nxt, f)  # {i}R_{i+1} {i+1}f_{i+1}
             nn = vadd(ar, rotate(ar, nxt, nn), cross(ar, L.pstar, fR))
         else:
             fR = [Z, Z, Z]
@@ -175,9 +209,10 @@ def link_frame(ar, links, qd, qdd, vd0, record: Callable | None = None) -> list:
         f = _tidy(ar, vadd(ar, fR, F[j]))
         keep(j, "f", f)
         keep(j, "n", nn)
-        axis = f if L.prismatic else nn                             # . ({j}R_{j-1} z0)
-        tau[j] = ar.tidy(ar.sum(ar.mul(L.sa, axis[1]), ar.mul(L.ca, axis[2]),
-                                ar.mul(L.armature, qdd[j])))
+        axis = f if L.prismatic else nn  # . ({j}R_{j-1} z0)
+        tau[j] = ar.tidy(
+            ar.sum(ar.mul(L.sa, axis[1]), ar.mul(L.ca, axis[2]), ar.mul(L.armature, qdd[j]))
+        )
     return tau
 
 
@@ -191,38 +226,54 @@ def base_frame(ar, links, qd, qdd, vd0, one, record: Callable | None = None) -> 
     w, wd, pdd = [Z, Z, Z], [Z, Z, Z], list(vd0)
     z, ps, rs, F, N = [], [], [], [], []
     for j, L in enumerate(links):
-        zj = [R0[0][2], R0[1][2], R0[2][2]]                         # z_{j-1} in frame 0
-        R0 = [_tidy(ar, row) for row in matmul(ar, R0, rotation(ar, L))]     # 0R_j
-        p = _tidy(ar, matvec(ar, R0, L.pstar))                      # p*_j in frame 0
-        r = _tidy(ar, matvec(ar, R0, L.r))                          # r*_j in frame 0
+        zj = [R0[0][2], R0[1][2], R0[2][2]]  # z_{j-1} in frame 0
+        R0 = [_tidy(ar, row) for row in matmul(ar, R0, rotation(ar, L))]  # 0R_j
+        p = _tidy(ar, matvec(ar, R0, L.pstar))  # p*_j in frame 0
+        r = _tidy(ar, matvec(ar, R0, L.r))  # r*_j in frame 0
         if L.prismatic:
-            pdd = vadd(ar, pdd, scale(ar, qdd[j], zj), cross(ar, wd, p),
-                       scale(ar, ar.add(qd[j], qd[j]), cross(ar, w, zj)),
-                       cross(ar, w, cross(ar, w, p)))
+            pdd = vadd(
+                ar,
+                pdd,
+                scale(ar, qdd[j], zj),
+                cross(ar, wd, p),
+                scale(ar, ar.add(qd[j], qd[j]), cross(ar, w, zj)),
+                cross(ar, w, cross(ar, w, p)),
+            )
         else:
-            wd = _tidy(ar, vadd(ar, wd, scale(ar, qdd[j], zj),
-                                scale(ar, qd[j], cross(ar, w, zj))))             # eq. 2-9
-            w = _tidy(ar, vadd(ar, w, scale(ar, qd[j], zj)))                     # eq. 2-8
+            wd = _tidy(
+                ar, vadd(ar, wd, scale(ar, qdd[j], zj), scale(ar, qd[j], cross(ar, w, zj)))
+            )  # eq. 2-9
+            w = _tidy(ar, vadd(ar, w, scale(ar, qd[j], zj)))  # eq. 2-8
             pdd = vadd(ar, pdd, cross(ar, wd, p), cross(ar, w, cross(ar, w, p)))  # eq. 2-11
         pdd = _tidy(ar, pdd)
         rdd = _tidy(ar, vadd(ar, cross(ar, wd, r), cross(ar, w, cross(ar, w, r)), pdd))  # 2-22
-        F.append(_tidy(ar, scale(ar, L.m, rdd)))                                 # eq. 2-23
+        F.append(_tidy(ar, scale(ar, L.m, rdd)))  # eq. 2-23
         I0 = [_tidy(ar, row) for row in matmul(ar, matmul(ar, R0, L.inertia), transpose(R0))]
         N.append(_tidy(ar, vadd(ar, matvec(ar, I0, wd), cross(ar, w, matvec(ar, I0, w)))))
         z.append(zj)
         ps.append(p)
         rs.append(r)
-        for name, v in (("z", zj), ("pstar", p), ("r", r), ("w", w), ("wd", wd), ("vd", pdd),
-                        ("rdd", rdd), ("F", F[j]), ("N", N[j])):
+        for name, v in (
+            ("z", zj),
+            ("pstar", p),
+            ("r", r),
+            ("w", w),
+            ("wd", wd),
+            ("vd", pdd),
+            ("rdd", rdd),
+            ("F", F[j]),
+            ("N", N[j]),
+        ):
             keep(j, name, v)
     tau = [None] * n
     f = nn = [Z, Z, Z]
     for j in range(n - 1, -1, -1):
-        nn = _tidy(ar, vadd(ar, nn, N[j], cross(ar, vadd(ar, ps[j], rs[j]), F[j]),
-                            cross(ar, ps[j], f)))                                # eq. 2-27
-        f = _tidy(ar, vadd(ar, f, F[j]))                                         # eq. 2-26
+        nn = _tidy(
+            ar, vadd(ar, nn, N[j], cross(ar, vadd(ar, ps[j], rs[j]), F[j]), cross(ar, ps[j], f))
+        )  # eq. 2-27
+        f = _tidy(ar, vadd(ar, f, F[j]))  # eq. 2-26
         keep(j, "f", f)
         keep(j, "n", nn)
-        axis = f if links[j].prismatic else nn                                  # eq. 2-28
+        axis = f if links[j].prismatic else nn  # eq. 2-28
         tau[j] = ar.tidy(ar.add(dot(ar, z[j], axis), ar.mul(links[j].armature, qdd[j])))
     return tau

@@ -7,6 +7,7 @@ Both are the recursions of :mod:`.recursion` (written once) run on :class:`~.alg
 polynomials, so for any D-H table (numbers or symbols) they return exactly comparable results;
 :func:`rne` wraps them into sympy expressions in ``q_j, qd_j, qdd_j``.
 """
+
 from __future__ import annotations
 
 import sympy as sp
@@ -29,13 +30,24 @@ def links(alg: Algebra) -> list[Link]:
             ct, st = alg.trig(t.theta[j])
             d = alg.q[j] + k(t.offset[j])
         else:
-            co, so = alg.trig(t.offset[j])              # theta = q + offset
+            co, so = alg.trig(t.offset[j])  # theta = q + offset
             ct = alg.reduce(alg.c[j] * co - alg.s[j] * so)
             st = alg.reduce(alg.s[j] * co + alg.c[j] * so)
             d = k(t.d[j])
-        out.append(Link(ct, st, ca, sa, [k(t.a[j]), d * sa, d * ca], [k(x) for x in t.com[j]],
-                        [[k(x) for x in row] for row in t.inertia[j]], k(t.mass[j]),
-                        bool(t.prismatic[j]), k(t.armature[j])))
+        out.append(
+            Link(
+                ct,
+                st,
+                ca,
+                sa,
+                [k(t.a[j]), d * sa, d * ca],
+                [k(x) for x in t.com[j]],
+                [[k(x) for x in row] for row in t.inertia[j]],
+                k(t.mass[j]),
+                bool(t.prismatic[j]),
+                k(t.armature[j]),
+            )
+        )
     return out
 
 

@@ -24,6 +24,7 @@ Motor inertia (``armature``) adds ``armature_i qdd_i`` to ``tau_i``.
 >>> link_frame(pendulum).tau[0]
 L**2*m*qdd1 + L*g*m*cos(q1)
 """
+
 from __future__ import annotations
 
 from typing import NamedTuple
@@ -80,8 +81,10 @@ class _Simplifier:
         S = {j: sp.Dummy(f"s{j + 1}") for j in rev}
         C = {j: sp.Dummy(f"c{j + 1}") for j in rev}
         self.to_poly = {**{sp.sin(q[j]): S[j] for j in rev}, **{sp.cos(q[j]): C[j] for j in rev}}
-        self.plain = ([(S[j], C[j]) for j in rev],
-                      {**{S[j]: sp.sin(q[j]) for j in rev}, **{C[j]: sp.cos(q[j]) for j in rev}})
+        self.plain = (
+            [(S[j], C[j]) for j in rev],
+            {**{S[j]: sp.sin(q[j]) for j in rev}, **{C[j]: sp.cos(q[j]) for j in rev}},
+        )
         # angle sums: within a run of parallel revolute joints, joint j's variables come to mean
         # sin, cos(q_first + ... + q_j), written through the previous joint's sum
         subs, back, pairs, angle, prev = {}, {}, [], {}, None
@@ -114,7 +117,7 @@ class _Simplifier:
                 nxt = {}
                 for m, c in terms.items():
                     half, rest = divmod(m[i_s], 2)
-                    for r in range(half + 1):      # (1 - c^2)^half = sum binom (-1)^r c^(2r)
+                    for r in range(half + 1):  # (1 - c^2)^half = sum binom (-1)^r c^(2r)
                         mm = list(m)
                         mm[i_s], mm[i_c] = rest, m[i_c] + 2 * r
                         mm = tuple(mm)
@@ -127,11 +130,11 @@ class _Simplifier:
     @staticmethod
     def _expr(terms: dict, pairs) -> sp.Expr:
         gens = [g for pair in pairs for g in pair]
-        return sp.Add(*[c * sp.Mul(*[g ** e for g, e in zip(gens, m)]) for m, c in terms.items()])
+        return sp.Add(*[c * sp.Mul(*[g**e for g, e in zip(gens, m)]) for m, c in terms.items()])
 
     def __call__(self, e):
         if any(f.args[0].is_Add for f in sp.sympify(e, strict=True).atoms(sp.sin, sp.cos)):
-            e = sp.expand_trig(e)                    # sin(q1 + q2) -> products of sin q_j, cos q_j
+            e = sp.expand_trig(e)  # sin(q1 + q2) -> products of sin q_j, cos q_j
         e = sp.expand(e).xreplace(self.to_poly)
         pairs, back = self.plain
         if not pairs or not (e.free_symbols & self.trig):
@@ -161,16 +164,29 @@ def _setup(robot):
     """The table, its rates, and its links as plain sympy values (:class:`~.recursion.Link`):
     ``cos, sin theta`` read off the link transforms of eq. 2-2, ``p* = [a, d sin alpha,
     d cos alpha]`` in frame ``i``."""
-    t: SymbolicDH = as_table(robot, motor=True) if isinstance(robot, SymbolicDH) else as_table(robot)
+    t: SymbolicDH = (
+        as_table(robot, motor=True) if isinstance(robot, SymbolicDH) else as_table(robot)
+    )
     q, qd, qdd = joint_symbols(t.n)
     links = []
     for j, A in enumerate(link_transforms(t, q)):
         ct, st, ca, sa = A[0, 0], A[1, 0], A[2, 2], A[2, 1]
-        d = A[2, 3]                                  # d (revolute) or q + offset (prismatic)
-        links.append(rec.Link(ct, st, ca, sa, [t.a[j], d * sa, d * ca], list(t.com[j]),
-                              [list(row) for row in t.inertia[j]], t.mass[j],
-                              bool(t.prismatic[j]), t.armature[j]))
-    g0 = [-x for x in t.gravity]                     # boundary condition: base accelerates by -g
+        d = A[2, 3]  # d (revolute) or q + offset (prismatic)
+        links.append(
+            rec.Link(
+                ct,
+                st,
+                ca,
+                sa,
+                [t.a[j], d * sa, d * ca],
+                list(t.com[j]),
+                [list(row) for row in t.inertia[j]],
+                t.mass[j],
+                bool(t.prismatic[j]),
+                t.armature[j],
+            )
+        )
+    g0 = [-x for x in t.gravity]  # boundary condition: base accelerates by -g
     return t, (qd, qdd), links, g0
 
 
@@ -240,6 +256,12 @@ def planar_arm(n: int = 2, gravity: str = "y"):
     Izz = sp.symbols(f"I1:{n + 1}", positive=True)
     g = sp.Symbol("g", positive=True)
     return dh_table(
-        [0] * n, list(L), [0] * n, mass=list(m), com=[(lc[i] - L[i], 0, 0) for i in range(n)],
+        [0] * n,
+        list(L),
+        [0] * n,
+        mass=list(m),
+        com=[(lc[i] - L[i], 0, 0) for i in range(n)],
         inertia=[[(0, 0, 0), (0, 0, 0), (0, 0, Izz[i])] for i in range(n)],
-        gravity=(0, -g, 0) if gravity == "y" else (0, 0, 0), name=f"planar {n}-link arm")
+        gravity=(0, -g, 0) if gravity == "y" else (0, 0, 0),
+        name=f"planar {n}-link arm",
+    )

@@ -17,6 +17,7 @@ sine and cosine are never computed. The statements are ``(target, op, a, b)`` wi
 ``+ - *`` or ``=`` (copy); :func:`print_lines` prints them with in-place operators where the
 first operand is a dead temporary of our own, and ``del`` after each temporary's last use.
 """
+
 from __future__ import annotations
 
 from .recursion import Link, link_frame
@@ -58,10 +59,10 @@ class Tape:
             return x
         if nx is None and ny is None:
             return (kx + ky, None)
-        if nx is None or ny is None:                    # k x + c = k (x + c/k)
+        if nx is None or ny is None:  # k x + c = k (x + c/k)
             (k, n), c = (x, ky) if ny is None else (y, kx)
             return (k, self._node("+", n, c / k))
-        if abs(ky) == 1.0 and abs(kx) != 1.0:           # keep the factor of the unit term
+        if abs(ky) == 1.0 and abs(kx) != 1.0:  # keep the factor of the unit term
             x, y, (kx, nx), (ky, ny) = y, x, y, x
         r = ky / kx
         if r == 1.0:
@@ -73,7 +74,7 @@ class Tape:
     def sum(self, *terms):
         """Terms of equal factor (up to sign) are added first, then the groups."""
         merged = {}
-        for k, n in terms:                              # k1 x + k2 x = (k1 + k2) x
+        for k, n in terms:  # k1 x + k2 x = (k1 + k2) x
             merged[n] = merged.get(n, 0.0) + k
         terms = [(k, n) for n, k in merged.items() if k != 0.0]
         groups = {}
@@ -126,9 +127,15 @@ def symmetric_last(t) -> bool:
     """Whether the last link is revolute and symmetric about its joint axis (see module doc)."""
     j = t.n - 1
     I = [[float(x) for x in row] for row in t.inertia[j]]
-    return (not t.prismatic[j] and exact_trig(t.alpha[j]) == (1, 0) and float(t.a[j]) == 0.0
-            and float(t.com[j][0]) == 0.0 and float(t.com[j][1]) == 0.0 and I[0][0] == I[1][1]
-            and I[0][1] == I[0][2] == I[1][2] == I[1][0] == I[2][0] == I[2][1] == 0.0)
+    return (
+        not t.prismatic[j]
+        and exact_trig(t.alpha[j]) == (1, 0)
+        and float(t.a[j]) == 0.0
+        and float(t.com[j][0]) == 0.0
+        and float(t.com[j][1]) == 0.0
+        and I[0][0] == I[1][1]
+        and I[0][1] == I[0][2] == I[1][2] == I[1][0] == I[2][0] == I[2][1] == 0.0
+    )
 
 
 def _links(tp: Tape, t) -> list[Link]:
@@ -141,10 +148,20 @@ def _links(tp: Tape, t) -> list[Link]:
         c, s = ((1.0, None), _ZERO) if j == skip else ((1.0, f"c{j + 1}"), (1.0, f"s{j + 1}"))
         ca, sa = (_c(x) for x in exact_trig(t.alpha[j]))
         d = _c(t.d[j])
-        out.append(Link(tp.sub(tp.mul(c, co), tp.mul(s, so)), tp.add(tp.mul(s, co), tp.mul(c, so)),
-                        ca, sa, [_c(t.a[j]), tp.mul(d, sa), tp.mul(d, ca)],
-                        [_c(x) for x in t.com[j]], [[_c(x) for x in row] for row in t.inertia[j]],
-                        _c(t.mass[j]), False, _c(t.armature[j])))
+        out.append(
+            Link(
+                tp.sub(tp.mul(c, co), tp.mul(s, so)),
+                tp.add(tp.mul(s, co), tp.mul(c, so)),
+                ca,
+                sa,
+                [_c(t.a[j]), tp.mul(d, sa), tp.mul(d, ca)],
+                [_c(x) for x in t.com[j]],
+                [[_c(x) for x in row] for row in t.inertia[j]],
+                _c(t.mass[j]),
+                False,
+                _c(t.armature[j]),
+            )
+        )
     return out
 
 
@@ -191,7 +208,7 @@ def print_lines(stmts, outputs, indent="    ") -> list[str]:
         for x in st[2:]:
             if isinstance(x, str):
                 last[x] = k
-    temps = {st[0]: st[1] != "=" for st in stmts}       # name -> holds an array of its own
+    temps = {st[0]: st[1] != "=" for st in stmts}  # name -> holds an array of its own
     store, lines = {}, []
 
     def dead(x, k):
@@ -212,8 +229,11 @@ def print_lines(stmts, outputs, indent="    ") -> list[str]:
             line = f"{tgt} = {sa} {op} {sb}"
         lines.append(indent + line)
         mine = store.get(tgt, tgt)
-        gone = sorted({store.get(x, x) for x in (a, b) if isinstance(x, str) and x in temps
-                       and last[x] == k} - {mine}, key=lambda v: (len(v), v))
+        gone = sorted(
+            {store.get(x, x) for x in (a, b) if isinstance(x, str) and x in temps and last[x] == k}
+            - {mine},
+            key=lambda v: (len(v), v),
+        )
         if gone:
             lines.append(indent + "del " + ", ".join(gone))
     return lines

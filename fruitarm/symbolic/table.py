@@ -10,6 +10,7 @@ Nothing is ever parsed from text (no ``sympify`` of user input).
 Twists (and offsets) that are within 1e-12 rad of a multiple of pi/2 are made exact, so that
 ``cos(alpha)`` is exactly 0 or +-1 and the expressions stay small (:func:`exact_trig`).
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -25,8 +26,12 @@ import sympy as sp
 #: Tolerance (rad) under which a float angle is taken as the exact multiple of pi/2.
 SNAP = 1e-12
 
-_QUARTER = {0: (sp.Integer(1), sp.Integer(0)), 1: (sp.Integer(0), sp.Integer(1)),
-            2: (sp.Integer(-1), sp.Integer(0)), 3: (sp.Integer(0), sp.Integer(-1))}
+_QUARTER = {
+    0: (sp.Integer(1), sp.Integer(0)),
+    1: (sp.Integer(0), sp.Integer(1)),
+    2: (sp.Integer(-1), sp.Integer(0)),
+    3: (sp.Integer(0), sp.Integer(-1)),
+}
 
 
 def entry(x, name: str) -> sp.Expr:
@@ -54,8 +59,9 @@ def entry(x, name: str) -> sp.Expr:
         if not math.isfinite(v):
             raise ValueError(f"{name} must be finite, got {v}")
         return sp.Integer(0) if v == 0.0 else sp.Float(v)
-    raise ValueError(f"{name} must be a real number or a sympy expression, got {x!r} "
-                     f"({type(x).__name__})")
+    raise ValueError(
+        f"{name} must be a real number or a sympy expression, got {x!r} ({type(x).__name__})"
+    )
 
 
 def exact_trig(angle: sp.Expr) -> tuple[sp.Expr, sp.Expr]:
@@ -102,13 +108,15 @@ def _tensor(v, name):
     for i in range(3):
         for j in range(i):
             if sp.expand(rows[i][j] - rows[j][i]) != 0:
-                raise ValueError(f"{name} must be symmetric, got {name}[{i + 1},{j + 1}] = "
-                                 f"{rows[i][j]} but {name}[{j + 1},{i + 1}] = {rows[j][i]}")
+                raise ValueError(
+                    f"{name} must be symmetric, got {name}[{i + 1},{j + 1}] = "
+                    f"{rows[i][j]} but {name}[{j + 1},{i + 1}] = {rows[j][i]}"
+                )
     return rows
 
 
 def _tensor6(v, name):
-    if hasattr(v, "__len__") and len(v) == 6:        # Toolbox order [Ixx Iyy Izz Ixy Iyz Ixz]
+    if hasattr(v, "__len__") and len(v) == 6:  # Toolbox order [Ixx Iyy Izz Ixy Iyz Ixz]
         xx, yy, zz, xy, yz, xz = v
         v = [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]]
     return _tensor(v, name)
@@ -140,8 +148,11 @@ class SymbolicDH:
     name: str = "symbolic robot"
 
     def __post_init__(self):
-        if isinstance(self.alpha, (str, bytes)) or not hasattr(self.alpha, "__len__") \
-                or len(self.alpha) == 0:
+        if (
+            isinstance(self.alpha, (str, bytes))
+            or not hasattr(self.alpha, "__len__")
+            or len(self.alpha) == 0
+        ):
             raise ValueError(f"alpha must be a non-empty list of link twists, got {self.alpha!r}")
         n = len(self.alpha)
         for key in ("alpha", "a", "d", "offset", "theta", "mass", "armature"):
@@ -151,7 +162,9 @@ class SymbolicDH:
         object.__setattr__(self, "gravity", _vector(self.gravity, 3, "gravity"))
         pr = self.prismatic
         if isinstance(pr, (str, bytes)) or not hasattr(pr, "__len__") or len(pr) != n:
-            raise ValueError(f"prismatic must give True/False for each of the {n} links, got {pr!r}")
+            raise ValueError(
+                f"prismatic must give True/False for each of the {n} links, got {pr!r}"
+            )
         if not all(isinstance(p, (bool, np.bool_)) for p in pr):
             raise ValueError(f"prismatic must hold booleans, got {pr!r}")
         object.__setattr__(self, "prismatic", tuple(bool(p) for p in pr))
@@ -182,8 +195,21 @@ class SymbolicDH:
         return dataclasses.replace(self, armature=(0,) * self.n)
 
 
-def dh_table(alpha, a, d, offset=None, joint=None, *, theta=None, mass=None, com=None, inertia=None,
-             armature=None, gravity=None, name="symbolic robot") -> SymbolicDH:
+def dh_table(
+    alpha,
+    a,
+    d,
+    offset=None,
+    joint=None,
+    *,
+    theta=None,
+    mass=None,
+    com=None,
+    inertia=None,
+    armature=None,
+    gravity=None,
+    name="symbolic robot",
+) -> SymbolicDH:
     """A :class:`SymbolicDH` from per-link lists; anything not given is zero.
 
     ``joint`` is a string or list of ``"R"``/``"P"``; ``theta`` the constant angle of prismatic
@@ -206,13 +232,18 @@ def dh_table(alpha, a, d, offset=None, joint=None, *, theta=None, mass=None, com
         raise ValueError(f"joint must give 'R' or 'P' for each of the {n} links, got {joint!r}")
     zeros = (0,) * n
     return SymbolicDH(
-        alpha=alpha, a=a, d=d, offset=zeros if offset is None else offset,
+        alpha=alpha,
+        a=a,
+        d=d,
+        offset=zeros if offset is None else offset,
         theta=zeros if theta is None else theta,
-        prismatic=tuple(j == "P" for j in joint), mass=zeros if mass is None else mass,
+        prismatic=tuple(j == "P" for j in joint),
+        mass=zeros if mass is None else mass,
         com=[(0, 0, 0)] * n if com is None else com,
         inertia=[[(0, 0, 0)] * 3] * n if inertia is None else inertia,
         armature=zeros if armature is None else armature,
-        gravity=(0, 0, sp.Float(-9.81)) if gravity is None else gravity, name=name,
+        gravity=(0, 0, sp.Float(-9.81)) if gravity is None else gravity,
+        name=name,
     )
 
 
@@ -248,7 +279,7 @@ def from_robot(robot, *, motor: bool = False, lengths: str = "numeric") -> Symbo
         com=[[float(x) for x in row] for row in robot.com],
         inertia=[[[float(x) for x in row] for row in tensor] for tensor in robot.link_inertia],
         armature=[float(x) for x in robot.armature] if motor else [0] * n,
-        gravity=[float(x) for x in robot.base[:3, :3].T @ robot.gravity],   # into the base frame
+        gravity=[float(x) for x in robot.base[:3, :3].T @ robot.gravity],  # into the base frame
         name=robot.name,
     )
 
@@ -259,4 +290,6 @@ def as_table(robot, motor: bool = False) -> SymbolicDH:
         return robot if motor else robot.nomotor()
     if hasattr(robot, "link_inertia") and hasattr(robot, "armature"):
         return from_robot(robot, motor=motor)
-    raise ValueError(f"robot must be a fruitarm.dh.Robot or a SymbolicDH, got {type(robot).__name__}")
+    raise ValueError(
+        f"robot must be a fruitarm.dh.Robot or a SymbolicDH, got {type(robot).__name__}"
+    )

@@ -7,8 +7,17 @@ The listings' shared setting (time vector, pause, ready pose) lives with the mod
 designer uses it too: :func:`fruitarm.models.thesis_time`, :func:`~fruitarm.models.thesis_pause`,
 :func:`~fruitarm.models.qready`; they are re-exported here.
 """
+
 from ..models import qready, thesis_pause, thesis_time  # noqa: F401 (the listings' setting)
-from .ch3 import (FKExample, IKExample, fit_degree, fk_example, ik_example,  # noqa: F401
-                  matching_branch, reach_pause_return, reach_pose)
+from .ch3 import (
+    FKExample,
+    IKExample,
+    fit_degree,
+    fk_example,
+    ik_example,  # noqa: F401
+    matching_branch,
+    reach_pause_return,
+    reach_pose,
+)
 from .ch4 import IDExample, gravity_share, id_example, max_torque_vs_duration  # noqa: F401
 from .params import Reported, reported  # noqa: F401

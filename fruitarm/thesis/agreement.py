@@ -12,6 +12,7 @@ Pinocchio models neither joint friction nor the Toolbox's friction conventions, 
 comparisons use ``robot.nofriction("all")`` (motor inertia ``Jm G^2`` kept as Pinocchio's
 armature) or ``robot.nomotor()`` (rigid links only).
 """
+
 from __future__ import annotations
 
 import time
@@ -50,14 +51,18 @@ def random_states(n: int, N: int, rng=None) -> tuple[np.ndarray, np.ndarray, np.
 
 def _pin_inertia(pin, model, q):
     M = pin_batch(pin.crba, model, q)
-    return np.triu(M) + np.triu(M, 1).transpose(0, 2, 1)       # crba fills the upper triangle
+    return np.triu(M) + np.triu(M, 1).transpose(0, 2, 1)  # crba fills the upper triangle
 
 
 def _pin_jacobians(pin, model, q):
     data = model.createData()
     fid = model.getFrameId("tool")
-    return np.array([pin.computeFrameJacobian(model, data, qi, fid, pin.LOCAL_WORLD_ALIGNED).copy()
-                     for qi in q])
+    return np.array(
+        [
+            pin.computeFrameJacobian(model, data, qi, fid, pin.LOCAL_WORLD_ALIGNED).copy()
+            for qi in q
+        ]
+    )
 
 
 def pinocchio_agreement(robot, N: int = 1000, rng=None, reference=None) -> dict[str, float]:
@@ -76,7 +81,8 @@ def pinocchio_agreement(robot, N: int = 1000, rng=None, reference=None) -> dict[
     drive = robot.nofriction("all")
     out = {
         "fkine": robot.fkine(q) - fkine_pin(model, q),
-        "rne, rigid links": robot.nomotor().rne(q, qd, qdd) - pin_batch(pin.rnea, rigid, q, qd, qdd),
+        "rne, rigid links": robot.nomotor().rne(q, qd, qdd)
+        - pin_batch(pin.rnea, rigid, q, qd, qdd),
         "rne, with motor inertia": drive.rne(q, qd, qdd) - pin_batch(pin.rnea, model, q, qd, qdd),
         "gravload": robot.gravload(q) - pin_batch(pin.computeGeneralizedGravity, model, q),
         "inertia": robot.inertia(q) - _pin_inertia(pin, model, q),
@@ -95,7 +101,9 @@ def _best(fn, repeat: int) -> float:
     return min(times)
 
 
-def pinocchio_timing(robot, N: int = 1000, rng=None, repeat: int = 3) -> dict[str, tuple[float, float]]:
+def pinocchio_timing(
+    robot, N: int = 1000, rng=None, repeat: int = 3
+) -> dict[str, tuple[float, float]]:
     """``{name: (ours s, Pinocchio s)}``: best of ``repeat`` wall times for ``N`` samples, our
     vectorised call against a Python loop over Pinocchio's algorithm (fkine, rne, gravload,
     inertia, accel). Machine- and load-dependent: for display, never for assertions."""
@@ -108,7 +116,10 @@ def pinocchio_timing(robot, N: int = 1000, rng=None, repeat: int = 3) -> dict[st
     pairs = {
         "fkine": (lambda: robot.fkine(q), lambda: fkine_pin(model, q)),
         "rne": (lambda: drive.rne(q, qd, qdd), lambda: pin_batch(pin.rnea, model, q, qd, qdd)),
-        "gravload": (lambda: robot.gravload(q), lambda: pin_batch(pin.computeGeneralizedGravity, model, q)),
+        "gravload": (
+            lambda: robot.gravload(q),
+            lambda: pin_batch(pin.computeGeneralizedGravity, model, q),
+        ),
         "inertia": (lambda: robot.inertia(q), lambda: pin_batch(pin.crba, model, q)),
         "accel": (lambda: drive.accel(q, qd, qdd), lambda: pin_batch(pin.aba, model, q, qd, qdd)),
     }
@@ -122,11 +133,15 @@ def symbolic_agreement(N: int = 1000, rng=None, robot=None) -> dict[str, float]:
     was generated from)."""
     rigid = (puma560() if robot is None else robot).nomotor()
     if rigid.n != gen.N_JOINTS:
-        raise ValueError(f"robot must have {gen.N_JOINTS} joints like the generated module, got {rigid.n}")
+        raise ValueError(
+            f"robot must have {gen.N_JOINTS} joints like the generated module, got {rigid.n}"
+        )
     q, qd, qdd = random_states(rigid.n, N, rng)
-    return {"tau": float(np.abs(gen.tau(q, qd, qdd) - rigid.rne(q, qd, qdd)).max()),
-            "A": float(np.abs(gen.A(q) - rigid.inertia(q)).max()),
-            "G": float(np.abs(gen.G(q) - rigid.gravload(q)).max())}
+    return {
+        "tau": float(np.abs(gen.tau(q, qd, qdd) - rigid.rne(q, qd, qdd)).max()),
+        "A": float(np.abs(gen.A(q) - rigid.inertia(q)).max()),
+        "G": float(np.abs(gen.G(q) - rigid.gravload(q)).max()),
+    }
 
 
 def closed_form_timing(N: int = 1000, rng=None, repeat: int = 3) -> dict[str, tuple[float, float]]:
@@ -134,5 +149,10 @@ def closed_form_timing(N: int = 1000, rng=None, repeat: int = 3) -> dict[str, tu
     thesis's Puma 560 (rigid links): best of ``repeat`` wall times. For display only."""
     rigid = puma560().nomotor()
     q, qd, qdd = random_states(rigid.n, N, rng)
-    return {"tau": (_best(lambda: gen.tau(q, qd, qdd), repeat), _best(lambda: rigid.rne(q, qd, qdd), repeat)),
-            "A": (_best(lambda: gen.A(q), repeat), _best(lambda: rigid.inertia(q), repeat))}
+    return {
+        "tau": (
+            _best(lambda: gen.tau(q, qd, qdd), repeat),
+            _best(lambda: rigid.rne(q, qd, qdd), repeat),
+        ),
+        "A": (_best(lambda: gen.A(q), repeat), _best(lambda: rigid.inertia(q), repeat)),
+    }

@@ -11,6 +11,7 @@ points and joint angles). Reproduced Toolbox behaviour (releases 7/8, which the 
 - ``ctraj(T0, T1, n)`` interpolates at constant speed (``s="linear"``);
 - ``ikine`` starts from ``q = 0`` and warm-starts along the path.
 """
+
 from __future__ import annotations
 
 from typing import NamedTuple
@@ -87,8 +88,10 @@ def reach_pause_return(t, q_reach, q_return, pause: float = 1.0) -> tuple[np.nda
     t = np.asarray(t, dtype=float)
     qa, qb = np.asarray(q_reach, dtype=float), np.asarray(q_return, dtype=float)
     if qa.shape != qb.shape or qa.ndim != 2 or qa.shape[0] != t.shape[0]:
-        raise ValueError(f"q_reach and q_return must both be (N, n) with N = len(t) = {t.shape[0]}, "
-                         f"got {qa.shape} and {qb.shape}")
+        raise ValueError(
+            f"q_reach and q_return must both be (N, n) with N = len(t) = {t.shape[0]}, "
+            f"got {qa.shape} and {qb.shape}"
+        )
     if not (np.isfinite(pause) and pause >= 0):
         raise ValueError(f"pause must be >= 0 s, got {pause}")
     return np.concatenate([t, t[-1] + pause + t - t[0]]), np.concatenate([qa, qb])
@@ -124,8 +127,9 @@ def ik_example(robot=None, preach=None, pause: float | None = None) -> IKExample
     t_cycle, q_cycle = reach_pause_return(t, q_reach, q_return, pause)
     p_cycle = np.concatenate([path_reach[:, :3, 3], path_return[:, :3, 3]])
     t_pause = (float(t_cycle[len(t) - 1]), float(t_cycle[len(t)]))
-    return IKExample(t, T0, T1, path_reach, path_return, q_reach, q_return, t_cycle, q_cycle,
-                     p_cycle, t_pause)
+    return IKExample(
+        t, T0, T1, path_reach, path_return, q_reach, q_return, t_cycle, q_cycle, p_cycle, t_pause
+    )
 
 
 def matching_branch(solutions, q, atol: float = 1e-6) -> int:
@@ -159,8 +163,6 @@ def fit_degree(t, y, max_degree: int = 9, rtol: float = 1e-9) -> int:
         if np.all(np.abs(res).max(axis=0) <= rtol * scale):
             return deg
     raise ValueError(f"y is not a polynomial of degree <= {max_degree} in t (rtol={rtol})")
-
-
 
 
 def reach_pose(robot, preach) -> np.ndarray:

@@ -6,6 +6,7 @@ Reproduced Toolbox behaviour: ``rne`` adds motor inertia ``Jm G^2`` and friction
 (releases 7/8); ``nofriction`` removes Coulomb friction only (viscous friction and motor inertia
 stay); ``gravload`` is ``rne`` at rest.
 """
+
 from __future__ import annotations
 
 from typing import NamedTuple
@@ -61,8 +62,18 @@ def id_example(robot=None, preach=None, duration: float | None = None, qreach=No
     tau = robot.rne(q, qd, qdd)
     tau_nf = robot.nofriction().rne(q, qd, qdd)
     tau_g = robot.gravload(q)
-    return IDExample(t, qreach, q, qd, qdd, tau, tau_nf, tau_g,
-                     np.abs(tau[:, :3]).max(axis=0), np.abs(tau_nf[:, :3]).max(axis=0))
+    return IDExample(
+        t,
+        qreach,
+        q,
+        qd,
+        qdd,
+        tau,
+        tau_nf,
+        tau_g,
+        np.abs(tau[:, :3]).max(axis=0),
+        np.abs(tau_nf[:, :3]).max(axis=0),
+    )
 
 
 def gravity_share(tau, tau_g) -> np.ndarray:
@@ -88,8 +99,9 @@ def max_torque_vs_duration(durations, robot=None, preach=None) -> tuple[np.ndarr
     """
     d = np.asarray(durations, dtype=float)
     if d.ndim != 1 or d.size == 0 or not np.all(np.isfinite(d)) or np.any(d <= 0):
-        raise ValueError("durations must be a non-empty (M,) array of times > 0 s, "
-                         f"got {durations!r}")
+        raise ValueError(
+            f"durations must be a non-empty (M,) array of times > 0 s, got {durations!r}"
+        )
     robot = puma560() if robot is None else robot
     preach = thesis_vector("ch4.id.p") if preach is None else np.asarray(preach, dtype=float)
     qreach = reach_pose(robot, preach)

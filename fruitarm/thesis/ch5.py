@@ -21,6 +21,7 @@ every cell with the reproduced value, the thesis's, the deviation and the tolera
 d, unless ``data/designer/deviations.csv`` documents the cell with a wider tolerance and the
 evidence for it.
 """
+
 from __future__ import annotations
 
 from typing import NamedTuple
@@ -46,9 +47,13 @@ _NM = "N*m"
 def typical_tree(radius: float, x_front: float) -> FruitSet:
     """The typical tree of Figure 5-12 as inferred (module doc): five fruits (m, tree frame)."""
     R, xf = float(radius), float(x_front)
-    return FruitSet(highest=np.array([0.0, 0.0, 2 * R]), lowest=np.array([0.0, 0.0, 0.0]),
-                    left=np.array([0.0, -R, R]), right=np.array([0.0, R, R]),
-                    front=np.array([xf, 0.0, R]))
+    return FruitSet(
+        highest=np.array([0.0, 0.0, 2 * R]),
+        lowest=np.array([0.0, 0.0, 0.0]),
+        left=np.array([0.0, -R, R]),
+        right=np.array([0.0, R, R]),
+        front=np.array([xf, 0.0, R]),
+    )
 
 
 def typical_trees() -> list[FruitSet]:
@@ -133,8 +138,12 @@ def thesis_table_5_2() -> dict[str, np.ndarray]:
 def documented_deviations() -> dict[tuple[str, int, str], tuple[float, str]]:
     """``{(table, row, column): (tolerance, reason)}`` from ``data/designer/deviations.csv``."""
     t = read_table(data_path("designer", "deviations.csv"))
-    return {(str(tb), int(r), str(c)): (float(tol), str(why))
-            for tb, r, c, tol, why in zip(t["table"], t["row"], t["column"], t["tolerance"], t["reason"])}
+    return {
+        (str(tb), int(r), str(c)): (float(tol), str(why))
+        for tb, r, c, tol, why in zip(
+            t["table"], t["row"], t["column"], t["tolerance"], t["reason"]
+        )
+    }
 
 
 class Cell(NamedTuple):
@@ -162,8 +171,20 @@ def _cell(table, row, col, got, ref, unit, documented) -> Cell:
     rel = dev / abs(ref) if ref != 0 else float("nan")
     default = LENGTH if unit == "m" else max(REL * abs(ref), ABS_TORQUE)
     tol, why = documented.get((table, row, col), (default, ""))
-    return Cell(table, row, col, float(got), float(ref), dev, rel, unit, tol, abs(dev) <= tol,
-                abs(dev) <= default, why)
+    return Cell(
+        table,
+        row,
+        col,
+        float(got),
+        float(ref),
+        dev,
+        rel,
+        unit,
+        tol,
+        abs(dev) <= tol,
+        abs(dev) <= default,
+        why,
+    )
 
 
 def compare_tables(t=None, **arm_kw) -> list[Cell]:
@@ -187,9 +208,13 @@ def cells_summary(cells: list[Cell]) -> dict[str, object]:
     """Counts and worst cells: ``n``, ``within_default``, ``documented``, ``failing`` and the
     largest relative torque deviation among cells within the default tolerance."""
     tq = [c for c in cells if c.unit == _NM and c.thesis != 0]
-    return {"n": len(cells), "within_default": sum(c.default_ok for c in cells),
-            "documented": [c for c in cells if c.reason], "failing": [c for c in cells if not c.ok],
-            "max_rel_torque": max((abs(c.relative) for c in tq if c.default_ok), default=0.0)}
+    return {
+        "n": len(cells),
+        "within_default": sum(c.default_ok for c in cells),
+        "documented": [c for c in cells if c.reason],
+        "failing": [c for c in cells if not c.ok],
+        "max_rel_torque": max((abs(c.relative) for c in tq if c.default_ok), default=0.0),
+    }
 
 
 class Evidence(NamedTuple):
@@ -259,28 +284,58 @@ def compare_rules(cases=("peach", "citrus", "hedge")) -> list[RuleRow]:
 #: What the reproduction had to infer, its value and the evidence (for the book's report; the
 #: numbers behind "fits better" are :func:`model_evidence` and :func:`compare_tables`).
 ASSUMPTIONS = (
-    ("sizing constant", "a = R / sqrt(5/2 - sqrt 2) = 0.959683 R",
-     "the fully extended arm 2a reaches R off-axis one link length deeper than the front fruit; "
-     "every printed three-decimal a and d of peach, citrus, hedge and rows 5-10 follows, "
-     "except row 9's d; the rounded 0.96 misses the peach's d and row 7's d"),
-    ("base distance", "d = x_front + a / sqrt 2",
-     "the ready pose's horizontal reach; holds for every reported case"),
-    ("typical-tree fruits", "highest (0, 0, 2R), lowest (0, 0, 0), sides (0, -/+R, R), front (x_front, 0, R)",
-     "zero joint-1 torque for highest and lowest needs y = 0; x = 0 is the depth the joint-2/3 "
-     "torques select (module docstring)"),
-    ("typical-tree sizes", "R and x_front of data/designer/typical_tree.csv (0.1 m steps)",
-     "R = a / 0.9597 and x_front = d - a / sqrt 2 of the printed rows, rounded"),
-    ("arm offsets", "none: no shoulder offset d2, no elbow offset a3, no lateral CoG of link 2",
-     "joint 1 prints 0 for the highest and lowest fruit; the Puma's offsets make it carry torque"),
-    ("inertia scaling", "k^3 about the axes across each link, k about its own long axis",
-     "the suspension model (eq. 5-1) with the cross-section kept; fits Table 5-1's joint-1 column, "
-     "k^3 about every axis over-predicts it"),
-    ("motors", "the Puma's rotor inertia Jm G^2 kept, no friction",
-     "without the rotor inertia the joint-2/3 cells fall systematically low"),
-    ("trajectory timing", "jtraj over the thesis's t = [0:0.056:2] (1.96 s per leg) from qready",
-     "2 s or 2.1 s per leg fit worse (joint 1 most of all)"),
-    ("pick cycle", "approach 36 samples, pause round(1 s / 0.056 s) = 18 samples, return 36 samples",
-     "'pauses for a second' (Ch. 3); 5.04 s per pick ('almost 5 seconds'), 25.2 s for five"),
-    ("hedge fruits", "on the hedge plane x = 0, y = 0, at the printed heights",
-     "Table 5-2's top and bottom rows repeat Table 5-1 row 5's highest and lowest cells"),
+    (
+        "sizing constant",
+        "a = R / sqrt(5/2 - sqrt 2) = 0.959683 R",
+        "the fully extended arm 2a reaches R off-axis one link length deeper than the front fruit; "
+        "every printed three-decimal a and d of peach, citrus, hedge and rows 5-10 follows, "
+        "except row 9's d; the rounded 0.96 misses the peach's d and row 7's d",
+    ),
+    (
+        "base distance",
+        "d = x_front + a / sqrt 2",
+        "the ready pose's horizontal reach; holds for every reported case",
+    ),
+    (
+        "typical-tree fruits",
+        "highest (0, 0, 2R), lowest (0, 0, 0), sides (0, -/+R, R), front (x_front, 0, R)",
+        "zero joint-1 torque for highest and lowest needs y = 0; x = 0 is the depth the joint-2/3 "
+        "torques select (module docstring)",
+    ),
+    (
+        "typical-tree sizes",
+        "R and x_front of data/designer/typical_tree.csv (0.1 m steps)",
+        "R = a / 0.9597 and x_front = d - a / sqrt 2 of the printed rows, rounded",
+    ),
+    (
+        "arm offsets",
+        "none: no shoulder offset d2, no elbow offset a3, no lateral CoG of link 2",
+        "joint 1 prints 0 for the highest and lowest fruit; the Puma's offsets make it carry torque",
+    ),
+    (
+        "inertia scaling",
+        "k^3 about the axes across each link, k about its own long axis",
+        "the suspension model (eq. 5-1) with the cross-section kept; fits Table 5-1's joint-1 column, "
+        "k^3 about every axis over-predicts it",
+    ),
+    (
+        "motors",
+        "the Puma's rotor inertia Jm G^2 kept, no friction",
+        "without the rotor inertia the joint-2/3 cells fall systematically low",
+    ),
+    (
+        "trajectory timing",
+        "jtraj over the thesis's t = [0:0.056:2] (1.96 s per leg) from qready",
+        "2 s or 2.1 s per leg fit worse (joint 1 most of all)",
+    ),
+    (
+        "pick cycle",
+        "approach 36 samples, pause round(1 s / 0.056 s) = 18 samples, return 36 samples",
+        "'pauses for a second' (Ch. 3); 5.04 s per pick ('almost 5 seconds'), 25.2 s for five",
+    ),
+    (
+        "hedge fruits",
+        "on the hedge plane x = 0, y = 0, at the printed heights",
+        "Table 5-2's top and bottom rows repeat Table 5-1 row 5's highest and lowest cells",
+    ),
 )

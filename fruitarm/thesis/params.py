@@ -1,5 +1,6 @@
 """The numbers the thesis reports, with the tolerance of their printed precision
 (``data/thesis/results.csv``, read through :mod:`fruitarm.io`)."""
+
 from __future__ import annotations
 
 from typing import NamedTuple
@@ -30,6 +31,9 @@ def reported(prefix: str) -> Reported:
         ids = thesis_ids(prefix)
     except DataError:
         raise ValueError(f"prefix {prefix!r} matches no id in data/thesis/results.csv") from None
-    return Reported(ids, np.array([res[k]["value"] for k in ids]),
-                    np.array([res[k]["tolerance"] for k in ids]),
-                    tuple(res[k]["unit"] for k in ids))
+    return Reported(
+        ids,
+        np.array([res[k]["value"] for k in ids]),
+        np.array([res[k]["tolerance"] for k in ids]),
+        tuple(res[k]["unit"] for k in ids),
+    )

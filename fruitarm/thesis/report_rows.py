@@ -17,6 +17,7 @@ but inside the wider one that ``data/designer/deviations.csv`` documents, with i
 ``differs: unexplained`` otherwise (none, as tested); ``input`` for a given of the listings;
 ``not computed`` for an id of ``results.csv`` this module has no computation for (none, as tested).
 """
+
 from __future__ import annotations
 
 import csv
@@ -32,16 +33,35 @@ from .params import reported
 
 STATUSES = ("reproduced", "differs: explained", "differs: unexplained", "input", "not computed")
 #: Columns of a row (the keys of every dict :func:`reproduction_rows` returns).
-COLUMNS = ("id", "group", "quantity", "unit", "thesis", "printed", "computed", "deviation",
-           "tolerance", "status", "explanation", "source")
+COLUMNS = (
+    "id",
+    "group",
+    "quantity",
+    "unit",
+    "thesis",
+    "printed",
+    "computed",
+    "deviation",
+    "tolerance",
+    "status",
+    "explanation",
+    "source",
+)
 
-_GROUPS = {"ch3.fk": "Ch. 3 forward kinematics", "ch3.ik": "Ch. 3 inverse kinematics",
-           "ch3.t": "Ch. 3-4 listings", "ch3.qready": "Ch. 3-4 listings",
-           "ch4.id": "Ch. 4 inverse dynamics", "ch5": "Ch. 5 designer"}
+_GROUPS = {
+    "ch3.fk": "Ch. 3 forward kinematics",
+    "ch3.ik": "Ch. 3 inverse kinematics",
+    "ch3.t": "Ch. 3-4 listings",
+    "ch3.qready": "Ch. 3-4 listings",
+    "ch4.id": "Ch. 4 inverse dynamics",
+    "ch5": "Ch. 5 designer",
+}
 #: Why a reproduced arm size of Table 5-1 is a check of the sizing rule, not of free inputs.
-INFERRED = ("the typical tree's R and x_front are inferred from this row's printed a and d, "
-            "rounded to 0.1 m (data/designer/typical_tree.csv): the cell checks the sizing "
-            "rule's constant on round inputs, not independent inputs")
+INFERRED = (
+    "the typical tree's R and x_front are inferred from this row's printed a and d, "
+    "rounded to 0.1 m (data/designer/typical_tree.csv): the cell checks the sizing "
+    "rule's constant on round inputs, not independent inputs"
+)
 _T51_FRUIT = {"highest": "highest fruit", "lowest": "lowest fruit", "side": "side-most fruit"}
 
 
@@ -61,7 +81,7 @@ def half_unit(printed: str) -> float:
     """
     text = printed.strip().lstrip("+-")
     decimals = len(text.split(".", 1)[1]) if "." in text else 0
-    return 0.5 * 10.0 ** -decimals
+    return 0.5 * 10.0**-decimals
 
 
 def _group(rid: str) -> str:
@@ -78,15 +98,20 @@ def computed_values() -> dict[str, tuple[float, str]]:
     t, QREADY, QREADY3 = thesis_time(), qready(), qready3()
     for j in range(6):
         out[f"ch3.fk.qreach.{j + 1}"] = (fk.qreach[j], "input of puma560ForwK")
-        out[f"ch3.ik.q.{j + 1}"] = (ik.q_reach[-1, j], "q(36) of ikine along ctraj (Toolbox 7/8: constant speed)")
+        out[f"ch3.ik.q.{j + 1}"] = (
+            ik.q_reach[-1, j],
+            "q(36) of ikine along ctraj (Toolbox 7/8: constant speed)",
+        )
         out[f"ch3.qready.{j + 1}"] = (QREADY[j], "the ready pose of the listings")
     for k, ax in enumerate("xyz"):
         out[f"ch3.fk.p.{ax}"] = (fk.p[-1, k], "T(1:3, 4, 36) of fkine(jtraj(qready, qreach, t))")
         out[f"ch3.ik.p.{ax}"] = (ik.T1[k, 3], "goal of puma560InverK")
         out[f"ch4.id.p.{ax}"] = (reported("ch4.id.p").value[k], "goal of puma560InverD")
     out["ch3.t.step"] = (t[1] - t[0], f"t = [0:0.056:2] has {t.size} samples")
-    out["ch3.t.end"] = (reported("ch3.t").value[1],
-                        f"upper bound of the vector; its last sample is {t[-1]:.2f} s, so each motion lasts {t[-1]:.2f} s")
+    out["ch3.t.end"] = (
+        reported("ch3.t").value[1],
+        f"upper bound of the vector; its last sample is {t[-1]:.2f} s, so each motion lasts {t[-1]:.2f} s",
+    )
     out["ch3.ik.pause"] = (thesis_pause(), "pause at the fruit in the pick cycle")
     for case in ("peach", "citrus", "hedge"):
         d = design_arm(load_fruits(case))
@@ -96,10 +121,16 @@ def computed_values() -> dict[str, tuple[float, str]]:
             c = d.pick_cycle()
             peak = np.abs(c.tau).max(axis=0)
             for j in range(3):
-                out[f"ch5.peach.taumax.{j + 1}"] = (peak[j], "max |tau| over the five-fruit pick cycle")
+                out[f"ch5.peach.taumax.{j + 1}"] = (
+                    peak[j],
+                    "max |tau| over the five-fruit pick cycle",
+                )
             turn = np.degrees(np.abs(c.qreach - QREADY3))
             side = [d.names.index("left"), d.names.index("right")]
-            out["ch5.peach.q1.side"] = (turn[side, 0].max(), "largest joint-1 turn from the ready pose, left or right fruit")
+            out["ch5.peach.q1.side"] = (
+                turn[side, 0].max(),
+                "largest joint-1 turn from the ready pose, left or right fruit",
+            )
     return {k: (float(v), note) for k, (v, note) in out.items()}
 
 
@@ -114,17 +145,33 @@ def results_rows() -> list[dict]:
     res, printed, comp = thesis_results(), printed_values(), computed_values()
     rows = []
     for rid, r in res.items():
-        base = {"id": rid, "group": _group(rid), "quantity": r["source"], "unit": r["unit"],
-                "thesis": r["value"], "printed": printed[rid], "tolerance": r["tolerance"],
-                "source": "data/thesis/results.csv"}
+        base = {
+            "id": rid,
+            "group": _group(rid),
+            "quantity": r["source"],
+            "unit": r["unit"],
+            "thesis": r["value"],
+            "printed": printed[rid],
+            "tolerance": r["tolerance"],
+            "source": "data/thesis/results.csv",
+        }
         if rid not in comp:
-            rows.append({**base, "computed": float("nan"), "deviation": float("nan"),
-                         "status": "not computed", "explanation": ""})
+            rows.append(
+                {
+                    **base,
+                    "computed": float("nan"),
+                    "deviation": float("nan"),
+                    "status": "not computed",
+                    "explanation": "",
+                }
+            )
             continue
         value, note = comp[rid]
         dev = value - r["value"]
         status = "input" if r["tolerance"] == 0 else _status(dev, r["tolerance"], False)
-        rows.append({**base, "computed": value, "deviation": dev, "status": status, "explanation": note})
+        rows.append(
+            {**base, "computed": value, "deviation": dev, "status": status, "explanation": note}
+        )
     return rows
 
 
@@ -137,12 +184,22 @@ def reach_pose_rows() -> list[dict]:
     for j, (rid, value) in enumerate(zip(ref.ids, ref.value)):
         tol = half_unit(printed[rid])
         dev = float(q[j] - value)
-        rows.append({"id": f"ch4.id.qreach.{j + 1}", "group": "Ch. 4 inverse dynamics",
-                     "quantity": f"joint {j + 1} of the reach pose puma560InverK([0.5 0.6 0.3]) vs the Ch. 3 qreach",
-                     "unit": "rad", "thesis": float(value), "printed": printed[rid], "computed": float(q[j]),
-                     "deviation": dev, "tolerance": tol, "status": _status(dev, tol, False),
-                     "explanation": "ikine along ctraj from the ready pose (the listing's puma560InverK)",
-                     "source": "data/thesis/results.csv (ch3.fk.qreach)"})
+        rows.append(
+            {
+                "id": f"ch4.id.qreach.{j + 1}",
+                "group": "Ch. 4 inverse dynamics",
+                "quantity": f"joint {j + 1} of the reach pose puma560InverK([0.5 0.6 0.3]) vs the Ch. 3 qreach",
+                "unit": "rad",
+                "thesis": float(value),
+                "printed": printed[rid],
+                "computed": float(q[j]),
+                "deviation": dev,
+                "tolerance": tol,
+                "status": _status(dev, tol, False),
+                "explanation": "ikine along ctraj from the ready pose (the listing's puma560InverK)",
+                "source": "data/thesis/results.csv (ch3.fk.qreach)",
+            }
+        )
     return rows
 
 
@@ -166,16 +223,28 @@ def table_rows(cells=None) -> list[dict]:
         default = ch5.LENGTH if c.unit == "m" else max(ch5.REL * abs(c.thesis), ch5.ABS_TORQUE)
         explained = bool(c.reason) and c.ok
         status = _status(c.deviation, default, explained)
-        rows.append({"id": f"T{c.table}.r{c.row}.{c.column}", "group": f"Table {c.table}",
-                     "quantity": _cell_quantity(c, a_printed[c.row - 1] if c.table == "5-1" else 0.0),
-                     "unit": unit_name[c.unit], "thesis": c.thesis,
-                     "printed": f"{c.thesis:.3f}" if c.unit == "m" else f"{c.thesis:.0f}",
-                     "computed": c.reproduced, "deviation": c.deviation, "tolerance": default,
-                     "status": status,
-                     "explanation": (f"{c.reason} (documented tolerance {c.tolerance:g} {c.unit})"
-                                     if status == "differs: explained" else
-                                     INFERRED if c.table == "5-1" and c.column in ("a", "d") else ""),
-                     "source": f"data/thesis/table_{c.table.replace('-', '_')}.csv"})
+        rows.append(
+            {
+                "id": f"T{c.table}.r{c.row}.{c.column}",
+                "group": f"Table {c.table}",
+                "quantity": _cell_quantity(c, a_printed[c.row - 1] if c.table == "5-1" else 0.0),
+                "unit": unit_name[c.unit],
+                "thesis": c.thesis,
+                "printed": f"{c.thesis:.3f}" if c.unit == "m" else f"{c.thesis:.0f}",
+                "computed": c.reproduced,
+                "deviation": c.deviation,
+                "tolerance": default,
+                "status": status,
+                "explanation": (
+                    f"{c.reason} (documented tolerance {c.tolerance:g} {c.unit})"
+                    if status == "differs: explained"
+                    else INFERRED
+                    if c.table == "5-1" and c.column in ("a", "d")
+                    else ""
+                ),
+                "source": f"data/thesis/table_{c.table.replace('-', '_')}.csv",
+            }
+        )
     return rows
 
 

@@ -3,6 +3,7 @@
 Every 3-D figure of :mod:`.figures`, :mod:`.figures_designer` and :mod:`.figures_teaching` uses
 them, so a metre looks the same along x, y and z and a frame looks the same in every figure.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -42,9 +43,14 @@ def triad(ax, T, i: int, length: float, plane=None) -> None:
     o = T[:3, 3]
     keep = slice(None) if plane is None else list(plane)
     for k, name in enumerate("xyz"):
-        (line,) = ax.plot(*np.c_[o, o + length * T[:3, k]][keep], color=AXIS_COLORS[name],
-                          lw=1.6)
+        (line,) = ax.plot(*np.c_[o, o + length * T[:3, k]][keep], color=AXIS_COLORS[name], lw=1.6)
         line.set_gid(f"frame{i}-{name}")
         if name in "xz":
-            ax.text(*(o + 1.15 * length * T[:3, k])[keep], f"${name}_{{{i}}}$",
-                    color=AXIS_COLORS[name], fontsize=9, ha="center", va="center")
+            ax.text(
+                *(o + 1.15 * length * T[:3, k])[keep],
+                f"${name}_{{{i}}}$",
+                color=AXIS_COLORS[name],
+                fontsize=9,
+                ha="center",
+                va="center",
+            )

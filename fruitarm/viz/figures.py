@@ -6,6 +6,7 @@ line styles follow the thesis's MATLAB listings (``'-'``, ``'--'``, ``'-.'`` for
 The style lives in :mod:`fruitarm.viz.style`; the thesis's number goes into the caption the book
 gives each figure, not into the image.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -33,8 +34,13 @@ def _series(ax, t, y, joints, ylabel: str, title: str, scale: float = 1.0, label
     if y.shape[0] != t.shape[0]:
         raise ValueError(f"time has {t.shape[0]} samples but the series has {y.shape[0]}")
     for k, j in enumerate(joints):
-        ax.plot(t, scale * y[:, j], linestyle=style.LINESTYLES[j], color=style.COLORS[j],
-                label=f"Joint {j + 1}" if labels is None else labels[k])
+        ax.plot(
+            t,
+            scale * y[:, j],
+            linestyle=style.LINESTYLES[j],
+            color=style.COLORS[j],
+            label=f"Joint {j + 1}" if labels is None else labels[k],
+        )
     ax.set_xlabel("Time (s)")
     ax.set_ylabel(ylabel)
     ax.set_title(title)
@@ -43,7 +49,9 @@ def _series(ax, t, y, joints, ylabel: str, title: str, scale: float = 1.0, label
 
 def _stick(ax, pts, color, lw: float = 1.6, alpha: float = 1.0, label=None) -> None:
     """One robot pose as a polyline of (K, 3) skeleton points (see fruitarm.viz.skeleton)."""
-    ax.plot(pts[:, 0], pts[:, 1], pts[:, 2], "-o", color=color, lw=lw, ms=2.5, alpha=alpha, label=label)
+    ax.plot(
+        pts[:, 0], pts[:, 1], pts[:, 2], "-o", color=color, lw=lw, ms=2.5, alpha=alpha, label=label
+    )
 
 
 def _axes3d(ax, title: str, lim=None) -> None:
@@ -79,8 +87,13 @@ def fig_3_4(ready, zero, frames=None, length: float = 0.1) -> Figure:
             for i, T in enumerate(F):
                 triad(ax, T, i, length)
                 if i < len(F) - 1:
-                    ax.text(*(T[:3, 3] - 0.06 * T[:3, 2]), f"J{i + 1}", fontsize=7,
-                            ha="right", va="top")
+                    ax.text(
+                        *(T[:3, 3] - 0.06 * T[:3, 2]),
+                        f"J{i + 1}",
+                        fontsize=7,
+                        ha="right",
+                        va="top",
+                    )
         _axes3d(ax, title, lim)
     return fig
 
@@ -113,7 +126,15 @@ def fig_3_6(points, every: int = 5) -> Figure:
     _stick(ax, pts[0], style.POSE_COLORS["initial"], label="initial pose")
     _stick(ax, pts[-1], style.POSE_COLORS["final"], label="final pose")
     tip = pts[:, -1]
-    ax.plot(tip[:, 0], tip[:, 1], tip[:, 2], ":", color=style.COLORS[1], lw=1.2, label="end-effector path")
+    ax.plot(
+        tip[:, 0],
+        tip[:, 1],
+        tip[:, 2],
+        ":",
+        color=style.COLORS[1],
+        lw=1.2,
+        label="end-effector path",
+    )
     _axes3d(ax, "Puma 560 Forward Kinematics", cube(pts))
     ax.legend(loc="upper left")
     return fig
@@ -155,7 +176,7 @@ def fig_3_9(t, q, t_goal=None) -> Figure:
     _series(ax, t, q, _JOINTS3, "Joint Angle (deg)", "Joint Angle Variation", scale=180 / np.pi)
     if t_goal is not None:
         ax.axvspan(*t_goal, color="0.9", zorder=0, label="pause at the goal")
-        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0))   # beside the curves, not on them
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0))  # beside the curves, not on them
     return fig
 
 
@@ -193,7 +214,7 @@ def fig_ikine_all(points, titles, target=None) -> Figure:
         for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
             axis.label.set_size(7)
             axis.labelpad = -8
-    for ax in axes[pts.shape[0]:]:
+    for ax in axes[pts.shape[0] :]:
         ax.set_visible(False)
     return fig
 
@@ -207,7 +228,9 @@ def fig_4_1(t, qd, qdd, joints=_JOINTS6) -> Figure:
     """
     fig, axes = style.figure(2, 1, size=(6.4, 6.0))
     _series(axes[0], t, qd, joints, "Angular velocity (rad/s)", "Joint angular velocity")
-    _series(axes[1], t, qdd, joints, "Angular acceleration (rad/s$^2$)", "Joint angular acceleration")
+    _series(
+        axes[1], t, qdd, joints, "Angular acceleration (rad/s$^2$)", "Joint angular acceleration"
+    )
     return fig
 
 
@@ -238,7 +261,9 @@ def fig_4_4(t, tau, tau_g, joints=(1, 2)) -> Figure:
     for ax, j in zip(axes, joints):
         ax.plot(t, tau[:, j], "-", color=style.COLORS[j], label="total load")
         ax.plot(t, tau_g[:, j], "--", color="0.3", label="gravity load")
-        ax.fill_between(t, tau_g[:, j], tau[:, j], color=style.COLORS[j], alpha=0.15, label="motion share")
+        ax.fill_between(
+            t, tau_g[:, j], tau[:, j], color=style.COLORS[j], alpha=0.15, label="motion share"
+        )
         ax.set_xlabel("Time (s)")
         ax.set_ylabel("Torque (N m)")
         ax.set_title(f"Joint {j + 1}")
@@ -256,10 +281,17 @@ def fig_4_5(durations, taumax, taumax_nofriction=None, joints=_JOINTS3) -> Figur
     d = _check("durations", durations, 1)
     fig, (ax,) = style.figure()
     for j in joints:
-        ax.plot(d, np.asarray(taumax)[:, j], "-o", ms=3, color=style.COLORS[j], label=f"Joint {j + 1}")
+        ax.plot(
+            d, np.asarray(taumax)[:, j], "-o", ms=3, color=style.COLORS[j], label=f"Joint {j + 1}"
+        )
         if taumax_nofriction is not None:
-            ax.plot(d, np.asarray(taumax_nofriction)[:, j], "--", color=style.COLORS[j],
-                    label=f"Joint {j + 1}, no Coulomb friction")
+            ax.plot(
+                d,
+                np.asarray(taumax_nofriction)[:, j],
+                "--",
+                color=style.COLORS[j],
+                label=f"Joint {j + 1}, no Coulomb friction",
+            )
     ax.set_xlabel("Picking duration (s)")
     ax.set_ylabel("Maximum |torque| (N m)")
     ax.set_title("Maximum joint torque against picking duration")

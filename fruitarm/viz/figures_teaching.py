@@ -15,6 +15,7 @@ Each function takes a robot and arrays and only draws them (frames from
 :func:`fruitarm.kinematics.fkine_all`, link segments from :mod:`fruitarm.viz.skeleton`). Every
 triad's three lines carry a ``gid`` ``"frame<i>-<x|y|z>"`` so that tests can read them back.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -44,7 +45,7 @@ def fig_b_1(robot, q, length: float = 0.12) -> Figure:
     ``a_i`` and ``d_i`` written beside their segments and the twists ``alpha_i`` in a list.
     """
     q = _check_q(robot, q)
-    F = fkine_all(robot, q)                                   # (n+1, 4, 4)
+    F = fkine_all(robot, q)  # (n+1, 4, 4)
     fig, (ax,) = style.figure(size=(6.8, 5.6), projection="3d")
     pts = skeleton(robot, q)
     ax.plot(pts[:, 0], pts[:, 1], pts[:, 2], "-", color=_ARM, lw=2.5, alpha=0.6)
@@ -59,8 +60,9 @@ def fig_b_1(robot, q, length: float = 0.12) -> Figure:
             ax.text(*(start + elbow) / 2, f"  $d_{{{j + 1}}}$={robot.d[j]:.4g}", fontsize=8)
         if robot.a[j] != 0:
             ax.text(*(elbow + end) / 2, f"  $a_{{{j + 1}}}$={robot.a[j]:.4g}", fontsize=8)
-    twists = "\n".join(f"$\\alpha_{{{j + 1}}}$ = {np.degrees(robot.alpha[j]):+.0f}°"
-                       for j in range(robot.n))
+    twists = "\n".join(
+        f"$\\alpha_{{{j + 1}}}$ = {np.degrees(robot.alpha[j]):+.0f}°" for j in range(robot.n)
+    )
     ax.text2D(0.0, 1.0, twists, transform=ax.transAxes, va="top", fontsize=8)
     set_limits(ax, cube(pts, F[:, :3, 3], pad=length))
     ax.set_xlabel("X (m)")
@@ -94,8 +96,14 @@ def fig_b_2(robot, q, links=(1, 2), length: float = 0.15) -> Figure:
         ax.annotate("", o[i, :2], o[i - 1, :2], arrowprops={**arrow, "color": "black"})
         ax.text(*(o[i - 1, :2] + o[i, :2]) / 2, f"  $p^*_{{{i}}}$", va="bottom", fontsize=10)
         ax.annotate("", com[:2], o[i, :2], arrowprops={**arrow, "color": "#CC79A7"})
-        ax.text(*(o[i, :2] + com[:2]) / 2, f"$r^*_{{{i}}}$  ", color="#CC79A7", ha="right",
-                va="top", fontsize=10)
+        ax.text(
+            *(o[i, :2] + com[:2]) / 2,
+            f"$r^*_{{{i}}}$  ",
+            color="#CC79A7",
+            ha="right",
+            va="top",
+            fontsize=10,
+        )
         ax.plot(*com[:2], "o", color="#CC79A7", ms=6, gid=f"com{i}")
         ax.text(*com[:2], f"  $m_{{{i}}}$", color="#CC79A7", va="top", fontsize=9)
     ax.set_aspect("equal", adjustable="datalim")
@@ -128,13 +136,13 @@ def fig_b_3(robot, q, a: float, b: float, d: float, fruits, names=None) -> Figur
     ax.plot(fruits[:, 0], fruits[:, 2], "o", color="#D55E00", ms=7, label="fruits")
     for p, n in zip(fruits, names):
         ax.text(p[0], p[2], f"  {n}", fontsize=8, va="center")
-    triad(ax, np.eye(4), 0, 0.3 * a, plane=(0, 2))        # the tree frame at the trunk
+    triad(ax, np.eye(4), 0, 0.3 * a, plane=(0, 2))  # the tree frame at the trunk
     both = {"arrowstyle": "<->", "lw": 0.9}
     ax.annotate("", (0, -0.12 * a), (d, -0.12 * a), arrowprops=both)
     ax.text(d / 2, -0.12 * a, "d", ha="center", va="top", fontsize=10)
     ax.annotate("", (d + 0.1 * a, 0), (d + 0.1 * a, b), arrowprops=both)
     ax.text(d + 0.13 * a, b / 2, "b", va="center", fontsize=10)
-    elbow, tip = pts[4], pts[-1]                           # end of link 2, tool point
+    elbow, tip = pts[4], pts[-1]  # end of link 2, tool point
     ax.text(*(pts[0, [0, 2]] + elbow[[0, 2]]) / 2, "  a", fontsize=10, color="#B06000")
     ax.text(*(elbow[[0, 2]] + tip[[0, 2]]) / 2, "  a", fontsize=10, color="#B06000")
     ax.set_aspect("equal", adjustable="datalim")

@@ -16,6 +16,7 @@ Each row is ``(lhs, rhs, tag)``: ``lhs`` a LaTeX string, ``rhs`` a sympy express
   ``(v)_x = ...``, ``"joints"`` for one entry per joint, ``(G)_1 = ...``;
 - ``wrap`` breaks a sum after that many terms onto continuation lines, so long entries fit the page.
 """
+
 from __future__ import annotations
 
 import re
@@ -29,7 +30,7 @@ _AXES = "xyz"
 def _round(x, digits: int | None):
     if digits is None or isinstance(x, str):
         return x
-    x = sp.sympify(x, strict=True)   # numbers and expressions only, never text
+    x = sp.sympify(x, strict=True)  # numbers and expressions only, never text
     floats = x.atoms(sp.Float)
     return x.xreplace({f: sp.Float(f, digits) for f in floats}) if floats else x
 
@@ -43,6 +44,7 @@ def _collect(x, syms):
         # factor exact coefficients; floating-point ones stay as they are (factor would pull out
         # a float and leave 1.0 inside)
         return sp.collect(e, list(syms), func=None if e.atoms(sp.Float) else sp.factor)
+
     return x.applyfunc(one) if isinstance(x, sp.MatrixBase) else one(x)
 
 
@@ -72,7 +74,7 @@ def _wrapped(x, wrap: int | None) -> list[str]:
     lines = []
     for start in range(0, len(signed), wrap):
         pieces = []
-        for j, (sign, body) in enumerate(signed[start:start + wrap]):
+        for j, (sign, body) in enumerate(signed[start : start + wrap]):
             if start == 0 and j == 0:
                 pieces.append(body if sign == "+" else f"-{body}")
             else:
@@ -98,15 +100,25 @@ class Equations:
     $$\begin{aligned}\omega_1 &= \left[\begin{matrix}0\\0\\q_{1}\end{matrix}\right] && \text{(2-8)}\end{aligned}$$
     """
 
-    def __init__(self, *rows, digits: int | None = None, collect=None, split: str | None = None,
-                 wrap: int | None = None):
+    def __init__(
+        self,
+        *rows,
+        digits: int | None = None,
+        collect=None,
+        split: str | None = None,
+        wrap: int | None = None,
+    ):
         if not rows:
             raise ValueError("Equations needs at least one (lhs, rhs, tag) row")
         for i, row in enumerate(rows):
             if not (isinstance(row, tuple) and len(row) == 3 and isinstance(row[0], str)):
-                raise ValueError(f"row {i} must be a tuple (lhs LaTeX string, rhs, tag), got {row!r}")
+                raise ValueError(
+                    f"row {i} must be a tuple (lhs LaTeX string, rhs, tag), got {row!r}"
+                )
         if digits is not None and (not isinstance(digits, int) or digits < 1):
-            raise ValueError(f"digits must be a positive number of significant digits, got {digits!r}")
+            raise ValueError(
+                f"digits must be a positive number of significant digits, got {digits!r}"
+            )
         if wrap is not None and (not isinstance(wrap, int) or wrap < 1):
             raise ValueError(f"wrap must be a positive number of terms per line, got {wrap!r}")
         if split not in (None, "xyz", "joints"):
@@ -115,11 +127,17 @@ class Equations:
         self.rows = []
         for lhs, rhs, tag in rows:
             rhs = _collect(_round(rhs, digits), collect)
-            if split and isinstance(rhs, sp.MatrixBase) and rhs.shape[1] == 1 and \
-                    (split == "joints" or rhs.shape[0] == 3):
+            if (
+                split
+                and isinstance(rhs, sp.MatrixBase)
+                and rhs.shape[1] == 1
+                and (split == "joints" or rhs.shape[0] == 3)
+            ):
                 for k in range(rhs.shape[0]):
                     sub = _AXES[k] if split == "xyz" else str(k + 1)
-                    self.rows.append((rf"\left({lhs}\right)_{sub}", rhs[k], tag if k == 0 else None))
+                    self.rows.append(
+                        (rf"\left({lhs}\right)_{sub}", rhs[k], tag if k == 0 else None)
+                    )
             else:
                 self.rows.append((lhs, rhs, tag))
         self.rows = tuple(self.rows)

@@ -6,6 +6,7 @@ web server's ``listen`` pinned to 127.0.0.1; ``python -m fruitarm.viz.live`` run
 ``zmq_url=...`` and ``web_url=...`` like meshcat's server. :func:`live_viewer` starts that process
 and connects a Visualizer to it.
 """
+
 from __future__ import annotations
 
 import os
@@ -18,7 +19,7 @@ from dataclasses import dataclass
 
 import tornado.web
 
-with warnings.catch_warnings():   # meshcat imports pyzmq's deprecated zmq.eventloop.ioloop
+with warnings.catch_warnings():  # meshcat imports pyzmq's deprecated zmq.eventloop.ioloop
     warnings.simplefilter("ignore", DeprecationWarning)
     import meshcat
     from meshcat.servers import zmqserver
@@ -35,11 +36,16 @@ class LocalBridge(zmqserver.ZMQWebSocketBridge):
     """meshcat's ZMQ/WebSocket bridge whose web server listens on 127.0.0.1 only."""
 
     def make_app(self):
-        return _LocalApplication([
-            (r"/static/(.*)", zmqserver.StaticFileHandlerNoCache,
-             {"path": zmqserver.VIEWER_ROOT, "default_filename": zmqserver.VIEWER_HTML}),
-            (r"/", zmqserver.WebSocketHandler, {"bridge": self}),
-        ])
+        return _LocalApplication(
+            [
+                (
+                    r"/static/(.*)",
+                    zmqserver.StaticFileHandlerNoCache,
+                    {"path": zmqserver.VIEWER_ROOT, "default_filename": zmqserver.VIEWER_HTML},
+                ),
+                (r"/", zmqserver.WebSocketHandler, {"bridge": self}),
+            ]
+        )
 
 
 def main() -> None:
@@ -51,8 +57,6 @@ def main() -> None:
         bridge.run()
     except KeyboardInterrupt:
         pass
-
-
 
 
 # ----------------------------------------------------------------------------- live viewer
@@ -100,7 +104,9 @@ def _read_urls(proc: subprocess.Popen, timeout: float) -> dict[str, str]:
         chunk = os.read(fd, 4096)
         if not chunk:
             err = proc.stderr.read().decode(errors="replace") if proc.poll() is not None else ""
-            raise RuntimeError(f"meshcat server exited before giving its URLs: {err.strip()[-500:]}")
+            raise RuntimeError(
+                f"meshcat server exited before giving its URLs: {err.strip()[-500:]}"
+            )
         buf += chunk
         for line in buf.decode(errors="replace").splitlines():
             key, _, value = line.strip().partition("=")
@@ -113,9 +119,14 @@ def live_viewer(timeout: float = 20.0) -> LiveViewer:
     """Start a meshcat server bound to 127.0.0.1 only (``python -m fruitarm.viz.live``)
     and connect a Visualizer to it. Raises RuntimeError if it is not up within ``timeout`` s."""
     env = dict(os.environ, PYTHONUNBUFFERED="1")
-    proc = subprocess.Popen([sys.executable, "-m", "fruitarm.viz.live"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env,
-                            start_new_session=True, bufsize=0)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "fruitarm.viz.live"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        env=env,
+        start_new_session=True,
+        bufsize=0,
+    )
     try:
         urls = _read_urls(proc, timeout)
         vis = meshcat.Visualizer(zmq_url=urls["zmq_url"])

@@ -15,6 +15,7 @@ Recorded pages are reproducible: meshcat's random object ids are replaced by ids
 order objects are created, and floats are rounded to 1e-6 (m, rad), so the same scene gives the
 same bytes. Coordinates are the robot's base frame (z up), in metres.
 """
+
 from __future__ import annotations
 
 import base64
@@ -26,7 +27,7 @@ from pathlib import Path
 import numpy as np
 import umsgpack
 
-with warnings.catch_warnings():   # meshcat imports pyzmq's deprecated zmq.eventloop.ioloop
+with warnings.catch_warnings():  # meshcat imports pyzmq's deprecated zmq.eventloop.ioloop
     warnings.simplefilter("ignore", DeprecationWarning)
     import meshcat
     import meshcat.geometry as g
@@ -38,8 +39,15 @@ from .live import LiveViewer, live_viewer  # noqa: F401  (re-exported: the live 
 from .skeleton import link_corners, link_frames
 
 #: Colours (0xRRGGBB) of the scene elements.
-COLORS = {"link": 0xE69F00, "joint": 0x404040, "tool": 0x0072B2, "fruit": 0xFF7F0E,
-          "canopy": 0x2E8B57, "path": 0xD55E00, "pedestal": 0x808080}
+COLORS = {
+    "link": 0xE69F00,
+    "joint": 0x404040,
+    "tool": 0x0072B2,
+    "fruit": 0xFF7F0E,
+    "canopy": 0x2E8B57,
+    "path": 0xD55E00,
+    "pedestal": 0x808080,
+}
 
 _UUID = re.compile(r"^[0-9a-f]{8}-[0-9a-f]{4}-[0-9a-f]{4}-[0-9a-f]{4}-[0-9a-f]{12}$")
 _VIEWER_JS = Path(meshcat.__file__).resolve().parent / "viewer" / "dist" / "main.min.js"
@@ -112,9 +120,12 @@ class RecordingWindow:
         commands = "".join(
             'fetch("data:application/octet-binary;base64,%s").then(r => r.arrayBuffer())'
             ".then(b => viewer.handle_command_bytearray(new Uint8Array(b)));\n"
-            % base64.b64encode(b).decode("ascii") for b in self.blobs())
-        return _PAGE.format(title=html.escape(title), js=_VIEWER_JS.read_text(encoding="utf-8"),
-                            commands=commands)
+            % base64.b64encode(b).decode("ascii")
+            for b in self.blobs()
+        )
+        return _PAGE.format(
+            title=html.escape(title), js=_VIEWER_JS.read_text(encoding="utf-8"), commands=commands
+        )
 
     def close(self) -> None:
         """Nothing to close (for symmetry with meshcat's window)."""
@@ -146,7 +157,9 @@ def recorder() -> meshcat.Visualizer:
 def static_html(vis: meshcat.Visualizer, title: str = "fruitarm") -> str:
     """The scene recorded by ``vis`` (from :func:`recorder`) as a self-contained HTML page."""
     if not isinstance(vis.window, RecordingWindow):
-        raise ValueError(f"vis must come from recorder(), got a viewer with window {type(vis.window).__name__}")
+        raise ValueError(
+            f"vis must come from recorder(), got a viewer with window {type(vis.window).__name__}"
+        )
     return vis.window.get_scene(title=title)
 
 
@@ -176,11 +189,14 @@ def book_animation(vis, folder: str | Path, name: str, caption: str, height: int
     if not re.fullmatch(r"[A-Za-z0-9_-]+", name):
         raise ValueError(f"name must be letters, digits, '_' or '-', got {name!r}")
     from IPython.display import HTML  # deferred: IPython only in a notebook
+
     write_page(vis, Path(folder) / f"{name}.html", title=caption)
     cap = html.escape(caption, quote=True)
-    return HTML(f'<figure class="fruitarm-animation">\n<iframe src="{BOOK_PAGES_URL}/{name}.html" '
-                f'title="{cap}" width="100%" height="{int(height)}" style="border: 1px solid #ccc">'
-                f'</iframe>\n<figcaption>{cap}</figcaption>\n</figure>')
+    return HTML(
+        f'<figure class="fruitarm-animation">\n<iframe src="{BOOK_PAGES_URL}/{name}.html" '
+        f'title="{cap}" width="100%" height="{int(height)}" style="border: 1px solid #ccc">'
+        f"</iframe>\n<figcaption>{cap}</figcaption>\n</figure>"
+    )
 
 
 # ----------------------------------------------------------------------------- geometry
@@ -205,8 +221,15 @@ def _material(color: int, opacity: float = 1.0):
     return g.MeshLambertMaterial(color=color, opacity=opacity)
 
 
-def add_robot(vis, robot, q, name: str = "robot", radius: float = 0.03, ground: float | None = None,
-              color: int = COLORS["link"]) -> None:
+def add_robot(
+    vis,
+    robot,
+    q,
+    name: str = "robot",
+    radius: float = 0.03,
+    ground: float | None = None,
+    color: int = COLORS["link"],
+) -> None:
     """Draw ``robot`` at pose ``q`` (n,) rad under ``vis[name]``.
 
     Each link ``j`` is a node ``{name}/link{j}`` placed at frame ``j`` and holding its two D-H
@@ -233,7 +256,9 @@ def add_robot(vis, robot, q, name: str = "robot", radius: float = 0.03, ground: 
         node = root[f"link{j + 1}"]
         node["joint"].set_object(g.Sphere(1.3 * radius), _material(COLORS["joint"]))
         node["joint"].set_transform(_translation(corners[j, 0]))
-        for k, (p0, p1) in enumerate(((corners[j, 0], corners[j, 1]), (corners[j, 1], corners[j, 2]))):
+        for k, (p0, p1) in enumerate(
+            ((corners[j, 0], corners[j, 1]), (corners[j, 1], corners[j, 2]))
+        ):
             length = float(np.linalg.norm(p1 - p0))
             if length > 1e-9:
                 seg = node[f"segment{k}"]
@@ -261,7 +286,9 @@ def set_pose(vis, robot, q, name: str = "robot") -> None:
         vis[name][f"link{j}"].set_transform(F[j])
 
 
-def animate(vis, robot, t, q, name: str = "robot", repetitions: int = 1000, play: bool = True) -> None:
+def animate(
+    vis, robot, t, q, name: str = "robot", repetitions: int = 1000, play: bool = True
+) -> None:
     """Animate the robot drawn by :func:`add_robot` along the joint trajectory ``q`` (N, n) rad at
     times ``t`` (N,) s (increasing). meshcat plays nothing with ``repetitions=0``.
     """
@@ -274,7 +301,7 @@ def animate(vis, robot, t, q, name: str = "robot", repetitions: int = 1000, play
     if repetitions < 1:
         raise ValueError(f"repetitions must be >= 1 (0 plays nothing), got {repetitions}")
     F = link_frames(robot, qa)
-    anim = Animation(default_framerate=1)            # frame numbers are seconds
+    anim = Animation(default_framerate=1)  # frame numbers are seconds
     for i, ti in enumerate(t - t[0]):
         with anim.at_frame(vis, float(ti)) as frame:
             for j in range(robot.n + 1):
@@ -282,7 +309,9 @@ def animate(vis, robot, t, q, name: str = "robot", repetitions: int = 1000, play
     vis.set_animation(anim, play=play, repetitions=int(repetitions))
 
 
-def add_fruits(vis, points, name: str = "fruits", radius: float = 0.04, color: int = COLORS["fruit"]) -> None:
+def add_fruits(
+    vis, points, name: str = "fruits", radius: float = 0.04, color: int = COLORS["fruit"]
+) -> None:
     """Fruits as spheres of ``radius`` m at ``points`` (K, 3) m: nodes ``{name}/fruit{k}``."""
     pts = np.atleast_2d(np.asarray(points, dtype=float))
     if pts.ndim != 2 or pts.shape[1] != 3 or not np.all(np.isfinite(pts)):
@@ -293,13 +322,22 @@ def add_fruits(vis, points, name: str = "fruits", radius: float = 0.04, color: i
         node.set_transform(_translation(p))
 
 
-def add_canopy(vis, center, size, shape: str = "ellipsoid", name: str = "canopy",
-               color: int = COLORS["canopy"], opacity: float = 0.3) -> None:
+def add_canopy(
+    vis,
+    center,
+    size,
+    shape: str = "ellipsoid",
+    name: str = "canopy",
+    color: int = COLORS["canopy"],
+    opacity: float = 0.3,
+) -> None:
     """A translucent canopy: an ellipsoid (tree crown) or a box (hedge) centred at ``center``
     (3,) m with full extents ``size`` (3,) m along x, y, z."""
     c, s = np.asarray(center, dtype=float), np.asarray(size, dtype=float)
     if c.shape != (3,) or s.shape != (3,) or np.any(s <= 0):
-        raise ValueError(f"center and size must be (3,) with size > 0 m, got {c.tolist()}, {s.tolist()}")
+        raise ValueError(
+            f"center and size must be (3,) with size > 0 m, got {c.tolist()}, {s.tolist()}"
+        )
     if shape == "ellipsoid":
         geom = g.Ellipsoid(s / 2)
     elif shape == "box":
@@ -315,8 +353,12 @@ def add_path(vis, points, name: str = "path", color: int = COLORS["path"]) -> No
     pts = np.asarray(points, dtype=float)
     if pts.ndim != 2 or pts.shape[1] != 3 or pts.shape[0] < 2:
         raise ValueError(f"points must have shape (K>=2, 3), got {pts.shape}")
-    vis[name].set_object(g.Line(g.PointsGeometry(pts.T.astype(np.float32)),
-                                g.LineBasicMaterial(color=color, linewidth=2)))
+    vis[name].set_object(
+        g.Line(
+            g.PointsGeometry(pts.T.astype(np.float32)),
+            g.LineBasicMaterial(color=color, linewidth=2),
+        )
+    )
 
 
 def set_camera(vis, eye, target=(0.0, 0.0, 0.0)) -> None:
@@ -328,9 +370,13 @@ def set_camera(vis, eye, target=(0.0, 0.0, 0.0)) -> None:
     """
     e, c = np.asarray(eye, dtype=float), np.asarray(target, dtype=float)
     if e.shape != (3,) or c.shape != (3,) or np.allclose(e, c):
-        raise ValueError(f"eye and target must be distinct (3,) points, got {e.tolist()}, {c.tolist()}")
+        raise ValueError(
+            f"eye and target must be distinct (3,) points, got {e.tolist()}, {c.tolist()}"
+        )
     shift = _translation(-c)
     for path in ("/meshcat", "/Axes", "/Grid"):
         vis[path].set_transform(shift)
     x, y, z = e - c
-    vis["/Cameras/default/rotated/<object>"].set_property("position", [float(x), float(z), float(-y)])
+    vis["/Cameras/default/rotated/<object>"].set_property(
+        "position", [float(x), float(z), float(-y)]
+    )

@@ -6,6 +6,7 @@ spheres); the designed arm's forearm is its tool transform ``Tz(a)``, which
 :func:`~fruitarm.viz.meshcat.add_robot` does not draw, so :func:`add_forearm` adds it. Everything
 is in the tree frame of Figure 5-5 (x towards the robot, z up), in metres.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -61,7 +62,7 @@ def pick_scene(design, cycle, canopy: str = "crown", points=None, hedge=None, ca
     """
     robot = design.robot
     P = design.points() if points is None else np.atleast_2d(np.asarray(points, dtype=float))
-    radius = 0.03 * max(design.a / puma560().a[1], 1.0) ** 0.5      # thicker than the Puma's
+    radius = 0.03 * max(design.a / puma560().a[1], 1.0) ** 0.5  # thicker than the Puma's
     vis = mc.recorder()
     mc.add_robot(vis, robot, cycle.q[0], ground=0.0, radius=radius)
     add_forearm(vis, robot, radius=radius)
@@ -74,7 +75,9 @@ def pick_scene(design, cycle, canopy: str = "crown", points=None, hedge=None, ca
         if hedge is None:
             raise ValueError("canopy='hedge' needs hedge=(depth, width, height) in m")
         depth, width, height = (float(x) for x in hedge)
-        mc.add_canopy(vis, [-depth / 2, 0.0, height / 2], [depth, width, height], shape="box", opacity=0.18)
+        mc.add_canopy(
+            vis, [-depth / 2, 0.0, height / 2], [depth, width, height], shape="box", opacity=0.18
+        )
     elif canopy != "none":
         raise ValueError(f"canopy must be 'crown', 'hedge' or 'none', got {canopy!r}")
     mc.animate(vis, robot, cycle.t, cycle.q)

@@ -5,6 +5,7 @@ Built on :mod:`fruitarm.viz.meshcat`: the robot as :func:`~fruitarm.viz.meshcat.
 it, and under ``frames/frame<i>`` one triad (red x, green y, blue z) per D-H frame 0..n at the
 pose that :func:`fruitarm.kinematics.fkine_all` gives. Static: no animation.
 """
+
 from __future__ import annotations
 
 import numpy as np

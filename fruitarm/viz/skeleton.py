@@ -6,6 +6,7 @@ origin of frame ``j`` - the way the Robotics Toolbox's ``plot`` draws a robot. F
 both segments are fixed in frame ``j``: with ``z_{j-1} = (0, sin alpha_j, cos alpha_j)`` in frame
 ``j``, the three corner points are ``-a_j x - d_j z_{j-1}``, ``-a_j x`` and the origin.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -24,9 +25,11 @@ def link_corners(robot) -> np.ndarray:
     [[-0.4318, 0.0, -0.15005], [-0.4318, 0.0, 0.0], [0.0, 0.0, 0.0]]
     """
     if np.any(robot.prismatic):
-        raise ValueError(f"robot must have revolute joints only, got prismatic={robot.prismatic.tolist()}")
+        raise ValueError(
+            f"robot must have revolute joints only, got prismatic={robot.prismatic.tolist()}"
+        )
     sa, ca = np.sin(robot.alpha), np.cos(robot.alpha)
-    z_prev = np.column_stack([np.zeros(robot.n), sa, ca])          # z_{j-1} seen from frame j
+    z_prev = np.column_stack([np.zeros(robot.n), sa, ca])  # z_{j-1} seen from frame j
     elbow = np.column_stack([-robot.a, np.zeros(robot.n), np.zeros(robot.n)])
     start = elbow - robot.d[:, None] * z_prev
     return np.stack([start, elbow, np.zeros((robot.n, 3))], axis=1)
@@ -55,10 +58,12 @@ def skeleton(robot, q) -> np.ndarray:
     [[0.0, 0.0, 0.0], [0.4318, -0.15005, 0.0], [0.4521, -0.15005, 0.4318]]
     """
     qa, single = joints(q, robot.n)
-    F = link_frames(robot, qa)                                      # (N, n+1, 4, 4)
-    corners = link_corners(robot)[:, 1:, :]                         # (n, 2, 3): elbow, end
-    R, p = F[:, 1:, :3, :3], F[:, 1:, :3, 3]                        # (N, n, 3, 3), (N, n, 3)
+    F = link_frames(robot, qa)  # (N, n+1, 4, 4)
+    corners = link_corners(robot)[:, 1:, :]  # (n, 2, 3): elbow, end
+    R, p = F[:, 1:, :3, :3], F[:, 1:, :3, 3]  # (N, n, 3, 3), (N, n, 3)
     pts = np.einsum("knij,nmj->knmi", R, corners) + p[:, :, None, :]
     tool = (F[:, -1] @ robot.tool)[:, :3, 3]
-    out = np.concatenate([F[:, 0, None, :3, 3], pts.reshape(qa.shape[0], -1, 3), tool[:, None]], axis=1)
+    out = np.concatenate(
+        [F[:, 0, None, :3, 3], pts.reshape(qa.shape[0], -1, 3), tool[:, None]], axis=1
+    )
     return like(out, single)

@@ -8,6 +8,7 @@ returned Figure), and no figure is ever registered with pyplot's global figure m
 Files written with :func:`save` carry no timestamp or software-version metadata (PNG, SVG and
 PDF), and SVG element ids are salted with a fixed string, so the same figure gives the same bytes.
 """
+
 from __future__ import annotations
 
 import functools
@@ -57,15 +58,18 @@ _NO_METADATA = {
 def styled(func):
     """Decorator: run a figure function with :data:`RC` active, so every artist it creates
     (labels, ticks, legends) takes the project style, whatever the caller's rcParams are."""
+
     @functools.wraps(func)
     def wrapper(*args, **kwargs):
         with matplotlib.rc_context(RC):
             return func(*args, **kwargs)
+
     return wrapper
 
 
-def figure(nrows: int = 1, ncols: int = 1, *, size=None, projection: str | None = None,
-           **subplot_kw) -> tuple[Figure, list]:
+def figure(
+    nrows: int = 1, ncols: int = 1, *, size=None, projection: str | None = None, **subplot_kw
+) -> tuple[Figure, list]:
     """A new Figure in the project style and its axes as a flat list (row-major).
 
     ``size`` is (width, height) in inches (default :data:`FIGSIZE`); ``projection="3d"`` gives

@@ -5,6 +5,7 @@ thesis's.
 
 Cells are formatted once, when the table is built, so stored outputs are deterministic.
 """
+
 from __future__ import annotations
 
 import html
@@ -30,9 +31,13 @@ class Table:
     def _repr_html_(self) -> str:
         esc = html.escape
         head = "".join(f"<th>{esc(h)}</th>" for h in self.header)
-        body = "".join("<tr>" + "".join(f"<td>{esc(c)}</td>" for c in row) + "</tr>\n" for row in self.rows)
-        return (f'<table class="fruitarm-table">\n<caption>{esc(self.caption)}</caption>\n'
-                f"<thead><tr>{head}</tr></thead>\n<tbody>\n{body}</tbody>\n</table>")
+        body = "".join(
+            "<tr>" + "".join(f"<td>{esc(c)}</td>" for c in row) + "</tr>\n" for row in self.rows
+        )
+        return (
+            f'<table class="fruitarm-table">\n<caption>{esc(self.caption)}</caption>\n'
+            f"<thead><tr>{head}</tr></thead>\n<tbody>\n{body}</tbody>\n</table>"
+        )
 
     def __repr__(self) -> str:
         cells = [self.header, *self.rows]
@@ -67,45 +72,82 @@ def num(x) -> str:
 # ----------------------------------------------------------------------------- data tables
 def dh_parameter_table(dh: dict, caption: str = "Table 3-1. D-H parameters of Puma 560.") -> Table:
     """Table 3-1 from ``read_table(data/puma560/dh.csv)`` (alpha in rad to 6 decimals)."""
-    rows = tuple((f"Link {int(i)}", fmt(al, 6) if al else "0", num(a), num(d), f"Variable θ{int(i)}",
-                  "Revolute" if j.strip() == "R" else "Prismatic")
-                 for i, al, a, d, j in zip(dh["link"], dh["alpha"], dh["a"], dh["d"], dh["joint"]))
-    return Table(caption, ("Link No.", "Link Twist α (rad)", "Link Length a (m)", "Link Offset d (m)",
-                           "Joint Angle θ (rad)", "Joint Type"), rows)
+    rows = tuple(
+        (
+            f"Link {int(i)}",
+            fmt(al, 6) if al else "0",
+            num(a),
+            num(d),
+            f"Variable θ{int(i)}",
+            "Revolute" if j.strip() == "R" else "Prismatic",
+        )
+        for i, al, a, d, j in zip(dh["link"], dh["alpha"], dh["a"], dh["d"], dh["joint"])
+    )
+    return Table(
+        caption,
+        (
+            "Link No.",
+            "Link Twist α (rad)",
+            "Link Length a (m)",
+            "Link Offset d (m)",
+            "Joint Angle θ (rad)",
+            "Joint Type",
+        ),
+        rows,
+    )
 
 
 def mass_table(links: dict, caption: str = "Table 4-1. Link mass of Puma 560.") -> Table:
     """Table 4-1 from ``read_table(data/puma560/links.csv)``."""
-    return Table(caption, ("Link Index", "Mass (kg)"),
-                 tuple((str(int(i)), num(m)) for i, m in zip(links["link"], links["m"])))
+    return Table(
+        caption,
+        ("Link Index", "Mass (kg)"),
+        tuple((str(int(i)), num(m)) for i, m in zip(links["link"], links["m"])),
+    )
 
 
 def cog_table(links: dict, caption: str = "Table 4-2. Center of gravity of Puma 560.") -> Table:
     """Table 4-2: centre of gravity of each link in its own frame (m)."""
-    rows = tuple((str(int(i)), f"{axis}{int(i)}", num(links[col][k]))
-                 for k, i in enumerate(links["link"]) for axis, col in zip("XYZ", ("rx", "ry", "rz")))
+    rows = tuple(
+        (str(int(i)), f"{axis}{int(i)}", num(links[col][k]))
+        for k, i in enumerate(links["link"])
+        for axis, col in zip("XYZ", ("rx", "ry", "rz"))
+    )
     return Table(caption, ("Link Frame", "Direction", "Coordinate Value (m)"), rows)
 
 
 def inertia_table(links: dict, caption: str = "Table 4-3. Moments of inertia about COG.") -> Table:
     """Table 4-3: principal moments of inertia about the centre of gravity (kg m^2)."""
-    rows = tuple((str(int(i)), f"{col}{int(i)}", num(links[col][k]))
-                 for k, i in enumerate(links["link"]) for col in ("Ixx", "Iyy", "Izz"))
+    rows = tuple(
+        (str(int(i)), f"{col}{int(i)}", num(links[col][k]))
+        for k, i in enumerate(links["link"])
+        for col in ("Ixx", "Iyy", "Izz")
+    )
     return Table(caption, ("Link Index", "Moments of Inertia", "Value (kg·m²)"), rows)
 
 
 def motor_table(motors: dict, caption: str) -> Table:
     """Motor data from ``read_table(data/puma560/motors.csv)``: Jm, G, B, Tc+ and Tc-."""
     cols = ("Jm", "G", "B", "Tc_pos", "Tc_neg")
-    rows = tuple((str(int(i)), *(num(motors[c][k]) for c in cols)) for k, i in enumerate(motors["link"]))
-    return Table(caption, ("Link", "Jm (kg·m²)", "G", "B (N·m·s/rad)", "Tc+ (N·m)", "Tc- (N·m)"), rows)
+    rows = tuple(
+        (str(int(i)), *(num(motors[c][k]) for c in cols)) for k, i in enumerate(motors["link"])
+    )
+    return Table(
+        caption, ("Link", "Jm (kg·m²)", "G", "B (N·m·s/rad)", "Tc+ (N·m)", "Tc- (N·m)"), rows
+    )
 
 
 def text_vs_code_table(diff: dict, caption: str) -> Table:
     """The cells where the thesis's tables and its chapter-4 listing disagree."""
-    rows = tuple((str(link), col, text, code, table) for link, col, text, code, table in
-                 zip(diff["link"], diff["column"], diff["text"], diff["code"], diff["table"]))
-    return Table(caption, ("Link", "Column", "Table (text)", "Listing (code, used)", "Where"), rows)
+    rows = tuple(
+        (str(link), col, text, code, table)
+        for link, col, text, code, table in zip(
+            diff["link"], diff["column"], diff["text"], diff["code"], diff["table"]
+        )
+    )
+    return Table(
+        caption, ("Link", "Column", "Table (text)", "Listing (code, used)", "Where"), rows
+    )
 
 
 # ----------------------------------------------------------------------------- comparisons
@@ -117,11 +159,22 @@ def comparison_table(caption: str, labels, ours, thesis, tolerance, digits: int 
     """
     ours, thesis, tol = (np.asarray(x, dtype=float).ravel() for x in (ours, thesis, tolerance))
     if not (len(labels) == ours.size == thesis.size == tol.size):
-        raise ValueError(f"labels, ours, thesis and tolerance must have the same length, got "
-                         f"{len(labels)}, {ours.size}, {thesis.size}, {tol.size}")
+        raise ValueError(
+            f"labels, ours, thesis and tolerance must have the same length, got "
+            f"{len(labels)}, {ours.size}, {thesis.size}, {tol.size}"
+        )
     diff = np.abs(ours - thesis)
-    rows = tuple((str(lab), fmt(th, digits), fmt(o, digits), fmt(d, digits + 2), f"{tl:g}", "yes" if d <= tl else "NO")
-                 for lab, th, o, d, tl in zip(labels, thesis, ours, diff, tol))
+    rows = tuple(
+        (
+            str(lab),
+            fmt(th, digits),
+            fmt(o, digits),
+            fmt(d, digits + 2),
+            f"{tl:g}",
+            "yes" if d <= tl else "NO",
+        )
+        for lab, th, o, d, tl in zip(labels, thesis, ours, diff, tol)
+    )
     return Table(caption, ("", "thesis", "fruitarm", "|difference|", "tolerance", "agrees"), rows)
 
 
@@ -129,6 +182,8 @@ def matrix(caption: str, row_labels, col_labels, values, digits: int = 4) -> Tab
     """A labelled numeric matrix, e.g. the eight IK solutions (rows) by joint (columns)."""
     v = np.asarray(values, dtype=float)
     if v.shape != (len(row_labels), len(col_labels)):
-        raise ValueError(f"values must have shape ({len(row_labels)}, {len(col_labels)}), got {v.shape}")
+        raise ValueError(
+            f"values must have shape ({len(row_labels)}, {len(col_labels)}), got {v.shape}"
+        )
     rows = tuple((str(r), *(fmt(x, digits) for x in row)) for r, row in zip(row_labels, v))
     return Table(caption, ("", *map(str, col_labels)), rows)

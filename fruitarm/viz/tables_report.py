@@ -2,6 +2,7 @@
 builder returns a :class:`fruitarm.viz.tables.Table` (HTML with its caption, aligned plain text
 for nbval). Numbers are rounded here, once, so stored outputs are deterministic.
 """
+
 from __future__ import annotations
 
 import math
@@ -12,9 +13,23 @@ from .tables import Table, fmt
 
 def harvesting_table(t: dict, caption: str) -> Table:
     """The reviewed harvesting manipulators, from ``read_table(data/thesis/harvesting_manipulators.csv)``."""
-    rows = tuple((m, dev, crop, j, str(int(dof)), act, fig) for m, dev, crop, j, dof, act, fig in
-                 zip(t["manipulator"], t["developer"], t["crop"], t["joints"], t["dof"], t["actuation"], t["figure"]))
-    return Table(caption, ("manipulator", "developed by", "crop", "joints", "DOF", "actuation", "thesis figure"), rows)
+    rows = tuple(
+        (m, dev, crop, j, str(int(dof)), act, fig)
+        for m, dev, crop, j, dof, act, fig in zip(
+            t["manipulator"],
+            t["developer"],
+            t["crop"],
+            t["joints"],
+            t["dof"],
+            t["actuation"],
+            t["figure"],
+        )
+    )
+    return Table(
+        caption,
+        ("manipulator", "developed by", "crop", "joints", "DOF", "actuation", "thesis figure"),
+        rows,
+    )
 
 
 def _digits(printed: str) -> int:
@@ -45,7 +60,15 @@ def reproduction_table(rows, caption: str, notes: bool = False) -> Table:
     for r in rows:
         computed, dev = _shown(r)
         tol = "given" if r["status"] == "input" else f"{r['tolerance']:g}"
-        line = (r["id"], f"{r['quantity']} [{r['unit']}]", _printed(r), computed, dev, tol, r["status"])
+        line = (
+            r["id"],
+            f"{r['quantity']} [{r['unit']}]",
+            _printed(r),
+            computed,
+            dev,
+            tol,
+            r["status"],
+        )
         out.append(line + ((r["explanation"],) if notes else ()))
     head = ("id", "quantity [unit]", "thesis", "this book", "deviation", "tolerance", "status")
     return Table(caption, head + (("explanation",) if notes else ()), tuple(out))
@@ -57,8 +80,12 @@ def differences_table(rows, caption: str) -> Table:
     for r in rows:
         if r["status"].startswith("differs"):
             computed, dev = _shown(r)
-            out.append((r["id"], r["printed"], computed, dev, f"{r['tolerance']:g}", r["explanation"]))
-    return Table(caption, ("id", "thesis", "this book", "deviation", "tolerance", "explanation"), tuple(out))
+            out.append(
+                (r["id"], r["printed"], computed, dev, f"{r['tolerance']:g}", r["explanation"])
+            )
+    return Table(
+        caption, ("id", "thesis", "this book", "deviation", "tolerance", "explanation"), tuple(out)
+    )
 
 
 def counts_table(by_group: dict, caption: str, statuses=None) -> Table:
@@ -67,7 +94,10 @@ def counts_table(by_group: dict, caption: str, statuses=None) -> Table:
 
     statuses = STATUSES if statuses is None else statuses
     total = {s: sum(c[s] for c in by_group.values()) for s in statuses}
-    rows = [(g, *(str(c[s]) for s in statuses), str(sum(c[s] for s in statuses))) for g, c in by_group.items()]
+    rows = [
+        (g, *(str(c[s]) for s in statuses), str(sum(c[s] for s in statuses)))
+        for g, c in by_group.items()
+    ]
     rows.append(("all", *(str(total[s]) for s in statuses), str(sum(total.values()))))
     return Table(caption, ("group", *statuses, "rows"), tuple(rows))
 
@@ -76,19 +106,29 @@ def _bounded(x: float, floor: float | None) -> str:
     return f"< {floor:g}" if floor is not None and x < floor else f"{x:.1e}"
 
 
-def agreement_table(results: dict, caption: str, units: dict | None = None, floor: float | None = None) -> Table:
+def agreement_table(
+    results: dict, caption: str, units: dict | None = None, floor: float | None = None
+) -> Table:
     """Max |difference| per quantity (rows) and model (columns): ``{model: {quantity: float}}``.
 
     floor: values below it show as ``< floor`` (round-off differs between machines; the exact
     values belong in an output that nbval ignores)."""
     models = list(results)
     quantities = list(results[models[0]])
-    rows = tuple((q, *(([units[q]] if units else [])), *(_bounded(results[m][q], floor) for m in models))
-                 for q in quantities)
+    rows = tuple(
+        (q, *([units[q]] if units else []), *(_bounded(results[m][q], floor) for m in models))
+        for q in quantities
+    )
     return Table(caption, ("quantity", *(["unit"] if units else []), *models), rows)
 
 
 def timing_table(timing: dict, caption: str, names=("fruitarm", "Pinocchio loop")) -> Table:
     """``{name: (ours s, reference s)}`` -> ms each and the ratio reference / ours."""
-    rows = tuple((k, f"{1e3 * a:.2f}", f"{1e3 * b:.2f}", f"{b / a:.1f}") for k, (a, b) in timing.items())
-    return Table(caption, ("", f"{names[0]} (ms)", f"{names[1]} (ms)", f"ratio {names[1]} / {names[0]}"), rows)
+    rows = tuple(
+        (k, f"{1e3 * a:.2f}", f"{1e3 * b:.2f}", f"{b / a:.1f}") for k, (a, b) in timing.items()
+    )
+    return Table(
+        caption,
+        ("", f"{names[0]} (ms)", f"{names[1]} (ms)", f"ratio {names[1]} / {names[0]}"),
+        rows,
+    )
