@@ -62,7 +62,8 @@ def main():
     for i in range(20):
         fruits["front"][0] = 0.61 + 0.005 * i  # one coordinate changed per request
         data = json.dumps({"fruits": fruits}).encode()
-        req = urllib.request.Request(url, data=data, method="POST")
+        headers = {"Content-Type": "application/json", "Origin": server.url.rstrip("/")}
+        req = urllib.request.Request(url, data=data, method="POST", headers=headers)
         t0 = time.perf_counter()
         body = json.loads(urllib.request.urlopen(req).read())
         times.append(time.perf_counter() - t0)

@@ -24,11 +24,11 @@ def url():
         yield base
 
 
-def post(url, path, body, raw=False):
-    if not isinstance(body, bytes):
-        body = body.encode() if raw else json.dumps(body).encode()
-    data = body
-    req = urllib.request.Request(url + path, data=data, method="POST")
+def post(url, path, body):
+    """POST ``body`` (JSON unless bytes) as the app's page does: JSON from its own Origin."""
+    data = body if isinstance(body, bytes) else json.dumps(body).encode()
+    headers = {"Content-Type": "application/json", "Origin": url}
+    req = urllib.request.Request(url + path, data=data, method="POST", headers=headers)
     try:
         with urllib.request.urlopen(req, timeout=60) as r:
             return r.status, r.read().decode()
@@ -114,7 +114,10 @@ def test_bad_requests_do_not_stop_the_server(url):
     assert json.loads(post(url, "/api/design", {"fruits": {}, "rule": "magic"})[1])["ok"] is False
     host, port = url.split("//")[1].split(":")
     with socket.create_connection((host, int(port))) as s:  # a lying Content-Length
-        s.sendall(b"POST /api/design HTTP/1.1\r\nHost: x\r\nContent-Length: 999999999\r\n\r\n")
+        s.sendall(
+            f"POST /api/design HTTP/1.1\r\nHost: {host}:{port}\r\nOrigin: {url}\r\n"
+            "Content-Type: application/json\r\nContent-Length: 999999999\r\n\r\n".encode()
+        )
         assert b"413" in s.recv(200)
     status, body = post(url, "/api/design", {"fruits": load_fruits("peach").as_dict()})
     assert status == 200 and json.loads(body)["ok"]
@@ -122,12 +125,12 @@ def test_bad_requests_do_not_stop_the_server(url):
 
 def test_fruits_upload_uses_safe_load(url):
     text = data_path("trees", "citrus.yaml").read_text()
-    doc = json.loads(post(url, "/api/fruits", text, raw=True)[1])
+    doc = json.loads(post(url, "/api/fruits", {"text": text})[1])
     assert doc == {"ok": True, "fruits": load_fruits("citrus").as_dict()}
     evil = "x: !!python/object/apply:os.system [id]"
-    doc = json.loads(post(url, "/api/fruits", evil, raw=True)[1])
+    doc = json.loads(post(url, "/api/fruits", {"text": evil})[1])
     assert doc["ok"] is False and "constructor" in doc["errors"]["upload"]
-    doc = json.loads(post(url, "/api/fruits", "a" * (A.MAX_YAML + 1), raw=True)[1])
+    doc = json.loads(post(url, "/api/fruits", {"text": "a" * (A.MAX_YAML + 1)})[1])
     assert doc["ok"] is False and "limit" in doc["errors"]["upload"]
 
 

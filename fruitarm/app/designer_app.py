@@ -1,29 +1,32 @@
 """The Fruit Picking Arm Designer of thesis Ch. 5 (Figure 5-4) as a small local web app.
 
-``python -m fruitarm app [--port P]`` serves one static page (:mod:`.designer_page`) and a few
-JSON endpoints from a standard-library :class:`http.server.ThreadingHTTPServer` bound to
-``127.0.0.1`` only (there is no option to bind elsewhere); in JupyterLab :func:`show` serves the
-same page from the kernel and shows it in an iframe. The page sends the inputs as typed and
-draws what comes back: a, b, d, the warnings, a 3-D stick view of the arm and the fruits, the
-joint-angle and joint-torque plots of the pick cycle (SVG), the peak torques and the motor sizing.
-Nothing on the page is fetched from anywhere but the server (a Content-Security-Policy says so).
+``python -m fruitarm app [--port P]`` serves one page (:mod:`.designer_page`) and a few JSON
+endpoints with Starlette on uvicorn (:mod:`.server`: bound to ``127.0.0.1``, a Host allow-list,
+POSTs only as JSON from the page's own Origin, size, depth, time and connection limits); in
+JupyterLab :func:`show` serves the same page from a thread of the kernel and shows it in an
+iframe. The page sends the inputs as typed and draws what comes back: a, b, d, the warnings, a
+3-D stick view of the arm and the fruits, the joint-angle and joint-torque plots of the pick
+cycle (SVG), the peak torques and the motor sizing. Nothing on the page is fetched from anywhere
+but the server (a Content-Security-Policy says so).
 
-Why not Voila or Panel: no new dependency, no kernel per visitor, one process that starts in a
-second, a binding we control (127.0.0.1), an update that is one HTTP round trip of a few tens of
-ms (the pick cycle uses the closed-form angles, ``pick_cycle(..., ik="closed")``), and a page
-whose every element a test can read by id.
+Why not Voila or Panel: no kernel per visitor, one process that starts in a second, a binding
+we control (127.0.0.1), an update that is one HTTP round trip of a few tens of ms (the pick
+cycle uses the closed-form angles, ``pick_cycle(..., ik="closed")``), and a page whose every
+element a test can read by id.
 
 Endpoints (all answers JSON unless noted; a bad input is ``{"ok": false, "errors": {field:
-message}}`` with status 200, a bad request 400/413, a bug 500 - the server keeps serving):
+message}}`` with status 200; a refused request 400/403/408/413/421/503 with ``{"request":
+message}``; a bug 500 - the server keeps serving):
 
 - ``GET /`` the page; ``GET /api/trees`` the bundled trees' fruits and the sizing rules;
 - ``POST /api/design`` ``{"fruits": {name: [x, y, z]}, "rule"}`` -> the design
   (:func:`design_payload`);
-- ``POST /api/fruits`` a fruits YAML file's text -> its five fruits (read by ``load_fruits``);
+- ``POST /api/fruits`` ``{"text"}`` a fruits YAML file's text -> its five fruits;
 - ``POST /api/report`` / ``/api/urdf`` / ``/api/animation`` the same body as ``/api/design`` ->
   the HTML report, the URDF (``fruitarm.urdf``), the meshcat animation page (text);
 - ``POST /api/orchard`` ``{"text", "format": "csv"|"yaml", "cover"}`` -> the orchard designs
-  (:func:`fruitarm.designer.orchard.design_orchard`).
+  (:func:`fruitarm.designer.orchard.design_orchard`), at most :data:`ORCHARD_TREES` trees
+  (413 beyond, before the work starts).
 
 >>> p = design_payload(load_fruits("peach"))
 >>> round(p["a"], 3), round(p["b"], 3), round(p["d"], 3), len(p["cycle"]["t"])
@@ -32,14 +35,17 @@ message}}`` with status 200, a bad request 400/413, a bug 500 - the server keeps
 
 from __future__ import annotations
 
-import json
+import functools
+import re
 import sys
 import tempfile
 import threading
-from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
 
 import numpy as np
+from starlette.applications import Starlette
+from starlette.responses import HTMLResponse, JSONResponse, Response
+from starlette.routing import Route
 
 from .. import urdf
 from ..designer import (
@@ -53,16 +59,13 @@ from ..designer import (
 )
 from ..designer.cycle import pick_cycle
 from ..designer.fruits import fruits_from_text
-from ..designer.orchard import MAX_BYTES, design_orchard, parse_orchard
+from ..designer.orchard import design_orchard, parse_orchard
 from ..textsafe import LINE_CHARS, shorten
 from ..viz.skeleton import skeleton
 from .designer_page import PAGE
 from .html_report import write_report
+from .server import HOST, LIMITS, AppServer, Guard, Limits, Refused, read_json, refusal, run
 
-#: The only address the app listens on.
-HOST = "127.0.0.1"
-#: Largest request body (bytes) the server reads; orchard files may be this large.
-MAX_BODY = MAX_BYTES
 #: Largest fruits YAML (bytes) accepted by ``/api/fruits``.
 MAX_YAML = 64 * 1024
 #: Nothing but this server, inline code and data/blob URLs; framed only by local pages
@@ -171,6 +174,7 @@ def design_payload(fruits, rule: str = "thesis") -> dict:
     return out
 
 
+@functools.cache
 def trees_payload() -> dict:
     """``{"trees": {name: {fruit: [x, y, z]}}, "rules": [...], "fruits": [...]}``."""
     return {
@@ -234,113 +238,162 @@ def _error(exc: Exception) -> dict:
     return {"ok": False, "errors": {field: shorten(str(exc), LINE_CHARS)}}
 
 
-class _Handler(BaseHTTPRequestHandler):
-    server_version = "fruitarm-designer"
-    protocol_version = "HTTP/1.1"
+# ----------------------------------------------------------------------------- the web app
+#: Time limits (s) of the endpoints: the design is tens of ms, the report renders three
+#: figures and an animation, the orchard scales with its trees (see :data:`ORCHARD_TREES`).
+SECONDS = {"design": 60.0, "fruits": 10.0, "report": 60.0, "urdf": 20.0, "animation": 60.0}
+#: Estimated cost of an orchard in the app (s per tree, measured ~3 ms on 2 busy cores) and
+#: its time limit; an orchard with more trees than the limit allows is refused before it is
+#: read in full (the CLI has no such limit: ``python -m fruitarm design --orchard``).
+SECONDS_PER_TREE = 0.004
+ORCHARD_SECONDS = 30.0
+ORCHARD_TREES = int(ORCHARD_SECONDS / SECONDS_PER_TREE)
+_ROW = re.compile(r"^[ \t]*[^#\s]", re.MULTILINE)
 
-    def log_message(self, fmt, *args):  # quiet unless the server is verbose
-        if getattr(self.server, "verbose", False):
-            super().log_message(fmt, *args)
 
-    def _send(self, status: int, body, ctype: str = "application/json") -> None:
-        data = (json.dumps(body) if ctype == "application/json" else body).encode("utf-8")
-        self.send_response(status)
-        self.send_header("Content-Type", f"{ctype}; charset=utf-8")
-        self.send_header("Content-Length", str(len(data)))
-        self.send_header("Content-Security-Policy", CSP)
-        self.send_header("Cache-Control", "no-store")
-        self.end_headers()
-        self.wfile.write(data)
+class TooBig(ValueError):
+    """Work larger than the app's limits (answered 413); ``field`` names the input."""
 
-    def do_GET(self):  # noqa: N802 - http.server API
-        path = self.path.split("?", 1)[0]
-        if path in ("/", "/index.html"):
-            self._send(200, PAGE, "text/html")
-        elif path == "/api/trees":
-            self._send(200, trees_payload())
-        else:
-            self._send(404, {"ok": False, "errors": {"path": f"no such page: {path}"}})
+    def __init__(self, message: str, field: str = "orchard"):
+        super().__init__(message)
+        self.field = field
 
-    def _body(self):
+
+def orchard_trees(text: str, fmt: str) -> int | None:
+    """The number of trees a CSV orchard's text holds if it is valid (its data lines / 5),
+    counted without parsing it; None for YAML (its own limits bound it)."""
+    if fmt != "csv":
+        return None
+    return max(len(_ROW.findall(text)) - 1, 0) // 5
+
+
+def check_orchard_size(text: str, fmt: str) -> None:
+    """:class:`TooBig` for an orchard whose estimated cost exceeds :data:`ORCHARD_SECONDS`."""
+    trees = orchard_trees(text, fmt)
+    if trees is not None and trees > ORCHARD_TREES:
+        raise TooBig(
+            f"an orchard of {trees} trees would take about {trees * SECONDS_PER_TREE:.0f} s: "
+            f"the app designs at most {ORCHARD_TREES} trees ({ORCHARD_SECONDS:g} s); "
+            "the command line takes more (python -m fruitarm design --orchard FILE)"
+        )
+
+
+def _page(request):
+    return HTMLResponse(PAGE, headers={"Cache-Control": "no-store"})
+
+
+def _trees(request):
+    return JSONResponse(trees_payload())
+
+
+def _design_endpoint(func, pool: str, seconds: float, media: str | None):
+    async def endpoint(request):
+        body = await read_json(request)
         try:
-            n = int(self.headers.get("Content-Length", "0"))
-        except ValueError:
-            n = -1
-        if n < 0 or n > MAX_BODY:
-            self._send(
-                413,
-                {
-                    "ok": False,
-                    "errors": {
-                        "input": f"request body of {n} bytes: the limit is {MAX_BODY} bytes"
-                    },
-                },
+            out = await run(
+                request, pool, seconds, func, body.get("fruits"), str(body.get("rule", "thesis"))
             )
-            self.close_connection = True
-            return None
-        raw = self.rfile.read(n).decode("utf-8", errors="replace")
-        if self.path.startswith("/api/fruits"):
-            return raw
-        try:
-            body = json.loads(raw)
         except ValueError as exc:
-            self._send(400, {"ok": False, "errors": {"input": f"not JSON: {exc}"}})
-            return None
-        if not isinstance(body, dict):
-            self._send(400, {"ok": False, "errors": {"input": "expected a JSON object"}})
-            return None
-        return body
+            return JSONResponse(_error(exc))
+        return JSONResponse(out) if media is None else Response(out, media_type=media)
 
-    def do_POST(self):  # noqa: N802 - http.server API
-        path = self.path.split("?", 1)[0]
-        routes = {
-            "/api/design": (design_payload, None),
-            "/api/report": (report_html, "text/html"),
-            "/api/urdf": (urdf_text, "application/xml"),
-            "/api/animation": (animation_html, "text/html"),
-        }
-        if path not in routes and path not in ("/api/fruits", "/api/orchard"):
-            self._send(404, {"ok": False, "errors": {"path": f"no such endpoint: {path}"}})
-            return
-        body = self._body()
-        if body is None:
-            return
-        try:
-            if path == "/api/fruits":
-                self._send(200, {"ok": True, "fruits": fruits_from_yaml(body)})
-            elif path == "/api/orchard":
-                self._send(
-                    200,
-                    {
-                        "ok": True,
-                        **orchard_payload(
-                            str(body.get("text", "")),
-                            str(body.get("format", "csv")),
-                            body.get("cover", 0.9),
-                        ),
-                    },
-                )
-            else:
-                func, ctype = routes[path]
-                out = func(body.get("fruits"), str(body.get("rule", "thesis")))
-                self._send(200, out) if ctype is None else self._send(200, out, ctype)
-        except ImportError as exc:  # e.g. fruitarm.urdf not in this build
-            self._send(501, {"ok": False, "errors": {"input": f"not available: {exc}"}})
-        except ValueError as exc:
-            self._send(200, _error(exc))
-        except Exception as exc:  # a bug: report it, keep serving
-            self._send(
-                500,
-                {"ok": False, "errors": {"input": f"internal error: {type(exc).__name__}: {exc}"}},
-            )
+    return endpoint
 
 
-def make_server(port: int = 0, verbose: bool = False) -> ThreadingHTTPServer:
-    """The app's HTTP server on ``127.0.0.1:port`` (0: a free port; see ``server_address``)."""
-    server = ThreadingHTTPServer((HOST, int(port)), _Handler)
-    server.daemon_threads = True
-    server.verbose = verbose
-    return server
+async def _fruits(request):
+    body = await read_json(request, 2 * MAX_YAML + 1024)  # a YAML file inside JSON
+    try:
+        fruits = await run(
+            request, "quick", SECONDS["fruits"], fruits_from_yaml, str(body.get("text", ""))
+        )
+    except ValueError as exc:
+        return JSONResponse(_error(exc))
+    return JSONResponse({"ok": True, "fruits": fruits})
+
+
+async def _orchard(request):
+    body = await read_json(request, request.app.state.server.limits.upload_bytes)
+    text, fmt = str(body.get("text", "")), str(body.get("format", "csv"))
+    try:
+        check_orchard_size(text, fmt)
+        out = await run(
+            request, "heavy", ORCHARD_SECONDS, orchard_payload, text, fmt, body.get("cover", 0.9)
+        )
+    except TooBig as exc:
+        return JSONResponse(_error(exc), status_code=413)
+    except ValueError as exc:
+        return JSONResponse(_error(exc))
+    return JSONResponse({"ok": True, **out})
+
+
+async def _refused(request, exc):
+    return refusal(exc.status, str(exc))
+
+
+async def _not_found(request, exc):
+    return JSONResponse(
+        {"ok": False, "errors": {"path": f"no such page: {request.url.path[:100]}"}},
+        status_code=404,
+    )
+
+
+async def _not_allowed(request, exc):
+    return refusal(405, f"{request.method[:10]} is not served at {request.url.path[:100]}")
+
+
+async def _internal(request, exc):  # a bug: report it, keep serving
+    return JSONResponse(
+        {"ok": False, "errors": {"input": f"internal error: {type(exc).__name__}"}},
+        status_code=500,
+    )
+
+
+def make_app(server) -> Starlette:
+    """The Starlette application of the designer (its routes), guarded by :class:`Guard`."""
+    routes = [
+        Route("/", _page, methods=["GET", "HEAD"]),
+        Route("/index.html", _page, methods=["GET", "HEAD"]),
+        Route("/api/trees", _trees, methods=["GET"]),
+        Route(
+            "/api/design",
+            _design_endpoint(design_payload, "quick", SECONDS["design"], None),
+            methods=["POST"],
+        ),
+        Route("/api/fruits", _fruits, methods=["POST"]),
+        Route(
+            "/api/report",
+            _design_endpoint(report_html, "heavy", SECONDS["report"], "text/html"),
+            methods=["POST"],
+        ),
+        Route(
+            "/api/urdf",
+            _design_endpoint(urdf_text, "heavy", SECONDS["urdf"], "application/xml"),
+            methods=["POST"],
+        ),
+        Route(
+            "/api/animation",
+            _design_endpoint(animation_html, "heavy", SECONDS["animation"], "text/html"),
+            methods=["POST"],
+        ),
+        Route("/api/orchard", _orchard, methods=["POST"]),
+    ]
+    handlers = {Refused: _refused, 404: _not_found, 405: _not_allowed, Exception: _internal}
+    app = Starlette(routes=routes, exception_handlers=handlers)
+    app.add_middleware(Guard, server=server, csp=CSP)
+    return app
+
+
+def make_server(
+    port: int = 0,
+    verbose: bool = False,
+    *,
+    limits: Limits = LIMITS,
+    host: str = HOST,
+    expose: bool = False,
+) -> AppServer:
+    """The app's server on ``host:port`` (127.0.0.1 and a free port by default; see
+    ``server_address``), bound and listening; run it with ``serve_forever``."""
+    return AppServer(make_app, port, host=host, limits=limits, verbose=verbose, expose=expose)
 
 
 def show(port: int = 0, height: int = 1100):
@@ -350,18 +403,15 @@ def show(port: int = 0, height: int = 1100):
 
     server = make_server(port)
     threading.Thread(target=server.serve_forever, daemon=True).start()
-    frame = IFrame(f"http://{HOST}:{server.server_address[1]}/", width="100%", height=height)
+    frame = IFrame(server.url, width="100%", height=height)
     frame.server = server
     return frame
 
 
-def serve(port: int = 8765, verbose: bool = False) -> int:
+def serve(port: int = 8765, verbose: bool = False, host: str = HOST, expose: bool = False) -> int:
     """Run the app until Ctrl-C; prints its URL first (``python -m fruitarm app``)."""
-    server = make_server(port, verbose)
-    print(
-        f"Fruit Picking Arm Designer: http://{HOST}:{server.server_address[1]}/ (Ctrl-C stops it)",
-        flush=True,
-    )
+    server = make_server(port, verbose, host=host, expose=expose)
+    print(f"Fruit Picking Arm Designer: {server.url} (Ctrl-C stops it)", flush=True)
     try:
         server.serve_forever()
     except KeyboardInterrupt:

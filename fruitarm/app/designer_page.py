@@ -103,10 +103,9 @@ function schedule(delay) {
   clearTimeout(timer);
   timer = setTimeout(update, typeof delay === "number" ? delay : 150);
 }
-async function post(path, body, raw) {
-  const r = await fetch(path, {method: "POST", headers: {"Content-Type": raw ? "text/plain" :
-    "application/json"}, body: raw ? body : JSON.stringify(body)});
-  return r;
+async function post(path, body) {
+  return await fetch(path, {method: "POST", headers: {"Content-Type": "application/json"},
+    body: JSON.stringify(body)});
 }
 function clearErrors() {
   for (const f of FRUITS) { $(`err-${f}`).textContent = "";
@@ -318,7 +317,7 @@ async function init() {
   $("upload").addEventListener("change", async () => {
     const file = $("upload").files[0]; $("err-upload").textContent = "";
     if (!file) return;
-    const res = await (await post("/api/fruits", await file.text(), true)).json();
+    const res = await (await post("/api/fruits", {text: await file.text()})).json();
     if (!res.ok) { $("err-upload").textContent = Object.values(res.errors).join("; "); return; }
     $("tree").value = ""; setFruits(res.fruits);
   });

@@ -98,6 +98,19 @@ def _check_trees(names, pts, lines, fruit_lines) -> Orchard:
     return Orchard(tuple(names), np.asarray(pts, dtype=float), tuple(lines))
 
 
+def _cells(line: str, number: int) -> list[str]:
+    """The cells of one CSV line; a field over the csv module's limit is an error naming the
+    line (not csv's own exception)."""
+    try:
+        return next(csv.reader([line]))
+    except csv.Error as exc:
+        limit = csv.field_size_limit()
+        raise OrchardError(
+            f"--orchard: line {number}: a field longer than {limit} characters "
+            f"({shorten(exc, 80)})"
+        ) from None
+
+
 def _parse_csv(text: str) -> Orchard:
     rows = [
         (i, ln)
@@ -107,7 +120,7 @@ def _parse_csv(text: str) -> Orchard:
     if not rows:
         raise OrchardError("--orchard: the CSV file is empty (need the header tree,fruit,x,y,z)")
     head_line, head = rows[0]
-    cols = [c.strip().lower().replace("[m]", "") for c in next(csv.reader([head]))]
+    cols = [c.strip().lower().replace("[m]", "") for c in _cells(head, head_line)]
     if cols != ["tree", "fruit", "x", "y", "z"]:
         raise OrchardError(
             f"--orchard: line {head_line}: expected the header tree,fruit,x,y,z, "
@@ -116,7 +129,7 @@ def _parse_csv(text: str) -> Orchard:
     trees: dict[str, dict] = {}
     first: dict[str, int] = {}
     for i, ln in rows[1:]:
-        cells = [c.strip() for c in next(csv.reader([ln]))]
+        cells = [c.strip() for c in _cells(ln, i)]
         if len(cells) != 5:
             raise OrchardError(
                 f"--orchard: line {i}: {len(cells)} cells, expected 5 (tree,fruit,x,y,z)"
