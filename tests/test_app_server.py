@@ -411,3 +411,18 @@ def test_the_app_command_serves_and_stops_on_ctrl_c():
     finally:
         if proc.poll() is None:
             stop(proc)
+
+
+def test_the_page_is_static_files_under_a_strict_csp(server):
+    _, port, _ = server
+    status, h, page = request(port, "GET", "/")
+    csp = h["content-security-policy"]
+    assert status == 200 and "unsafe-inline" not in csp and "script-src 'self'" in csp
+    assert b"<script>" not in page and b"<style>" not in page and b"style=" not in page
+    for name, kind in (("app.js", "text/javascript"), ("app.css", "text/css")):
+        status, h, body = request(port, "GET", f"/static/{name}")
+        assert status == 200 and h["content-type"].startswith(kind) and len(body) > 500
+    for path in ("/static/index.htm", "/static/..%2Fdesigner_app.py", "/static/../server.py"):
+        assert request(port, "GET", path)[0] == 404, path
+    src = (ROOT / "fruitarm" / "app" / "designer_page.py").read_text()
+    assert "<html" not in src and "<div" not in src and "function " not in src

@@ -51,6 +51,9 @@ def test_wheel_holds_the_data_and_no_repository_files(wheel):
         "fruitarm/data/trees/peach.yaml",
         "fruitarm/py.typed",
         "fruitarm/symbolic/generated/puma560.py",
+        "fruitarm/app/static/index.html",
+        "fruitarm/app/static/app.css",
+        "fruitarm/app/static/app.js",
     ):
         assert f in names, f
     assert not [n for n in names if n.startswith(("tests/", "book/", "data/", "benchmarks/"))]

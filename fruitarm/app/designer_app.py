@@ -44,7 +44,7 @@ from pathlib import Path
 
 import numpy as np
 from starlette.applications import Starlette
-from starlette.responses import HTMLResponse, JSONResponse, Response
+from starlette.responses import JSONResponse, Response
 from starlette.routing import Route
 
 from .. import urdf
@@ -62,16 +62,18 @@ from ..designer.fruits import fruits_from_text
 from ..designer.orchard import design_orchard, parse_orchard
 from ..textsafe import LINE_CHARS, shorten
 from ..viz.skeleton import skeleton
-from .designer_page import PAGE
+from .designer_page import ASSETS, asset
 from .html_report import write_report
 from .server import HOST, LIMITS, AppServer, Guard, Limits, Refused, read_json, refusal, run
 
 #: Largest fruits YAML (bytes) accepted by ``/api/fruits``.
 MAX_YAML = 64 * 1024
-#: Nothing but this server, inline code and data/blob URLs; framed only by local pages
+#: Nothing but this server: no inline script or style, no plug-ins, no form posts elsewhere;
+#: images also from data: and blob: URLs (the downloads); framed only by local pages
 #: (JupyterLab).
 CSP = (
-    "default-src 'self' 'unsafe-inline' data: blob:; "
+    "default-src 'self'; script-src 'self'; style-src 'self'; img-src 'self' data: blob:; "
+    "connect-src 'self'; object-src 'none'; base-uri 'none'; form-action 'none'; "
     "frame-ancestors 'self' http://127.0.0.1:* http://localhost:*"
 )
 _RENDER = threading.Lock()  # matplotlib's rc_context (used by the report) is global state
@@ -279,7 +281,16 @@ def check_orchard_size(text: str, fmt: str) -> None:
 
 
 def _page(request):
-    return HTMLResponse(PAGE, headers={"Cache-Control": "no-store"})
+    return Response(asset("index.html"), media_type=ASSETS["index.html"])
+
+
+def _static(request):
+    name = request.path_params["name"]
+    if name not in ASSETS or name == "index.html":
+        return JSONResponse(
+            {"ok": False, "errors": {"path": f"no such file: {name[:100]}"}}, status_code=404
+        )
+    return Response(asset(name), media_type=ASSETS[name])
 
 
 def _trees(request):
@@ -353,6 +364,7 @@ def make_app(server) -> Starlette:
     routes = [
         Route("/", _page, methods=["GET", "HEAD"]),
         Route("/index.html", _page, methods=["GET", "HEAD"]),
+        Route("/static/{name}", _static, methods=["GET", "HEAD"]),
         Route("/api/trees", _trees, methods=["GET"]),
         Route(
             "/api/design",
