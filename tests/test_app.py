@@ -147,7 +147,9 @@ def test_report_and_orchard_endpoints(url):
     assert doc["ok"] and doc["average"]["a"] == pytest.approx(ref.average.a)
     assert doc["cover"]["a"] == pytest.approx(ref.cover.a)
     bad = json.loads(post(url, "/api/orchard", {"text": "tree,fruit,x,y,z\nt,top,0,0,1\n"})[1])
-    assert bad["ok"] is False and "line 2" in bad["errors"]["--orchard"]
+    assert bad["ok"] is False and bad["errors"]["orchard"].startswith("orchard: line 2")
+    bad = json.loads(post(url, "/api/orchard", {"text": text, "cover": 1.5})[1])
+    assert bad["errors"] == {"cover": "cover: must be a share of the trees in (0, 1], got 1.5"}
 
 
 def test_urdf_endpoint(url):
@@ -185,3 +187,57 @@ def test_show_serves_on_loopback_for_jupyter():
     finally:
         frame.server.shutdown()
         frame.server.server_close()
+
+
+def _short_arm(fruits, rule="thesis", **kw):
+    """A design whose arm is far too short for its fruits: no fruit within reach."""
+    import dataclasses
+
+    from fruitarm.designer import scaled_arm
+
+    d = design_arm(fruits, rule=rule, **kw)
+    return dataclasses.replace(d, robot=scaled_arm(0.05, d.b, d.d))
+
+
+def test_no_reachable_fruit_every_endpoint_says_so(url, monkeypatch):
+    monkeypatch.setattr(A, "app_design", _short_arm)
+    fr = load_fruits("peach").as_dict()
+    doc = json.loads(post(url, "/api/design", {"fruits": fr})[1])
+    assert doc["ok"] and doc["cycle"] is None and doc["motors"] is None
+    assert doc["no_cycle"].startswith("no pick cycle: the arm reaches none of the five fruits")
+    assert doc["no_cycle"] in doc["warnings"] and doc["scene"]["poses"] == []
+    assert doc["result"]["pick_cycle"]["fruits"] == [] and "motors" not in doc["result"]
+    for path in ("/api/report", "/api/animation"):
+        status, body = post(url, path, {"fruits": fr})
+        assert status == 200, path
+        msg = " ".join(json.loads(body)["errors"].values())
+        assert "no pick cycle: the arm reaches none" in msg and "concatenate" not in msg
+
+
+def test_cli_report_with_no_reachable_fruit_is_the_library_message(tmp_path, monkeypatch, capsys):
+    from fruitarm.app import cli
+
+    monkeypatch.setattr(cli, "design_arm", _short_arm)
+    rc = cli.main(["design", "--fruits", "peach", "--report", str(tmp_path / "r")])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") <= 2 and "no pick cycle: the arm reaches none" in err
+    assert "concatenate" not in err and not (tmp_path / "r").exists()
+
+
+def test_page_report_and_cli_show_one_pick_cycle(url, tmp_path):
+    """The page's cycle, the report's and the CLI's are the design's one (same fruits, same
+    IK): the report's IK plot is drawn from the same numbers the page plots."""
+    fr = load_fruits("citrus").as_dict()
+    doc = json.loads(post(url, "/api/design", {"fruits": fr})[1])
+    d = A.app_design(fr)
+    c = d.pick_cycle()
+    assert doc["cycle"]["names"] == list(c.names) == list(d.cycle_fruits())
+    assert doc["cycle"]["ik"] == d.ik == "closed"
+    np.testing.assert_allclose(doc["cycle"]["q"], np.degrees(c.q_ik), atol=0.006)
+    page = post(url, "/api/report", {"fruits": fr})[1]
+    assert f"Pick cycle: {', '.join(c.names)} (closed-form inverse kinematics" in page
+    from fruitarm.app import cli
+
+    assert (
+        cli._design(cli.build_parser().parse_args(["design", "--fruits", "citrus"])).ik == "closed"
+    )

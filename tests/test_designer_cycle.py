@@ -181,8 +181,34 @@ def test_unreachable_fruit_is_reported():
     assert d.unreachable() == ["highest"]
     assert np.isnan(d.max_torques()["highest"]).all()
     assert d.to_dict()["max_torque"]["highest"] == [None, None, None]
-    with pytest.raises(ValueError, match="highest: fruit at"):
+    c = d.pick_cycle()  # the design's one cycle visits the four fruits within reach
+    assert d.cycle_fruits() == c.names == ("lowest", "left", "right", "front")
+    assert c is d.pick_cycle()  # computed once: every view draws this one
+    np.testing.assert_allclose(c.peak(), d.max_torque_array()[1:], rtol=1e-9)
+
+
+def test_no_reachable_fruit_is_the_library_message():
+    """Every fruit beyond reach: no pick cycle, and a message naming why (not numpy's)."""
+    from fruitarm.designer import NoPickCycle
+
+    fr = {
+        "highest": [0.0, 0.0, 1.0],
+        "lowest": [0.0, 0.0, 0.0],
+        "left": [0.0, -0.5, 0.5],
+        "right": [0.0, 0.5, 0.5],
+        "front": [0.5, 0.0, 0.5],
+    }
+    import dataclasses
+
+    from fruitarm.designer import scaled_arm
+
+    d = design_arm(fr)
+    d = dataclasses.replace(d, robot=scaled_arm(0.05, d.b, d.d))  # an arm far too short
+    assert d.unreachable() == list(FRUIT_NAMES) and d.cycle_fruits() == ()
+    with pytest.raises(NoPickCycle, match="no pick cycle: the arm reaches none of the five"):
         d.pick_cycle()
+    with pytest.raises(ValueError, match="no fruits to pick"):
+        pick_cycle(d.robot, np.empty((0, 3)), [])
 
 
 def test_lowest_elbow():

@@ -32,8 +32,8 @@ def test_pick_figures_plot_the_cycle(citrus, fig):
         assert np.allclose(ik.lines[j].get_ydata(), np.degrees(c.q_ik[:, j]))
         assert np.allclose(idyn.lines[j].get_xdata(), c.t)
         assert np.allclose(idyn.lines[j].get_ydata(), c.tau[:, j])
-    g = fig(d)  # a Design works too
-    assert np.allclose(g.axes[1].lines[1].get_ydata(), c.tau[:, 1])
+    with pytest.raises(TypeError, match="expected a PickCycle"):
+        fig(d)  # the figures draw the cycle they are given and compute none
 
 
 def test_fig_5_13_and_5_15_draw_tables():

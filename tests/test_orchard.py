@@ -238,3 +238,10 @@ def test_cli_urdf(extra, tmp_path):
     rc, out, err = run("design", *extra, "--urdf", path)
     assert rc == 0, err
     assert "<robot" in path.read_text()
+
+
+def test_one_tree_is_a_tree_not_trees():
+    one = "tree,fruit,x,y,z\n" + "".join(
+        f"t1,{n},{x},{y},{z}\n" for n, (x, y, z) in load_fruits("peach").as_dict().items()
+    )
+    assert O.design_orchard(O.parse_orchard(one)).summary().startswith("Orchard of 1 tree\n")

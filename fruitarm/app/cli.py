@@ -97,7 +97,7 @@ def _reasons(design) -> str:
 
 def _design(args):
     fr = fruit_set(_fruits(args))
-    return design_arm(fr, rule=args.rule)
+    return design_arm(fr, rule=args.rule, ik="closed")  # the app's design: one pick cycle
 
 
 def main(argv=None) -> int:

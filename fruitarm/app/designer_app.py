@@ -52,18 +52,18 @@ from ..designer import (
     FRUIT_NAMES,
     RULES,
     FruitError,
+    NoPickCycle,
     bundled_trees,
     design_arm,
     load_fruits,
     motor_sizing,
 )
-from ..designer.cycle import pick_cycle
 from ..designer.fruits import fruits_from_text
 from ..designer.orchard import design_orchard, parse_orchard
 from ..textsafe import LINE_CHARS, shorten
 from ..viz.skeleton import skeleton
 from .designer_page import ASSETS, asset
-from .html_report import write_report
+from .html_report import ReportError, write_report
 from .server import HOST, LIMITS, AppServer, Guard, Limits, Refused, read_json, refusal, run
 
 #: Largest fruits YAML (bytes) accepted by ``/api/fruits``.
@@ -95,41 +95,46 @@ def _warnings(design) -> list[str]:
     ] + [f"elbow below ground: {w}" for w in design.elbow_warnings()]
 
 
+#: How the app (and the command line) solve the pick cycle's straight lines: the closed form,
+#: ~20x faster than the thesis's ikine and on the same branch (``Design.ik``).
+IK = "closed"
+
+
+def app_design(fruits, rule: str = "thesis"):
+    """The design every view of the app shows (page, report, animation, URDF): one
+    :func:`~fruitarm.designer.design_arm` with :data:`IK`, so one pick cycle."""
+    if rule not in RULES:
+        raise ValueError(f"rule must be one of {', '.join(RULES)}, got {rule!r}")
+    return design_arm(fruits, rule=rule, ik=IK)
+
+
 def design_payload(fruits, rule: str = "thesis") -> dict:
     """Everything the page shows for five fruits (m, tree frame) and a sizing rule.
 
     Returns ``{"ok", "a", "b", "d" (m), "warnings", "peaks" {fruit: (3,) N m}, "motors"
-    {column: (3,)}, "cycle" {"t" (K,) s, "q" (K, 3) deg, "tau" (K, 3) N m, "names", "fruit" (K,)},
-    "scene" {"fruits" (5, 3), "ready" (8, 3), "poses" [(8, 3)], "base", "trunk"} m, "result"
-    (the JSON download)}``. Raises ValueError (``FruitError`` with its ``field``) for bad input.
+    {column: (3,)} or None, "cycle" {"t" (K,) s, "q" (K, 3) deg, "tau" (K, 3) N m, "names",
+    "fruit" (K,), "ik"} or None, "no_cycle" (why there is none, or None), "scene" {"fruits"
+    (5, 3), "ready" (8, 3), "poses" [(8, 3)], "base", "trunk"} m, "result" (the JSON
+    download)}``: the design's one pick cycle (:func:`app_design`). Raises ValueError
+    (``FruitError`` with its ``field``) for bad input.
     """
-    if rule not in RULES:
-        raise ValueError(f"rule must be one of {', '.join(RULES)}, got {rule!r}")
-    d = design_arm(fruits, rule=rule)
+    d = app_design(fruits, rule)
     warnings = _warnings(d)
-    ok = d.reach.within_limits
-    cycle = motors = None
-    if np.any(ok):
-        try:
-            cycle = pick_cycle(
-                d.robot,
-                d.points()[ok],
-                np.array(FRUIT_NAMES)[ok].tolist(),
-                t=d.t,
-                pause=d.pause,
-                qready=d.qready,
-                ik="closed",
-            )
-            motors = motor_sizing(cycle, robot=d.robot)
-        except ValueError as exc:  # the numerical ikine path fails for a fruit
-            warnings.append(f"pick cycle: {exc}")
+    cycle = motors = no_cycle = None
+    try:
+        cycle = d.pick_cycle()
+        motors = motor_sizing(cycle, robot=d.robot)
+    except NoPickCycle as exc:
+        no_cycle = str(exc)
+        warnings.append(no_cycle)
     pts = d.points()
-    poses = [skeleton(d.robot, q) for q in d.reach.q[ok]]
+    poses = [] if cycle is None else [skeleton(d.robot, q) for q in cycle.qreach]
     result = d.to_dict() | {
         "rule": rule,
         "fruits": d.fruits.as_dict(),
         "warnings": warnings,
         "lowest_elbow": dict(zip(FRUIT_NAMES, _r(d.lowest_elbow()))),
+        "pick_cycle": {"fruits": list(d.cycle_fruits()) if cycle else [], "ik": d.ik},
     }
     out = {
         "ok": True,
@@ -149,6 +154,7 @@ def design_payload(fruits, rule: str = "thesis") -> dict:
         },
         "cycle": None,
         "motors": None,
+        "no_cycle": no_cycle,
     }
     if cycle is not None:
         out["cycle"] = {
@@ -157,6 +163,7 @@ def design_payload(fruits, rule: str = "thesis") -> dict:
             "tau": _r(cycle.tau, 2),
             "names": list(cycle.names),
             "fruit": cycle.fruit.astype(int).tolist(),
+            "ik": d.ik,
         }
         out["motors"] = {
             k: _r(getattr(motors, k), 3)
@@ -195,33 +202,29 @@ def fruits_from_yaml(text: str) -> dict:
 
 
 def report_html(fruits, rule: str = "thesis") -> str:
-    """The designer's HTML report (the CLI's ``--report``) of a design, as one string."""
-    d = design_arm(fruits, rule=rule)
+    """The designer's HTML report (the CLI's ``--report``) of the app's design, as one string;
+    ValueError with the library's message when there is none to write (no pick cycle)."""
+    d = app_design(fruits, rule)
     with _RENDER, tempfile.TemporaryDirectory(prefix="fruitarm-app-") as tmp:
-        write_report(d, Path(tmp) / "report")
+        try:
+            write_report(d, Path(tmp) / "report")
+        except ReportError as exc:
+            raise FruitError("report", str(exc)) from None
         return (Path(tmp) / "report" / "report.html").read_text(encoding="utf-8")
 
 
 def urdf_text(fruits, rule: str = "thesis") -> str:
     """The URDF of the designed arm (``fruitarm.urdf.to_urdf``, deferred: a separate module)."""
-    return urdf.to_urdf(design_arm(fruits, rule=rule).robot, name="fruit_picking_arm")
+    return urdf.to_urdf(app_design(fruits, rule).robot, name="fruit_picking_arm")
 
 
 def animation_html(fruits, rule: str = "thesis") -> str:
-    """The pick cycle as a self-contained meshcat page (meshcat imported only here: heavy)."""
+    """The design's pick cycle as a self-contained meshcat page (meshcat imported only here:
+    heavy); ValueError (:class:`~fruitarm.designer.NoPickCycle`) when there is none."""
     from ..viz import meshcat as mc  # deferred: meshcat is heavy, only for the animation
 
-    d = design_arm(fruits, rule=rule)
-    ok = d.reach.within_limits
-    c = pick_cycle(
-        d.robot,
-        d.points()[ok],
-        np.array(FRUIT_NAMES)[ok].tolist(),
-        t=d.t,
-        pause=d.pause,
-        qready=d.qready,
-        ik="closed",
-    )
+    d = app_design(fruits, rule)
+    c = d.pick_cycle()
     vis = mc.recorder()
     mc.add_robot(vis, d.robot, c.q[0], ground=0.0)
     mc.add_fruits(vis, d.points())
@@ -235,9 +238,11 @@ def orchard_payload(text: str, fmt: str = "csv", cover: float = 0.9) -> dict:
 
 
 def _error(exc: Exception) -> dict:
-    """A bad upload or request as JSON: the field and one bounded line (values shortened)."""
-    field = shorten(getattr(exc, "field", None) or "input", 100)
-    return {"ok": False, "errors": {field: shorten(str(exc), LINE_CHARS)}}
+    """A bad upload or request as JSON: the field and one bounded line (values shortened),
+    worded for the page: ``cover: ...``, not the command line's ``--cover: ...``."""
+    field = shorten(getattr(exc, "field", None) or "input", 100).removeprefix("--")
+    text = re.sub(r"^--([a-z]+): ", r"\1: ", shorten(str(exc), LINE_CHARS))
+    return {"ok": False, "errors": {field: text}}
 
 
 # ----------------------------------------------------------------------------- the web app

@@ -19,7 +19,6 @@ from pathlib import Path
 
 import numpy as np
 
-from ..designer.cycle import pick_cycle
 from ..designer.fruits import FRUIT_NAMES
 from ..textsafe import shorten
 from ..viz import figures_designer as F
@@ -40,6 +39,9 @@ PLOTS = (
 )
 
 
+_IK_WORDS = {"closed": "closed-form", "numeric": "numerical (ikine)"}
+
+
 class ReportError(Exception):
     """The report cannot be written; ``status`` is the CLI exit status (2: bad DIR, 1: I/O)."""
 
@@ -52,7 +54,7 @@ def _figures(design, cycle) -> dict:
     return {
         "pick_cycle.png": F.fig_5_9(cycle),
         "extended_arm.png": F.fig_5_6(design, design.extended_poses()),
-        "arm_3d.png": F.fig_arm_3d(design, design.reach.q),
+        "arm_3d.png": F.fig_arm_3d(design, cycle.qreach),
     }
 
 
@@ -92,6 +94,9 @@ def page(design, pngs: dict[str, bytes], animation: str | None) -> str:
         f"<p>Sizing rule <b>{html.escape(s.rule)}</b> (Zhang 2014, Ch. 5): arm length "
         f"<b>a = {design.a:.3f} m</b>, base height <b>b = {design.b:.3f} m</b>, base distance "
         f"<b>d = {design.d:.3f} m</b>.</p>",
+        f"<p>Pick cycle: {html.escape(', '.join(design.cycle_fruits()))} "
+        f"({_IK_WORDS.get(design.ik, html.escape(design.ik))} inverse kinematics along the "
+        "straight lines).</p>",
         "<h2>Fruits and peak joint torques</h2>",
         _table(design),
         "<pre>" + html.escape(design.summary()) + "</pre>",
@@ -178,17 +183,9 @@ def write_report(design, directory) -> list[Path]:
     """
     target = Path(directory)
     _check_target(target)
-    ok = design.reach.reachable
     try:
-        cycle = pick_cycle(
-            design.robot,
-            design.points()[ok],
-            np.array(FRUIT_NAMES)[ok].tolist(),
-            t=design.t,
-            pause=design.pause,
-            qready=design.qready,
-        )
-    except ValueError as exc:  # e.g. a fruit the pick cycle cannot reach
+        cycle = design.pick_cycle()  # the design's one cycle: the page and the CLI show it too
+    except ValueError as exc:  # NoPickCycle: no fruit within reach, the library says why
         raise ReportError(str(exc), status=2) from None
     figs = _figures(design, cycle)
     animation = _animation(design, cycle)

@@ -16,7 +16,7 @@ from ..lazy import lazy_constants
 from .arm import base_pose, qready3, scaled_arm  # noqa: F401
 from .coverage import Coverage, ellipsoid, hedge_strip, read_fruits_csv, sphere  # noqa: F401
 from .cycle import PickCycle, peak_torques, pick_cycle  # noqa: F401
-from .design import Design, design_arm  # noqa: F401
+from .design import Design, NoPickCycle, design_arm  # noqa: F401
 from .duration import DurationTradeoff, duration_tradeoff  # noqa: F401
 from .fruits import (
     FRUIT_NAMES,

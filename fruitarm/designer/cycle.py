@@ -191,6 +191,8 @@ def pick_cycle(
     """
     t = _time(t)
     P = np.atleast_2d(np.asarray(points, dtype=float))
+    if P.size == 0:
+        raise ValueError("no fruits to pick: points is empty")
     names = tuple(names) if names is not None else tuple(f"fruit {i + 1}" for i in range(len(P)))
     if len(names) != len(P):
         raise ValueError(f"names has {len(names)} entries for {len(P)} points")

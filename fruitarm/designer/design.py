@@ -18,12 +18,16 @@ from ..kinematics import fkine_all
 from ..models import thesis_pause, thesis_time
 from .arm import qready3, scaled_arm
 from .coverage import coverage
-from .cycle import PickCycle, approach, peak_torques, pick_cycle, solve_reach
+from .cycle import IK_METHODS, PickCycle, approach, peak_torques, pick_cycle, solve_reach
 from .duration import duration_tradeoff
 from .motors import motor_sizing
 from .fruits import FRUIT_NAMES, FruitSet, fruit_set
 from .reach import Reach, reach_angles
 from .sizing import Sizing, size_arm
+
+
+class NoPickCycle(ValueError):
+    """The design has no pick cycle (no fruit within reach); the message says why."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -32,7 +36,13 @@ class Design:
 
     Attributes: ``fruits`` (:class:`FruitSet`, m, tree frame), ``sizing`` (:class:`Sizing`),
     ``robot`` (3-joint :class:`~fruitarm.dh.Robot` in the tree frame), ``t`` (M,) s time vector of
-    one leg, ``pause`` s at each fruit, ``qready`` (3,) rad.
+    one leg, ``pause`` s at each fruit, ``qready`` (3,) rad, ``ik`` how the pick cycle's
+    straight-line paths are solved (:data:`~.cycle.IK_METHODS`: ``"numeric"``, the thesis's
+    ikine, or ``"closed"``, the closed form the app and the command line use).
+
+    The design has one pick cycle (:meth:`pick_cycle`: the fruits :meth:`cycle_fruits` within
+    reach, solved with ``ik``); every view of it (the app's page, the report, the animation,
+    the figures) draws that one and computes none of its own.
     """
 
     fruits: FruitSet
@@ -41,6 +51,7 @@ class Design:
     t: np.ndarray = field(default_factory=thesis_time)
     pause: float = field(default_factory=thesis_pause)
     qready: np.ndarray = field(default_factory=lambda: qready3().copy())
+    ik: str = "numeric"
 
     @property
     def a(self) -> float:
@@ -112,11 +123,38 @@ class Design:
         """``{fruit name: (3,) peak |tau| of joints 1-3 in N m}`` over that fruit's pick."""
         return {n: row.copy() for n, row in zip(FRUIT_NAMES, self._peaks)}
 
+    def cycle_fruits(self) -> tuple[str, ...]:
+        """Names of the fruits the pick cycle visits: those within reach and the joint limits,
+        in :data:`FRUIT_NAMES` order."""
+        return tuple(n for n, ok in zip(FRUIT_NAMES, self.reach.within_limits) if ok)
+
+    @cached_property
+    def _cycle(self) -> PickCycle | NoPickCycle:
+        ok = self.reach.within_limits
+        if not np.any(ok):
+            why = "; ".join(f"{n}: {w}" for n, w in self.unreachable_reasons().items())
+            return NoPickCycle(f"no pick cycle: the arm reaches none of the five fruits ({why})")
+        try:
+            return pick_cycle(
+                self.robot,
+                self.points()[ok],
+                self.cycle_fruits(),
+                t=self.t,
+                pause=self.pause,
+                qready=self.qready,
+                ik=self.ik,
+            )
+        except ValueError as exc:  # the numerical ikine misses a fruit the closed form reaches
+            return NoPickCycle(f"no pick cycle: {exc}")
+
     def pick_cycle(self) -> PickCycle:
-        """The Figure 5-9 pick sequence (ikine along straight lines, jtraj, rne); see :mod:`.cycle`."""
-        return pick_cycle(
-            self.robot, self.points(), FRUIT_NAMES, t=self.t, pause=self.pause, qready=self.qready
-        )
+        """The design's pick cycle (Figure 5-9: ikine along straight lines, jtraj, rne; see
+        :mod:`.cycle`) over :meth:`cycle_fruits`, computed once. Raises :class:`NoPickCycle`
+        (a ValueError saying why) when there is none: no fruit within reach."""
+        c = self._cycle
+        if isinstance(c, NoPickCycle):
+            raise NoPickCycle(str(c))
+        return c
 
     def lowest_elbow(self) -> np.ndarray:
         """Lowest height of the elbow (m, tree frame z) during each fruit's pick (5,).
@@ -193,13 +231,16 @@ def design_arm(
     motors: bool = True,
     t=None,
     pause: float | None = None,
+    ik: str = "numeric",
 ) -> Design:
     """Design the arm for five fruits (thesis Ch. 5, "Generate").
 
     fruits: mapping ``{highest, lowest, left, right, front: (x, y, z)}`` m in the tree frame, or a
     :class:`FruitSet`. rule: sizing rule (:func:`~fruitarm.designer.sizing.size_arm`); offsets,
     inertia, motors: arm model (:func:`~fruitarm.designer.arm.scaled_arm`); t: time vector of one
-    leg (default the thesis's, 36 samples, 1.96 s); pause: s at each fruit (default 1 s).
+    leg (default the thesis's, 36 samples, 1.96 s); pause: s at each fruit (default 1 s); ik: how
+    the pick cycle solves its straight lines (``"numeric"``, the thesis's ikine, or
+    ``"closed"``).
     Raises :class:`~fruitarm.designer.fruits.FruitError` (ValueError) for bad fruits.
     """
     f = fruit_set(fruits)
@@ -210,4 +251,6 @@ def design_arm(
         kw["t"] = np.asarray(t, dtype=float)
     if pause is not None:
         kw["pause"] = float(pause)
-    return Design(fruits=f, sizing=s, robot=robot, **kw)
+    if ik not in IK_METHODS:
+        raise ValueError(f"ik must be one of {', '.join(IK_METHODS)}, got {ik!r}")
+    return Design(fruits=f, sizing=s, robot=robot, ik=ik, **kw)

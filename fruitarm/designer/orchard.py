@@ -443,7 +443,7 @@ class OrchardDesign:
         """A readable report (what ``python -m fruitarm design --orchard`` prints)."""
         n = len(self.orchard.names)
         out = [
-            f"Orchard of {n} trees",
+            f"Orchard of {n} {'tree' if n == 1 else 'trees'}",
             f"  per-tree designs: a = {self.a.min():.3f} ... "
             f"{self.a.max():.3f} m, b = {self.b.min():.3f} ... {self.b.max():.3f} m, "
             f"d = {self.d.min():.3f} ... {self.d.max():.3f} m",

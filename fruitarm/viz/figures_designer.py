@@ -21,7 +21,13 @@ _ARM = style.POSE_COLORS["initial"]
 
 
 def _cycle(result):
-    return result.pick_cycle() if hasattr(result, "pick_cycle") else result
+    """The :class:`~fruitarm.designer.PickCycle` to draw: the figures draw the cycle they are
+    given and compute none (a design's is ``design.pick_cycle()``)."""
+    if not all(hasattr(result, k) for k in ("t", "q_ik", "tau", "fruit", "names")):
+        raise TypeError(
+            f"expected a PickCycle (e.g. design.pick_cycle()), got {type(result).__name__}"
+        )
+    return result
 
 
 def _joint_lines(ax, t, y, ylabel, title, scale=1.0, names=None, fruit=None):
@@ -100,7 +106,7 @@ def fig_pick_torques(result) -> Figure:
 def fig_5_9(result) -> Figure:
     """Figure 5-9: the peach tree's pick cycle, joint angles (IK) and torques (ID) of joints 1-3.
 
-    result: a :class:`~fruitarm.designer.Design` or its :class:`~fruitarm.designer.PickCycle`.
+    result: the :class:`~fruitarm.designer.PickCycle` to draw (``design.pick_cycle()``).
     """
     return _pick_figure(result)
 
