@@ -26,10 +26,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import dynamics, ikine, kinematics
+from . import dynamics, friction, ikine, kinematics
 from .checks import homogeneous, reals
-
-FRICTION_MODELS = ("rtb8", "rtb9")
 
 
 def _ro(x, shape=None, name="array") -> np.ndarray:
@@ -139,9 +137,10 @@ class Robot:
             )
         if np.any(self.mass < 0):
             raise ValueError(f"mass must be >= 0, got {self.mass.tolist()}")
-        if self.friction_model not in FRICTION_MODELS:
+        if self.friction_model not in friction.MODELS:
             raise ValueError(
-                f"friction_model must be one of {FRICTION_MODELS}, got {self.friction_model!r}"
+                f"friction_model must be one of {tuple(friction.MODELS)}, "
+                f"got {self.friction_model!r}"
             )
 
     # ------------------------------------------------------------------ values

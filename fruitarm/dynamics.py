@@ -52,7 +52,8 @@ def _run(P, what, kernel, head, names, values, tail, shape):
 def friction(robot, qd) -> np.ndarray:
     """Joint friction torque that the motors must supply, ``(n,)`` or ``(N, n)`` N m.
 
-    Two conventions, chosen by ``robot.friction_model`` (B, Tc are referred to the motor):
+    The model is ``robot.friction_model``, one of :data:`fruitarm.friction.MODELS` (B, Tc are
+    referred to the motor); the two of the Toolbox:
 
     - ``"rtb8"`` — Robotics Toolbox releases 7 and 8 (the ``link()``/``robot()`` era of the thesis):
       ``rne`` adds ``G * (B qd + Tc)`` with ``Tc = Tc+`` for ``qd > 0``, ``Tc-`` for ``qd < 0``.

@@ -5,7 +5,7 @@ shrinks its step without bound (the Toolbox's advice is to remove it with ``nofr
 the motion is integrated in *phases* in which every friction torque is smooth:
 
 - a slipping joint with Coulomb friction keeps the Coulomb torque of its direction
-  (``tc+`` or ``tc-``, see :func:`fruitarm.kernels.params`); the phase ends with a
+  (``tc+`` or ``tc-``, see :mod:`fruitarm.friction`); the phase ends with a
   ``solve_ivp`` event when its ``qd_j`` reaches 0;
 - a stuck joint is held (``qd_j = qdd_j = 0``) and the friction torque ``r_j`` that holds it is
   computed from the constrained dynamics; the phase ends when ``r_j`` leaves the friction band
@@ -30,7 +30,8 @@ import time
 
 import numpy as np
 
-from . import kernels
+from . import friction, kernels
+from .kernels import layout
 
 
 class _Budget(Exception):
@@ -95,9 +96,7 @@ class Rhs:
 
 
 def _bands(P):
-    lo = np.minimum(P[:, kernels.TCP], P[:, kernels.TCM])
-    hi = np.maximum(P[:, kernels.TCP], P[:, kernels.TCM])
-    return lo, hi
+    return friction.band(P[:, [layout.TCP, layout.TCM]])
 
 
 def _stuck_set(rhs: Rhs, t, x, coulomb, lo, hi, force):

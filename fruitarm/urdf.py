@@ -46,6 +46,8 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 
 from .dh import Robot
+from .friction import MODELS as FRICTION_MODELS
+from .friction import coefficients as friction_coefficients
 from .kinematics import joint_placements
 from .se3 import homogeneous
 
@@ -129,11 +131,7 @@ def joint_friction(robot: Robot) -> tuple[np.ndarray, np.ndarray, list[str]]:
     >>> damping.round(12).tolist(), friction.round(12).tolist(), notes
     ([1.0], [2.0], [])
     """
-    if robot.friction_model == "rtb8":
-        k_visc, k_coul = robot.G * robot.B, robot.G[:, None] * robot.Tc
-    else:
-        g = np.abs(robot.G)
-        k_visc, k_coul = g * g * robot.B, g[:, None] * robot.Tc
+    k_visc, k_coul = friction_coefficients(robot)
     damping, friction, notes = np.zeros(robot.n), np.zeros(robot.n), []
     for j in range(robot.n):
         joint = f"joint{j + 1}"
@@ -174,11 +172,9 @@ def _comment(robot: Robot, notes: list[str], effort, velocity) -> list[str]:
             f"armature = {_f(robot.armature[j])}"
             for j in range(robot.n)
         ]
-    if robot.friction_model == "rtb8" and np.any(robot.B != 0):
-        lines.append(
-            "friction_model 'rtb8' (Robotics Toolbox 7/8): the joint-side viscous "
-            "term is G B qd (not G^2 B); damping below is G B where G > 0."
-        )
+    note = FRICTION_MODELS[robot.friction_model].note
+    if note and np.any(robot.B != 0):
+        lines.append(note)
     if notes:
         lines.append("Not held by URDF (friction):")
         lines += [f"  {note}" for note in notes]

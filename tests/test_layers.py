@@ -25,6 +25,7 @@ CORE = (
     "trajectory",
     "rne",
     "dynamics",
+    "friction",
     "fastmath",
     "io",
     "textsafe",

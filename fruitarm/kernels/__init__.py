@@ -23,9 +23,9 @@ import threading
 import numpy as np
 
 from ..checks import joints
+from . import layout
 
 _ZEROS: dict = {}
-TCP, TCM = 22, 23  # Coulomb-friction columns of P (as in _dynamics)
 PARALLEL_MIN = 4096  # samples below which one thread does all (measured break-even)
 # One sample as float64 (n,) arrays goes straight to a per-call kernel (:mod:`._one`); anything
 # else (a batch, a list, another dtype) takes the checked batch path. The callers check with these
@@ -59,34 +59,19 @@ def __getattr__(name: str):
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
-def _eps0(x: np.ndarray) -> np.ndarray:
-    """Constants within rounding of zero (cos(pi/2) = 6e-17) made exactly zero."""
-    return np.where(np.abs(x) < 1e-15, 0.0, x)
-
-
 def params(robot) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``(P, BT, g)`` of a robot: the (n, 24) parameter table, base and tool (2, 4, 4), and the
-    base acceleration standing for gravity, ``-R_base^T gravity`` (3,) m/s^2. Cached on the
-    robot (a frozen value: ``replace`` makes a new one).
+    """``(P, BT, g)`` of a robot: the (n, NCOL) parameter table of :func:`.layout.pack`, base
+    and tool (2, 4, 4), and the base acceleration standing for gravity,
+    ``-R_base^T gravity`` (3,) m/s^2. Cached on the robot (a frozen value: ``replace`` makes a
+    new one).
 
-    Friction columns hold ``visc, tc+, tc-`` with friction ``= visc qd + tc(sign qd)``: for
-    ``"rtb8"`` ``(G B, G Tc+, G Tc-)``, for ``"rtb9"`` ``(G^2 B, |G| Tc+, |G| Tc-)``.
+    Friction columns hold the joint-side ``visc, tc+, tc-`` of
+    :func:`fruitarm.friction.coefficients`, with friction ``= visc qd + tc(sign qd)``.
     """
     got = robot.__dict__.get("_kernel_params")
     if got is not None:
         return got
-    n = robot.n
-    P = np.zeros((n, 24))
-    P[:, 0], P[:, 1] = _eps0(np.cos(robot.alpha)), _eps0(np.sin(robot.alpha))
-    P[:, 2], P[:, 3], P[:, 4], P[:, 5] = robot.a, robot.d, robot.offset, robot.theta
-    P[:, 6] = robot.prismatic
-    P[:, 7] = robot.mass
-    P[:, 8:11] = robot.com
-    P[:, 11:20] = robot.link_inertia.reshape(n, 9)
-    P[:, 20] = robot.armature
-    G = robot.G if robot.friction_model == "rtb8" else np.abs(robot.G)
-    P[:, 21] = G * robot.B * (1.0 if robot.friction_model == "rtb8" else np.abs(robot.G))
-    P[:, 22], P[:, 23] = G * robot.Tc[:, 0], G * robot.Tc[:, 1]
+    P = layout.pack(robot)
     BT = np.ascontiguousarray(np.stack([robot.base, robot.tool]), dtype=float)
     g = np.ascontiguousarray(0.0 - robot.base[:3, :3].T @ robot.gravity)
     out = (P, BT, g)  # writable (numba's one signature); no kernel writes them

@@ -25,24 +25,7 @@ import math
 import numpy as np
 from numba import njit
 
-# columns of P
-CA, SA, A, D, OFF, THETA, PRIS, MASS, COM, INER, ARM, VISC, TCP, TCM = (
-    0,
-    1,
-    2,
-    3,
-    4,
-    5,
-    6,
-    7,
-    8,
-    11,
-    20,
-    21,
-    22,
-    23,
-)
-NCOL = 24
+from .layout import ARM, CA, COM, INER, MASS, OFF, PRIS, SA, TCM, TCP, THETA, VISC, A, D
 
 _jit = njit(cache=True, nogil=True, error_model="numpy")
 

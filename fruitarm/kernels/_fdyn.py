@@ -15,8 +15,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._dynamics import TCM, TCP, VISC, _jit, rne_core, trig
+from ._dynamics import _jit, rne_core, trig
 from ._mass import cholesky_solve, inertia_one
+from .layout import TCM, TCP, VISC
 
 
 @_jit

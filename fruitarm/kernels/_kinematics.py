@@ -19,8 +19,9 @@ import math
 
 import numpy as np
 
-from ._dynamics import CA, OFF, PRIS, SA, A, D, _jit, finite_out, finite_rows, trig
+from ._dynamics import _jit, finite_out, finite_rows, trig
 from ._mass import cholesky_solve
+from .layout import CA, OFF, PRIS, SA, A, D
 
 
 @_jit

@@ -17,16 +17,6 @@ import math
 import numpy as np
 
 from ._dynamics import (
-    ARM,
-    COM,
-    INER,
-    MASS,
-    CA,
-    SA,
-    A,
-    D,
-    OFF,
-    PRIS,
     _first_bad3,
     _jit,
     finite_out,
@@ -35,6 +25,7 @@ from ._dynamics import (
     rne_core,
     trig,
 )
+from .layout import ARM, CA, COM, INER, MASS, OFF, PRIS, SA, A, D
 
 
 @_jit

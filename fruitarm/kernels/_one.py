@@ -17,7 +17,6 @@ from ._dynamics import _jit, finite_out, gravity_core, rne_sample, trig
 from ._kinematics import fkine_one, frames_one, jacobian_one
 from ._mass import accel_sample, inertia_one
 
-
 # One sample, (n,) arrays in and out: the entry points of the per-call path. Their signatures
 # are fixed (each compiled or loaded on its first call): inputs are float64 (n,) arrays of
 # any layout, read-only or not, outputs new C arrays. The caller checks that the inputs are float64

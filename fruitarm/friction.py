@@ -1,0 +1,74 @@
+"""Joint friction models: their names, their coefficients and the Coulomb band (numba-free).
+
+Every model is written as ``tau_f = visc qd + tc(sign qd)`` at the joint, with ``tc = tc+`` for
+``qd > 0``, ``tc-`` for ``qd < 0`` and 0 at rest; a model is the function that turns a robot's
+motor-side data (gear ratio ``G``, viscous ``B``, Coulomb ``Tc = (Tc+, Tc-)``) into the
+joint-side ``(visc (n,), tc (n, 2))``. The compiled kernels, the stick-slip integrator
+(:mod:`fruitarm.stickslip`, through :func:`band`) and the URDF writer (:mod:`fruitarm.urdf`)
+read these coefficients, never the model's name.
+
+- ``"rtb8"`` — Robotics Toolbox releases 7 and 8 (the ``link()``/``robot()`` era of the thesis):
+  ``G (B qd + Tc)``; the viscous term is scaled by ``G``, not ``G^2``, and for a negative gear
+  ratio (Puma joints 1 and 3) it has the sign of ``G``.
+- ``"rtb9"`` — Toolbox 9 and later: ``|G| (|G| B qd + Tc)``, always opposing the motion.
+
+Adding a model is one function ``(G, B, Tc) -> (visc, tc)`` registered in :data:`MODELS` (and
+its tests); ``Robot(friction_model=...)`` accepts every name in :data:`MODELS`.
+
+>>> import numpy as np
+>>> visc, tc = rtb9(np.array([-2.0]), np.array([0.5]), np.array([[0.1, -0.1]]))
+>>> visc.tolist(), tc.tolist()
+([2.0], [[0.2, -0.2]])
+>>> band(np.array([[0.2, -0.1]]))
+(array([-0.1]), array([0.2]))
+"""
+
+from __future__ import annotations
+
+from typing import Callable, NamedTuple
+
+import numpy as np
+
+__all__ = ["MODELS", "Model", "band", "coefficients", "rtb8", "rtb9"]
+
+
+def rtb8(G: np.ndarray, B: np.ndarray, Tc: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Toolbox 7/8: ``visc = G B``, ``tc = G Tc`` (the sign of G kept)."""
+    return G * B, G[:, None] * Tc
+
+
+def rtb9(G: np.ndarray, B: np.ndarray, Tc: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Toolbox 9+: ``visc = G^2 B``, ``tc = |G| Tc``."""
+    g = np.abs(G)
+    return g * B * g, g[:, None] * Tc
+
+
+class Model(NamedTuple):
+    """A friction model: the coefficient function and a note for formats that cannot hold it
+    (written into a URDF's comment when the robot has viscous friction), or ``""``."""
+
+    coefficients: Callable[[np.ndarray, np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
+    note: str = ""
+
+
+#: The friction models by name (``Robot.friction_model``).
+MODELS: dict[str, Model] = {
+    "rtb8": Model(
+        rtb8,
+        "friction_model 'rtb8' (Robotics Toolbox 7/8): the joint-side viscous term is G B qd "
+        "(not G^2 B); damping below is G B where G > 0.",
+    ),
+    "rtb9": Model(rtb9),
+}
+
+
+def coefficients(robot) -> tuple[np.ndarray, np.ndarray]:
+    """The joint-side ``(visc (n,), tc (n, 2))`` of ``robot`` under its ``friction_model``."""
+    visc, tc = MODELS[robot.friction_model].coefficients(robot.G, robot.B, robot.Tc)
+    return np.asarray(visc, dtype=float), np.asarray(tc, dtype=float)
+
+
+def band(tc: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The Coulomb band ``(lo, hi)`` (n,) of the ``tc`` (n, 2) coefficients: a joint at rest
+    stays stuck while the torque that holds it is inside ``[lo, hi]``."""
+    return np.minimum(tc[:, 0], tc[:, 1]), np.maximum(tc[:, 0], tc[:, 1])

@@ -1,0 +1,121 @@
+"""The packed parameter table ``P`` (n, NCOL) the compiled kernels read: one row per link, its
+columns named here once (numba-free: the kernels, :mod:`fruitarm.stickslip` and the tests import
+the same names).
+
+Each field is ``(name, width)`` in :data:`FIELDS`; its first column is the module constant of
+the same name (``MASS``, ``COM`` ...), so kernels read ``P[j, MASS]`` or ``P[j, COM + 1]``,
+never a literal column number. Friction is packed as the joint-side coefficients of
+:func:`fruitarm.friction.coefficients`: ``VISC`` and the Coulomb torques ``TCP`` (for
+``qd > 0``) and ``TCM`` (``qd < 0``).
+
+>>> from fruitarm import puma560
+>>> P = pack(puma560())
+>>> P.shape == (6, NCOL), NCOL, COLUMNS["INER"]
+(True, 24, slice(11, 20, None))
+>>> float(P[1, MASS]), float(P[0, TCP]), float(P[0, TCM])
+(10.2, -24.7313845, 27.2358285)
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .. import friction
+
+__all__ = [
+    "ARM",
+    "COLUMNS",
+    "COM",
+    "CA",
+    "D",
+    "FIELDS",
+    "INER",
+    "MASS",
+    "NCOL",
+    "OFF",
+    "PRIS",
+    "SA",
+    "TCM",
+    "TCP",
+    "THETA",
+    "VISC",
+    "A",
+    "pack",
+]
+
+#: The fields of a row, in order: (name, number of columns).
+FIELDS: tuple[tuple[str, int], ...] = (
+    ("CA", 1),  # cos(alpha), rounding-level values made exactly 0
+    ("SA", 1),  # sin(alpha)
+    ("A", 1),  # link length a (m)
+    ("D", 1),  # link offset d (m; constant part at a prismatic joint)
+    ("OFF", 1),  # joint offset (rad or m)
+    ("THETA", 1),  # constant theta of a prismatic joint (rad)
+    ("PRIS", 1),  # 1.0 for a prismatic joint
+    ("MASS", 1),  # link mass (kg)
+    ("COM", 3),  # centre of mass in the link frame (m)
+    ("INER", 9),  # inertia about the centre of mass, row-major 3x3 (kg m^2)
+    ("ARM", 1),  # armature G^2 Jm (kg m^2)
+    ("VISC", 1),  # joint-side viscous coefficient (N m s/rad)
+    ("TCP", 1),  # joint-side Coulomb torque for qd > 0 (N m)
+    ("TCM", 1),  # joint-side Coulomb torque for qd < 0 (N m)
+)
+
+
+def _columns() -> dict[str, slice]:
+    out, c = {}, 0
+    for name, width in FIELDS:
+        out[name] = slice(c, c + width)
+        c += width
+    return out
+
+
+#: Each field's columns as a slice of a row.
+COLUMNS: dict[str, slice] = _columns()
+NCOL: int = sum(width for _, width in FIELDS)
+# the first column of each field, as the kernels index it (numba reads these as constants)
+CA = COLUMNS["CA"].start
+SA = COLUMNS["SA"].start
+A = COLUMNS["A"].start
+D = COLUMNS["D"].start
+OFF = COLUMNS["OFF"].start
+THETA = COLUMNS["THETA"].start
+PRIS = COLUMNS["PRIS"].start
+MASS = COLUMNS["MASS"].start
+COM = COLUMNS["COM"].start
+INER = COLUMNS["INER"].start
+ARM = COLUMNS["ARM"].start
+VISC = COLUMNS["VISC"].start
+TCP = COLUMNS["TCP"].start
+TCM = COLUMNS["TCM"].start
+
+
+def _eps0(x: np.ndarray) -> np.ndarray:
+    """Constants within rounding of zero (cos(pi/2) = 6e-17) made exactly zero."""
+    return np.where(np.abs(x) < 1e-15, 0.0, x)
+
+
+def pack(robot) -> np.ndarray:
+    """The (n, NCOL) table of ``robot`` (a new writable float64 array)."""
+    n = robot.n
+    visc, tc = friction.coefficients(robot)
+    values = {
+        "CA": _eps0(np.cos(robot.alpha)),
+        "SA": _eps0(np.sin(robot.alpha)),
+        "A": robot.a,
+        "D": robot.d,
+        "OFF": robot.offset,
+        "THETA": robot.theta,
+        "PRIS": robot.prismatic,
+        "MASS": robot.mass,
+        "COM": robot.com,
+        "INER": robot.link_inertia.reshape(n, 9),
+        "ARM": robot.armature,
+        "VISC": visc,
+        "TCP": tc[:, 0],
+        "TCM": tc[:, 1],
+    }
+    P = np.zeros((n, NCOL))
+    for name, cols in COLUMNS.items():
+        P[:, cols] = np.reshape(values[name], (n, cols.stop - cols.start))
+    return P
