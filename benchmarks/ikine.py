@@ -16,7 +16,7 @@ import numpy as np
 import pinocchio as pin
 
 import fruitarm as fa
-from fruitarm.io import thesis_results, thesis_vector
+from fruitarm.models.results import thesis_results, thesis_vector
 from fruitarm.kinematics import fkine
 from fruitarm.pinocchio import to_pinocchio
 from timing import best_of

@@ -10,7 +10,7 @@ part only.
 The thesis's ``t = [0:0.056:2]`` has 36 samples and ends at 1.96 s (35 * 0.056), so its motions
 last 1.96 s, not the 2 s the text says; ``q(36, :)`` is the last sample:
 
->>> from fruitarm.io import thesis_results
+>>> from fruitarm.models.results import thesis_results
 >>> r = thesis_results()
 >>> t = matlab_range(0, r["ch3.t.step"]["value"], r["ch3.t.end"]["value"])
 >>> len(t), round(float(t[-1]), 12)

@@ -5,7 +5,7 @@ import pytest
 
 from fruitarm.designer import FRUIT_NAMES, design_arm, load_fruits
 from fruitarm.app.gui import DesignerGUI
-from fruitarm.io import thesis_results
+from fruitarm.models.results import thesis_results
 
 RES = thesis_results()
 PNG = b"\x89PNG\r\n\x1a\n"

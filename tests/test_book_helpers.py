@@ -9,7 +9,8 @@ from fruitarm.thesis import report_rows
 from fruitarm.designer import design_arm, load_fruits
 from fruitarm.thesis import ch5 as rp
 from fruitarm.designer.motors import motor_sizing
-from fruitarm.io import data_path, read_table, thesis_results
+from fruitarm.io import data_path, read_table
+from fruitarm.models.results import thesis_results
 from fruitarm.viz import meshcat as mc
 from fruitarm.viz import scenes, tables_designer as td, tables_report as tr
 from fruitarm.viz.latex import Equations

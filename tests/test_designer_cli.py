@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 
 from fruitarm.designer import FRUIT_NAMES, design_arm, load_fruits
-from fruitarm.io import data_path, thesis_results
+from fruitarm.io import data_path
+from fruitarm.models.results import thesis_results
 
 RES = thesis_results()
 

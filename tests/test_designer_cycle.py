@@ -58,7 +58,7 @@ def test_unit_scale_is_the_puma_forearm_geometry():
 @pytest.mark.parametrize("offsets, zero", [("none", True), ("puma", False)])
 def test_joint1_torque_on_the_axis(offsets, zero):
     """A fruit straight ahead (y = 0): joint 1 carries no torque only without Puma offsets."""
-    from fruitarm.io import thesis_results
+    from fruitarm.models.results import thesis_results
 
     res = thesis_results()
     r = scaled_arm(*(res[f"ch5.hedge.{k}"]["value"] for k in "abd"), offsets=offsets)
@@ -163,7 +163,7 @@ def test_design_outputs_are_json(peach):
     doc = json.loads(json.dumps(d.to_dict()))
     assert list(doc["max_torque"]) == list(FRUIT_NAMES)
     assert doc["max_torque"]["right"] == pytest.approx(list(d.max_torques()["right"]))
-    from fruitarm.io import thesis_results
+    from fruitarm.models.results import thesis_results
 
     assert f"a = {thesis_results()['ch5.peach.a']['value']:.3f} m" in d.summary()
 
@@ -200,7 +200,7 @@ def test_lowest_elbow():
 
 def test_peach_narrative(peach):
     """What the text reads off Figure 5-9 (data/thesis/results.csv, ch5.peach.*)."""
-    from fruitarm.io import thesis_results
+    from fruitarm.models.results import thesis_results
 
     res = thesis_results()
     d, c = peach

@@ -19,7 +19,7 @@ from fruitarm.designer import (
     reach_angles,
     size_arm,
 )
-from fruitarm.io import thesis_results
+from fruitarm.models.results import thesis_results
 
 RES = thesis_results()
 CASES = ("peach", "citrus", "hedge")

@@ -21,7 +21,8 @@ from hypothesis import strategies as st
 
 from fruitarm.app.cli import main
 from fruitarm.designer.fruits import FRUIT_NAMES, TEXT_KEYS, FruitError, fruit_set, load_fruits
-from fruitarm.io import YAML_LIMITS, DataError, read_yaml
+from fruitarm.io import DataError
+from fruitarm.safeyaml import YAML_LIMITS, read_yaml
 
 LINE = 500  # longest stderr line (characters)
 SECONDS = 5.0  # longest run of one case

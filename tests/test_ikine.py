@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 from fruitarm import IKError, QREADY, dh_robot, ikine, ikine_all, puma560
 from fruitarm.ikine import _error, _pose_jacobian, pose_error, rotation_log, within_limits
 from fruitarm.ikine_analytic import BRANCHES, puma_geometry, wrap
-from fruitarm.io import thesis_results, thesis_vector
+from fruitarm.models.results import thesis_results, thesis_vector
 from fruitarm.kinematics import fkine, jacob0
 from fruitarm.se3 import tr2diff
 from fruitarm.trajectory import ctraj, matlab_range, transl

@@ -88,7 +88,7 @@ def test_installed_wheel_works_from_another_folder(wheel, tmp_path):
         str(py), "-I", "-m", "fruitarm", "design", "--fruits", "peach", "--json", cwd=away, env=env
     )
     d = json.loads(out)
-    from fruitarm.io import thesis_results
+    from fruitarm.models.results import thesis_results
 
     ref = thesis_results()
     for k in ("a", "b", "d"):

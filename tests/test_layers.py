@@ -5,8 +5,10 @@ defers a heavy optional dependency and says so; importing the package reads no f
 from __future__ import annotations
 
 import ast
+import io
 import subprocess
 import sys
+import tokenize
 from pathlib import Path
 
 import pytest
@@ -34,6 +36,7 @@ CORE = (
     "kernels",
     "stickslip",
     "lazy",
+    "safeyaml",
 )
 LAYERS = {
     **{m: 0 for m in CORE},
@@ -65,7 +68,8 @@ DEFERRABLE = {
 
 
 def _modules():
-    return sorted(p for p in PKG.rglob("*.py") if "generated" not in p.parts or p.name != "x")
+    """Every module of the package, the generated code included (it imports the core only)."""
+    return sorted(PKG.rglob("*.py"))
 
 
 def _part(path: Path) -> str:
@@ -112,6 +116,65 @@ def _edges():
             if target.startswith("fruitarm."):
                 dst = target.split(".")[1]
                 yield path, line, in_func, target, src, dst
+
+
+def _thesis_words(path: Path) -> list[str]:
+    """Where the code of a module (names, imports, attributes, strings that are not docstrings,
+    comments) says ``thesis``; docstrings may cite the thesis's equations."""
+    text = path.read_text()
+    tree = ast.parse(text)
+    docs = {
+        id(node.body[0].value)
+        for node in ast.walk(tree)
+        if isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef))
+        and node.body
+        and isinstance(node.body[0], ast.Expr)
+        and isinstance(node.body[0].value, ast.Constant)
+    }
+    found = []
+    for node in ast.walk(tree):
+        words: list[str] = []
+        if isinstance(node, ast.Name):
+            words = [node.id]
+        elif isinstance(node, ast.Attribute):
+            words = [node.attr]
+        elif isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+            words = [node.name]
+        elif isinstance(node, ast.arg):
+            words = [node.arg]
+        elif isinstance(node, (ast.Import, ast.ImportFrom)):
+            words = [a.name for a in node.names] + [getattr(node, "module", None) or ""]
+        elif isinstance(node, ast.Constant) and isinstance(node.value, str):
+            words = [] if id(node) in docs else [node.value]
+        found += [f"line {node.lineno}: {w[:60]!r}" for w in words if "thesis" in w.lower()]
+    for tok in tokenize.generate_tokens(io.StringIO(text).readline):
+        if tok.type == tokenize.COMMENT and "thesis" in tok.string.lower():
+            found.append(f"line {tok.start[0]}: {tok.string[:60]!r}")
+    return found
+
+
+def _core_modules():
+    return [p for p in _modules() if LAYERS.get(_part(p)) == 0]
+
+
+@pytest.mark.parametrize("path", _core_modules(), ids=lambda p: str(p.relative_to(PKG)))
+def test_the_core_knows_no_thesis(path):
+    """The core (layer 0) reads no thesis result and names no thesis: that is the models' and
+    the thesis layer's business (README, "Layout")."""
+    assert _thesis_words(path) == []
+
+
+def test_the_thesis_check_can_fail(tmp_path):
+    bad = tmp_path / "m.py"
+    bad.write_text(
+        '"""Eq. 2-3 of the thesis (a docstring may cite it)."""\n'
+        "from fruitarm.models.results import thesis_vector  # the thesis's numbers\n"
+        'X = "thesis"\n'
+    )
+    found = _thesis_words(bad)
+    assert len(found) == 3 and all("line 1" not in f for f in found), found
+    assert {p.name for p in _modules()} >= {"layout.py", "puma560.py", "__init__.py"}
+    assert any("generated" in p.parts for p in _modules())
 
 
 def test_every_part_has_a_layer():

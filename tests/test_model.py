@@ -4,7 +4,9 @@ import numpy as np
 import pytest
 
 import fruitarm as fa
-from fruitarm.io import DataError, read_table, read_yaml, thesis_results, thesis_vector
+from fruitarm.io import DataError, read_table
+from fruitarm.models.results import thesis_results, thesis_vector
+from fruitarm.safeyaml import read_yaml
 
 
 def test_fkine_thesis_example_reaches_printed_point():
@@ -48,13 +50,14 @@ def test_puma_parameters_come_from_the_listing():
 
 def test_thesis_results_file_is_checked(tmp_path, monkeypatch):
     import fruitarm.io as fio
+    import fruitarm.models.results as fres
 
     def results(text):
         folder = tmp_path / "thesis"
         folder.mkdir(exist_ok=True)
         (folder / "results.csv").write_text("id,value,unit,tolerance,source\n" + text)
         monkeypatch.setattr(fio, "DATA_DIR", tmp_path)
-        return fio.thesis_results
+        return fres.thesis_results
 
     with pytest.raises(DataError, match="line 2 has 3 cells"):
         results("a.1,1,m\n")()
@@ -65,11 +68,11 @@ def test_thesis_results_file_is_checked(tmp_path, monkeypatch):
     with pytest.raises(DataError, match="must be numbers"):
         results("a.1,one,m,0,s\n")()
     results("v.2,2,m,0,s\nv.1,1,m,0,s\np.z,3,m,0,s\np.x,1,m,0,s\np.y,2,m,0,s\n")
-    assert fio.thesis_vector("v").tolist() == [1.0, 2.0]
-    assert fio.thesis_vector("p").tolist() == [1.0, 2.0, 3.0]
+    assert fres.thesis_vector("v").tolist() == [1.0, 2.0]
+    assert fres.thesis_vector("p").tolist() == [1.0, 2.0, 3.0]
     results("w.1,1,m,0,s\nw.3,3,m,0,s\n")
     with pytest.raises(DataError, match="numbered 1..n"):
-        fio.thesis_vector("w")
+        fres.thesis_vector("w")
 
 
 def test_consensus_model_same_end_effector_other_dynamics():

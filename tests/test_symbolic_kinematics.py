@@ -8,7 +8,7 @@ import sympy as sp
 
 import fruitarm as fa
 from fruitarm import symbolic as sy
-from fruitarm.io import thesis_results, thesis_vector
+from fruitarm.models.results import thesis_results, thesis_vector
 from fruitarm.symbolic.table import exact_trig
 from symbolic_helpers import evaluate
 

@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 import fruitarm as fa
 from fruitarm import thesis
 from fruitarm.dynamics import rne
-from fruitarm.io import thesis_results
+from fruitarm.models.results import thesis_results
 
 PUMA = fa.puma560()
 RES = thesis_results()

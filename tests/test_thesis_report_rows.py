@@ -8,7 +8,8 @@ import pytest
 
 from fruitarm.thesis import report_rows
 from fruitarm.thesis import ch5 as rp
-from fruitarm.io import read_table, data_path, thesis_results
+from fruitarm.io import read_table, data_path
+from fruitarm.models.results import thesis_results
 
 
 @pytest.fixture(scope="module")

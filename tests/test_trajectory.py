@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 import fruitarm as fa
-from fruitarm.io import thesis_results, thesis_vector
+from fruitarm.models.results import thesis_results, thesis_vector
 from fruitarm.se3 import (
     q2r,
     r2q,
@@ -530,7 +530,7 @@ def test_bad_input_raises_value_error(call, match):
 def test_jtraj_end_samples_are_exact_boundary_values():
     """No 1e-16 residue at the stop (it would switch the Toolbox's Coulomb friction on at rest)."""
     from fruitarm import QREADY
-    from fruitarm.io import thesis_vector
+    from fruitarm.models.results import thesis_vector
 
     t = matlab_range(0, 0.056, 2)
     q1 = thesis_vector("ch3.fk.qreach")

@@ -22,7 +22,7 @@ plots as PNG and a self-contained ``report.html`` into DIR.
 Exit status: 0 on success, 2 for bad input (one line on stderr naming the field and the problem,
 at most 400 characters with every echoed value shortened; no traceback, no output files), 1 if
 the report cannot be written. Input files must be regular files (a directory, device or FIFO is
-named as such) within the readers' documented limits (``fruitarm.io.YAML_LIMITS`` for
+named as such) within the readers' documented limits (``fruitarm.safeyaml.YAML_LIMITS`` for
 ``--fruits``, ``fruitarm.designer.orchard.MAX_BYTES`` and ``YAML_LIMITS`` for ``--orchard``).
 """
 

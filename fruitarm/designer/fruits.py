@@ -19,7 +19,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..io import DataError, data_path, parse_yaml, read_yaml
+from ..io import DataError, data_path
+from ..safeyaml import parse_yaml, read_yaml
 from ..textsafe import label, short, shorten
 
 #: The five fruits, in the thesis's order (Figure 5-5 numbers them 1 ... 5).
@@ -194,7 +195,7 @@ def load_fruits(path_or_name: str | Path) -> FruitSet:
     ``path_or_name`` is a path, or the name of a bundled tree (see :func:`bundled_trees`).
     Problems with the file raise :class:`FruitError` with ``field = "--fruits"``, one line: it
     must be a regular file (not a directory, device or FIFO) within
-    :data:`fruitarm.io.YAML_LIMITS` (at most 1 MiB, 100 aliases, 10,000 values and 20 levels of
+    :data:`fruitarm.safeyaml.YAML_LIMITS` (at most 1 MiB, 100 aliases, 10,000 values and 20 levels of
     nesting with the aliases expanded).
 
     >>> load_fruits("peach").highest.tolist()
@@ -218,7 +219,7 @@ def fruits_from_text(
     text: str, field: str = "upload", name: str = "the uploaded file"
 ) -> FruitSet:
     """:func:`load_fruits` for the text of a fruit file (an upload), within the same
-    :data:`fruitarm.io.YAML_LIMITS`; problems raise :class:`FruitError` with ``field``.
+    :data:`fruitarm.safeyaml.YAML_LIMITS`; problems raise :class:`FruitError` with ``field``.
 
     >>> text = data_path("trees", "citrus.yaml").read_text()
     >>> fruits_from_text(text).front.tolist() == load_fruits("citrus").front.tolist()

@@ -45,8 +45,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..io import DataError, YamlLimits, parse_yaml, read_capped
+from ..io import DataError, read_capped
 from ..models import puma560
+from ..safeyaml import YamlLimits, parse_yaml
 from ..textsafe import label, short, shorten
 from .arm import scaled_arm
 from .cycle import peak_torques

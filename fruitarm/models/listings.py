@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..io import thesis_results
+from .results import thesis_results
 from ..trajectory import matlab_range
 
 

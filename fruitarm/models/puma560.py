@@ -11,7 +11,8 @@ import functools
 import numpy as np
 
 from ..dh import Robot, inertia_tensor
-from ..io import DataError, data_path, read_table, thesis_vector
+from ..io import DataError, data_path, read_table
+from .results import thesis_vector
 from ..lazy import lazy_constants
 
 PARAMS = ("thesis", "thesis-text", "consensus")

@@ -19,7 +19,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..ikine import ikine
-from ..io import thesis_vector
+from ..models.results import thesis_vector
 from ..models import puma560, qready, thesis_pause, thesis_time
 from ..trajectory import ctraj, jtraj, transl
 

@@ -13,7 +13,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..io import thesis_vector
+from ..models.results import thesis_vector
 from ..models import puma560, qready, thesis_time
 from ..trajectory import jtraj
 from .ch3 import reach_pose

@@ -32,7 +32,8 @@ from ..designer.arm import scaled_arm
 from ..designer.cycle import peak_torques, solve_reach
 from ..designer.fruits import FruitSet, load_fruits
 from ..designer.sizing import size_arm
-from ..io import data_path, read_table, thesis_results
+from ..io import data_path, read_table
+from ..models.results import thesis_results
 from ..models import thesis_time
 
 #: Fruits of Table 5-1 (the side-most fruit is the worse of left and right) and joints.

@@ -1,5 +1,5 @@
 """The numbers the thesis reports, with the tolerance of their printed precision
-(``data/thesis/results.csv``, read through :mod:`fruitarm.io`)."""
+(``data/thesis/results.csv``, read through :mod:`fruitarm.models.results`)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..io import DataError, thesis_ids, thesis_results
+from ..io import DataError
+from ..models.results import thesis_ids, thesis_results
 
 
 class Reported(NamedTuple):

@@ -25,7 +25,8 @@ import csv
 import numpy as np
 
 from ..designer import design_arm, load_fruits, qready3
-from ..io import data_path, thesis_results
+from ..io import data_path
+from ..models.results import thesis_results
 from ..models import puma560, qready, thesis_pause, thesis_time
 from . import ch5
 from .ch3 import fk_example, ik_example, reach_pose
