@@ -1,7 +1,7 @@
 """Inverse and forward dynamics of a D-H robot, batch over N samples (thesis chapter 4).
 
 ``rne`` is the Toolbox's ``rne``: the rigid-link recursive Newton-Euler torques
-(:mod:`fruitarm.rne`) plus, per joint, the motor (armature) inertia ``G^2 Jm qdd`` and the joint
+(:func:`fruitarm.kernels._dynamics.rne_core`, eqs. 2-12 ... 2-31) plus, per joint, the motor (armature) inertia ``G^2 Jm qdd`` and the joint
 friction of :func:`friction`. ``gravload``, ``inertia``, ``coriolis`` and ``accel`` are built on it
 exactly as the Toolbox builds them; ``accel`` is Walker & Orin's method 1, as the thesis states.
 

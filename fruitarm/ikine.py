@@ -15,7 +15,6 @@ import numpy as np
 from . import kernels
 from .checks import homogeneous, joints, like, reals
 from .ikine_analytic import BRANCHES, ikine_all, wrap  # noqa: F401
-from .kinematics import fkine, jacob0, link_transforms  # noqa: F401
 
 __all__ = ["IKError", "ikine", "ikine_all", "pose_error", "rotation_log", "within_limits"]
 

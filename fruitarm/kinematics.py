@@ -10,29 +10,6 @@ import numpy as np
 
 from . import kernels
 from .kernels import F64, ND
-from .fastmath import sincos
-
-
-def link_transforms(robot, q: np.ndarray) -> np.ndarray:
-    """Link transforms ``A_j`` of eq. 2-2 for checked ``q`` (N, n) -> (N, n, 4, 4)."""
-    theta = np.where(robot.prismatic, robot.theta, q + robot.offset)
-    d = np.where(robot.prismatic, q + robot.offset, robot.d)
-    st, ct = sincos(theta)
-    ca, sa = np.cos(robot.alpha), np.sin(robot.alpha)
-    A = np.zeros(q.shape + (4, 4))
-    A[..., 0, 0] = ct
-    A[..., 0, 1] = -st * ca
-    A[..., 0, 2] = st * sa
-    A[..., 0, 3] = robot.a * ct
-    A[..., 1, 0] = st
-    A[..., 1, 1] = ct * ca
-    A[..., 1, 2] = -ct * sa
-    A[..., 1, 3] = robot.a * st
-    A[..., 2, 1] = sa
-    A[..., 2, 2] = ca
-    A[..., 2, 3] = d
-    A[..., 3, 3] = 1.0
-    return A
 
 
 def _rz_tz(theta: float, d: float) -> np.ndarray:

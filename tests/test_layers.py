@@ -25,7 +25,6 @@ CORE = (
     "ikine",
     "ikine_analytic",
     "trajectory",
-    "rne",
     "dynamics",
     "friction",
     "fastmath",

@@ -9,7 +9,13 @@ sample ``i`` is singular at joint ``j``. Each sample is computed by the same sca
 is alone or inside a batch, so a sample's result does not depend on N. The mass matrix and the
 forward dynamics are in :mod:`._mass`, the per-call entry points of one sample in :mod:`._one`.
 
-The recursion is :mod:`fruitarm.rne`'s (Luh, Walker & Paul; thesis eqs. 2-12 ... 2-31).
+The recursion (:func:`rne_core`) is the Toolbox's ``rne_dh`` (Luh, Walker & Paul 1980; thesis
+eqs. 2-12 ... 2-31), written with the thesis's symbols: for link ``j`` with
+``R = {}^{j-1}R_j`` (eq. 2-16), ``p* = [a, d sin(alpha), d cos(alpha)]`` and ``r`` its centre of
+mass in frame ``j``, the outward pass propagates ``w, wd, vd`` (2-12 ... 2-15, prismatic
+2-18 ... 2-21) and forms ``F = m vhat`` (2-22, 2-23) and ``N = I wd + w x I w`` (2-24); the
+inward pass accumulates ``f`` and ``n`` (2-29, 2-30) and projects on the joint axis (2-31). The
+motor inertia and friction are added by :func:`fruitarm.dynamics.rne`.
 
 >>> import numpy as np; from fruitarm import puma560, QREADY, kernels
 >>> P, _, g = kernels.params(puma560())

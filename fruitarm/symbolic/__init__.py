@@ -11,7 +11,7 @@ Newton-Euler equations in both frames and Armstrong's explicit model, with code 
   orderings of ``[qd qd]`` and ``[qd^2]`` (:func:`pairs`);
 - :mod:`.codegen`, :mod:`.generate` — Horner nesting, CSE and the generated numpy module
   :mod:`fruitarm.symbolic.generated.puma560` (``python -m fruitarm.symbolic.generate``);
-- :mod:`.designer` — the chapter-5 arm with its link length ``L`` as a symbol.
+- :mod:`.designed_arm` — the chapter-5 arm with its link length ``L`` as a symbol.
 
 >>> from fruitarm import puma560
 >>> A, B, C, G = armstrong_form(puma560())
