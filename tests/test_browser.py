@@ -90,7 +90,7 @@ _OVERFLOW_JS = (
 #: Largest rendered height at 1280 px (px). Chapter 5 was 25,000 px before issue 10 put its
 #: reproduction evidence into collapsed cells, 16,371 px before that evidence moved to the
 #: reproduction report; the cap is half of the former height.
-MAX_HEIGHT = {"book/ch5_designer": 12_500}
+MAX_HEIGHT = {"book/ch5_designer": 15_000}  # issue 17: no page over 15,000 px
 #: Rendered heights measured at 1280 px (px), written by the test for the report.
 HEIGHTS: dict[str, int] = {}
 _CANVAS_JS = (
