@@ -4,10 +4,15 @@ format: jb-book
 root: book/intro
 chapters:
   - file: book/ch2_background
+  - file: book/ch2_exercises
   - file: book/ch3_kinematics
+  - file: book/ch3_exercises
   - file: book/ch4_dynamics
+  - file: book/ch4_exercises
   - file: book/ch5_designer
+  - file: book/ch5_exercises
   - file: book/ch6_summary
+  - file: book/ch6_exercises
   - file: book/reproduction_report
   - file: book/appendix_validation
   - file: book/teachers

@@ -87,7 +87,7 @@ def test_student_downloads_hold_no_solution(student):
 
 def test_full_edition_keeps_the_solutions():
     """The check above must not pass just because the chapters have no solutions."""
-    for path in CHAPTERS:
+    for path in sorted((ROOT / "book").glob("ch[2-5]_exercises.ipynb")):
         labels, asserts = _exercises(path)
-        if path.stem != "ch6_summary":
-            assert len(labels) >= 5 and len(asserts) >= len(labels), path.name
+        assert len(labels) >= 5 and len(asserts) >= len(labels), path.name
+    assert len(list((ROOT / "book").glob("ch[2-5]_exercises.ipynb"))) == 4

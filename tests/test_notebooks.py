@@ -134,15 +134,24 @@ def test_intro_chapter_map_names_every_page_of_the_toc():
 
 
 @pytest.mark.parametrize(
-    "path", [p for p in NOTEBOOKS if re.match(r"ch[2-5]_", p.name)], ids=lambda p: p.name
+    "path",
+    [p for p in NOTEBOOKS if re.match(r"ch[2-5]_", p.name) and "_exercises" not in p.name],
+    ids=lambda p: p.name,
 )
 def test_chapter_teaches(path):
-    """Learning goals at the top, a summary and >= 5 exercises, each with a solution that runs
+    """Learning goals at the top, a summary, and >= 5 exercises on the chapter's exercise page
+    (book/chN_exercises.ipynb, listed right after it in _toc.yml), each with a solution that runs
     in the notebook and asserts its result."""
     cells = nbformat.read(path, as_version=4).cells
     md = [c.source for c in cells if c.cell_type == "markdown"]
     assert any("Learning goals" in s for s in md[:3]), f"{path.name}: no learning goals at the top"
     assert any(s.startswith("## Summary") for s in md), f"{path.name}: no summary"
+    exercises = path.with_name(path.name[:4] + "exercises.ipynb")
+    toc = [e["file"] for e in yaml.safe_load((ROOT / "_toc.yml").read_text())["chapters"]]
+    assert toc[toc.index(f"book/{path.stem}") + 1] == f"book/{exercises.stem}", toc
+    assert f"]({exercises.name})" in "\n".join(md), f"{path.name}: no link to {exercises.name}"
+    cells = nbformat.read(exercises, as_version=4).cells
+    md = [c.source for c in cells if c.cell_type == "markdown"]
     labels = [m for s in md for m in re.findall(r"^```\{exercise\}.*\n:label: (\S+)", s, re.M)]
     assert len(labels) >= 5, f"{path.name}: {len(labels)} exercises"
     for label in labels:
