@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import dynamics, ikine, kinematics
+from . import dynamics, ikine, inertial, kinematics
 from .checks import homogeneous, reals
 
 FRICTION_MODELS = ("rtb8", "rtb9")
@@ -179,6 +179,22 @@ class Robot:
     def armature(self) -> np.ndarray:
         """Motor inertia referred to the joint, ``Jm * G**2`` (n,) kg m^2."""
         return self.Jm * self.G**2
+
+    def inertial_findings(self) -> list:
+        """Which link fails which condition of a real rigid body (mass, symmetric, positive
+        semi-definite, triangle inequality, pseudo-inertia, massless inertia), with the numbers:
+        a list of :class:`fruitarm.inertial.Finding`, [] if every link is possible."""
+        return inertial.robot_findings(self)
+
+    @property
+    def physically_possible(self) -> bool:
+        """True if every link's mass, centre of mass and inertia could be a real rigid body."""
+        return not self.inertial_findings()
+
+    def check_physical(self) -> "Robot":
+        """This robot, or :class:`fruitarm.inertial.ImpossibleInertiaError` naming each failing
+        link, condition and the violating numbers."""
+        return inertial.check_robot(self)
 
     def __repr__(self) -> str:
         joints = "".join("P" if p else "R" for p in self.prismatic)

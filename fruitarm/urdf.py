@@ -17,8 +17,22 @@ frame ``j``:
 
 with ``R_0 = I`` and ``R_j = rest_j``: D-H frame ``j`` is ``link{j} * rest_j``. Link ``j``'s
 inertial origin is ``rest_j * com_j`` turned as D-H frame ``j``, so its tensor is
-``link_inertia[j]`` exactly as stored; ``tool_joint`` is ``rest_n * robot.tool``, which makes the
+``link_inertia[j]`` exactly as stored (a tensor with products of inertia is written in its
+principal axes instead: the origin turned by its eigenvectors, the tensor diagonal, so no
+reader has to diagonalise it; PyBullet's own Jacobi iteration would cost ~1e-11 of the
+torques); ``tool_joint`` is ``rest_n * robot.tool``, which makes the
 ``tool`` frame's pose ``robot.fkine(q)`` (the same construction as :mod:`fruitarm.pinocchio`).
+
+Physically impossible inertial parameters (:mod:`fruitarm.inertial`: a negative principal
+moment, a broken triangle inequality ...) are refused, naming the link, the condition and the
+numbers; ``allow_impossible=True`` writes them anyway and says so in the file's comment. Links
+that carry only a frame (``base_link``, ``tool``, a massless link) get a zero-mass
+``<inertial>``: a reader that fills in a missing one (PyBullet: 1 kg, unit inertia) would
+otherwise add mass the robot has not.
+
+The document carries MuJoCo's ``<mujoco><compiler .../></mujoco>`` extension
+(:data:`MUJOCO_COMPILER`; Pinocchio, yourdfpy and PyBullet skip it) so MuJoCo keeps ``base_link``
+and ``tool`` as bodies and the inertias as written.
 
 What URDF cannot hold is named in an XML comment at the top of the document: gravity (URDF has
 none; Pinocchio's default ``(0, 0, -9.81)`` m/s^2 in the world frame is fruitarm's default
@@ -46,9 +60,16 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 
 from .dh import Robot
+from .inertial import ImpossibleInertiaError
 from .kinematics import joint_placements
 from .se3 import homogeneous
 
+#: MuJoCo's URDF extension (other readers skip it): keep every link a body (``base_link`` and
+#: ``tool`` would be fused into their parents) and the inertias as written (no rebalancing).
+MUJOCO_COMPILER = (
+    '<mujoco><compiler fusestatic="false" balanceinertia="false" inertiafromgeom="false"'
+    ' discardvisual="true"/></mujoco>'
+)
 #: Written for ``effort`` (N m or N) and ``velocity`` (rad/s or m/s) when none is given.
 UNLIMITED = 1e6
 #: Written for an infinite joint bound that ``continuous`` cannot express (rad or m).
@@ -156,9 +177,17 @@ def joint_friction(robot: Robot) -> tuple[np.ndarray, np.ndarray, list[str]]:
     return damping, friction, notes
 
 
-def _comment(robot: Robot, notes: list[str], effort, velocity) -> list[str]:
+def _comment(robot: Robot, notes: list[str], effort, velocity, impossible=()) -> list[str]:
     lines = [
         "Written by fruitarm.urdf from a standard D-H model; frame 'tool' is fkine(q).",
+    ]
+    if impossible:
+        lines.append(
+            "WARNING: physically impossible inertial parameters, written on request "
+            "(allow_impossible=True); simulators may refuse or alter them:"
+        )
+        lines += [f"  {f.message}" for f in impossible]
+    lines += [
         "link{j} is D-H frame j-1 moved by joint j; D-H frame j = link{j} Tz(d) Tx(a) "
         "Rx(alpha) (Tx(a) Rx(alpha) at a prismatic joint).",
         f"Not held by URDF: gravity, the world-frame acceleration g = ({_vec(robot.gravity)})"
@@ -225,12 +254,30 @@ def _joint(
     return out + ["  </joint>"]
 
 
+_ZERO_INERTIAL = [
+    "    <inertial>",
+    '      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>',
+    '      <mass value="0.0"/>',
+    '      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>',
+    "    </inertial>",
+]
+
+
 def _link(name: str, robot: Robot | None = None, j: int = 0, rest=None) -> list[str]:
-    if robot is None or (robot.mass[j] == 0 and not np.any(robot.link_inertia[j])):
+    """A ``<link>``: the world has no inertial; a frame-only link (``base_link``, ``tool``, a
+    massless link) a zero-mass one, so no reader gives it a default mass (PyBullet: 1 kg)."""
+    if name == "world":
         return [f'  <link name="{name}"/>']
+    if robot is None or (robot.mass[j] == 0 and not np.any(robot.link_inertia[j])):
+        return [f'  <link name="{name}">', *_ZERO_INERTIAL, "  </link>"]
     T = rest.copy()
     T[:3, 3] = rest[:3, :3] @ robot.com[j] + rest[:3, 3]
     I = robot.link_inertia[j]
+    if np.any(I != np.diag(np.diag(I))):  # a full tensor: written in its principal axes
+        w, V = np.linalg.eigh(I)
+        V[:, 0] *= np.sign(np.linalg.det(V))  # a rotation
+        T[:3, :3] = rest[:3, :3] @ V
+        I = np.diag(w)
     inertia = " ".join(
         f'i{k}="{_f(I[a, b])}"'
         for k, (a, b) in {
@@ -253,7 +300,14 @@ def _link(name: str, robot: Robot | None = None, j: int = 0, rest=None) -> list[
     ]
 
 
-def to_urdf(robot: Robot, name: str | None = None, *, effort=UNLIMITED, velocity=UNLIMITED) -> str:
+def to_urdf(
+    robot: Robot,
+    name: str | None = None,
+    *,
+    effort=UNLIMITED,
+    velocity=UNLIMITED,
+    allow_impossible: bool = False,
+) -> str:
     """The URDF document of a D-H robot (a ``str``); see the module docstring for the mapping.
 
     Parameters
@@ -264,6 +318,11 @@ def to_urdf(robot: Robot, name: str | None = None, *, effort=UNLIMITED, velocity
         The ``<robot name=...>``, XML-escaped; default ``robot.name``.
     effort, velocity : float or (n,) array, optional
         Joint limits URDF requires (N m or N; rad/s or m/s), > 0; default :data:`UNLIMITED`.
+    allow_impossible : bool, optional
+        A robot whose links are not physically possible (:meth:`Robot.inertial_findings`) is
+        refused with :class:`~fruitarm.inertial.ImpossibleInertiaError` (a ``ValueError``
+        naming each link, condition and number) unless this is True; then it is written and
+        the file's comment says so and lists the findings.
 
     Returns
     -------
@@ -284,9 +343,13 @@ def to_urdf(robot: Robot, name: str | None = None, *, effort=UNLIMITED, velocity
         homogeneous(getattr(robot, key), f"robot.{key}")
     effort = _per_joint(effort, robot.n, "effort")
     velocity = _per_joint(velocity, robot.n, "velocity")
+    impossible = robot.inertial_findings()
+    if impossible and not allow_impossible:
+        raise ImpossibleInertiaError(impossible, f"robot {robot.name!r}")
     damping, friction, notes = joint_friction(robot)
     out = ['<?xml version="1.0"?>', f"<robot name={quoteattr(name)}>"]
-    out += _comment(robot, notes, effort, velocity)
+    out += _comment(robot, notes, effort, velocity, impossible)
+    out += [f"  {MUJOCO_COMPILER}"]
     out += _link("world") + _link("base_link")
     out += [
         '  <joint name="base_joint" type="fixed">',
@@ -318,7 +381,8 @@ def write_urdf(robot: Robot, path, name: str | None = None, **kw) -> Path:
     """Write :func:`to_urdf` to ``path`` atomically (a temporary file beside it, then rename).
 
     A reader never sees a half-written file; an existing file keeps its permissions, a new one
-    gets ``rw-r--r--``. ``kw`` (``effort``, ``velocity``) go to :func:`to_urdf`. Returns the path.
+    gets ``rw-r--r--``. ``kw`` (``effort``, ``velocity``, ``allow_impossible``) go to
+    :func:`to_urdf`. Returns the path.
 
     >>> import tempfile, pathlib; from fruitarm import puma560
     >>> with tempfile.TemporaryDirectory() as tmp:

@@ -14,7 +14,7 @@ import pytest
 
 from cdp import serving
 from fruitarm.app import designer_app as A
-from fruitarm.designer import FRUIT_NAMES, design_arm, load_fruits
+from fruitarm.designer import FRUIT_NAMES, PHYSICAL_INERTIA, design_arm, load_fruits
 from fruitarm.io import data_path
 
 
@@ -53,7 +53,7 @@ def test_design_matches_design_arm(url, case, rule):
     fr["front"][0] += 0.05
     status, body = post(url, "/api/design", {"fruits": fr, "rule": rule})
     doc = json.loads(body)
-    ref = design_arm(fr, rule=rule)
+    ref = design_arm(fr, rule=rule, inertia=PHYSICAL_INERTIA)  # the app's mass model
     assert status == 200 and doc["ok"]
     assert (doc["a"], doc["b"], doc["d"]) == pytest.approx((ref.a, ref.b, ref.d), abs=1e-12)
     cyc = ref.pick_cycle() if not ref.unreachable() else None

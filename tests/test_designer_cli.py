@@ -9,7 +9,7 @@ import sys
 import numpy as np
 import pytest
 
-from fruitarm.designer import FRUIT_NAMES, design_arm, load_fruits
+from fruitarm.designer import FRUIT_NAMES, PHYSICAL_INERTIA, design_arm, load_fruits
 from fruitarm.io import data_path, thesis_results
 
 RES = thesis_results()
@@ -33,16 +33,23 @@ def fruit_args(fruits):
     return out
 
 
-@pytest.mark.parametrize("case", ("peach", "citrus", "hedge"))
-def test_json_of_the_bundled_trees(case):
-    rc, out, err = run("design", "--fruits", case, "--json")
+@pytest.mark.parametrize(
+    "case, inertia",
+    [("peach", None), ("citrus", None), ("hedge", None), ("peach", "suspension")],
+)
+def test_json_of_the_bundled_trees(case, inertia):
+    """By default the physically possible mass model; ``--inertia suspension`` the thesis's
+    (``design_arm``'s default, which reproduces the thesis's tables)."""
+    extra = [] if inertia is None else ["--inertia", inertia]
+    rc, out, err = run("design", "--fruits", case, "--json", *extra)
     assert rc == 0, err
     doc = json.loads(out)
     assert set(doc) == {"a", "b", "d", "max_torque"}
     for k in ("a", "b", "d"):
         ref = RES[f"ch5.{case}.{k}"]
         assert abs(doc[k] - ref["value"]) <= ref["tolerance"]
-    lib = design_arm(load_fruits(case)).max_torques()
+    kw = {} if inertia is not None else {"inertia": PHYSICAL_INERTIA}
+    lib = design_arm(load_fruits(case), **kw).max_torques()
     assert list(doc["max_torque"]) == list(FRUIT_NAMES)
     for name in FRUIT_NAMES:
         assert doc["max_torque"][name] == pytest.approx(list(lib[name]), rel=1e-12)
@@ -236,3 +243,19 @@ def test_coordinates_beyond_the_designers_range(value, tmp_path):
     rc, out, err = run("design", *args, "--report", tmp_path / "r")
     assert rc == 2 and out == "" and not (tmp_path / "r").exists()
     assert err.count("\n") == 1 and f"+-{MAX_COORDINATE:g} m" in err and "highest." in err
+
+
+def test_urdf_of_the_thesis_scaling_is_refused_unless_allowed(tmp_path):
+    path = tmp_path / "arm.urdf"
+    rc, out, err = run("design", "--fruits", "peach", "--inertia", "suspension", "--urdf", path)
+    assert rc == 1 and len(err.strip().splitlines()) == 1 and "Traceback" not in err
+    assert "--urdf: robot 'designed arm a=1.651 m' is not physically possible: link 2" in err
+    assert "--allow-impossible" in err and not path.exists()
+    rc, _, err = run(
+        "design", "--fruits", "peach", "--inertia", "suspension", "--urdf", path,
+        "--allow-impossible",
+    )  # fmt: skip
+    assert rc == 0, err
+    assert "WARNING: physically impossible inertial parameters" in path.read_text()
+    rc, _, err = run("design", "--fruits", "peach", "--urdf", path)  # the default: possible
+    assert rc == 0 and err == "" and "WARNING" not in path.read_text()

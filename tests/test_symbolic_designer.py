@@ -34,7 +34,9 @@ def test_equals_the_numeric_scaled_arm(model, length):
     )
 
 
-@pytest.mark.parametrize("kw", [dict(offsets="puma"), dict(inertia="cube"), dict(motor=True)])
+@pytest.mark.parametrize(
+    "kw", [dict(offsets="puma"), dict(inertia="cube"), dict(inertia="stretch"), dict(motor=True)]
+)
 def test_variants_equal_the_numeric_arm(kw):
     length = 1.2
     A, B, C, G = sy.designer_arm_dynamics(**kw)

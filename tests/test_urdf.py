@@ -16,7 +16,8 @@ from hypothesis import strategies as st
 
 import fruitarm
 from fruitarm import dh_robot, puma560
-from fruitarm.designer import design_arm, load_fruits, scaled_arm
+from fruitarm.designer import PHYSICAL_INERTIA, design_arm, load_fruits, scaled_arm
+from fruitarm.inertial import ImpossibleInertiaError, inertia_from_second_moment
 from fruitarm.se3 import rotx, roty, rotz, rt2tr
 from fruitarm.urdf import UNBOUNDED, UNLIMITED, joint_friction, rpy, to_urdf, write_urdf
 
@@ -32,7 +33,9 @@ def _mixed_robot():
     base = rt2tr(rotz(0.7) @ roty(-0.4) @ rotx(1.1), [0.3, -0.2, 1.5])
     tool = rt2tr(rotx(0.2) @ roty(np.pi / 2), [0.01, 0.02, 0.15])
     A = rng.normal(size=(5, 3, 3))
-    inertia = np.einsum("nij,nkj->nik", A, A) * 0.01
+    mass = np.array([3.0, 2.0, 1.5, 0.8, 0.3])
+    spread = np.einsum("nij,nkj->nik", A, A) * 0.01  # second moment per kg: a real body
+    inertia = mass[:, None, None] * inertia_from_second_moment(spread)
     return dh_robot(
         alpha=[np.pi / 2, 0.3, -np.pi / 2, np.pi / 2, 0.0],
         a=[0.1, 0.5, 0.0, 0.2, 0.05],
@@ -41,7 +44,7 @@ def _mixed_robot():
         theta=[0.0, 0.4, 0.0, 0.0, 0.0],
         joint="RPRRP",
         qlim=[[-2, 2], [0, 0.8], [-np.inf, 1.0], [-np.inf, np.inf], [-np.inf, np.inf]],
-        mass=[3.0, 2.0, 1.5, 0.8, 0.3],
+        mass=mass,
         com=rng.normal(scale=0.1, size=(5, 3)),
         inertia=inertia,
         Jm=[1e-4, 2e-4, 0, 3e-5, 1e-5],
@@ -59,10 +62,19 @@ ROBOTS = {
     "puma thesis": puma560("thesis"),
     "puma consensus": puma560("consensus"),
     "designed a=0.3": scaled_arm(0.3, b=0.5, d=0.8),
-    "designed a=1.2 puma offsets": scaled_arm(1.2, b=2.0, d=-1.0, offsets="puma"),
-    "designed citrus": design_arm(load_fruits("citrus")).robot,
+    "designed a=1.2 puma offsets": scaled_arm(
+        1.2, b=2.0, d=-1.0, offsets="puma", inertia=PHYSICAL_INERTIA
+    ),
+    "designed citrus": design_arm(load_fruits("citrus"), inertia=PHYSICAL_INERTIA).robot,
+    "designed citrus, thesis scaling": design_arm(load_fruits("citrus")).robot,
     "mixed RPRRP": _mixed_robot(),
 }
+#: Not physically possible (tests/test_inertial.py says why): written with allow_impossible.
+IMPOSSIBLE = {"puma consensus", "designed citrus, thesis scaling"}
+
+
+def _urdf(key, **kw):
+    return to_urdf(ROBOTS[key], allow_impossible=key in IMPOSSIBLE, **kw)
 
 
 def _pin_q(model, q):
@@ -104,7 +116,7 @@ def test_the_package_under_test_is_this_worktree():
 @pytest.mark.parametrize("key", ROBOTS)
 def test_pinocchio_rnea_and_tool_frame_match_fruitarm(key):
     robot = ROBOTS[key]
-    model = pin.buildModelFromXML(to_urdf(robot))
+    model = pin.buildModelFromXML(_urdf(key))
     assert model.nv == robot.n
     assert np.allclose(model.gravity.linear, robot.gravity)  # all use the default
     q, qd, qdd = _states(robot, np.random.default_rng(2014))
@@ -118,7 +130,7 @@ def test_pinocchio_rnea_and_tool_frame_match_fruitarm(key):
 @pytest.mark.parametrize("key", ROBOTS)
 def test_joint_limits_damping_and_friction_reach_pinocchio(key):
     robot = ROBOTS[key]
-    model = pin.buildModelFromXML(to_urdf(robot, effort=np.arange(1.0, robot.n + 1)))
+    model = pin.buildModelFromXML(_urdf(key, effort=np.arange(1.0, robot.n + 1)))
     damping, friction, _ = joint_friction(robot)
     assert np.allclose(model.damping, damping, rtol=1e-15, atol=0)
     assert np.allclose(model.friction, friction, rtol=1e-15, atol=0)
@@ -198,7 +210,7 @@ def _read_yourdfpy(xml, caplog):
 @pytest.mark.parametrize("key", ROBOTS)
 def test_yourdfpy_reads_it_without_warnings(key, caplog):
     robot = ROBOTS[key]
-    urdf = _read_yourdfpy(to_urdf(robot, name=f'{key} <&> "é"'), caplog)
+    urdf = _read_yourdfpy(_urdf(key, name=f'{key} <&> "é"'), caplog)
     names = [f"joint{j + 1}" for j in range(robot.n)]
     assert urdf.robot.name == f'{key} <&> "é"' and urdf.base_link == "world"
     assert urdf.actuated_joint_names == names
@@ -314,6 +326,7 @@ def dh_robots(draw):
         [draw(length), draw(length), draw(length)],
     )
     A = np.reshape(draw(st.lists(length, min_size=9 * n, max_size=9 * n)), (n, 3, 3))
+    mass = np.array(vec(st.floats(0.0, 5.0)))
     return dh_robot(
         alpha=vec(twist),
         a=vec(length),
@@ -323,9 +336,9 @@ def dh_robots(draw):
         joint=joint,
         base=pose(),
         tool=pose(),
-        mass=vec(st.floats(0.0, 5.0)),
+        mass=mass,
         com=np.array([vec(length) for _ in range(3)]).T,
-        inertia=A @ A.transpose(0, 2, 1),
+        inertia=mass[:, None, None] * inertia_from_second_moment(A @ A.transpose(0, 2, 1)),
     )
 
 
@@ -346,7 +359,7 @@ def test_urdf_placements_put_the_tool_where_fkine_does(a):
     from fruitarm.designer import scaled_arm
     from fruitarm.pinocchio import urdf_placements
 
-    arm = scaled_arm(a, 1.2, 1.8)
+    arm = scaled_arm(a, 1.2, 1.8, inertia=PHYSICAL_INERTIA)
     q = np.array([0.3, -0.7, 0.9])
     names, T = urdf_placements(to_urdf(arm), q)
     assert names[0] == "world" and names[-1] == "tool" and T.shape == (len(names), 4, 4)
@@ -386,3 +399,40 @@ def test_joint_placements_compose_to_fkine(robot, seed):
         M = transl(0, 0, q[j]) if robot.prismatic[j] else rt2tr(rotz(q[j]), [0, 0, 0])
         T = T @ origins[j] @ M
     np.testing.assert_allclose(T @ rests[-1] @ robot.tool, robot.fkine(q), atol=1e-12)
+
+
+def test_impossible_robot_is_refused_with_the_findings():
+    arm = design_arm(load_fruits("peach")).robot  # the thesis's scaling, a = 1.651 m
+    with pytest.raises(ImpossibleInertiaError, match="not physically possible") as err:
+        to_urdf(arm)
+    msg = str(err.value)
+    assert "link 2 (index 1): triangle inequality fails: Iyy - (Ixx + Izz) = 21 kg m^2" in msg
+    assert [f.condition for f in err.value.findings] == ["triangle inequality", "pseudo-inertia"]
+    assert isinstance(err.value, ValueError)
+
+
+def test_allow_impossible_writes_it_and_says_so():
+    arm = design_arm(load_fruits("peach")).robot
+    xml = to_urdf(arm, allow_impossible=True)
+    comment = _comment_of(xml)
+    assert "WARNING: physically impossible inertial parameters" in comment
+    assert "link 2 (index 1): triangle inequality fails" in comment
+    assert "WARNING" not in to_urdf(scaled_arm(1.651, inertia=PHYSICAL_INERTIA))
+    model = pin.buildModelFromXML(xml)  # what it holds is the robot as given
+    q, qd, qdd = _states(arm, np.random.default_rng(8), 50)
+    data = model.createData()
+    tau_pin = np.array([pin.rnea(model, data, *s).copy() for s in zip(_pin_q(model, q), qd, qdd)])
+    assert np.abs(tau_pin - arm.nomotor().rne(q, qd, qdd)).max() < RNE_TOL
+
+
+def test_frame_only_links_have_zero_mass_inertials():
+    """No reader may fill in a default inertial (PyBullet: 1 kg) for base_link or tool."""
+    robot = dh_robot([0, 0], [1.0, 1.0], [0, 0], mass=[0.0, 2.0], inertia=[np.zeros((3, 3))] * 2)
+    root = ET.fromstring(to_urdf(robot))
+    links = {link.get("name"): link for link in root.iter("link")}
+    assert links["world"].find("inertial") is None  # the world is no body
+    for name in ("base_link", "link1", "tool"):
+        inertial = links[name].find("inertial")
+        assert inertial is not None and float(inertial.find("mass").get("value")) == 0.0
+        assert all(float(v) == 0.0 for v in inertial.find("inertia").attrib.values())
+    assert float(links["link2"].find("inertial").find("mass").get("value")) == 2.0

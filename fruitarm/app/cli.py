@@ -7,6 +7,7 @@ Subcommand ``design`` — the Fruit Picking Arm Designer of thesis Ch. 5::
     python -m fruitarm design --fruits tree.yaml --json
     python -m fruitarm design --fruits tree.yaml --report out/
     python -m fruitarm design --fruits peach --urdf arm.urdf
+    python -m fruitarm design --fruits peach --inertia suspension   # the thesis's mass model
     python -m fruitarm design --orchard data/orchards/sample.csv --cover 0.9 [--json]
 
 Subcommand ``app`` — the designer in the browser, served on 127.0.0.1 only::
@@ -17,7 +18,10 @@ Positions in m in the tree frame (origin at the trunk on the ground, x towards t
 ``--fruits`` takes a YAML file or a bundled tree (peach, citrus, hedge); single fruits given as
 options replace the file's. Output: a readable summary; ``--json`` prints
 ``{"a", "b", "d", "max_torque": {fruit: [t1, t2, t3]}}`` (m, N m); ``--report DIR`` writes the
-plots as PNG and a self-contained ``report.html`` into DIR.
+plots as PNG and a self-contained ``report.html`` into DIR. The links' mass model is
+``--inertia stretch`` (:data:`~fruitarm.designer.PHYSICAL_INERTIA`, physically possible) unless
+``--inertia suspension`` asks for the thesis's scaling (which reproduces its tables; its URDF
+is refused above a = 0.513 m unless ``--allow-impossible``).
 
 Exit status: 0 on success, 2 for bad input (one line on stderr naming the field and the problem,
 at most 400 characters with every echoed value shortened; no traceback, no output files), 1 if
@@ -32,10 +36,12 @@ import argparse
 import json
 import sys
 
-from ..designer import design_arm
-from ..designer.orchard import design_orchard, read_orchard
+from ..designer import PHYSICAL_INERTIA, design_arm, scaled_arm
 from ..designer.fruits import FRUIT_NAMES, bundled_trees, fruit_set, load_fruits
+from ..designer.orchard import design_orchard, read_orchard
 from ..designer.sizing import RULES
+from ..inertial import ImpossibleInertiaError
+from ..models import INERTIA
 from ..textsafe import LINE_CHARS, shorten
 from ..urdf import write_urdf
 
@@ -77,6 +83,14 @@ def build_parser() -> argparse.ArgumentParser:
         help=f"YAML file of the five fruits, or a bundled tree: {', '.join(bundled_trees())}",
     )
     d.add_argument("--rule", choices=RULES, default="thesis", help="sizing rule (default: thesis)")
+    d.add_argument(
+        "--inertia",
+        choices=INERTIA,
+        default=PHYSICAL_INERTIA,
+        help=f"mass model of the links (default: {PHYSICAL_INERTIA}, physically possible at "
+        "every length; suspension: the thesis's scaling, which reproduces Tables 5-1 and 5-2 "
+        "but is no real body above a = 0.513 m)",
+    )
     d.add_argument("--json", action="store_true", help="print the result as JSON")
     d.add_argument("--report", metavar="DIR", help="write PNG plots and report.html into DIR")
     _add_app_options(sub, d)
@@ -97,7 +111,7 @@ def _reasons(design) -> str:
 
 def _design(args):
     fr = fruit_set(_fruits(args))
-    return design_arm(fr, rule=args.rule)
+    return design_arm(fr, rule=args.rule, inertia=args.inertia)
 
 
 def main(argv=None) -> int:
@@ -128,7 +142,7 @@ def main(argv=None) -> int:
         except ReportError as exc:
             _error(f"{PROG} design: error: --report: {exc}")
             return exc.status
-    if args.urdf and _write_urdf(design, args.urdf):
+    if args.urdf and _write_urdf(design.robot, args):
         return 1
     if args.json:
         print(json.dumps(design.to_dict(), indent=2))
@@ -167,6 +181,12 @@ def _add_app_options(sub, design_parser) -> None:
         metavar="FILE",
         help="write the designed arm as URDF (with --orchard: the cover design)",
     )
+    design_parser.add_argument(
+        "--allow-impossible",
+        action="store_true",
+        help="with --urdf: write a physically impossible arm (e.g. --inertia suspension "
+        "above a = 0.513 m) instead of refusing it; the file says so",
+    )
 
 
 def _run_app(args) -> int:
@@ -182,10 +202,17 @@ def _run_app(args) -> int:
         return 2
 
 
-def _write_urdf(design, path) -> bool:
-    """Write ``design``'s URDF; True (and one line on stderr) on failure."""
+def _write_urdf(robot, args) -> bool:
+    """Write ``robot``'s URDF to ``args.urdf``; True (and one line on stderr) on failure."""
+    path = args.urdf
     try:
-        write_urdf(design.robot, path, name="fruit_picking_arm")
+        write_urdf(robot, path, name="fruit_picking_arm", allow_impossible=args.allow_impossible)
+    except ImpossibleInertiaError as exc:
+        _error(
+            f"{PROG} design: error: --urdf: {exc} (use --inertia {PHYSICAL_INERTIA}, "
+            "or --allow-impossible to write it anyway)"
+        )
+        return True
     except OSError as exc:
         _error(f"{PROG} design: error: --urdf: cannot write {shorten(path, 200)}: {exc.strerror}")
         return True
@@ -215,7 +242,10 @@ def _run_orchard(args) -> int:
     except ValueError as exc:  # OrchardError: names the line or the option
         _error(f"{PROG} design: error: {exc}")
         return 2
-    if args.urdf and _write_urdf(result.cover.design, args.urdf):
-        return 1
+    if args.urdf:
+        cover = result.cover.design  # the same arm in the mass model asked for
+        arm = scaled_arm(cover.a, cover.b, cover.d, inertia=args.inertia)
+        if _write_urdf(arm, args):
+            return 1
     print(json.dumps(result.to_dict(), indent=2) if args.json else result.summary())
     return 0

@@ -13,6 +13,10 @@ second, a binding we control (127.0.0.1), an update that is one HTTP round trip 
 ms (the pick cycle uses the closed-form angles, ``pick_cycle(..., ik="closed")``), and a page
 whose every element a test can read by id.
 
+The arm's links use the physically possible mass model
+(:data:`~fruitarm.designer.PHYSICAL_INERTIA`, ``inertia="stretch"``), as the CLI does by default;
+its URDF is then one every simulator accepts.
+
 Endpoints (all answers JSON unless noted; a bad input is ``{"ok": false, "errors": {field:
 message}}`` with status 200, a bad request 400/413, a bug 500 - the server keeps serving):
 
@@ -44,6 +48,7 @@ import numpy as np
 from .. import urdf
 from ..designer import (
     FRUIT_NAMES,
+    PHYSICAL_INERTIA,
     RULES,
     FruitError,
     bundled_trees,
@@ -100,7 +105,7 @@ def design_payload(fruits, rule: str = "thesis") -> dict:
     """
     if rule not in RULES:
         raise ValueError(f"rule must be one of {', '.join(RULES)}, got {rule!r}")
-    d = design_arm(fruits, rule=rule)
+    d = design_arm(fruits, rule=rule, inertia=PHYSICAL_INERTIA)
     warnings = _warnings(d)
     ok = d.reach.within_limits
     cycle = motors = None
@@ -190,7 +195,7 @@ def fruits_from_yaml(text: str) -> dict:
 
 def report_html(fruits, rule: str = "thesis") -> str:
     """The designer's HTML report (the CLI's ``--report``) of a design, as one string."""
-    d = design_arm(fruits, rule=rule)
+    d = design_arm(fruits, rule=rule, inertia=PHYSICAL_INERTIA)
     with _RENDER, tempfile.TemporaryDirectory(prefix="fruitarm-app-") as tmp:
         write_report(d, Path(tmp) / "report")
         return (Path(tmp) / "report" / "report.html").read_text(encoding="utf-8")
@@ -198,14 +203,16 @@ def report_html(fruits, rule: str = "thesis") -> str:
 
 def urdf_text(fruits, rule: str = "thesis") -> str:
     """The URDF of the designed arm (``fruitarm.urdf.to_urdf``, deferred: a separate module)."""
-    return urdf.to_urdf(design_arm(fruits, rule=rule).robot, name="fruit_picking_arm")
+    return urdf.to_urdf(
+        design_arm(fruits, rule=rule, inertia=PHYSICAL_INERTIA).robot, name="fruit_picking_arm"
+    )
 
 
 def animation_html(fruits, rule: str = "thesis") -> str:
     """The pick cycle as a self-contained meshcat page (meshcat imported only here: heavy)."""
     from ..viz import meshcat as mc  # deferred: meshcat is heavy, only for the animation
 
-    d = design_arm(fruits, rule=rule)
+    d = design_arm(fruits, rule=rule, inertia=PHYSICAL_INERTIA)
     ok = d.reach.within_limits
     c = pick_cycle(
         d.robot,

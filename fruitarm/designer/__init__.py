@@ -13,7 +13,7 @@ coverage (:mod:`.coverage`), motor sizing (:mod:`.motors`), the pick-duration tr
 """
 
 from ..lazy import lazy_constants
-from .arm import base_pose, qready3, scaled_arm  # noqa: F401
+from .arm import PHYSICAL_INERTIA, base_pose, qready3, scaled_arm  # noqa: F401
 from .coverage import Coverage, ellipsoid, hedge_strip, read_fruits_csv, sphere  # noqa: F401
 from .cycle import PickCycle, peak_torques, pick_cycle  # noqa: F401
 from .design import Design, design_arm  # noqa: F401

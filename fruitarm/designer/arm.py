@@ -22,7 +22,13 @@ Built from :func:`fruitarm.puma560` (the thesis's parameters), never from litera
   change, so ``I ∝ k`` (``inertia="suspension"``, default; products of inertia, all zero for the
   Puma, scale as ``k^3``). Table 5-1's joint-1 column is
   reproduced to ~1 % with it; ``inertia="cube"`` (every axis ``k^3``) over-predicts joint 1 by up
-  to 7 % (reproduction report);
+  to 7 % (reproduction report). Beyond the thesis: ``"suspension"`` is not a real body above
+  ``a = 0.513 m`` (link 2's ``Iyy > Ixx + Izz``, :func:`fruitarm.models.scaling.suspension_limits`),
+  so the URDF writer refuses it there; ``inertia="stretch"`` (:data:`PHYSICAL_INERTIA`) is the
+  Puma's link stretched along its length at the same density, the same masses and centres of
+  gravity, ``I ∝ k`` about the long axis and a real body at every length. The designer's tools
+  (the CLI, the app, the report and their URDF) use it by default; ``scaled_arm`` and
+  ``design_arm`` keep the thesis's default, which the reproduction of Tables 5-1 and 5-2 uses;
 - **motors** — the Puma's rotor inertia and gear ratio of joints 1-3 are kept (``Jm G^2`` at the
   joint: it lifts the small arms' joint-3 torques to the printed values); **no friction**
   (``B = Tc = 0``: "the motor internal frictions are not considered");
@@ -41,6 +47,10 @@ from ..dh import Robot
 from ..lazy import lazy_constants
 from ..models import INERTIA, LONG_AXIS, OFFSETS, puma560, qready  # noqa: F401 (re-exported)
 from ..models.scaling import reference_lengths, scaled_parameters
+
+
+#: The physically possible mass model (:mod:`fruitarm.models.scaling`) the designer's tools use.
+PHYSICAL_INERTIA = "stretch"
 
 
 @functools.cache
