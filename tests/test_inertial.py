@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 
 from fruitarm import dh_robot, puma560
 from fruitarm.designer import PHYSICAL_INERTIA, design_arm, load_fruits, scaled_arm
+from fruitarm.designer.massmodel import link_margins, suspension_threshold, torque_change
 from fruitarm.inertial import (
     CONDITIONS,
     ImpossibleInertiaError,
@@ -223,3 +224,40 @@ def test_dh_robot_rejects_nothing_new():
     """The checks are reported, not enforced, when a robot is made (the thesis's arm exists)."""
     r = dh_robot([0], [1.0], [0], mass=[1.0], inertia=[np.diag([0.1, 3.0, 1.0])])
     assert not r.physically_possible
+
+
+# ------------------------------------------------------------ the torque change of the fix
+@pytest.mark.parametrize("tree", ["peach", "citrus", "hedge"])
+def test_possible_model_changes_joint_1_only(tree):
+    """Same masses, centres of gravity and long-axis moments: the gravity-dominated joints 2 and
+    3 move by under 1 %, joint 1 (which turns link 2 about its smaller across-axis moment, Iyy)
+    is 5 ... 20 % lower."""
+    c = torque_change(load_fruits(tree))
+    np.testing.assert_array_equal(c.thesis, design_arm(load_fruits(tree)).max_torque_array())
+    np.testing.assert_array_equal(
+        c.possible, design_arm(load_fruits(tree), inertia=PHYSICAL_INERTIA).max_torque_array()
+    )
+    rel = c.relative
+    assert np.nanmax(np.abs(rel[:, 1:])) < 0.01
+    j1 = rel[:, 0][np.isfinite(rel[:, 0])]
+    assert np.all((j1 < -0.05) & (j1 > -0.2))
+    assert np.all(c.largest() == np.nanmax(np.abs(c.change), axis=0))
+
+
+def test_no_change_at_the_pumas_own_length():
+    a = reference_lengths(puma560())[1]
+    fruits = {
+        k: np.array(v) * a / design_arm(load_fruits("citrus")).a
+        for k, v in load_fruits("citrus").as_dict().items()
+    }
+    c = torque_change(fruits)
+    assert c.a == pytest.approx(a, rel=1e-12)
+    np.testing.assert_allclose(c.possible, c.thesis, rtol=1e-12)
+
+
+def test_link_margin_changes_sign_at_the_threshold():
+    t = suspension_threshold()
+    assert t == pytest.approx(_analytic_limits()[1], rel=1e-12)
+    m = link_margins([t * 0.99, t * 1.01])
+    assert m[0] > 0 > m[1]
+    assert np.all(link_margins([0.2, 1.0, 3.0], inertia="stretch") > 0)
