@@ -153,12 +153,16 @@ def integrate(
                 f"t={float(stop.args[0]):.6g} s of {span[1]:g} s ({rhs.calls} "
                 "evaluations); raise max_time or loosen rtol/atol"
             ) from None
+        # solve_ivp returns empty lists, not arrays, when a terminal event comes before the
+        # first time of t_eval
+        st = np.asarray(sol.t, dtype=float)
+        sy = np.asarray(sol.y, dtype=float).reshape(x.size, st.size)
         if sol.status < 0:
-            where = sol.t[-1] if sol.t.size else t
+            where = st[-1] if st.size else t
             raise RuntimeError(f"fdyn: integration failed at t={where:.6g} s: {sol.message}")
-        keep = sol.t > t
-        ts.append(sol.t[keep])
-        xs.append(sol.y.T[keep])
+        keep = st > t
+        ts.append(st[keep])
+        xs.append(sy.T[keep])
         if sol.status == 0:
             break
         hit = [k for k, e in enumerate(sol.t_events) if e.size]

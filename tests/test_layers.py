@@ -39,6 +39,7 @@ LAYERS = {
     "models": 1,
     "designer": 2,
     "symbolic": 2,
+    "control": 2,
     "thesis": 3,
     "viz": 4,
     "app": 5,
@@ -46,7 +47,13 @@ LAYERS = {
     "__init__": 1,
 }
 #: Parts of one layer that must not import each other.
-SIBLINGS = {("designer", "symbolic"), ("symbolic", "designer")}
+SIBLINGS = {
+    ("designer", "symbolic"),
+    ("symbolic", "designer"),
+    ("designer", "control"),  # control is built on the designer, never the reverse
+    ("symbolic", "control"),
+    ("control", "symbolic"),
+}
 #: What a function may import, deferred (heavy or optional), and why.
 DEFERRABLE = {
     "pinocchio": "the reference, heavy and optional at run time",

@@ -9,6 +9,11 @@ Subcommand ``design`` — the Fruit Picking Arm Designer of thesis Ch. 5::
     python -m fruitarm design --fruits peach --urdf arm.urdf
     python -m fruitarm design --orchard data/orchards/sample.csv --cover 0.9 [--json]
 
+Subcommand ``control`` — a controller over the pick cycle (beyond the thesis,
+:mod:`fruitarm.app.cli_control`)::
+
+    python -m fruitarm control --fruits peach --controller computed-torque|pd-gravity|pid --json
+
 Subcommand ``app`` — the designer in the browser, served on 127.0.0.1 only::
 
     python -m fruitarm app [--port 8765]
@@ -32,6 +37,7 @@ import argparse
 import json
 import sys
 
+from . import cli_control
 from ..designer import design_arm
 from ..designer.orchard import design_orchard, read_orchard
 from ..designer.fruits import FRUIT_NAMES, bundled_trees, fruit_set, load_fruits
@@ -80,6 +86,7 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--json", action="store_true", help="print the result as JSON")
     d.add_argument("--report", metavar="DIR", help="write PNG plots and report.html into DIR")
     _add_app_options(sub, d)
+    cli_control.add_parser(sub)
     return p
 
 
@@ -109,6 +116,8 @@ def main(argv=None) -> int:
         return 2
     if args.command == "app":
         return _run_app(args)
+    if args.command == "control":
+        return cli_control.main(args, _error)
     if args.orchard is not None or args.cover is not None:
         return _run_orchard(args)
     try:
