@@ -98,6 +98,10 @@ sphinx:
     html_show_sourcelink: false
     html_theme_options:
       use_download_button: true
+      # One search box: the sidebar's field (the article header's button on a phone, where the
+      # sidebar is folded away; _static/fruitarm.css hides that button on a wide screen). Without
+      # this, pydata-sphinx-theme adds a second field to a header bar above the page.
+      navbar_persistent: []
     html_context:
       default_mode: light          # without it the theme logs "Got invalid theme mode" as an error
     nb_merge_streams: true
