@@ -42,7 +42,6 @@ import json
 import sys
 
 from ..designer import PHYSICAL_INERTIA, design_arm, scaled_arm
-from . import cli_control
 from ..designer.fruits import FRUIT_NAMES, bundled_trees, fruit_set, load_fruits
 from ..designer.orchard import design_orchard, read_orchard
 from ..designer.sizing import RULES
@@ -50,6 +49,7 @@ from ..inertial import ImpossibleInertiaError
 from ..models import INERTIA
 from ..textsafe import LINE_CHARS, shorten
 from ..urdf import write_urdf
+from . import cli_control
 
 PROG = "fruitarm"
 
@@ -57,7 +57,7 @@ PROG = "fruitarm"
 class _Parser(argparse.ArgumentParser):
     """argparse with one-line errors (exit 2) instead of usage + message."""
 
-    def error(self, message):  # noqa: D102 - argparse API
+    def error(self, message):
         self.exit(2, shorten(f"{self.prog}: error: {message}", LINE_CHARS) + "\n")
 
 
