@@ -14,6 +14,10 @@ we control (127.0.0.1), an update that is one HTTP round trip of a few tens of m
 cycle uses the closed-form angles, ``pick_cycle(..., ik="closed")``), and a page whose every
 element a test can read by id.
 
+The arm's links use the physically possible mass model
+(:data:`~fruitarm.designer.PHYSICAL_INERTIA`, ``inertia="stretch"``), as the CLI does by default;
+its URDF is then one every simulator accepts.
+
 Endpoints (all answers JSON unless noted; a bad input is ``{"ok": false, "errors": {field:
 message}}`` with status 200; a refused request 400/403/408/413/421/503 with ``{"request":
 message}``; a bug 500 - the server keeps serving):
@@ -50,6 +54,7 @@ from starlette.routing import Route
 from .. import urdf
 from ..designer import (
     FRUIT_NAMES,
+    PHYSICAL_INERTIA,
     RULES,
     FruitError,
     NoPickCycle,
@@ -105,7 +110,7 @@ def app_design(fruits, rule: str = "thesis"):
     :func:`~fruitarm.designer.design_arm` with :data:`IK`, so one pick cycle."""
     if rule not in RULES:
         raise ValueError(f"rule must be one of {', '.join(RULES)}, got {rule!r}")
-    return design_arm(fruits, rule=rule, ik=IK)
+    return design_arm(fruits, rule=rule, inertia=PHYSICAL_INERTIA, ik=IK)
 
 
 def design_payload(fruits, rule: str = "thesis") -> dict:
