@@ -4,8 +4,8 @@ against ``python -m fruitarm app --port 0`` started in a subprocess on 127.0.0.1
 It types new coordinates into the page and checks that a, b, d equal ``design_arm`` of the new
 fruits, that the torque plot changed, that invalid entries show their message beside the field
 while the last good design stays, that uploads (fruits YAML, orchard CSV) and downloads work, with
-no console error and no request leaving 127.0.0.1. It saves the screenshot the book links to,
-``book/images/app_screenshot.png``. Skipped only if ``/usr/bin/chromium`` is missing.
+no console error and no request leaving 127.0.0.1 (the screenshots the book shows are taken by
+tests/test_app_pages.py). Skipped only if ``/usr/bin/chromium`` is missing.
 """
 
 from __future__ import annotations
@@ -26,7 +26,6 @@ from fruitarm.designer.orchard import design_orchard, read_orchard
 from fruitarm.io import data_path
 
 ROOT = Path(__file__).resolve().parent.parent
-SCREENSHOT = ROOT / "book" / "images" / "app_screenshot.png"
 
 pytestmark = pytest.mark.skipif(
     not os.access(CHROMIUM, os.X_OK), reason=f"{CHROMIUM} is missing (make browser installs it)"
@@ -183,23 +182,4 @@ def test_uploads_and_downloads(app, page):
     got = page.wait_for("document.getElementById('orchard-out').dataset.result", timeout=60)
     ref = design_orchard(read_orchard(orchard), cover=0.9)
     assert json.loads(got) == pytest.approx({"average": ref.average.a, "cover": ref.cover.a})
-    check_clean(page, app)
-
-
-def test_screenshot_for_the_book(app, page):
-    page.evaluate(
-        "document.getElementById('tree').value = 'peach'; "
-        "document.getElementById('tree').dispatchEvent(new Event('change'))"
-    )
-    page.browser.pump(0.3)
-    assert page.wait_for(
-        "document.body.dataset.state === 'ok' && "
-        "document.getElementById('in-front-x').value == '0.603'",
-        timeout=20,
-    )
-    page.browser.pump(0.5)
-    check_abd(page, load_fruits("peach").as_dict())
-    SCREENSHOT.parent.mkdir(parents=True, exist_ok=True)
-    SCREENSHOT.write_bytes(page.screenshot(full_page=True))
-    assert SCREENSHOT.stat().st_size > 20_000
     check_clean(page, app)

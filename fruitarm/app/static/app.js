@@ -269,6 +269,11 @@ function draw3d() {
   }
   g.fillStyle = "#555";
   g.fillText("drag: rotate; pinch / scroll: zoom; x towards the robot, z up", 6, H - 4);
+  // for the tests: the label boxes, and whether every point of the scene is in the frame
+  cv.dataset.labels = JSON.stringify(boxes.map(b => [b[0], b[1] - 12, b[2], 13]));
+  cv.dataset.framed = String(all.map(P).every(q => q[0] >= 0 && q[0] <= W && q[1] >= 0 &&
+    q[1] <= H - 16));
+  cv.dataset.view = JSON.stringify({yaw, pitch, zoom});
 }
 function gestures() {                           // mouse, touch and pen: rotate and zoom
   const cv = $("view3d"), pts = new Map();

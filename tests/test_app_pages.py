@@ -1,0 +1,194 @@
+"""The designer page as a grower meets it, at 1280 px and on a 390 px phone (Playwright, the
+fixtures of tests/browser.py: nothing leaves 127.0.0.1, a console error fails the test).
+
+Against ``python -m fruitarm app --port 0``: the views never keep what no longer applies (no
+pick cycle: no plots, no motor table; the tree selector, the outlined field, the downloads
+while invalid, the orchard table), and on a phone the page fits its width, the number fields
+bring up the decimal keyboard, one finger turns the 3-D view and two pinch it, the labels do not
+overlap, the camera frames the scene, and the help explains every quantity. The screenshots the
+book shows (chapter 5) are regenerated here: book/images/app_screenshot.png (desktop) and
+book/images/app_phone.png (phone). Waits are written as functions (``() => ...``): the page's
+CSP forbids the eval a plain string predicate would need.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import select
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from browser import screenshot, stop
+from fruitarm.designer import load_fruits
+from fruitarm.io import data_path
+
+ROOT = Path(__file__).resolve().parent.parent
+IMAGES = ROOT / "book" / "images"
+
+
+@pytest.fixture(scope="module")
+def app():
+    """Base URL of ``python -m fruitarm app --port 0``."""
+    env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "fruitarm", "app", "--port", "0"],
+        cwd=ROOT,
+        env=env,
+        stdout=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        ready = select.select([proc.stdout], [], [], 60)[0]
+        line = proc.stdout.readline() if ready else ""
+        assert "http://127.0.0.1:" in line, f"the app did not start: {line!r}"
+        yield line[line.index("http") :].split()[0]
+    finally:
+        stop(proc)
+
+
+def open_app(page, url):
+    page.goto(url)
+    page.wait_for_function("() => document.body.dataset.state === 'ok'", timeout=60_000)
+
+
+def typed(page, field: str, text: str, state: str = "ok") -> None:
+    """Replace a field's text by typing; wait for the server's answer."""
+    seq = page.evaluate("Number(document.body.dataset.seq || 0)")
+    page.fill(f"#{field}", text)
+    page.wait_for_function(
+        f"() => Number(document.body.dataset.seq) > {seq} && "
+        f"document.body.dataset.state === '{state}'",
+        timeout=30_000,
+    )
+
+
+def overlaps(boxes) -> list:
+    return [
+        (a, b)
+        for i, a in enumerate(boxes)
+        for b in boxes[i + 1 :]
+        if a[0] < b[0] + b[2] and b[0] < a[0] + a[2] and a[1] < b[1] + b[3] and b[1] < a[1] + a[3]
+    ]
+
+
+def test_desktop_views_follow_the_inputs(page, app):
+    open_app(page, app)
+    assert page.input_value("#tree") == "peach"
+    typed(page, "in-front-x", "0.75")
+    assert page.input_value("#tree") == ""  # edited: no longer the peach tree
+    typed(page, "in-front-x", "0.603")
+    assert page.input_value("#tree") == "peach"
+    status = page.inner_text("#status")
+    assert "pick cycle over highest, lowest, left, right, front (closed-form IK)" in status
+    # editing the highest z below the lowest: the field edited is outlined, not the lowest row
+    typed(page, "in-highest-z", "0.1", state="invalid")
+    assert page.evaluate("document.getElementById('in-highest-z').classList.contains('bad')")
+    assert page.locator("input.bad").count() == 1
+    assert "above the highest" in page.inner_text("#err-highest")
+    page.click("#dl-json")  # no download of the last valid design while the inputs are invalid
+    assert "the inputs are invalid" in page.inner_text("#err-download")
+    typed(page, "in-highest-z", "2.012")
+    assert page.locator("input.bad").count() == 0
+    # no pick cycle: the plots and the motor table of the previous design go, and it says why
+    page.evaluate(
+        "render({...last, cycle: null, motors: null, no_cycle: 'no pick cycle: test reason',"
+        " scene: {...last.scene, poses: []}})"
+    )
+    for plot in ("#plot-angles", "#plot-torques"):
+        assert page.locator(f"{plot} path").count() == 0
+        assert "no pick cycle: test reason" in page.text_content(plot)
+    assert page.locator("#motors tr").count() == 0
+    assert "no motor sizing: no pick cycle" in page.inner_text("#motors-none")
+    typed(page, "in-front-x", "0.604")
+    assert page.locator("#plot-torques path.joint1").count() == 1
+    assert page.locator("#motors tr").count() == 4
+    # an orchard error leaves no table of an earlier orchard
+    page.set_input_files("#orchard", str(data_path("orchards", "sample.csv")))
+    page.click("#orchard-run")
+    page.wait_for_function(
+        "() => document.getElementById('orchard-out').dataset.result", timeout=90_000
+    )
+    page.fill("#cover", "1.5")
+    page.click("#orchard-run")
+    page.wait_for_function(
+        "() => document.getElementById('err-orchard').textContent.includes('cover: must be')",
+        timeout=60_000,
+    )
+    assert page.locator("#orchard-out table").count() == 0
+    assert "--cover" not in page.inner_text("#err-orchard")
+    # the screenshot the book shows: the peach tree, its design
+    page.fill("#cover", "0.9")
+    page.select_option("#tree", "peach")
+    page.wait_for_function(
+        "() => document.body.dataset.state === 'ok' && "
+        "document.getElementById('in-front-x').value == '0.603'"
+    )
+    page.wait_for_timeout(300)
+    boxes = json.loads(page.get_attribute("#view3d", "data-labels"))
+    assert len(boxes) == 5 and overlaps(boxes) == []
+    assert page.get_attribute("#view3d", "data-framed") == "true"
+    shot = screenshot(page, IMAGES / "app_screenshot.png")
+    assert shot.stat().st_size > 20_000
+
+
+def touch(cdp, kind, points):
+    cdp.send(
+        "Input.dispatchTouchEvent",
+        {"type": kind, "touchPoints": [{"x": x, "y": y, "id": i} for i, (x, y) in points]},
+    )
+
+
+def test_phone_layout_touch_and_help(phone_page, app):
+    page = phone_page
+    open_app(page, app)
+    assert "width=device-width" in page.get_attribute("meta[name=viewport]", "content")
+    # one column that fits 390 px: nothing wider than the screen, plots and view included
+    assert page.evaluate("document.documentElement.scrollWidth") <= 390
+    for sel in ("#plot-angles", "#plot-torques", "#view3d", "#inputs", "#outputs"):
+        box = page.locator(sel).bounding_box()
+        assert box["x"] >= 0 and box["x"] + box["width"] <= 390, sel
+    assert page.evaluate("parseFloat(getComputedStyle(document.body).fontSize)") >= 14
+    modes = page.evaluate(
+        "[...document.querySelectorAll('#fruits input, #cover')].map(i => i.inputMode)"
+    )
+    assert len(modes) == 16 and set(modes) == {"decimal"}
+    # the 3-D view: one finger turns it, two fingers pinch it
+    page.locator("#view3d").scroll_into_view_if_needed()
+    box = page.locator("#view3d").bounding_box()
+    cx, cy = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+    view = json.loads(page.get_attribute("#view3d", "data-view"))
+    cdp = page.context.new_cdp_session(page)
+    touch(cdp, "touchStart", [(0, (cx, cy))])
+    for k in range(1, 6):
+        touch(cdp, "touchMove", [(0, (cx + 12 * k, cy + 4 * k))])
+    touch(cdp, "touchEnd", [])
+    turned = json.loads(page.get_attribute("#view3d", "data-view"))
+    assert turned["yaw"] > view["yaw"] + 0.3 and turned["zoom"] == view["zoom"]
+    touch(cdp, "touchStart", [(0, (cx - 20, cy)), (1, (cx + 20, cy))])
+    for k in range(1, 6):
+        touch(cdp, "touchMove", [(0, (cx - 20 - 8 * k, cy)), (1, (cx + 20 + 8 * k, cy))])
+    touch(cdp, "touchEnd", [])
+    pinched = json.loads(page.get_attribute("#view3d", "data-view"))
+    assert pinched["zoom"] > 1.5 * turned["zoom"]
+    page.evaluate("zoom = 1; yaw = -0.9; pitch = 0.35; draw3d()")
+    assert page.get_attribute("#view3d", "data-framed") == "true"
+    assert overlaps(json.loads(page.get_attribute("#view3d", "data-labels"))) == []
+    # the help: every quantity the page shows, and how to measure the five fruits
+    page.tap("#help summary")
+    glossary = page.inner_text("#glossary")
+    for term in ("a, b, d", "|G|", "Motor RMS", "D-H", "Peak torque", "Inverse Dynamics"):
+        assert term in glossary, term
+    assert page.locator("#guide li").count() == 5
+    assert page.locator("#help").bounding_box()["width"] <= 390
+    page.tap("#help summary")
+    # typing on the phone redesigns the arm as on the desktop
+    typed(page, "in-front-x", "0.65")
+    assert page.locator("#plot-torques path").count() == 3
+    typed(page, "in-front-x", str(load_fruits("peach").front[0]))
+    page.evaluate("window.scrollTo(0, 0)")
+    shot = screenshot(page, IMAGES / "app_phone.png")
+    assert shot.stat().st_size > 20_000
