@@ -2,13 +2,20 @@
 is one line on stderr (exit 1), a closed pipe (``| head``) ends quietly, Ctrl-C exits 130."""
 
 import os
+import signal
 import sys
 
 from .app.cli import PROG, main
 from .textsafe import shorten
 
 
+def _terminated(signum, frame):
+    """SIGTERM ends the command as Ctrl-C does: cleanly (a report being written is undone)."""
+    raise KeyboardInterrupt
+
+
 def run() -> int:
+    signal.signal(signal.SIGTERM, _terminated)
     try:
         status = main()
         sys.stdout.flush()

@@ -12,10 +12,13 @@ with the value.
 '{0: [0, 0, 0, 0, 0, 0, ...], 1: [1, 1, 1, 1, 1, 1, ...], 2: [2, 2, 2, 2, 2, 2, ...], ...}'
 >>> shorten("line one\\nline two" + "x" * 500, 40)
 'line one line two ... xxxxxxxxxxxxxxxxxx'
+>>> printable("tree \\x1b[31mred\\x1b[0m \\x1b]0;title\\x07ok\\nnext\\x07")
+'tree red ok\\nnext?'
 """
 
 from __future__ import annotations
 
+import re
 import reprlib
 
 #: Longest echo of one value (characters).
@@ -79,8 +82,24 @@ def label(key, limit: int = 60) -> str:
 
 
 def shorten(text: str, limit: int = LINE_CHARS) -> str:
-    """``text`` on one line (line breaks and other control characters become spaces) and in at
-    most ``limit`` characters (the middle cut out)."""
+    """``text`` on one line (terminal escape sequences removed, line breaks and other control
+    characters become spaces) and in at most ``limit`` characters (the middle cut out)."""
     text = _cut(str(text), limit + 64)  # bound the work before cleaning
-    text = "".join(c if c.isprintable() else " " for c in text)
+    text = "".join(c if c.isprintable() else " " for c in _ESCAPE.sub("", text))
     return _cut(text, limit)
+
+
+#: Terminal escape sequences: CSI (``ESC [ ... final``, colours, cursor moves), OSC (``ESC ]
+#: ... BEL`` or ``ESC \\``, window titles, hyperlinks), and any other ``ESC x`` pair; C1 CSI/OSC.
+_ESCAPE = re.compile(
+    r"\x1b\[[0-?]*[ -/]*[@-~]|\x9b[0-?]*[ -/]*[@-~]"
+    r"|(?:\x1b\]|\x9d)[^\x07\x1b\x9c]*(?:\x07|\x1b\\|\x9c)?|\x1b[@-_]?"
+)
+
+
+def printable(text: str) -> str:
+    """``text`` safe to write to a terminal: escape sequences removed, every other control
+    character but line breaks and tabs shown as ``?`` (a tree name read from a file cannot
+    recolour the terminal, retitle its window or move its cursor)."""
+    text = _ESCAPE.sub("", str(text))
+    return "".join(c if c.isprintable() or c in "\n\t" else "?" for c in text)

@@ -387,12 +387,18 @@ def write_urdf(robot: Robot, path, name: str | None = None, **kw) -> Path:
     ('puma.urdf', 8)
     """
     text = to_urdf(robot, name, **kw)  # errors before anything is written
+    if os.fspath(path) == "":
+        raise ValueError("the URDF file name is empty")
     path = Path(os.fspath(path))
     folder = path.parent
     if not folder.is_dir():
         raise FileNotFoundError(f"path {str(path)!r}: folder {str(folder)!r} does not exist")
-    mode = path.stat().st_mode & 0o7777 if path.exists() else 0o644
-    fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{path.name}.", suffix=".tmp")
+    if os.path.lexists(path) and not path.is_symlink() and not path.is_file():
+        kind = "a directory" if path.is_dir() else "not a regular file (a FIFO, device or socket)"
+        raise ValueError(f"{str(path)[:200]!r} is {kind}: refusing to replace it")
+    mode = path.stat().st_mode & 0o7777 if path.is_file() else 0o644
+    # a short temporary name: the target's own may already be near the 255-byte limit
+    fd, tmp = tempfile.mkstemp(dir=folder, prefix=".fruitarm-urdf-", suffix=".tmp")
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
             fh.write(text)

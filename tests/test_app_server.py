@@ -236,7 +236,7 @@ def test_huge_csv_field_is_a_message(server):
     _, port, _ = server
     text = "tree,fruit,x,y,z\n" + "t1,highest," + "1" * 200_000 + ",0,2\n"
     status, _, body = request(port, "POST", "/api/orchard", {"text": text, "format": "csv"})
-    assert status == 200 and "line 2" in error(body) and "characters" in error(body)
+    assert status == 400 and "line 2" in error(body) and "characters" in error(body)
 
 
 def test_too_big_an_orchard_is_refused_up_front(server):

@@ -161,3 +161,66 @@ def test_report_into_a_mount_point(tmp_path):
     assert lines[:2] == ["rc=0", "tmpfs"], p.stdout + p.stderr
     assert lines[2:6] == NAMES and lines[6] == "<!DOCTYPE", p.stdout
     assert list(d.iterdir()) == []  # the mount lived in the namespace only
+
+
+@pytest.mark.parametrize("when", ["render", "move"])
+def test_an_interrupt_leaves_no_staging_folder(design, tmp_path, monkeypatch, when):
+    """Ctrl-C while the PNGs are written or while they are moved: DIR ends as it was, with no
+    hidden ``.fruitarm-report-*`` folder (and is removed when the report made it)."""
+    old = tmp_path / "old"
+    old.mkdir()
+    (old / "report.html").write_text("old report")
+    calls = []
+
+    def interrupt(*args):
+        calls.append(args)
+        raise KeyboardInterrupt
+
+    if when == "render":
+        monkeypatch.setattr(H.style, "save", interrupt)
+    else:
+        failing = H._move
+
+        def move(src, dst):
+            if calls:
+                interrupt()
+            calls.append(dst)
+            failing(src, dst)
+
+        monkeypatch.setattr(H, "_move", move)
+    for d in (old, tmp_path / "new"):
+        before = snapshot(d) if d.exists() else None
+        calls.clear()
+        with pytest.raises(KeyboardInterrupt):
+            H.write_report(design, d)
+        assert calls
+        assert (snapshot(d) if d.exists() else None) == before
+
+
+def test_sigterm_during_the_report_leaves_all_or_nothing(tmp_path):
+    """A real process ended by SIGTERM part-way (after 1.5 and 4 s): the folder holds the whole
+    report or nothing, and never a staging folder."""
+    import signal
+    import time
+
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    for delay in (1.5, 4.0):
+        d = tmp_path / f"r{delay:g}"
+        p = subprocess.Popen(
+            [sys.executable, "-m", "fruitarm", "design", "--fruits", "peach", "--report", str(d)],
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.PIPE,
+            text=True,
+            env=env,
+        )
+        time.sleep(delay)
+        p.send_signal(signal.SIGTERM)
+        _, err = p.communicate(timeout=120)
+        assert "Traceback" not in err
+        if d.exists():
+            names = sorted(x.name for x in d.iterdir())
+            assert names in ([], NAMES), names
+        if p.returncode == 0:
+            assert sorted(x.name for x in d.iterdir()) == NAMES
+        else:
+            assert p.returncode == 130 and not d.exists()

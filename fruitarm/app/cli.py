@@ -47,7 +47,7 @@ from ..designer.orchard import design_orchard, read_orchard
 from ..designer.sizing import RULES
 from ..inertial import ImpossibleInertiaError
 from ..models import INERTIA
-from ..textsafe import LINE_CHARS, shorten
+from ..textsafe import LINE_CHARS, printable, shorten
 from ..urdf import write_urdf
 from . import cli_control
 
@@ -133,6 +133,10 @@ def main(argv=None) -> int:
         return _run_app(args)
     if args.command == "control":
         return cli_control.main(args, _error)
+    for opt in ("fruits", "report", "urdf", "orchard", "cover"):
+        if getattr(args, opt, None) == "":
+            _error(f"{PROG} design: error: --{opt}: the value is empty")
+            return 2
     if args.orchard is not None or args.cover is not None:
         return _run_orchard(args)
     try:
@@ -152,14 +156,14 @@ def main(argv=None) -> int:
         except ReportError as exc:
             _error(f"{PROG} design: error: --report: {exc}")
             return exc.status
-    if args.urdf and _write_urdf(design.robot, args):
-        return 1
+    if args.urdf and (status := _write_urdf(design.robot, args)):
+        return status
     if args.json:
         print(json.dumps(design.to_dict(), indent=2))
     else:
-        print(design.summary())
+        print(printable(design.summary()))
         if args.report:
-            print(f"report written to {args.report}")
+            print(printable(f"report written to {args.report}"))
     return 0
 
 
@@ -212,8 +216,10 @@ def _run_app(args) -> int:
         return 2
 
 
-def _write_urdf(robot, args) -> bool:
-    """Write ``robot``'s URDF to ``args.urdf``; True (and one line on stderr) on failure."""
+def _write_urdf(robot, args) -> int:
+    """Write ``robot``'s URDF to ``args.urdf``; the exit status: 0, 1 (cannot or may not write)
+    or 2 (a refused target: a directory, FIFO or device is never replaced), one line on
+    stderr."""
     path = args.urdf
     try:
         write_urdf(robot, path, name="fruit_picking_arm", allow_impossible=args.allow_impossible)
@@ -222,14 +228,14 @@ def _write_urdf(robot, args) -> bool:
             f"{PROG} design: error: --urdf: {exc} (use --inertia {PHYSICAL_INERTIA}, "
             "or --allow-impossible to write it anyway)"
         )
-        return True
+        return 1
     except OSError as exc:
         _error(f"{PROG} design: error: --urdf: cannot write {shorten(path, 200)}: {exc.strerror}")
-        return True
+        return 1
     except ValueError as exc:  # e.g. a name or path the writer refuses
         _error(f"{PROG} design: error: --urdf: {exc}")
-        return True
-    return False
+        return 2
+    return 0
 
 
 def _run_orchard(args) -> int:
@@ -255,7 +261,7 @@ def _run_orchard(args) -> int:
     if args.urdf:
         cover = result.cover.design  # the same arm in the mass model asked for
         arm = scaled_arm(cover.a, cover.b, cover.d, inertia=args.inertia)
-        if _write_urdf(arm, args):
-            return 1
-    print(json.dumps(result.to_dict(), indent=2) if args.json else result.summary())
+        if status := _write_urdf(arm, args):
+            return status
+    print(json.dumps(result.to_dict(), indent=2) if args.json else printable(result.summary()))
     return 0

@@ -64,7 +64,7 @@ from ..designer import (
     motor_sizing,
 )
 from ..designer.fruits import fruits_from_text
-from ..designer.orchard import design_orchard, parse_orchard
+from ..designer.orchard import FieldTooLong, design_orchard, parse_orchard
 from ..textsafe import LINE_CHARS, shorten
 from ..viz.skeleton import skeleton
 from .designer_page import ASSETS, asset
@@ -342,6 +342,8 @@ async def _orchard(request):
         )
     except TooBig as exc:
         return JSONResponse(_error(exc), status_code=413)
+    except FieldTooLong as exc:  # not a file of fruit positions at all
+        return JSONResponse(_error(exc), status_code=400)
     except ValueError as exc:
         return JSONResponse(_error(exc))
     return JSONResponse({"ok": True, **out})

@@ -11,10 +11,13 @@ plays offline).
 from __future__ import annotations
 
 import base64
+import contextlib
 import html
 import os
 import shutil
+import signal
 import tempfile
+import threading
 from pathlib import Path
 
 import numpy as np
@@ -190,31 +193,49 @@ def write_report(design, directory) -> list[Path]:
     figs = _figures(design, cycle)
     animation = _animation(design, cycle)
     made = not target.exists()
-    try:
-        if made:
-            target.mkdir()
-        stage = Path(tempfile.mkdtemp(prefix=".fruitarm-report-", dir=target))
-    except OSError as exc:
-        if made and target.is_dir():
-            _rmdir(target)
-        raise ReportError(f"cannot write in {shorten(target, 200)}: {exc.strerror}") from None
+    stage = None
     names = [n for n, _ in PLOTS] + ["report.html"]
     try:
+        try:
+            with _held_interrupts():  # no Ctrl-C between making the folder and knowing it
+                if made:
+                    target.mkdir()
+                stage = Path(tempfile.mkdtemp(prefix=".fruitarm-report-", dir=target))
+        except OSError as exc:
+            raise ReportError(f"cannot write in {shorten(target, 200)}: {exc.strerror}") from None
         pngs = {}
         for name, fig in figs.items():
             style.save(fig, stage / name)
             pngs[name] = (stage / name).read_bytes()
         (stage / "report.html").write_text(page(design, pngs, animation), encoding="utf-8")
         _commit(stage, target, names)
-    except BaseException as exc:
-        shutil.rmtree(stage, ignore_errors=True)
-        if made:
-            _rmdir(target)
+    except BaseException as exc:  # Ctrl-C too: DIR ends as it was, no staging folder left
+        with _held_interrupts():
+            if stage is not None:
+                shutil.rmtree(stage, ignore_errors=True)
+            if made:
+                _rmdir(target)
         if isinstance(exc, OSError):
             raise ReportError(f"cannot write the report: {shorten(exc, 200)}") from None
         raise
-    shutil.rmtree(stage, ignore_errors=True)
+    with _held_interrupts():
+        shutil.rmtree(stage, ignore_errors=True)
     return [target / n for n in names]
+
+
+@contextlib.contextmanager
+def _held_interrupts():
+    """Hold Ctrl-C (SIGINT) and SIGTERM back while a staging folder is removed: a second
+    interrupt cannot leave half of it behind; it is delivered when the block ends."""
+    main = threading.current_thread() is threading.main_thread()
+    if not (main and hasattr(signal, "pthread_sigmask")):
+        yield
+        return
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
 
 
 def _rmdir(path: Path) -> None:

@@ -64,6 +64,8 @@ MAX_TREES = 100_000
 #: is some 27: about 2,200 trees, read in about 2 s by the pure-Python safe loader; larger
 #: orchards as CSV) and 10 levels of nesting (a tree's coordinate is 5 deep).
 YAML_LIMITS = YamlLimits(max_bytes=MAX_BYTES, max_aliases=10_000, max_nodes=60_000, max_depth=10)
+#: Trees a YAML orchard can hold within :data:`YAML_LIMITS` (a tree is about 27 values).
+YAML_TREES = YAML_LIMITS.max_nodes // 27
 _AX = ("x", "y", "z")
 
 
@@ -73,6 +75,10 @@ class OrchardError(ValueError):
     def __init__(self, message: str, field: str = "--orchard"):
         super().__init__(message)
         self.field = field
+
+
+class FieldTooLong(OrchardError):
+    """A CSV field over the csv module's limit (``csv.field_size_limit()``): not an orchard."""
 
 
 class Orchard(NamedTuple):
@@ -106,16 +112,19 @@ def _cells(line: str, number: int) -> list[str]:
         return next(csv.reader([line]))
     except csv.Error as exc:
         limit = csv.field_size_limit()
-        raise OrchardError(
+        raise FieldTooLong(
             f"--orchard: line {number}: a field longer than {limit} characters "
             f"({shorten(exc, 80)})"
         ) from None
 
 
 def _parse_csv(text: str) -> Orchard:
+    # lines end at \n or \r\n only (str.splitlines would also split at \f, \x1c, U+2028, ...
+    # and so number the lines differently from an editor)
+    lines = (ln.removesuffix("\r") for ln in text.split("\n"))
     rows = [
         (i, ln)
-        for i, ln in enumerate(text.splitlines(), start=1)
+        for i, ln in enumerate(lines, start=1)
         if ln.strip() and not ln.lstrip().startswith("#")
     ]
     if not rows:
@@ -185,7 +194,13 @@ def _parse_yaml(text: str) -> Orchard:
     try:
         root, doc = parse_yaml(text, YAML_LIMITS)
     except DataError as exc:
-        raise OrchardError(f"--orchard: {exc}") from None
+        hint = (
+            f" (a YAML orchard holds at most about {YAML_TREES:,} trees; a CSV file takes up to "
+            f"{MAX_TREES:,})"
+            if "values" in str(exc) or "nodes" in str(exc)
+            else ""
+        )
+        raise OrchardError(f"--orchard: {exc}{hint}") from None
     if not isinstance(doc, dict) or "trees" not in doc:
         raise OrchardError("--orchard: the YAML file needs a top-level 'trees' key")
     node = next(v for k, v in root.value if k.value == "trees")
@@ -235,6 +250,7 @@ def parse_orchard(text: str, fmt: str = "csv") -> Orchard:
     """An :class:`Orchard` from a file's text; ``fmt`` ``"csv"`` or ``"yaml"``."""
     if len(text.encode("utf-8")) > MAX_BYTES:
         raise OrchardError(f"--orchard: larger than the limit of {MAX_BYTES // 2**20} MiB")
+    text = text.removeprefix("\ufeff")  # a UTF-8 byte-order mark (spreadsheet exports)
     if fmt == "csv":
         return _parse_csv(text)
     if fmt in ("yaml", "yml"):
