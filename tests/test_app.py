@@ -241,3 +241,23 @@ def test_page_report_and_cli_show_one_pick_cycle(url, tmp_path):
     assert (
         cli._design(cli.build_parser().parse_args(["design", "--fruits", "citrus"])).ik == "closed"
     )
+
+
+def test_the_animation_camera_frames_the_arm_and_fruits():
+    """The animation's camera is outside the scene's box (not inside the base post) and sees
+    every fruit, the base and the arm's poses within its 75 degree view."""
+    from fruitarm.app.html_report import view_of
+    from fruitarm.viz.skeleton import skeleton
+
+    for tree in ("peach", "citrus", "hedge"):
+        d = A.app_design(load_fruits(tree).as_dict())
+        c = d.pick_cycle()
+        pts = np.concatenate(
+            [d.points(), [[d.d, 0, 0], [d.d, 0, d.b]]]
+            + [skeleton(d.robot, q) for q in (d.qready, *c.qreach)]
+        )
+        eye, target = view_of(pts)
+        assert np.any(eye < pts.min(axis=0)) or np.any(eye > pts.max(axis=0))
+        ray = (pts - eye) / np.linalg.norm(pts - eye, axis=1)[:, None]
+        look = (target - eye) / np.linalg.norm(target - eye)
+        assert np.degrees(np.arccos(np.clip(ray @ look, -1, 1))).max() < 75 / 2, tree

@@ -68,7 +68,7 @@ from ..designer.orchard import FieldTooLong, design_orchard, parse_orchard
 from ..textsafe import LINE_CHARS, shorten
 from ..viz.skeleton import skeleton
 from .designer_page import ASSETS, asset
-from .html_report import ReportError, write_report
+from .html_report import ReportError, animation_page, write_report
 from .server import HOST, LIMITS, AppServer, Guard, Limits, Refused, read_json, refusal, run
 
 #: Largest fruits YAML (bytes) accepted by ``/api/fruits``.
@@ -224,17 +224,14 @@ def urdf_text(fruits, rule: str = "thesis") -> str:
 
 
 def animation_html(fruits, rule: str = "thesis") -> str:
-    """The design's pick cycle as a self-contained meshcat page (meshcat imported only here:
-    heavy); ValueError (:class:`~fruitarm.designer.NoPickCycle`) when there is none."""
-    from ..viz import meshcat as mc  # deferred: meshcat is heavy, only for the animation
-
+    """The design's pick cycle as a self-contained meshcat page (the report's, framed on the
+    arm and the fruits); ValueError (:class:`~fruitarm.designer.NoPickCycle`) when there is
+    none, ImportError without meshcat."""
     d = app_design(fruits, rule)
-    c = d.pick_cycle()
-    vis = mc.recorder()
-    mc.add_robot(vis, d.robot, c.q[0], ground=0.0)
-    mc.add_fruits(vis, d.points())
-    mc.animate(vis, d.robot, c.t, c.q)
-    return mc.static_html(vis, title="Pick cycle of the designed arm")
+    page = animation_page(d, d.pick_cycle())
+    if page is None:  # pragma: no cover - meshcat is in requirements.txt
+        raise ImportError("meshcat is not installed")
+    return page
 
 
 def orchard_payload(text: str, fmt: str = "csv", cover: float = 0.9) -> dict:

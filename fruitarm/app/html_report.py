@@ -25,6 +25,7 @@ import numpy as np
 from ..designer.fruits import FRUIT_NAMES
 from ..textsafe import shorten
 from ..viz import figures_designer as F
+from ..viz.skeleton import skeleton
 from ..viz import style
 
 #: The PNG files of a report, in page order, with their captions.
@@ -61,7 +62,10 @@ def _figures(design, cycle) -> dict:
     }
 
 
-def _animation(design, cycle) -> str | None:
+def animation_page(design, cycle) -> str | None:
+    """The pick cycle ``cycle`` of ``design`` as a self-contained meshcat page (None without
+    meshcat), the camera framing the arm, its poses at the fruits and the fruits (not inside
+    the base's post); the report embeds it, the app's ``/api/animation`` serves it."""
     try:
         from ..viz import meshcat as mc  # deferred: meshcat is heavy, only for the animation
     except ImportError:  # pragma: no cover - optional helper
@@ -70,7 +74,27 @@ def _animation(design, cycle) -> str | None:
     mc.add_robot(vis, design.robot, cycle.q[0], ground=0.0)
     mc.add_fruits(vis, design.points())
     mc.animate(vis, design.robot, cycle.t, cycle.q)
+    pts = [design.points(), [[design.d, 0.0, 0.0], [0.0, 0.0, 0.0]]]
+    pts += [skeleton(design.robot, q) for q in (design.qready, *cycle.qreach)]
+    eye, target = view_of(np.concatenate(pts))
+    mc.set_camera(vis, eye=eye, target=target)
     return mc.static_html(vis, title="Pick cycle of the designed arm")
+
+
+def view_of(points, direction=(1.0, -1.1, 0.6)) -> tuple[np.ndarray, np.ndarray]:
+    """A camera ``(eye, target)`` (m) that sees every one of ``points`` (N, 3): the target at the
+    centre of their bounding box, the eye along ``direction`` far enough for a 75 degree view.
+
+    >>> eye, target = view_of([[0, 0, 0], [2, 0, 2]])
+    >>> target.tolist(), bool(np.linalg.norm(eye - target) > 2.0)
+    ([1.0, 0.0, 1.0], True)
+    """
+    p = np.asarray(points, dtype=float).reshape(-1, 3)
+    lo, hi = p.min(axis=0), p.max(axis=0)
+    target = (lo + hi) / 2
+    radius = max(float(np.linalg.norm(hi - lo)) / 2, 0.1)
+    u = np.asarray(direction, dtype=float)
+    return target + u / np.linalg.norm(u) * (1.1 * radius / np.tan(np.radians(75) / 2)), target
 
 
 def _table(design) -> str:
@@ -191,7 +215,7 @@ def write_report(design, directory) -> list[Path]:
     except ValueError as exc:  # NoPickCycle: no fruit within reach, the library says why
         raise ReportError(str(exc), status=2) from None
     figs = _figures(design, cycle)
-    animation = _animation(design, cycle)
+    animation = animation_page(design, cycle)
     made = not target.exists()
     stage = None
     names = [n for n, _ in PLOTS] + ["report.html"]

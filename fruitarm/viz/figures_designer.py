@@ -55,7 +55,8 @@ def _joint_lines(ax, t, y, ylabel, title, scale=1.0, names=None, fruit=None):
     ax.set_xlabel("Time (s)")
     ax.set_ylabel(ylabel)
     ax.set_title(title, pad=14)
-    ax.legend(loc="best")
+    # the legend beside the axes, never on a curve
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, frameon=False)
 
 
 @style.styled
@@ -241,7 +242,8 @@ def fig_5_15(table, thesis=None) -> Figure:
     ax.set_xlabel("Fruit height (m)")
     ax.set_ylabel("Maximum joint torque (N m)")
     ax.set_title("Joint torque variation for hedge harvesting")
-    ax.legend(loc="best")
+    # the legend beside the axes, never on a curve
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, frameon=False)
     return fig
 
 
