@@ -47,7 +47,8 @@ def random_orchard(n: int, rng) -> Orchard:
 
 def main():
     d = design_arm(load_fruits("peach"))
-    t_ik, _ = best(d.pick_cycle, repeat=3)
+    # the free function: Design.pick_cycle() is computed once and then cached
+    t_ik, _ = best(lambda: pick_cycle(d.robot, d.points(), d.names), repeat=3)
     t_cf, _ = best(lambda: pick_cycle(d.robot, d.points(), d.names, ik="closed"), repeat=5)
     print(f"pick cycle, ikine paths              {1e3 * t_ik:8.1f} ms")
     print(
