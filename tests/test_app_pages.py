@@ -120,14 +120,20 @@ def test_desktop_views_follow_the_inputs(page, app):
     )
     assert page.locator("#orchard-out table").count() == 0
     assert "--cover" not in page.inner_text("#err-orchard")
-    # the screenshot the book shows: the peach tree, its design
+    # the screenshot the book shows: the peach tree, its design, the sample orchard
     page.fill("#cover", "0.9")
+    page.click("#orchard-run")
+    page.wait_for_function(
+        "() => document.getElementById('orchard-out').dataset.result", timeout=90_000
+    )
+    assert page.inner_text("#err-orchard") == ""
     page.select_option("#tree", "peach")
     page.wait_for_function(
         "() => document.body.dataset.state === 'ok' && "
         "document.getElementById('in-front-x').value == '0.603'"
     )
     page.wait_for_timeout(300)
+    assert page.inner_text("#err-download") == ""  # cleared once the inputs were valid again
     boxes = json.loads(page.get_attribute("#view3d", "data-labels"))
     assert len(boxes) == 5 and overlaps(boxes) == []
     assert page.get_attribute("#view3d", "data-framed") == "true"

@@ -99,6 +99,7 @@ async function update() {
     return;
   }
   clearErrors();
+  $("err-download").textContent = "";            // valid again: downloads are of these inputs
   last = res;
   render(res);
   $("status").textContent = res.cycle ? `design updated: pick cycle over ${res.cycle.names
