@@ -9,7 +9,7 @@ MJ_SRC  := $(VENV)/mathjax/node_modules/mathjax/es5
 MATHJAX := $(VENV)/mathjax/extra/_mathjax/tex-chtml.js
 NOTEBOOKS := $(shell find book -name '*.ipynb' -not -path '*/.ipynb_checkpoints/*' -not -path '*/_build/*' 2>/dev/null | sort)
 
-.PHONY: test unit nbval book book-student lab venv benchmarks clean mathjax browser notebooks html app
+.PHONY: test lint unit nbval book book-student lab venv benchmarks clean mathjax browser notebooks html app
 
 venv: $(STAMP)
 
@@ -20,7 +20,16 @@ $(STAMP): requirements.txt pyproject.toml
 	$(PY) -m pip install --quiet --no-deps --no-build-isolation -e .
 	touch $(STAMP)
 
-test: browser html unit nbval
+test: lint browser html unit nbval
+
+# Static checks (pyproject.toml configures each): ruff lint and format over the library, tests,
+# benchmarks, tools and the book's notebooks; vulture (dead code); mypy over the library.
+LINTED := fruitarm tests benchmarks tools conftest.py $(NOTEBOOKS)
+lint: $(STAMP)
+	$(VENV)/bin/ruff check $(LINTED)
+	$(VENV)/bin/ruff format --check $(LINTED)
+	$(VENV)/bin/vulture
+	$(VENV)/bin/mypy
 
 # The book's HTML from the committed notebook outputs, for the tests of the built book.
 html: $(STAMP) $(MATHJAX)

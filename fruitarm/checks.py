@@ -22,6 +22,17 @@ import numpy as np
 
 from .textsafe import short
 
+__all__ = [
+    "homogeneous",
+    "joints",
+    "like",
+    "NotRealError",
+    "ORTHO_TOL",
+    "poses",
+    "reals",
+    "rotations",
+]
+
 #: Largest accepted ``max |R^T R - I|`` of a rotation, deviation of a transform's last row from
 #: ``[0 0 0 1]``, and ``| |q| - 1 |`` of a quaternion.
 ORTHO_TOL = 1e-6

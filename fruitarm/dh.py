@@ -10,7 +10,8 @@ Conventions (SI units, radians):
 - link ``j`` transform (eq. 2-2): ``A_j = Rz(theta_j) Tz(d_j) Tx(a_j) Rx(alpha_j)`` with
   ``theta_j = q_j + offset_j`` (``d_j`` constant) for a revolute joint and ``d_j = q_j + offset_j``
   (``theta_j`` constant, field ``theta``) for a prismatic one, as the Toolbox's ``Link``;
-- ``com[j]`` is the centre of mass in frame ``j``; ``link_inertia[j]`` the 3x3 inertia tensor about the
+- ``com[j]`` is the centre of mass in frame ``j``; ``link_inertia[j]`` the 3x3 inertia tensor about
+  the
   centre of mass in frame ``j`` (input order ``[Ixx Iyy Izz Ixy Iyz Ixz]`` as in the Toolbox);
 - motor data as the Robotics Toolbox stores it: rotor inertia ``Jm``, gear ratio ``G`` (signed),
   viscous ``B`` and Coulomb ``Tc = (Tc+, Tc-)`` friction, all referred to the motor;
@@ -26,8 +27,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import dynamics, friction, ikine, kinematics
+from . import dynamics, friction, ik, kinematics
 from .checks import homogeneous, reals
+
+__all__ = ["dh_robot", "inertia_tensor", "Robot"]
 
 
 def _ro(x, shape=None, name="array") -> np.ndarray:
@@ -149,14 +152,15 @@ class Robot:
         """Number of joints."""
         return int(self.alpha.shape[0])
 
-    def replace(self, **changes) -> "Robot":
+    def replace(self, **changes) -> Robot:
         """A copy with some fields changed (the original is untouched)."""
         return dataclasses.replace(self, **changes)
 
-    def nofriction(self, which: str = "coulomb") -> "Robot":
+    def nofriction(self, which: str = "coulomb") -> Robot:
         """The Toolbox's ``nofriction``: by default only Coulomb friction is removed.
 
-        ``nofriction(puma560)`` in the thesis (Toolbox 7/8 and later alike) sets ``Tc = 0`` and keeps
+        ``nofriction(puma560)`` in the thesis (Toolbox 7/8 and later alike) sets ``Tc = 0`` and
+        keeps
         the viscous friction ``B`` and the motor inertia ``Jm``; ``which="all"`` also zeroes ``B``,
         ``which="viscous"`` zeroes only ``B``.
         """
@@ -170,8 +174,9 @@ class Robot:
             )
         raise ValueError(f"which must be 'coulomb', 'viscous' or 'all', got {which!r}")
 
-    def nomotor(self) -> "Robot":
-        """Rigid links only: no motor inertia and no friction (what Pinocchio models without armature)."""
+    def nomotor(self) -> Robot:
+        """Rigid links only: no motor inertia and no friction (what Pinocchio models without
+        armature)."""
         return self.replace(Jm=np.zeros(self.n), B=np.zeros(self.n), Tc=np.zeros((self.n, 2)))
 
     @property
@@ -197,12 +202,12 @@ class Robot:
         return kinematics.jacob0(self, q)
 
     def ikine_all(self, T):
-        """All analytic solutions of a Puma-geometry arm; see :func:`fruitarm.ikine.ikine_all`."""
-        return ikine.ikine_all(self, T)
+        """All analytic solutions of a Puma-geometry arm; see :func:`fruitarm.ik.ikine_all`."""
+        return ik.ikine_all(self, T)
 
     def ikine(self, T, q0=None, **kw):
-        """Numerical inverse kinematics; see :func:`fruitarm.ikine.ikine`."""
-        return ikine.ikine(self, T, q0=q0, **kw)
+        """Numerical inverse kinematics; see :func:`fruitarm.ik.ikine`."""
+        return ik.ikine(self, T, q0=q0, **kw)
 
     def rne(self, q, qd, qdd, gravity=None):
         """Inverse dynamics torques; see :func:`fruitarm.dynamics.rne`."""
@@ -255,7 +260,8 @@ def dh_robot(
     """Build a :class:`Robot` from per-link lists; anything not given is zero (no limits: +-inf).
 
     ``joint`` is a string or list of ``"R"``/``"P"``; ``theta`` is the constant joint angle of
-    prismatic joints (ignored for revolute ones, as ``d`` is for prismatic ones); ``inertia`` may be (n, 6) Toolbox vectors
+    prismatic joints (ignored for revolute ones, as ``d`` is for prismatic ones); ``inertia`` may
+    be (n, 6) Toolbox vectors
     ``[Ixx Iyy Izz Ixy Iyz Ixz]`` or (n, 3, 3) tensors; ``G`` defaults to 1 (no gearbox).
 
     >>> r = dh_robot(alpha=[0, 0], a=[1.0, 1.0], d=[0, 0], name="planar 2R")
@@ -280,7 +286,7 @@ def dh_robot(
         d=d,
         offset=zeros if offset is None else offset,
         theta=zeros if theta is None else theta,
-        prismatic=[j == "P" for j in joint],
+        prismatic=np.array([j == "P" for j in joint], dtype=bool),
         qlim=qlim,
         mass=zeros if mass is None else mass,
         com=np.zeros((n, 3)) if com is None else com,

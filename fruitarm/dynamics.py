@@ -1,7 +1,8 @@
 """Inverse and forward dynamics of a D-H robot, batch over N samples (thesis chapter 4).
 
 ``rne`` is the Toolbox's ``rne``: the rigid-link recursive Newton-Euler torques
-(:func:`fruitarm.kernels._dynamics.rne_core`, eqs. 2-12 ... 2-31) plus, per joint, the motor (armature) inertia ``G^2 Jm qdd`` and the joint
+(:func:`fruitarm.kernels._dynamics.rne_core`, eqs. 2-12 ... 2-31) plus, per joint, the motor
+(armature) inertia ``G^2 Jm qdd`` and the joint
 friction of :func:`friction`. ``gravload``, ``inertia``, ``coriolis`` and ``accel`` are built on it
 exactly as the Toolbox builds them; ``accel`` is Walker & Orin's method 1, as the thesis states.
 
@@ -11,7 +12,8 @@ input (a single sample in, a single sample out).
 
 from __future__ import annotations
 
-from typing import Callable, NamedTuple
+from collections.abc import Callable
+from typing import NamedTuple
 
 import numpy as np
 
@@ -20,6 +22,20 @@ from .checks import joints, reals
 from .kernels import F64, ND
 from .kinematics import fkine_all
 from .stickslip import integrate
+
+__all__ = [
+    "accel",
+    "coriolis",
+    "fdyn",
+    "FdynResult",
+    "friction",
+    "gravload",
+    "inertia",
+    "kinetic_energy",
+    "potential_energy",
+    "rne",
+    "velocity_torques",
+]
 
 
 def _gravity(robot, g0, gravity) -> np.ndarray:
@@ -55,9 +71,11 @@ def friction(robot, qd) -> np.ndarray:
     The model is ``robot.friction_model``, one of :data:`fruitarm.friction.MODELS` (B, Tc are
     referred to the motor); the two of the Toolbox:
 
-    - ``"rtb8"`` — Robotics Toolbox releases 7 and 8 (the ``link()``/``robot()`` era of the thesis):
+    - ``"rtb8"`` — Robotics Toolbox releases 7 and 8 (the ``link()``/``robot()`` era of the
+      thesis):
       ``rne`` adds ``G * (B qd + Tc)`` with ``Tc = Tc+`` for ``qd > 0``, ``Tc-`` for ``qd < 0``.
-      The viscous term is scaled by ``G``, not ``G^2``, and for a negative gear ratio (Puma joints 1
+      The viscous term is scaled by ``G``, not ``G^2``, and for a negative gear ratio (Puma joints
+      1
       and 3) the term has the sign of ``G``: reproduced as the thesis's Toolbox computed it.
     - ``"rtb9"`` — Toolbox 9 and later: ``|G| (|G| B qd + Tc)``, always opposing the motion.
 

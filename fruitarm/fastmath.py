@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
+__all__ = ["sincos"]
+
 
 def sincos(x) -> tuple[np.ndarray, np.ndarray]:
     """``(sin x, cos x)`` via ``t = tan(x/2)``: ``sin = 2t/(1+t^2)``, ``cos = (1-t^2)/(1+t^2)``.

@@ -25,7 +25,8 @@ its tests); ``Robot(friction_model=...)`` accepts every name in :data:`MODELS`.
 
 from __future__ import annotations
 
-from typing import Callable, NamedTuple
+from collections.abc import Callable
+from typing import NamedTuple
 
 import numpy as np
 

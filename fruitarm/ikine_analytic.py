@@ -81,6 +81,17 @@ import numpy as np
 
 from .checks import homogeneous, like
 
+__all__ = [
+    "branch_index",
+    "BRANCHES",
+    "CHUNK",
+    "ikine_all",
+    "ikine_config",
+    "puma_geometry",
+    "SINGULAR",
+    "wrap",
+]
+
 #: ``hypot(M02, M12)`` below which the wrist is treated as singular (``theta4 = 0``).
 SINGULAR = 1e-12
 _ANG = 1e-9  # rad, tolerance on the twist pattern

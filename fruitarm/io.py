@@ -16,13 +16,24 @@ import math
 import os
 import re
 import stat
+from collections.abc import Iterable
 from importlib import resources
 from pathlib import Path
-from typing import Iterable
 
 import numpy as np
 
 from .textsafe import shorten
+
+__all__ = [
+    "csv_rows",
+    "DATA_DIR",
+    "data_path",
+    "DataError",
+    "read_capped",
+    "read_rows",
+    "read_table",
+    "regular_file",
+]
 
 #: The package's data folder, ``fruitarm/data`` (package data: it ships in the wheel; the
 #: repository's top-level ``data`` is a symbolic link to it, where readers look for it).
@@ -116,7 +127,8 @@ def read_table(path: str | Path, units: dict[str, str] | None = None) -> dict[st
         if units and name in units and units[name] != si_unit:
             raise DataError(
                 f"{path}: column {name!r} is "
-                f"{'without a unit' if si_unit is None else 'in ' + si_unit}, expected {units[name]}"
+                f"{'without a unit' if si_unit is None else 'in ' + si_unit}, expected "
+                f"{units[name]}"
             )
         cols[name] = values
     for name in units or {}:

@@ -11,6 +11,8 @@ import numpy as np
 from . import kernels
 from .kernels import F64, ND
 
+__all__ = ["fkine", "fkine_all", "jacob0", "joint_placements"]
+
 
 def _rz_tz(theta: float, d: float) -> np.ndarray:
     """``Rz(theta) Tz(d)`` (4, 4)."""

@@ -7,7 +7,9 @@ cached functions, so every access returns the same read-only array.
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
+
+__all__ = ["lazy_constants"]
 
 
 def lazy_constants(module: str, **loaders: Callable[[], object]) -> Callable[[str], object]:

@@ -1,7 +1,8 @@
 """Bridge to Pinocchio, the trusted reference our numbers are checked against (never an engine
 behind the API).
 
-:func:`to_pinocchio` builds a ``pin.Model`` directly from the D-H and inertial parameters (no URDF):
+:func:`to_pinocchio` builds a ``pin.Model`` directly from the D-H and inertial parameters (no
+URDF):
 joint j is a revolute (``RZ``) or prismatic (``PZ``) joint about ``z_{j-1}``, placed at D-H frame
 j-1 turned by the joint offset; the constant rest of the D-H transform, ``Tz(d) Tx(a) Rx(alpha)``
 (``Tx(a) Rx(alpha)`` for a prismatic joint), carries link j's inertia and the next joint. The
@@ -15,6 +16,8 @@ import numpy as np
 
 from .kinematics import joint_placements
 
+__all__ = ["fkine_pin", "load_pinocchio", "pin_batch", "to_pinocchio", "urdf_placements"]
+
 
 def load_pinocchio():
     """The ``pinocchio`` module, imported on first use (a heavy optional dependency)."""
@@ -26,7 +29,8 @@ def load_pinocchio():
 
 
 def to_pinocchio(robot, armature: bool = True):
-    """A ``pin.Model`` of ``robot``; frame ``"tool"`` is the end effector (tool transform included).
+    """A ``pin.Model`` of ``robot``; frame ``"tool"`` is the end effector (tool transform
+    included).
 
     ``armature=False`` leaves ``model.armature`` zero (rigid links only).
     """

@@ -17,7 +17,21 @@ from __future__ import annotations
 
 import numpy as np
 
-from .checks import ORTHO_TOL, homogeneous, like, reals, rotations  # noqa: F401  (re-exported)
+from .checks import ORTHO_TOL, homogeneous, like, reals, rotations
+
+__all__ = [
+    "q2r",
+    "r2q",
+    "rotx",
+    "roty",
+    "rotz",
+    "rt2tr",
+    "slerp",
+    "tr2delta",
+    "tr2diff",
+    "transl",
+    "trinterp",
+]
 
 
 def _unit(q, name: str) -> tuple[np.ndarray, bool]:
@@ -88,7 +102,8 @@ def rt2tr(R, p) -> np.ndarray:
 
 def transl(x, y=None, z=None) -> np.ndarray:
     """Pure translation: ``transl(x, y, z)`` (m) -> (4, 4); ``transl(p)``, p (3,) -> (4, 4) or
-    (N, 3) -> (N, 4, 4). As the Toolbox's ``transl`` (the thesis's ``T1 = transl(preach)``); to read
+    (N, 3) -> (N, 4, 4). As the Toolbox's ``transl`` (the thesis's ``T1 = transl(preach)``); to
+    read
     the translation of a pose use ``T[..., :3, 3]``.
 
     >>> transl(0.414, -0.203, 0.597)[:3, 3]
@@ -125,7 +140,10 @@ def r2q(R) -> np.ndarray:
     """
     R, single = rotations(R)
     tr = np.trace(R, axis1=1, axis2=2)
-    r = lambda i, j: R[:, i, j]  # noqa: E731
+
+    def r(i, j):
+        return R[:, i, j]
+
     M = np.stack(
         [
             np.stack([1 + tr, r(2, 1) - r(1, 2), r(0, 2) - r(2, 0), r(1, 0) - r(0, 1)], -1),
@@ -192,7 +210,8 @@ def slerp(q0, q1, s, shortest: bool = True) -> np.ndarray:
 
     ``shortest=True`` flips ``q1`` when ``q0 . q1 < 0`` so the path is the geodesic (rotation angle
     <= pi). The MATLAB Toolbox's ``Quaternion.interp`` before release 10 does not flip (same result
-    whenever the relative rotation is below pi, as in the thesis); ``shortest=False`` reproduces it.
+    whenever the relative rotation is below pi, as in the thesis); ``shortest=False`` reproduces
+    it.
 
     >>> q = slerp([1, 0, 0, 0], r2q(rotz(1.0)), [0, 0.5, 1])
     >>> (2 * np.arctan2(q[:, 3], q[:, 0])).round(6)
@@ -220,7 +239,8 @@ def trinterp(T0, T1, s, shortest: bool = True) -> np.ndarray:
     """Pose at fraction ``s`` of the way from T0 (4, 4) to T1 (4, 4): scalar s -> (4, 4),
     (N,) -> (N, 4, 4). Translation ``(1 - s) p0 + s p1`` (a straight line), rotation by
     :func:`slerp`, as the Toolbox's ``trinterp(T0, T1, s)``; ``s`` outside [0, 1] raises (the
-    Toolbox's integer ``s`` = number of steps form is not taken: use :func:`fruitarm.trajectory.ctraj`).
+    Toolbox's integer ``s`` = number of steps form is not taken: use
+    :func:`fruitarm.trajectory.ctraj`).
     ``s = 0`` and ``s = 1`` return T0 and T1 bit for bit.
 
     >>> trinterp(np.eye(4), transl(1, 2, 3), 0.5)[:3, 3]

@@ -27,11 +27,14 @@ holding torque exceeds its band most. A budget of phases (``max_events``) and of
 from __future__ import annotations
 
 import time
+from typing import Any
 
 import numpy as np
 
 from . import friction, kernels
 from .kernels import layout
+
+__all__ = ["integrate", "Rhs"]
 
 
 class _Budget(Exception):
@@ -180,6 +183,12 @@ def integrate(
     return np.concatenate(ts), np.concatenate(xs)
 
 
+def _event(ev: Any, direction: float, kind: str, joint: int | np.integer) -> Any:
+    """``ev`` as a terminal solve_ivp event in ``direction``, tagged with its kind and joint."""
+    ev.terminal, ev.direction, ev.kind, ev.joint = True, direction, kind, joint
+    return ev
+
+
 def _events(rhs: Rhs, coulomb, lo, hi) -> list:
     """solve_ivp event functions of a phase: slipping joints reaching rest, stuck ones breaking."""
     n, out = rhs.n, []
@@ -190,14 +199,12 @@ def _events(rhs: Rhs, coulomb, lo, hi) -> list:
                 def ev(t, x, j=j, bound=bound):
                     return rhs.holding(t, x)[j] - bound
 
-                ev.terminal, ev.direction, ev.kind, ev.joint = True, direction, kind, j
-                out.append(ev)
+                out.append(_event(ev, direction, kind, j))
         else:
             s = float(rhs.sgn[j]) or 1.0
 
             def ev(t, x, j=j, s=s):
                 return s * x[n + j]
 
-            ev.terminal, ev.direction, ev.kind, ev.joint = True, -1.0, "rest", j
-            out.append(ev)
+            out.append(_event(ev, -1.0, "rest", j))
     return out

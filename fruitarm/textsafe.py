@@ -18,6 +18,8 @@ from __future__ import annotations
 
 import reprlib
 
+__all__ = ["label", "LINE_CHARS", "short", "shorten", "VALUE_CHARS"]
+
 #: Longest echo of one value (characters).
 VALUE_CHARS = 200
 #: Longest error line the command line prints (characters).
@@ -78,8 +80,8 @@ def label(key, limit: int = 60) -> str:
     return shorten(key, limit) if isinstance(key, str) else short(key, limit)
 
 
-def shorten(text: str, limit: int = LINE_CHARS) -> str:
-    """``text`` on one line (line breaks and other control characters become spaces) and in at
+def shorten(text: object, limit: int = LINE_CHARS) -> str:
+    """``str(text)`` on one line (line breaks and other control characters become spaces) and in at
     most ``limit`` characters (the middle cut out)."""
     text = _cut(str(text), limit + 64)  # bound the work before cleaning
     text = "".join(c if c.isprintable() else " " for c in text)

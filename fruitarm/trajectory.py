@@ -25,7 +25,7 @@ import numbers
 import numpy as np
 
 from .checks import reals
-from .se3 import homogeneous, transl, trinterp  # noqa: F401  (transl re-exported)
+from .se3 import homogeneous, transl, trinterp
 
 __all__ = ["matlab_range", "quintic", "jtraj", "lspb", "ctraj", "transl"]
 
@@ -117,7 +117,8 @@ def quintic(s0, s1, t, sd0=0.0, sd1=0.0) -> tuple[np.ndarray, np.ndarray, np.nda
 
         A = 6 D - 3 (sd1 + sd0) tscal        B = -15 D + (8 sd0 + 7 sd1) tscal
         C = 10 D - (6 sd0 + 4 sd1) tscal     E = sd0 tscal,  F = s0
-        s = A tau^5 + B tau^4 + C tau^3 + E tau + F,  sd = ds/dtau / tscal,  sdd = d2s/dtau2 / tscal^2
+        s = A tau^5 + B tau^4 + C tau^3 + E tau + F,  sd = ds/dtau / tscal,  sdd = d2s/dtau2 /
+        tscal^2
 
     At ``tau = 1`` the outputs are set to the end conditions exactly (``s1, sd1, 0``): evaluating
     the polynomial there leaves residues of ~1e-16 rad/s, and the Toolbox's friction model (no dead
@@ -188,7 +189,8 @@ def jtraj(q0, q1, t, qd0=None, qd1=None) -> tuple[np.ndarray, np.ndarray, np.nda
 
 
 def lspb(q0, q1, t, V=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Linear segment with parabolic blends (trapezoidal velocity) from q0 to q1 -> ``(q, qd, qdd)``.
+    """Linear segment with parabolic blends (trapezoidal velocity) from q0 to q1 -> ``(q, qd,
+    qdd)``.
 
     As the Toolbox's ``lspb``: constant acceleration ``a`` for ``0 <= t <= tb``, constant velocity
     ``V`` up to ``tf - tb``, constant deceleration to ``tf``, where ``tf = max(t)`` for a time
@@ -250,7 +252,8 @@ def ctraj(T0, T1, t=None, s="lspb") -> np.ndarray:
     """Cartesian trajectory (N, 4, 4) from pose T0 (4, 4) to T1 (4, 4) along a straight line.
 
     The pose at path parameter ``s_i`` in [0, 1] is :func:`fruitarm.se3.trinterp`: translation
-    ``(1 - s_i) p0 + s_i p1`` (m), rotation by unit-quaternion slerp (geodesic). How s runs in time:
+    ``(1 - s_i) p0 + s_i p1`` (m), rotation by unit-quaternion slerp (geodesic). How s runs in
+    time:
 
     - ``s="lspb"`` (default): the trapezoidal ``s = lspb(0, 1, t)`` of Toolbox release 9 and later
       (smooth start and stop);

@@ -51,6 +51,8 @@ from .friction import coefficients as friction_coefficients
 from .kinematics import joint_placements
 from .se3 import homogeneous
 
+__all__ = ["joint_friction", "rpy", "to_urdf", "UNBOUNDED", "UNLIMITED", "write_urdf"]
+
 #: Written for ``effort`` (N m or N) and ``velocity`` (rad/s or m/s) when none is given.
 UNLIMITED = 1e6
 #: Written for an infinite joint bound that ``continuous`` cannot express (rad or m).

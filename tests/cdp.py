@@ -144,7 +144,7 @@ class Browser:
             self.events.append(msg)
 
     # ------------------------------------------------------------------ pages
-    def open(self, url: str, settle: float = 2.0, timeout: float = 60.0) -> "Page":
+    def open(self, url: str, settle: float = 2.0, timeout: float = 60.0) -> Page:
         """Open ``url`` in a new tab, wait for the load event and ``settle`` s more."""
         target = self.send("Target.createTarget", {"url": "about:blank"})["targetId"]
         session = self.send("Target.attachToTarget", {"targetId": target, "flatten": True})[
@@ -183,7 +183,7 @@ class Browser:
                     pass
             shutil.rmtree(self.profile, ignore_errors=True)
 
-    def __enter__(self) -> "Browser":
+    def __enter__(self) -> Browser:
         return self
 
     def __exit__(self, *exc) -> None:

@@ -5,7 +5,8 @@ import sympy as sp
 
 
 def evaluate(M, symbols, values):
-    """Entries of sympy Matrix ``M`` at the rows of ``values`` (N, len(symbols)) -> (N, *M.shape)."""
+    """Entries of sympy Matrix ``M`` at the rows of ``values`` (N, len(symbols)) -> (N,
+    *M.shape)."""
     values = np.atleast_2d(np.asarray(values, dtype=float))
     out = np.empty((values.shape[0],) + M.shape)
     for idx in np.ndindex(*M.shape):

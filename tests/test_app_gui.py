@@ -3,8 +3,8 @@
 import ipywidgets as w
 import pytest
 
-from fruitarm.designer import FRUIT_NAMES, design_arm, load_fruits
 from fruitarm.app.gui import DesignerGUI
+from fruitarm.designer import FRUIT_NAMES, design_arm, load_fruits
 from fruitarm.models.results import thesis_results
 
 RES = thesis_results()

@@ -5,14 +5,16 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from fruitarm.thesis import report_rows
 from fruitarm.designer import design_arm, load_fruits
-from fruitarm.thesis import ch5 as rp
 from fruitarm.designer.motors import motor_sizing
 from fruitarm.io import data_path, read_table
 from fruitarm.models.results import thesis_results
+from fruitarm.thesis import ch5 as rp
+from fruitarm.thesis import report_rows
 from fruitarm.viz import meshcat as mc
-from fruitarm.viz import scenes, tables_designer as td, tables_report as tr
+from fruitarm.viz import scenes
+from fruitarm.viz import tables_designer as td
+from fruitarm.viz import tables_report as tr
 from fruitarm.viz.latex import Equations
 
 
@@ -49,7 +51,8 @@ def test_equations_latex_and_text():
     e = Equations((r"\tau_1", 0.123456789 * sp.cos(q), "2-7"), ("x", r"\alpha", None), digits=3)
     assert (
         e._repr_latex_()
-        == r"$$\begin{aligned}\tau_1 &= 0.123 \cos{\left(q_{1} \right)} && \text{(2-7)} \\ x &= \alpha\end{aligned}$$"
+        == r"$$\begin{aligned}\tau_1 &= 0.123 \cos{\left(q_{1} \right)} && \text{(2-7)} \\ "
+        r"x &= \alpha\end{aligned}$$"
     )
     assert repr(e) == "tau1 = 0.123*cos(q1)   (2-7)\nx = \\alpha"
     with pytest.raises(ValueError, match="at least one"):
@@ -75,8 +78,8 @@ def test_equations_collect_split_wrap():
     assert repr(e) == "(tau)1 = qd1**2*x + qdd2*(x + y)   (2-7)\n(tau)2 = 2*qd1"
     tex = e._repr_latex_()
     assert (
-        r"\left(\tau\right)_1 &= \dot{q}_{1}^{2} x && \text{(2-7)} \\ &\quad + \ddot{q}_{2} \left(x + y\right)"
-        in tex
+        r"\left(\tau\right)_1 &= \dot{q}_{1}^{2} x && \text{(2-7)} \\ &\quad + \ddot{q}_{2} "
+        r"\left(x + y\right)" in tex
     )
     v = Equations(("v", sp.Matrix([x, 0, y]), None), split="xyz")
     assert [r[0] for r in v.rows] == [

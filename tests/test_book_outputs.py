@@ -42,9 +42,7 @@ PICTURE = ("img", "svg", "iframe", "canvas", "object", "video")
 
 def _build(edition: Path) -> None:
     tool = "build_html.py" if edition == FULL else "build_student.py"
-    subprocess.run(
-        [sys.executable, str(ROOT / "tools" / tool)], check=True, cwd=ROOT, timeout=900
-    )
+    subprocess.run([sys.executable, str(ROOT / "tools" / tool)], check=True, cwd=ROOT, timeout=900)
 
 
 @pytest.fixture(scope="module", params=["full", "student"])
@@ -84,7 +82,7 @@ def test_defects_are_found():
     """The check itself: each kind of defect in a page is reported."""
     page = (
         '<div class="cell"><div class="cell_output"><pre>&lt;Figure size 640x440 with 1 Axes&gt;'
-        '</pre></div></div><figure><figcaption>Figure B-2.</figcaption></figure>'
+        "</pre></div></div><figure><figcaption>Figure B-2.</figcaption></figure>"
         '<div class="cell" id="x"><div class="cell_output"> </div></div>'
         '<div class="cell_output"><img src="a.png"></div>'
         '<figure><img src="b.png"><figcaption>Figure 3-4.</figcaption></figure>'

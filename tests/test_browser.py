@@ -1,24 +1,23 @@
-"""The built book in a real browser: headless Chromium (Debian's ``chromium``) over the DevTools
-protocol (tests/cdp.py), the book served from 127.0.0.1 by an in-process HTTP server.
+"""The built book in a real browser: Debian's headless Chromium driven by Playwright (the
+``page`` fixture of tests/browser.py), the book served from 127.0.0.1 by an in-process HTTP server.
 
 Every page of ``_toc.yml`` must load with no console error, no failed or non-local request and no
 broken image; no display equation and no code input may be wider than its box at 1280 px (no
 horizontal scrolling; every page's rendered height goes to tests/artifacts/fit.log); the chapters
-must show the captions with the thesis's figure and table numbers; the meshcat animation pages must render a WebGL canvas that shows the robot. Screenshots of chapters 3
+must show the captions with the thesis's figure and table numbers; the meshcat animation pages must
+render a WebGL canvas that shows the robot. Screenshots of chapters 3
 and 5 (when it exists) and of each animation go to tests/artifacts/ (gitignored).
 
 If ``_build/html`` is missing, the book is built first with notebook execution off, so that it
 renders the committed notebook outputs (nbval checks those outputs against fresh execution).
 Chromium is installed by ``make browser``; without it the test fails, unless we are not root and
-cannot install it, in which case it is skipped with that reason.
+cannot install it, in which case it is skipped with that reason. Every request leaving 127.0.0.1
+is blocked by route interception and fails the test, as does a console error.
 """
 
 from __future__ import annotations
 
-import functools
-import http.server
 import io
-import os
 import subprocess
 import sys
 import time
@@ -26,8 +25,9 @@ from pathlib import Path
 
 import pytest
 import yaml
+from playwright.sync_api import TimeoutError as PlaywrightTimeout
 
-from cdp import CHROMIUM, Browser, serving
+from browser import chromium_or_skip, screenshot, serve
 
 ROOT = Path(__file__).resolve().parent.parent
 HTML = ROOT / "_build" / "html"
@@ -118,98 +118,90 @@ def _toc_pages() -> list[str]:
 
 
 def _build_without_execution() -> None:
-    """``tools/build_html.py``: the book from the committed outputs (``make test`` runs it first)."""
+    """``tools/build_html.py``: the book from the committed outputs (``make test`` runs it
+    first)."""
     subprocess.run(
         [sys.executable, str(ROOT / "tools" / "build_html.py")], check=True, cwd=ROOT, timeout=900
     )
 
 
+def _wait(page, expression: str, timeout: float = 15.0):
+    """Poll a JavaScript expression until it is truthy; its value (the last falsy one after
+    ``timeout`` s)."""
+    try:
+        page.wait_for_function(expression, timeout=timeout * 1000, polling=250)
+    except PlaywrightTimeout:
+        pass
+    return page.evaluate(expression)
+
+
+def _open(page, url: str, settle: float = 2.0) -> None:
+    """Load ``url``, wait for the network to go quiet and ``settle`` s more (MathJax, scripts)."""
+    page.goto(url, wait_until="load", timeout=60_000)
+    try:
+        page.wait_for_load_state("networkidle", timeout=15_000)
+    except PlaywrightTimeout:
+        pass
+    page.wait_for_timeout(settle * 1000)
+
+
 @pytest.fixture(scope="module")
 def site():
     """Base URL of the built book served on 127.0.0.1 (ephemeral port)."""
-    if not os.access(CHROMIUM, os.X_OK):
-        if os.geteuid() != 0:
-            pytest.skip(
-                f"{CHROMIUM} is missing and we are not root, so `make browser` cannot install it"
-            )
-        pytest.fail(
-            f"{CHROMIUM} is missing: `make browser` (apt-get install chromium) should have installed it"
-        )
+    chromium_or_skip(strict=True)
     if not (HTML / "index.html").is_file():
         if not (ROOT / ".venv" / "mathjax" / "extra" / "_mathjax" / "tex-chtml.js").is_file():
             pytest.fail(
                 "the local MathJax copy is missing: run `make mathjax` (part of `make browser`)"
             )
         _build_without_execution()
-
-    class Quiet(http.server.SimpleHTTPRequestHandler):
-        def log_message(self, *args):
-            pass
-
-    server = http.server.ThreadingHTTPServer(
-        ("127.0.0.1", 0), functools.partial(Quiet, directory=str(HTML))
-    )
-    with serving(server) as base:
+    with serve(HTML) as base:
         yield base + "/"
 
 
-@pytest.fixture(scope="module")
-def browser(site):
-    with Browser() as b:
-        yield b
-
-
-def _check_clean(page, base: str) -> None:
-    assert page.console_errors() == []
-    assert page.failed_requests() == []
-    foreign = [u for u in page.requests() if not u.startswith((base, "data:", "blob:", "about:"))]
-    assert foreign == [], f"requests leaving the local server: {foreign}"
+def _check_clean(guard) -> None:
+    """No console error, no failed or non-local request (route interception blocks and records
+    every request leaving 127.0.0.1)."""
+    assert guard.foreign == [], f"requests leaving the local server: {guard.foreign}"
+    guard.check()
 
 
 @pytest.mark.parametrize("page_name", _toc_pages())
-def test_page_loads_cleanly(site, browser, page_name):
-    page = browser.open(site + page_name + ".html")
-    try:
-        _check_clean(page, site)
-        assert page.evaluate(_BROKEN_IMAGES_JS) == []
-        assert page.evaluate("document.title")
-        captions = page.evaluate(_CAPTIONS_JS)
-        missing = [
-            c for c in EXPECTED.get(page_name, []) if not any(x.startswith(c) for x in captions)
-        ]
-        assert missing == [], f"captions missing on {page_name}: {missing}; found {captions}"
-        if page_name in EXPECTED:
-            assert page.wait_for("document.querySelectorAll('mjx-container').length") > 0, (
-                "MathJax did not render"
-            )
-        if page_name in EXPECTED or "ch" in page_name:
-            page.wait_for("document.querySelectorAll('mjx-container').length || 1")
-        fit = page.evaluate(_OVERFLOW_JS)
-        HEIGHTS[page_name] = fit["height"]
-        ARTIFACTS.mkdir(exist_ok=True)
-        with open(ARTIFACTS / "fit.log", "a") as log:
-            log.write(f"{page_name}\theight {fit['height']} px\toverflow {len(fit['bad'])}\n")
-            log.writelines(f"    {b}\n" for b in fit["bad"])
-        assert fit["bad"] == [], f"{page_name}: scrolls horizontally at 1280 px: {fit['bad']}"
-        assert fit["height"] <= MAX_HEIGHT.get(page_name, 30_000), (
-            f"{page_name}: {fit['height']} px tall"
+def test_page_loads_cleanly(site, page, guard, page_name):
+    _open(page, site + page_name + ".html")
+    _check_clean(guard)
+    assert page.evaluate(_BROKEN_IMAGES_JS) == []
+    assert page.evaluate("document.title")
+    captions = page.evaluate(_CAPTIONS_JS)
+    missing = [
+        c for c in EXPECTED.get(page_name, []) if not any(x.startswith(c) for x in captions)
+    ]
+    assert missing == [], f"captions missing on {page_name}: {missing}; found {captions}"
+    if page_name in EXPECTED:
+        assert _wait(page, "document.querySelectorAll('mjx-container').length") > 0, (
+            "MathJax did not render"
         )
-        if page_name in SCREENSHOTS:
-            ARTIFACTS.mkdir(exist_ok=True)
-            (ARTIFACTS / (Path(page_name).name + ".png")).write_bytes(
-                page.screenshot(full_page=True)
-            )
-    finally:
-        page.close()
+    if page_name in EXPECTED or "ch" in page_name:
+        _wait(page, "document.querySelectorAll('mjx-container').length || 1")
+    fit = page.evaluate(_OVERFLOW_JS)
+    HEIGHTS[page_name] = fit["height"]
+    ARTIFACTS.mkdir(exist_ok=True)
+    with open(ARTIFACTS / "fit.log", "a") as log:
+        log.write(f"{page_name}\theight {fit['height']} px\toverflow {len(fit['bad'])}\n")
+        log.writelines(f"    {b}\n" for b in fit["bad"])
+    assert fit["bad"] == [], f"{page_name}: scrolls horizontally at 1280 px: {fit['bad']}"
+    assert fit["height"] <= MAX_HEIGHT.get(page_name, 30_000), (
+        f"{page_name}: {fit['height']} px tall"
+    )
+    if page_name in SCREENSHOTS:
+        screenshot(page, ARTIFACTS / (Path(page_name).name + ".png"))
+    _check_clean(guard)
 
 
-def test_index_redirects_to_the_introduction(site, browser):
-    page = browser.open(site + "index.html")
-    try:
-        _check_clean(page, site)
-        assert page.evaluate("location.pathname").endswith("/book/intro.html")
-    finally:
-        page.close()
+def test_index_redirects_to_the_introduction(site, page, guard):
+    _open(page, site + "index.html")
+    _check_clean(guard)
+    assert page.evaluate("location.pathname").endswith("/book/intro.html")
 
 
 def _animations() -> list[str]:
@@ -218,30 +210,27 @@ def _animations() -> list[str]:
 
 
 @pytest.mark.parametrize("name", _animations())
-def test_animation_renders_webgl(site, browser, name):
+def test_animation_renders_webgl(site, page, guard, name):
     from PIL import Image
 
-    page = browser.open(site + "_animations/" + name, settle=1.0)
-    try:
-        canvas = page.evaluate(_CANVAS_JS)
-        assert (
-            canvas is not None and canvas["webgl"] and canvas["w"] > 100 and canvas["h"] > 100
-        ), canvas
-        deadline = time.monotonic() + 20
-        while True:  # the scene arrives by promises: wait until it is drawn
-            png = page.screenshot()
-            colours = Image.open(io.BytesIO(png)).convert("RGB").getcolors(1 << 24)
-            # the links are orange (0xE69F00 under Lambert shading): red well above blue
-            orange = sum(
-                n for n, (r, g, b) in colours if r > 120 and r - b > 100 and 0.3 * r < g < 0.9 * r
-            )
-            if orange > 100 or time.monotonic() > deadline:
-                break
-            browser.pump(0.5)
-        ARTIFACTS.mkdir(exist_ok=True)
-        (ARTIFACTS / (Path(name).stem + ".png")).write_bytes(png)
-        assert len(colours) > 200, "the canvas looks blank"
-        assert orange > 100, f"no robot drawn: {orange} orange pixels"
-        _check_clean(page, site)
-    finally:
-        page.close()
+    _open(page, site + "_animations/" + name, settle=1.0)
+    canvas = page.evaluate(_CANVAS_JS)
+    assert canvas is not None and canvas["webgl"] and canvas["w"] > 100 and canvas["h"] > 100, (
+        canvas
+    )
+    deadline = time.monotonic() + 20
+    while True:  # the scene arrives by promises: wait until it is drawn
+        png = page.screenshot()
+        colours = Image.open(io.BytesIO(png)).convert("RGB").getcolors(1 << 24)
+        # the links are orange (0xE69F00 under Lambert shading): red well above blue
+        orange = sum(
+            n for n, (r, g, b) in colours if r > 120 and r - b > 100 and 0.3 * r < g < 0.9 * r
+        )
+        if orange > 100 or time.monotonic() > deadline:
+            break
+        page.wait_for_timeout(500)
+    ARTIFACTS.mkdir(exist_ok=True)
+    (ARTIFACTS / (Path(name).stem + ".png")).write_bytes(png)
+    assert len(colours) > 200, "the canvas looks blank"
+    assert orange > 100, f"no robot drawn: {orange} orange pixels"
+    _check_clean(guard)

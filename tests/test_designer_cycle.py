@@ -19,10 +19,10 @@ from fruitarm.designer import (
     reach_angles,
     scaled_arm,
 )
-from fruitarm.models import thesis_pause, thesis_time
 from fruitarm.designer.arm import LONG_AXIS
 from fruitarm.designer.cycle import approach_torques, ik_path, pick_cycle
 from fruitarm.dynamics import gravload
+from fruitarm.models import thesis_pause, thesis_time
 from fruitarm.pinocchio import fkine_pin, pin_batch, to_pinocchio
 
 PUMA = puma560()

@@ -10,8 +10,8 @@ from hypothesis import strategies as st
 
 from fruitarm.designer import (
     FRUIT_NAMES,
-    READY_REACH,
     REACH_FACTOR,
+    READY_REACH,
     FruitError,
     design_arm,
     fruit_set,

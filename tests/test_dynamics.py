@@ -69,8 +69,10 @@ def test_friction_models_toolbox_conventions():
     tc = np.where(qd > 0, Tc[:, 0], np.where(qd < 0, Tc[:, 1], 0))
     np.testing.assert_allclose(rtb8.friction(qd), G * (B * qd + tc))
     np.testing.assert_allclose(rtb9.friction(qd), np.abs(G) * (np.abs(G) * B * qd + tc))
-    # by hand, joint 1 at +1 rad/s (G1 = -62.6111, B1 = 1.48e-3, Tc1+ = 0.395 in data/puma560/motors.csv):
-    # rtb8: -62.6111 * (1.48e-3 + 0.395) = -24.824049; rtb9: 62.6111 * (62.6111 * 1.48e-3 + 0.395) = 30.533206
+    # by hand, joint 1 at +1 rad/s (G1 = -62.6111, B1 = 1.48e-3, Tc1+ = 0.395 in
+    # data/puma560/motors.csv):
+    # rtb8: -62.6111 * (1.48e-3 + 0.395) = -24.824049; rtb9: 62.6111 * (62.6111 * 1.48e-3 + 0.395)
+    # = 30.533206
     one = np.eye(6)[0]
     assert rtb8.friction(one)[0] == pytest.approx(-24.824049, abs=1e-6)
     assert rtb9.friction(one)[0] == pytest.approx(30.533206, abs=1e-6)
@@ -113,9 +115,10 @@ def test_energy_balance_along_fdyn():
     """For the frictionless robot d/dt(T + V) = qd . tau: integrate the power and compare."""
     robot = fa.puma560().nofriction("all")
     t = np.linspace(0, 0.5, 501)
-    law = lambda time, q, qd: (
-        np.array([2.0, -3.0 * np.sin(5 * time), 1.0, 0.1, -0.1, 0.05]) - 2.0 * qd
-    )
+
+    def law(time, q, qd):
+        return np.array([2.0, -3.0 * np.sin(5 * time), 1.0, 0.1, -0.1, 0.05]) - 2.0 * qd
+
     res = robot.fdyn(t, fa.QREADY, np.zeros(6), torque=law, rtol=1e-11, atol=1e-12)
     E = dy.kinetic_energy(robot, res.q, res.qd) + dy.potential_energy(robot, res.q)
     power = np.array([law(ti, qi, qdi) @ qdi for ti, qi, qdi in zip(res.t, res.q, res.qd)])

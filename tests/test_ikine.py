@@ -7,11 +7,11 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from fruitarm import IKError, QREADY, dh_robot, ikine, ikine_all, puma560
-from fruitarm.ikine import _error, _pose_jacobian, pose_error, rotation_log, within_limits
+from fruitarm import QREADY, IKError, dh_robot, ikine, ikine_all, puma560
+from fruitarm.ik import _error, _pose_jacobian, pose_error, rotation_log, within_limits
 from fruitarm.ikine_analytic import BRANCHES, puma_geometry, wrap
-from fruitarm.models.results import thesis_results, thesis_vector
 from fruitarm.kinematics import fkine, jacob0
+from fruitarm.models.results import thesis_results, thesis_vector
 from fruitarm.se3 import tr2diff
 from fruitarm.trajectory import ctraj, matlab_range, transl
 from test_ik_labels import agrees, geometric_labels
@@ -273,7 +273,8 @@ def test_thesis_ch3_ikine_agrees_with_the_toolbox_7_8_algorithm(thesis_ik):
 
 
 def three_link(a=1.0):
-    """First three Puma links with a2 = d4 = a (the forearm d4 as the tool), as the designer's arm."""
+    """First three Puma links with a2 = d4 = a (the forearm d4 as the tool), as the designer's
+    arm."""
     return dh_robot(
         alpha=[np.pi / 2, 0, -np.pi / 2],
         a=[0, a, 0],
@@ -477,7 +478,7 @@ def test_config_selection_and_unknown_configuration():
 
 
 def test_out_of_reach_error_names_distance_and_reach():
-    from fruitarm.ikine import max_reach
+    from fruitarm.ik import max_reach
 
     r = puma560()
     reach = max_reach(r)

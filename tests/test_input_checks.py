@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 from fruitarm import QREADY, dh_robot, ikine, ikine_all, puma560
 from fruitarm.checks import ORTHO_TOL, NotRealError, homogeneous, joints, poses, reals, rotations
 from fruitarm.dynamics import gravload, inertia, rne
-from fruitarm.ikine import within_limits
+from fruitarm.ik import within_limits
 from fruitarm.kinematics import fkine, fkine_all, jacob0
 from fruitarm.se3 import r2q, rotx, rt2tr, transl, trinterp
 from fruitarm.trajectory import ctraj, jtraj

@@ -22,7 +22,7 @@ CORE = (
     "se3",
     "dh",
     "kinematics",
-    "ikine",
+    "ik",
     "ikine_analytic",
     "trajectory",
     "dynamics",

@@ -85,7 +85,7 @@ def test_consensus_model_same_end_effector_other_dynamics():
 
 def test_robot_is_frozen_and_replace_copies():
     r = fa.puma560()
-    with pytest.raises(Exception):
+    with pytest.raises(AttributeError):  # dataclasses.FrozenInstanceError
         r.a = np.zeros(6)
     with pytest.raises(ValueError):
         r.a[0] = 1.0

@@ -170,7 +170,8 @@ def test_chapter_teaches(path):
 def test_equations_of_chapter_2_are_labelled_once_and_linked():
     """Each thesis equation tag "(2-N)" is shown once in the book, in a Markdown display of
     chapter 2 right under its target ``(eq-2-N)=``; the prose of chapters 2 to 4 links every
-    "eq. 2-N" that has a target with {ref} (a bare one names an equation the book does not show)."""
+    "eq. 2-N" that has a target with {ref} (a bare one names an equation the book does not "
+    "show)."""
     tags: dict[str, int] = {}
     for path in NOTEBOOKS:
         for c in nbformat.read(path, as_version=4).cells:

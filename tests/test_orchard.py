@@ -13,10 +13,10 @@ from hypothesis import strategies as st
 
 from fruitarm.designer import FRUIT_NAMES, design_arm, load_fruits
 from fruitarm.designer import orchard as O
-from fruitarm.io import data_path
-from fruitarm.models.results import thesis_results
 from fruitarm.designer.reach import reach_angles
+from fruitarm.io import data_path
 from fruitarm.kinematics import fkine
+from fruitarm.models.results import thesis_results
 
 RES = thesis_results()
 SAMPLE = data_path("orchards", "sample.csv")

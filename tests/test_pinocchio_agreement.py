@@ -13,7 +13,8 @@ TOL = 1e-9
 
 
 def _odd_robot():
-    """A robot that exercises every D-H feature: prismatic joint, offsets, twists, base and tool."""
+    """A robot that exercises every D-H feature: prismatic joint, offsets, twists, base and
+    tool."""
     base = np.eye(4)
     base[:3, :3] = pin.rpy.rpyToMatrix(0.2, -0.3, 0.5)
     base[:3, 3] = [0.1, -0.2, 0.3]

@@ -87,10 +87,10 @@ def test_table_states_the_assumptions_as_formulas():
     assert float(t.mass[1] / L) == pytest.approx(PUMA.mass[1] / L0, rel=1e-15)  # m = rho L
     assert float(t.mass[2] / L) == pytest.approx(PUMA.mass[2] / PUMA.d[3], rel=1e-15)
     assert float(t.com[2][2] / L) == pytest.approx(PUMA.com[2][2] / PUMA.d[3], rel=1e-15)
-    assert float(t.inertia[1][1][1] / L**3) == pytest.approx(
+    assert float(t.link_inertia[1][1][1] / L**3) == pytest.approx(
         PUMA.link_inertia[1][1][1] / L0**3, rel=1e-15
     )
-    assert float(t.inertia[1][0][0] / L) == pytest.approx(
+    assert float(t.link_inertia[1][0][0] / L) == pytest.approx(
         PUMA.link_inertia[1][0][0] / L0, rel=1e-15
     )
     assert t.com[1][2] == 0 and t.mass[0] == pytest.approx(PUMA.mass[0])

@@ -10,7 +10,7 @@ import sympy as sp
 import fruitarm as fa
 from fruitarm import symbolic as sy
 from fruitarm.symbolic.algebra import Algebra
-from fruitarm.symbolic.rne import rne_base, rne_link
+from fruitarm.symbolic.newton_euler import rne_base, rne_link
 from symbolic_helpers import evaluate, states
 
 PUMA = fa.puma560()
@@ -46,7 +46,8 @@ def test_a_is_exactly_symmetric(arm):
 
 
 def test_b_and_c_columns_follow_the_thesis_ordering(arm):
-    """Column k of B multiplies qd_j qd_l for (j, l) = pairs(6)[k]; column j of C multiplies qd_j^2.
+    """Column k of B multiplies qd_j qd_l for (j, l) = pairs(6)[k]; column j of C multiplies
+    qd_j^2.
     Checked with the numeric rne: velocity torques at qd = e_j + e_l minus those at e_j and e_l."""
     _, B, C, _ = arm[1]
     q = states(6, 20, seed=13)[0]
@@ -82,7 +83,8 @@ def test_motor_inertia_goes_on_the_diagonal(arm):
 
 
 def test_link_and_base_frame_forms_give_the_same_torques():
-    """Eqs. 2-8 ... 2-28 (base frame) and 2-12 ... 2-31 (link frames): identical polynomials for the
+    """Eqs. 2-8 ... 2-28 (base frame) and 2-12 ... 2-31 (link frames): identical polynomials for
+    the
     full tau(q, qd, qdd) of the Puma, compared exactly in the canonical form."""
     alg = Algebra(sy.from_robot(PUMA), rates=True)
     link, base = rne_link(alg), rne_base(alg)
@@ -147,7 +149,8 @@ def test_symbolic_prismatic_arm_both_forms_and_numeric():
 
 
 def test_planar_two_link_textbook_closed_form():
-    """Point masses at the link ends (Spong, Hutchinson & Vidyasagar, ch. 7): exact symbolic match."""
+    """Point masses at the link ends (Spong, Hutchinson & Vidyasagar, ch. 7): exact symbolic
+    match."""
     m1, m2, L1, L2, g = sp.symbols("m1 m2 L1 L2 g", positive=True)
     t = sy.dh_table([0, 0], [L1, L2], [0, 0], mass=[m1, m2], gravity=(0, -g, 0))
     A, B, C, G = sy.armstrong_form(t, sums=False)

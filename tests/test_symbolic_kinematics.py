@@ -28,7 +28,8 @@ def test_t6_matches_numeric_fkine(T6):
 
 
 def test_t6_thesis_example_pose(T6):
-    """The chapter-3 forward-kinematics example: fkine(qreach) puts the tool at (0.5, 0.6, 0.3) m."""
+    """The chapter-3 forward-kinematics example: fkine(qreach) puts the tool at (0.5, 0.6, 0.3)
+    m."""
     res = thesis_results()
     q = thesis_vector("ch3.fk.qreach")
     p = evaluate(T6[:3, 3], Q, q)[0, :, 0]
@@ -168,7 +169,7 @@ def test_bad_inputs_elsewhere():
             prismatic=["R"],
             mass=[0],
             com=[(0, 0, 0)],
-            inertia=[np.zeros((3, 3))],
+            link_inertia=[np.zeros((3, 3))],
             armature=[0],
         )
     with pytest.raises(ValueError, match="robot must be a fruitarm.dh.Robot or a SymbolicDH"):
@@ -184,5 +185,5 @@ def test_from_robot_round_trip():
     assert t.n == 6 and t.prismatic == (False,) * 6
     np.testing.assert_allclose([float(x) for x in t.a], PUMA.a)
     np.testing.assert_allclose([float(x) for x in t.armature], PUMA.armature)
-    np.testing.assert_allclose(np.array(t.inertia, dtype=float), PUMA.link_inertia)
+    np.testing.assert_allclose(np.array(t.link_inertia, dtype=float), PUMA.link_inertia)
     assert sy.from_robot(PUMA).armature == (0,) * 6

@@ -1,4 +1,5 @@
-"""fruitarm.symbolic.steps: the step-by-step Newton-Euler recursions of thesis chapter 2 against the
+"""fruitarm.symbolic.steps: the step-by-step Newton-Euler recursions of thesis chapter 2 against
+the
 exact-arithmetic fruitarm.symbolic.rne and the numeric rne, in both frames."""
 
 import numpy as np
@@ -6,8 +7,8 @@ import pytest
 import sympy as sp
 
 import fruitarm as fa
-from fruitarm.symbolic import steps as dv
 from fruitarm import symbolic as sy
+from fruitarm.symbolic import steps as dv
 from fruitarm.symbolic.table import dh_table
 
 
@@ -17,7 +18,8 @@ def _numeric(expr_matrix, symbols, values):
 
 
 def _rp_robot():
-    """Revolute-prismatic-revolute arm with odd twists, offsets and inertias (exercises 2-18 ... 2-21)."""
+    """Revolute-prismatic-revolute arm with odd twists, offsets and inertias (exercises 2-18 ...
+    2-21)."""
     return fa.dh_robot(
         alpha=[0.3, -1.0, np.pi / 2],
         a=[0.2, 0.3, 0.1],
@@ -97,7 +99,7 @@ def test_puma_first_links_and_armature():
         table.d[:3],
         mass=table.mass[:3],
         com=table.com[:3],
-        inertia=table.inertia[:3],
+        inertia=table.link_inertia[:3],
         armature=table.armature[:3],
         gravity=table.gravity,
     )

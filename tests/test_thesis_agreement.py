@@ -1,4 +1,5 @@
-"""fruitarm.thesis.agreement: the appendix's agreement numbers are small for the right reference and
+"""fruitarm.thesis.agreement: the appendix's agreement numbers are small for the right reference
+and
 large for a wrong one; the timing helpers measure what they claim."""
 
 import time

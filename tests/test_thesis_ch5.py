@@ -49,7 +49,8 @@ def test_joint_2_and_3_target():
 
 
 def test_hedge_is_row_5():
-    """Table 5-2's top and bottom rows repeat row 5's highest/lowest cells, in the reproduction too."""
+    """Table 5-2's top and bottom rows repeat row 5's highest/lowest cells, in the reproduction
+    too."""
     t1, t2 = reproduce_table_5_1(), reproduce_table_5_2()
     hedge = size_arm(load_fruits("hedge"))
     assert (hedge.a, hedge.d) == pytest.approx((t1.a[4], t1.d[4]), abs=1e-12)
@@ -84,7 +85,8 @@ def test_chosen_model_is_the_best_supported():
 
 
 def test_compare_rules():
-    """The book's rule table: the thesis rule hits the reported arms, the text's formula does not."""
+    """The book's rule table: the thesis rule hits the reported arms, the text's formula does
+    not."""
     from fruitarm.thesis.ch5 import ASSUMPTIONS, compare_rules
 
     rows = compare_rules()

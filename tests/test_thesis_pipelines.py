@@ -117,7 +117,8 @@ def test_matching_branch_wraps_angles():
 
 @pytest.mark.parametrize("rid", _ids("ch3.fk.qreach"))
 def test_id_example_reach_pose_is_the_fk_example_input(rid):
-    """puma560InverD solves [0.5 0.6 0.3] by puma560InverK: the chapter-3 qreach (printed to 4 decimals)."""
+    """puma560InverD solves [0.5 0.6 0.3] by puma560InverK: the chapter-3 qreach (printed to 4
+    decimals)."""
     j = int(rid.rsplit(".", 1)[1]) - 1
     assert abs(ID.qreach[j] - RES[rid]["value"]) <= 5e-5
 
@@ -136,8 +137,10 @@ def test_id_example_chain():
     # at rest (first sample, qd = 0 exactly) Coulomb friction is zero: all three torques agree
     np.testing.assert_allclose(ID.tau[0], ID.tau_g[0], atol=1e-9)
     np.testing.assert_allclose(ID.tau_nf[0], ID.tau_g[0], atol=1e-9)
-    # at the stop jtraj's velocities are exactly zero, so the Toolbox's Coulomb model (no dead band)
-    # adds nothing: the friction torque drops back to the gravity load, as the thesis says (Fig. 4-3)
+    # at the stop jtraj's velocities are exactly zero, so the Toolbox's Coulomb model (no dead
+    # band)
+    # adds nothing: the friction torque drops back to the gravity load, as the thesis says (Fig.
+    # 4-3)
     assert ID.qd[-1].tolist() == [0.0] * 6
     np.testing.assert_allclose(ID.tau_nf[-1], ID.tau_g[-1], atol=1e-9)
     np.testing.assert_allclose(ID.tau[-1], ID.tau_g[-1], atol=1e-9)

@@ -1,4 +1,5 @@
-"""fruitarm.thesis.report_rows: the reproduction report lists every reported number exactly once, with a
+"""fruitarm.thesis.report_rows: the reproduction report lists every reported number exactly once,
+with a
 status that follows from its deviation and tolerance."""
 
 import math
@@ -6,10 +7,10 @@ from collections import Counter
 
 import pytest
 
-from fruitarm.thesis import report_rows
-from fruitarm.thesis import ch5 as rp
-from fruitarm.io import read_table, data_path
+from fruitarm.io import data_path, read_table
 from fruitarm.models.results import thesis_results
+from fruitarm.thesis import ch5 as rp
+from fruitarm.thesis import report_rows
 
 
 @pytest.fixture(scope="module")

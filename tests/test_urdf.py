@@ -309,8 +309,8 @@ def dh_robots(draw):
     joint = "".join(draw(st.lists(st.sampled_from("RP"), min_size=n, max_size=n)))
     vec = lambda s: draw(st.lists(s, min_size=n, max_size=n))  # noqa: E731
     twist = st.one_of(angles, st.sampled_from([0.0, np.pi / 2, -np.pi / 2, np.pi]))
-    pose = lambda: rt2tr(
-        rotz(draw(angles)) @ roty(draw(twist)) @ rotx(draw(angles)),  # noqa: E731
+    pose = lambda: rt2tr(  # noqa: E731
+        rotz(draw(angles)) @ roty(draw(twist)) @ rotx(draw(angles)),
         [draw(length), draw(length), draw(length)],
     )
     A = np.reshape(draw(st.lists(length, min_size=9 * n, max_size=9 * n)), (n, 3, 3))

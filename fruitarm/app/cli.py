@@ -2,7 +2,8 @@
 
 Subcommand ``design`` — the Fruit Picking Arm Designer of thesis Ch. 5::
 
-    python -m fruitarm design --highest X Y Z --lowest X Y Z --left X Y Z --right X Y Z --front X Y Z
+    python -m fruitarm design --highest X Y Z --lowest X Y Z --left X Y Z --right X Y Z --front X Y
+    Z
     python -m fruitarm design --fruits peach            # or a YAML file: name: [x, y, z] per fruit
     python -m fruitarm design --fruits tree.yaml --json
     python -m fruitarm design --fruits tree.yaml --report out/
@@ -33,11 +34,13 @@ import json
 import sys
 
 from ..designer import design_arm
-from ..designer.orchard import design_orchard, read_orchard
 from ..designer.fruits import FRUIT_NAMES, bundled_trees, fruit_set, load_fruits
+from ..designer.orchard import design_orchard, read_orchard
 from ..designer.sizing import RULES
 from ..textsafe import LINE_CHARS, shorten
 from ..urdf import write_urdf
+
+__all__ = ["build_parser", "main", "PROG"]
 
 PROG = "fruitarm"
 
@@ -45,7 +48,7 @@ PROG = "fruitarm"
 class _Parser(argparse.ArgumentParser):
     """argparse with one-line errors (exit 2) instead of usage + message."""
 
-    def error(self, message):  # noqa: D102 - argparse API
+    def error(self, message):
         self.exit(2, shorten(f"{self.prog}: error: {message}", LINE_CHARS) + "\n")
 
 

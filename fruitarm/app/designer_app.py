@@ -59,6 +59,23 @@ from ..viz.skeleton import skeleton
 from .designer_page import PAGE
 from .html_report import write_report
 
+__all__ = [
+    "animation_html",
+    "CSP",
+    "design_payload",
+    "fruits_from_yaml",
+    "HOST",
+    "make_server",
+    "MAX_BODY",
+    "MAX_YAML",
+    "orchard_payload",
+    "report_html",
+    "serve",
+    "show",
+    "trees_payload",
+    "urdf_text",
+]
+
 #: The only address the app listens on.
 HOST = "127.0.0.1"
 #: Largest request body (bytes) the server reads; orchard files may be this large.
@@ -252,7 +269,7 @@ class _Handler(BaseHTTPRequestHandler):
         self.end_headers()
         self.wfile.write(data)
 
-    def do_GET(self):  # noqa: N802 - http.server API
+    def do_GET(self):
         path = self.path.split("?", 1)[0]
         if path in ("/", "/index.html"):
             self._send(200, PAGE, "text/html")
@@ -291,7 +308,7 @@ class _Handler(BaseHTTPRequestHandler):
             return None
         return body
 
-    def do_POST(self):  # noqa: N802 - http.server API
+    def do_POST(self):
         path = self.path.split("?", 1)[0]
         routes = {
             "/api/design": (design_payload, None),
@@ -339,7 +356,7 @@ def make_server(port: int = 0, verbose: bool = False) -> ThreadingHTTPServer:
     """The app's HTTP server on ``127.0.0.1:port`` (0: a free port; see ``server_address``)."""
     server = ThreadingHTTPServer((HOST, int(port)), _Handler)
     server.daemon_threads = True
-    server.verbose = verbose
+    server.verbose = verbose  # type: ignore[attr-defined]  # read by _Handler.log_message
     return server
 
 
@@ -351,7 +368,7 @@ def show(port: int = 0, height: int = 1100):
     server = make_server(port)
     threading.Thread(target=server.serve_forever, daemon=True).start()
     frame = IFrame(f"http://{HOST}:{server.server_address[1]}/", width="100%", height=height)
-    frame.server = server
+    frame.server = server  # type: ignore[attr-defined]  # the caller may shut it down
     return frame
 
 

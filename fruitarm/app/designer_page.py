@@ -9,6 +9,8 @@ Element ids the browser test reads: ``in-<fruit>-<x|y|z>``, ``err-<fruit>``, ``o
 ``status``, ``plot-angles``, ``plot-torques`` (SVG), ``view3d`` (canvas), ``motors``, ``peaks``.
 """
 
+__all__ = ["PAGE"]
+
 PAGE = r"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>Fruit Picking Arm Designer</title>
 <link rel="icon" href="data:,">

@@ -27,6 +27,8 @@ from ..designer.design import Design, design_arm
 from ..designer.fruits import FRUIT_NAMES, FruitSet, load_fruits
 from ..viz import figures_designer as F
 
+__all__ = ["DesignerGUI"]
+
 _LABELS = {
     "highest": "1. Highest",
     "lowest": "2. Lowest",

@@ -25,6 +25,8 @@ from ..textsafe import shorten
 from ..viz import figures_designer as F
 from ..viz import style
 
+__all__ = ["page", "PLOTS", "ReportError", "write_report"]
+
 #: The PNG files of a report, in page order, with their captions.
 PLOTS = (
     (
@@ -87,7 +89,8 @@ def page(design, pngs: dict[str, bytes], animation: str | None) -> str:
     parts = [
         "<!DOCTYPE html><html><head><meta charset='utf-8'><title>Fruit picking arm</title>",
         "<style>body{font-family:sans-serif;max-width:1040px;margin:auto}"
-        "table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:2px 8px;text-align:right}img{max-width:100%}</style>",
+        "table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:2px "
+        "8px;text-align:right}img{max-width:100%}</style>",
         "</head><body><h1>Fruit picking arm</h1>",
         f"<p>Sizing rule <b>{html.escape(s.rule)}</b> (Zhang 2014, Ch. 5): arm length "
         f"<b>a = {design.a:.3f} m</b>, base height <b>b = {design.b:.3f} m</b>, base distance "

@@ -12,26 +12,62 @@ coverage (:mod:`.coverage`), motor sizing (:mod:`.motors`), the pick-duration tr
 (0.869, 1.737, 1.298)
 """
 
-from ..lazy import lazy_constants
-from .arm import base_pose, qready3, scaled_arm  # noqa: F401
-from .coverage import Coverage, ellipsoid, hedge_strip, read_fruits_csv, sphere  # noqa: F401
-from .cycle import PickCycle, peak_torques, pick_cycle  # noqa: F401
-from .design import Design, design_arm  # noqa: F401
-from .duration import DurationTradeoff, duration_tradeoff  # noqa: F401
+from ..lazy import lazy_constants as _lazy_constants
+from .arm import base_pose, qready3, scaled_arm
+from .coverage import Coverage, ellipsoid, hedge_strip, read_fruits_csv, sphere
+from .cycle import PickCycle, peak_torques, pick_cycle
+from .design import Design, design_arm
+from .duration import DurationTradeoff, duration_tradeoff
 from .fruits import (
     FRUIT_NAMES,
     FruitError,
     FruitSet,
     bundled_trees,
-    fruit_set,  # noqa: F401
+    fruit_set,
     load_fruits,
 )
-from .motors import MotorSizing, motor_sizing  # noqa: F401
-from .reach import Reach, reach_angles  # noqa: F401
-from .sizing import RULES, Sizing, reach_factor, ready_reach, size_arm  # noqa: F401
+from .motors import MotorSizing, motor_sizing
+from .reach import Reach, reach_angles
+from .sizing import RULES, Sizing, reach_factor, ready_reach, size_arm
+
+__all__ = [
+    "base_pose",
+    "bundled_trees",
+    "Coverage",
+    "Design",
+    "design_arm",
+    "duration_tradeoff",
+    "DurationTradeoff",
+    "ellipsoid",
+    "FRUIT_NAMES",
+    "fruit_set",
+    "FruitError",
+    "FruitSet",
+    "hedge_strip",
+    "load_fruits",
+    "motor_sizing",
+    "MotorSizing",
+    "peak_torques",
+    "pick_cycle",
+    "PickCycle",
+    "QREADY3",
+    "qready3",
+    "Reach",
+    "reach_angles",
+    "REACH_FACTOR",
+    "reach_factor",
+    "read_fruits_csv",
+    "READY_REACH",
+    "ready_reach",
+    "RULES",
+    "scaled_arm",
+    "size_arm",
+    "Sizing",
+    "sphere",
+]
 
 
 # lazy constants, read from data/ on first access (nothing is read at import time)
-__getattr__ = lazy_constants(
+__getattr__ = _lazy_constants(
     __name__, QREADY3=qready3, READY_REACH=ready_reach, REACH_FACTOR=reach_factor
 )

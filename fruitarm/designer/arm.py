@@ -1,4 +1,5 @@
-"""The designed arm: the first three links of the Puma 560 scaled to two equal links of length ``a``
+"""The designed arm: the first three links of the Puma 560 scaled to two equal links of length
+``a``
 (thesis Ch. 5, "Assumption" and eq. 5-1), standing at ``(d, 0, b)`` in the tree frame.
 
 Built from :func:`fruitarm.puma560` (the thesis's parameters), never from literals:
@@ -38,9 +39,11 @@ import functools
 import numpy as np
 
 from ..dh import Robot
-from ..lazy import lazy_constants
+from ..lazy import lazy_constants as _lazy_constants
 from ..models import INERTIA, LONG_AXIS, OFFSETS, puma560, qready  # noqa: F401 (re-exported)
 from ..models.scaling import reference_lengths, scaled_parameters
+
+__all__ = ["base_pose", "QREADY3", "qready3", "scaled_arm"]
 
 
 @functools.cache
@@ -52,7 +55,7 @@ def qready3() -> np.ndarray:
     return q
 
 
-__getattr__ = lazy_constants(__name__, QREADY3=qready3)  # read from data/ on first access
+__getattr__ = _lazy_constants(__name__, QREADY3=qready3)  # read from data/ on first access
 
 
 def _rotz_pi() -> np.ndarray:
@@ -117,7 +120,7 @@ def scaled_arm(
         d=dlink,
         offset=p.offset[:3],
         theta=zeros,
-        prismatic=[False] * 3,
+        prismatic=np.zeros(3, dtype=bool),
         qlim=p.qlim[:3],
         mass=mass,
         com=com,

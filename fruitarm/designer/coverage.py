@@ -25,6 +25,8 @@ from ..kinematics import fkine_all
 from .cycle import approach, approach_torques
 from .reach import reach_angles
 
+__all__ = ["Coverage", "coverage", "ellipsoid", "hedge_strip", "read_fruits_csv", "sphere"]
+
 
 def _rng(rng):
     return rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
@@ -45,7 +47,8 @@ def ellipsoid(center, semi_axes, n: int, rng=None, surface: bool = False) -> np.
     c, s = np.asarray(center, dtype=float), np.asarray(semi_axes, dtype=float)
     if c.shape != (3,) or s.shape != (3,) or np.any(~np.isfinite(s)) or np.any(s <= 0):
         raise ValueError(
-            f"center and semi_axes must be (3,) with semi_axes > 0 m, got {c.tolist()}, {s.tolist()}"
+            f"center and semi_axes must be (3,) with semi_axes > 0 m, got {c.tolist()}, "
+            f"{s.tolist()}"
         )
     g = _rng(rng)
     n = _count(n)

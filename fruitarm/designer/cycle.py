@@ -6,7 +6,7 @@ ready pose. As the thesis's Toolbox programs (Ch. 3 and 4) did it:
 - **inverse kinematics** (the "Inverse Kinematics" plot): a straight line in Cartesian space,
   ``ctraj(T_ready, transl(p), length(t))`` with the constant-speed path of Toolbox releases 7/8
   (:func:`fruitarm.trajectory.ctraj` ``s="linear"``), solved by the numerical ``ikine``
-  (:func:`fruitarm.ikine.ikine`, position only: the arm has three joints) warm-started from the
+  (:func:`fruitarm.ik.ikine`, position only: the arm has three joints) warm-started from the
   ready pose, sample by sample; the return leg likewise from the fruit;
 - **inverse dynamics** (the "Inverse Dynamics" plot, Tables 5-1, 5-2): the joint-space quintic
   ``[q, qd, qdd] = jtraj(qready, qreach, t)`` to the ikine solution ``qreach`` and back,
@@ -27,7 +27,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..dynamics import gravload, rne
-from ..ikine import IKError, ikine
+from ..ik import IKError, ikine
 from ..models import thesis_pause, thesis_time
 from ..trajectory import ctraj, jtraj, transl
 from .arm import qready3
@@ -67,7 +67,8 @@ def approach(qreach, t=None, qready=None) -> tuple[np.ndarray, np.ndarray, np.nd
     q0 = np.broadcast_to(_ready(qready), (F, n))
     q, qd, qdd = jtraj(q0.ravel(), Q.ravel(), t)  # one call: F*n independent joints
     shape = (t.size, F, n)
-    return tuple(x.reshape(shape).transpose(1, 0, 2) for x in (q, qd, qdd))
+    q, qd, qdd = (x.reshape(shape).transpose(1, 0, 2) for x in (q, qd, qdd))
+    return q, qd, qdd
 
 
 def approach_torques(robot, qreach, t=None, qready=None) -> np.ndarray:
@@ -203,7 +204,8 @@ def pick_cycle(
     p_ready = robot.fkine(qready)[:3, 3]
     seg_t = np.concatenate([t, t[-1] + dt * np.arange(1, n_p + 1), t[-1] + dt * (n_p + 1) + t])
     period = seg_t[-1] + dt
-    parts = {k: [] for k in ("t", "q", "qd", "qdd", "tau", "q_ik", "fruit", "phase")}
+    keys = ("t", "q", "qd", "qdd", "tau", "q_ik", "fruit", "phase")
+    parts: dict[str, list] = {k: [] for k in keys}
     qreach = []
     for i, (p, name) in enumerate(zip(P, names)):
         try:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import Any
 
 import numpy as np
 
@@ -20,10 +21,12 @@ from .arm import qready3, scaled_arm
 from .coverage import coverage
 from .cycle import PickCycle, approach, peak_torques, pick_cycle, solve_reach
 from .duration import duration_tradeoff
-from .motors import motor_sizing
 from .fruits import FRUIT_NAMES, FruitSet, fruit_set
+from .motors import motor_sizing
 from .reach import Reach, reach_angles
 from .sizing import Sizing, size_arm
+
+__all__ = ["Design", "design_arm"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -113,7 +116,8 @@ class Design:
         return {n: row.copy() for n, row in zip(FRUIT_NAMES, self._peaks)}
 
     def pick_cycle(self) -> PickCycle:
-        """The Figure 5-9 pick sequence (ikine along straight lines, jtraj, rne); see :mod:`.cycle`."""
+        """The Figure 5-9 pick sequence (ikine along straight lines, jtraj, rne); see
+        :mod:`.cycle`."""
         return pick_cycle(
             self.robot, self.points(), FRUIT_NAMES, t=self.t, pause=self.pause, qready=self.qready
         )
@@ -152,7 +156,8 @@ class Design:
         return duration_tradeoff(self, durations)
 
     def to_dict(self) -> dict:
-        """``{"a", "b", "d", "max_torque": {fruit: [t1, t2, t3]}}`` (m, N m; None if unreachable)."""
+        """``{"a", "b", "d", "max_torque": {fruit: [t1, t2, t3]}}`` (m, N m; None if
+        unreachable)."""
 
         def num(x):
             return None if not np.isfinite(x) else float(x)
@@ -172,7 +177,8 @@ class Design:
             f"  base height    b = {self.b:.3f} m",
             f"  base distance  d = {self.d:.3f} m",
             "  peak joint torques of each pick (N m):",
-            f"    {'fruit':<8} {'x':>7} {'y':>7} {'z':>7}   {'joint 1':>8} {'joint 2':>8} {'joint 3':>8}",
+            f"    {'fruit':<8} {'x':>7} {'y':>7} {'z':>7}   {'joint 1':>8} {'joint 2':>8} "
+            f"{'joint 3':>8}",
         ]
         for n, p, row in zip(FRUIT_NAMES, self.points(), self._peaks):
             tq = " ".join(f"{v:8.1f}" if np.isfinite(v) else f"{'-':>8}" for v in row)
@@ -205,7 +211,7 @@ def design_arm(
     f = fruit_set(fruits)
     s = size_arm(f, rule=rule)
     robot = scaled_arm(s.a, s.b, s.d, offsets=offsets, inertia=inertia, motors=motors)
-    kw = {}
+    kw: dict[str, Any] = {}
     if t is not None:
         kw["t"] = np.asarray(t, dtype=float)
     if pause is not None:

@@ -1,4 +1,5 @@
-"""The pick-duration trade-off for the designed arm (beyond Ch. 5: the thesis's Figure 4-5, "Maximum
+"""The pick-duration trade-off for the designed arm (beyond Ch. 5: the thesis's Figure 4-5,
+"Maximum
 joint torques for different fruit picking duration", made for the Puma 560, here for the arm the
 designer sized): the peak torque of each joint against the time of one leg of the pick.
 
@@ -15,6 +16,8 @@ from typing import NamedTuple
 import numpy as np
 
 from .cycle import peak_torques
+
+__all__ = ["duration_tradeoff", "DurationTradeoff"]
 
 
 class DurationTradeoff(NamedTuple):

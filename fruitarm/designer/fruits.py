@@ -23,6 +23,18 @@ from ..io import DataError, data_path
 from ..safeyaml import parse_yaml, read_yaml
 from ..textsafe import label, short, shorten
 
+__all__ = [
+    "bundled_trees",
+    "FRUIT_NAMES",
+    "fruit_set",
+    "FruitError",
+    "fruits_from_text",
+    "FruitSet",
+    "load_fruits",
+    "MAX_COORDINATE",
+    "TEXT_KEYS",
+]
+
 #: The five fruits, in the thesis's order (Figure 5-5 numbers them 1 ... 5).
 FRUIT_NAMES = ("highest", "lowest", "left", "right", "front")
 #: Keys a fruit file may carry besides the five fruits (text only).
@@ -195,7 +207,8 @@ def load_fruits(path_or_name: str | Path) -> FruitSet:
     ``path_or_name`` is a path, or the name of a bundled tree (see :func:`bundled_trees`).
     Problems with the file raise :class:`FruitError` with ``field = "--fruits"``, one line: it
     must be a regular file (not a directory, device or FIFO) within
-    :data:`fruitarm.safeyaml.YAML_LIMITS` (at most 1 MiB, 100 aliases, 10,000 values and 20 levels of
+    :data:`fruitarm.safeyaml.YAML_LIMITS` (at most 1 MiB, 100 aliases, 10,000 values and 20 levels
+    of
     nesting with the aliases expanded).
 
     >>> load_fruits("peach").highest.tolist()

@@ -1,4 +1,5 @@
-"""Motor sizing for the designed arm (beyond the thesis, which stops at "the motor torque for joint 2
+"""Motor sizing for the designed arm (beyond the thesis, which stops at "the motor torque for joint
+2
 should be no less than 600 Nm").
 
 Per joint, over a pick cycle (:class:`~fruitarm.designer.PickCycle`, pauses included):
@@ -18,6 +19,8 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
+
+__all__ = ["motor_sizing", "MotorSizing"]
 
 _RPM = 60.0 / (2.0 * np.pi)
 

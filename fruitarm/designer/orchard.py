@@ -51,10 +51,23 @@ from ..safeyaml import YamlLimits, parse_yaml
 from ..textsafe import label, short, shorten
 from .arm import scaled_arm
 from .cycle import peak_torques
-from .design import Design, design_arm
+from .design import Design
 from .fruits import FRUIT_NAMES, FruitError, fruit_set, load_fruits  # noqa: F401 - doctest
 from .reach import reach_angles
 from .sizing import Sizing, base_distance, size_arm
+
+__all__ = [
+    "design_orchard",
+    "Evaluation",
+    "MAX_BYTES",
+    "MAX_TREES",
+    "Orchard",
+    "OrchardDesign",
+    "OrchardError",
+    "parse_orchard",
+    "read_orchard",
+    "YAML_LIMITS",
+]
 
 #: Largest orchard file (bytes) read.
 MAX_BYTES = 8 * 1024 * 1024
@@ -266,7 +279,7 @@ class Evaluation:
     @property
     def trees_reached(self) -> np.ndarray:
         """(T,) bool: every fruit of the tree reached."""
-        return self.reached.all(axis=1)
+        return np.asarray(self.reached.all(axis=1))
 
     def peak_torque(self) -> np.ndarray:
         """Largest peak torque of each joint over the reached fruits (3,) N m."""
@@ -336,14 +349,14 @@ def _cover_design(pts: np.ndarray, cover: float, rule: str, puma) -> tuple[Desig
         s0, xf = low.sizing, float(np.quantile(pts[:, 4, 0], lo))
         lo, hi, best = 0.0, 1.0, (low, lo)
         for _ in range(20):  # bisection on the scale of a, to 1e-6
-            k = (lo + hi) / 2
-            a = s0.a * k
+            scale = (lo + hi) / 2
+            a = s0.a * scale
             s = Sizing(a, s0.b, base_distance(xf, a), s0.half_height, s0.half_width, "cover")
             d = Design(low.fruits, s, scaled_arm(a, s.b, s.d, puma=puma))
             if _full_share(d.robot, pts) >= need:
-                hi, best = k, (d, lo * k)
+                hi, best = scale, (d, lo * scale)
             else:
-                lo = k
+                lo = scale
         return best
     for _ in range(20):  # bisection on the quantile, to 1e-6
         mid = (lo + hi) / 2
@@ -442,7 +455,7 @@ class OrchardDesign:
             if row.any()
         ]
         out.append(f"  trees whose own design misses a fruit: {len(bad)}")
-        for label, key in (
+        for title, key in (
             ("average (thesis)", "average"),
             (f"cover {self.cover_share:g}", "cover"),
         ):
@@ -450,7 +463,7 @@ class OrchardDesign:
             tq = " ".join(f"{v:.1f}" for v in e.peak_torque())
             miss = self.misses(key)
             out.append(
-                f"  {label:<17} a = {e.a:.3f} m, b = {e.design.b:.3f} m, d = "
+                f"  {title:<17} a = {e.a:.3f} m, b = {e.design.b:.3f} m, d = "
                 f"{e.design.d:.3f} m; reaches all fruits of "
                 f"{int(e.trees_reached.sum())}/{n} trees; peak torques {tq} N m"
             )
@@ -494,7 +507,16 @@ def design_orchard(orchard: Orchard, cover: float = 0.9, rule: str = "thesis") -
             ok = ~miss[i]
             peak[i] = peak_torques(robot, q[i][ok]).max(axis=0)
     mean = _design(dict(zip(FRUIT_NAMES, pts.mean(axis=0))), rule, puma)
-    cov_design, q = _cover_design(pts, cover, rule, puma)
+    cov_design, quantile = _cover_design(pts, cover, rule, puma)
     return OrchardDesign(
-        orchard, a, b, d, miss, peak, _evaluate(mean, pts), _evaluate(cov_design, pts), cover, q
+        orchard,
+        a,
+        b,
+        d,
+        miss,
+        peak,
+        _evaluate(mean, pts),
+        _evaluate(cov_design, pts),
+        cover,
+        quantile,
     )

@@ -23,6 +23,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+__all__ = ["Reach", "reach_angles", "to_base"]
+
 _TOL = 1e-9
 
 

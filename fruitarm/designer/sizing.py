@@ -1,4 +1,5 @@
-r"""The sizing rule of the Fruit Picking Arm Designer (thesis Ch. 5, Figures 5-5 and 5-6): five fruit
+r"""The sizing rule of the Fruit Picking Arm Designer (thesis Ch. 5, Figures 5-5 and 5-6): five
+fruit
 positions in, link length ``a``, base height ``b`` and base distance ``d`` out.
 
 **What the text says.** ``b = (z1 - z2)/2 + z2`` (the base at mid-height of the highest and the
@@ -15,7 +16,8 @@ relation the outputs obey, below) that gives neither the peach nor the citrus ar
 
 **The geometric relation behind c.** The extreme fruits (top, bottom, sides) are taken one link
 length ``a`` deeper into the canopy than the front fruit, i.e. at horizontal distance
-``r a + a`` from the base, and ``R`` off the base's horizontal axis; the fully extended arm (``2a``)
+``r a + a`` from the base, and ``R`` off the base's horizontal axis; the fully extended arm
+(``2a``)
 reaches them:
 
 .. math:: (2a)^2 = R^2 + (a + r a)^2 \quad\Longrightarrow\quad
@@ -44,9 +46,21 @@ import functools
 import math
 from typing import NamedTuple
 
-from ..lazy import lazy_constants
+from ..lazy import lazy_constants as _lazy_constants
 from ..models import qready
 from .fruits import FruitSet, fruit_set
+
+__all__ = [
+    "base_distance",
+    "MIN_SPAN",
+    "REACH_FACTOR",
+    "reach_factor",
+    "READY_REACH",
+    "ready_reach",
+    "RULES",
+    "size_arm",
+    "Sizing",
+]
 
 RULES = ("thesis", "text")
 #: The smallest span (m) an arm is sized for: five fruits closer together than this are one spot
@@ -80,7 +94,7 @@ def reach_factor() -> float:
 
 # lazy constants, read from data/ on first access: READY_REACH = (d - x_front) / a, the
 # ready pose's horizontal reach; REACH_FACTOR = a / R of the sizing rule
-__getattr__ = lazy_constants(__name__, READY_REACH=ready_reach, REACH_FACTOR=reach_factor)
+__getattr__ = _lazy_constants(__name__, READY_REACH=ready_reach, REACH_FACTOR=reach_factor)
 
 
 class Sizing(NamedTuple):

@@ -25,6 +25,22 @@ import numpy as np
 from ..checks import joints
 from . import layout
 
+__all__ = [
+    "call",
+    "F64",
+    "fail",
+    "jit",
+    "layout",
+    "ND",
+    "PARALLEL_MIN",
+    "params",
+    "rows",
+    "single",
+    "states",
+    "threads",
+    "zeros",
+]
+
 _ZEROS: dict = {}
 PARALLEL_MIN = 4096  # samples below which one thread does all (measured break-even)
 # One sample as float64 (n,) arrays goes straight to a per-call kernel (:mod:`._one`); anything

@@ -137,7 +137,7 @@ def pose_jacobian(P, BT, q, T, J):
 
 @_jit
 def pose_error(Tt, T, W, e):
-    """Masked pose error ``W [p* - p; log(R* R^T)]`` (6,) of one pose (see ikine.pose_error)."""
+    """Masked pose error ``W [p* - p; log(R* R^T)]`` (6,) of one pose (see ik.pose_error)."""
     R = np.empty((3, 3))
     for r in range(3):
         for c in range(3):
@@ -179,7 +179,7 @@ def _norm(e):
 
 @_jit
 def ik_solve(P, BT, Tt, q, W, tol, ilimit, lam, lam_max, lo, hi, info):
-    """Levenberg-Marquardt for one pose (see fruitarm.ikine.ikine); q (n,) updated in place.
+    """Levenberg-Marquardt for one pose (see fruitarm.ik.ikine); q (n,) updated in place.
 
     info (3,) receives residual, damping, iterations; returns 1 converged, 0 not."""
     n = P.shape[0]

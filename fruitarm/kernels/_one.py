@@ -113,7 +113,8 @@ def accel1(P, q, qd, tau, g, out):
     return 0 if finite1(out) else -1
 
 
-# Kinematics: q a float64 (n,) array of any layout, a new C output; status 0, SHAPE when q has not n entries, 1 for a NaN/inf, -1 for overflow.
+# Kinematics: q a float64 (n,) array of any layout, a new C output; status 0, SHAPE when q has not
+# n entries, 1 for a NaN/inf, -1 for overflow.
 _BT = types.Array(types.float64, 3, "C")
 _OUT3 = types.Array(types.float64, 3, "C")
 

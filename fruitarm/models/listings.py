@@ -9,8 +9,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from .results import thesis_results
 from ..trajectory import matlab_range
+from .results import thesis_results
+
+__all__ = ["thesis_pause", "thesis_time"]
 
 
 def thesis_time() -> np.ndarray:

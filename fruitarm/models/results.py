@@ -3,6 +3,8 @@ with its value, unit, tolerance and source, and the vectors of numbered or x, y,
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from ..io import DataError, data_path, read_rows
@@ -10,7 +12,7 @@ from ..io import DataError, data_path, read_rows
 __all__ = ["thesis_ids", "thesis_results", "thesis_vector"]
 
 
-def thesis_results() -> dict[str, dict[str, object]]:
+def thesis_results() -> dict[str, dict[str, Any]]:
     """The numbers the thesis reports (``data/thesis/results.csv``), keyed by id.
 
     Each entry has ``value`` (float), ``unit``, ``tolerance`` (float) and ``source``.
@@ -23,7 +25,7 @@ def thesis_results() -> dict[str, dict[str, object]]:
     rows = read_rows(path)
     if not rows or rows[0][1] != ["id", "value", "unit", "tolerance", "source"]:
         raise DataError(f"{path}: the header must be id,value,unit,tolerance,source")
-    out: dict[str, dict[str, object]] = {}
+    out: dict[str, dict[str, Any]] = {}
     for line, row in rows[1:]:
         if len(row) != 5:
             raise DataError(f"{path}: line {line} has {len(row)} cells, expected 5")

@@ -18,7 +18,9 @@ supplies, so the numeric arm (:func:`fruitarm.designer.scaled_arm`, floats) and 
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
+
+__all__ = ["INERTIA", "LONG_AXIS", "OFFSETS", "reference_lengths", "scaled_parameters"]
 
 OFFSETS = ("none", "puma")
 INERTIA = ("suspension", "cube")

@@ -5,9 +5,9 @@ Newton-Euler equations in both frames and Armstrong's explicit model, with code 
   :func:`from_robot`; twists near multiples of pi/2 made exact;
 - :mod:`.kinematics` — :func:`link_transform` (eq. 2-2), :func:`fkine` (2-1, 2-3) in readable
   closed form, :func:`abbreviate` (``s_1, c_23`` ...);
-- :mod:`.rne` — :func:`rne` by the base-frame (2-8 ... 2-11, 2-22 ... 2-28) or link-frame
+- :mod:`.newton_euler` — :func:`rne` by the base-frame (2-8 ... 2-11, 2-22 ... 2-28) or link-frame
   (2-12 ... 2-21, 2-29 ... 2-31) recursion, exact polynomial arithmetic (:mod:`.algebra`);
-- :mod:`.armstrong` — :func:`armstrong_form` ``(A, B, C, G)`` of eq. 2-7 in the thesis's
+- :mod:`.explicit` — :func:`armstrong_form` ``(A, B, C, G)`` of eq. 2-7 in the thesis's
   orderings of ``[qd qd]`` and ``[qd^2]`` (:func:`pairs`);
 - :mod:`.codegen`, :mod:`.generate` — Horner nesting, CSE and the generated numpy module
   :mod:`fruitarm.symbolic.generated.puma560` (``python -m fruitarm.symbolic.generate``);
@@ -19,9 +19,31 @@ Newton-Euler equations in both frames and Armstrong's explicit model, with code 
 ((6, 6), (6, 15), (6, 6), (6, 1), True)
 """
 
-from .armstrong import Armstrong, armstrong, armstrong_form, pairs, torque, velocity_products  # noqa: F401
-from .codegen import op_counts  # noqa: F401
-from .designed_arm import designer_arm_dynamics, designer_arm_table, length_symbol  # noqa: F401
-from .kinematics import abbreviate, fkine, joint_symbols, link_transform, link_transforms  # noqa: F401
-from .rne import rne  # noqa: F401
-from .table import SymbolicDH, dh_table, from_robot  # noqa: F401
+from .codegen import op_counts
+from .designed_arm import designer_arm_dynamics, designer_arm_table, length_symbol
+from .explicit import Armstrong, armstrong, armstrong_form, pairs, torque, velocity_products
+from .kinematics import abbreviate, fkine, joint_symbols, link_transform, link_transforms
+from .newton_euler import rne
+from .table import SymbolicDH, dh_table, from_robot
+
+__all__ = [
+    "abbreviate",
+    "Armstrong",
+    "armstrong",
+    "armstrong_form",
+    "designer_arm_dynamics",
+    "designer_arm_table",
+    "dh_table",
+    "fkine",
+    "from_robot",
+    "joint_symbols",
+    "length_symbol",
+    "link_transform",
+    "link_transforms",
+    "op_counts",
+    "pairs",
+    "rne",
+    "SymbolicDH",
+    "torque",
+    "velocity_products",
+]

@@ -23,10 +23,14 @@ from sympy.polys.rings import PolyRing
 from .kinematics import joint_symbols
 from .table import SymbolicDH, entry, exact_trig, rational
 
+__all__ = ["Algebra", "constant_angles", "parallel_runs"]
+
 
 def _table_exprs(t: SymbolicDH) -> list:
     out = list(t.a) + list(t.d) + list(t.mass) + list(t.armature) + list(t.gravity)
-    out += [v for row in t.com for v in row] + [v for T in t.inertia for row in T for v in row]
+    out += [v for row in t.com for v in row] + [
+        v for T in t.link_inertia for row in T for v in row
+    ]
     out += [t.offset[j] for j in range(t.n) if t.prismatic[j]]
     return [rational(e) for e in out]  # entries are sympy values (SymbolicDH checks them)
 
@@ -34,7 +38,7 @@ def _table_exprs(t: SymbolicDH) -> list:
 def constant_angles(t: SymbolicDH) -> list:
     """The table's constant angles that are not multiples of pi/2 (twists, revolute offsets,
     prismatic joint angles), without repeats, in table order."""
-    out = []
+    out: list = []
     for j in range(t.n):
         for angle in (t.alpha[j], t.theta[j] if t.prismatic[j] else t.offset[j]):
             if exact_trig(angle)[0] not in (-1, 0, 1) and not any(angle == a for a in out):
@@ -52,7 +56,8 @@ def _generators(exprs) -> list:
 
 
 class Algebra:
-    """The polynomial ring of one D-H table; optionally with the rates ``qd_j, qdd_j`` as variables.
+    """The polynomial ring of one D-H table; optionally with the rates ``qd_j, qdd_j`` as
+    variables.
 
     ``alg.s[j], alg.c[j]`` are sin and cos of joint ``j``'s variable (revolute), ``alg.q[j]`` the
     variable itself (prismatic); ``alg.qd[j], alg.qdd[j]`` exist when ``rates=True``.
@@ -134,7 +139,8 @@ class Algebra:
         return p.subs(subs) if subs and p else p
 
     def reduce(self, p):
-        """Canonical form: every ``s_j^2`` replaced by ``1 - c_j^2`` until no power above 1 is left."""
+        """Canonical form: every ``s_j^2`` replaced by ``1 - c_j^2`` until no power above 1 is
+        left."""
         for k, c in self._pairs:
             while True:
                 high = {m: v for m, v in p.items() if m[k] >= 2}
@@ -149,7 +155,8 @@ class Algebra:
 
     def sums(self, p):
         """``p`` rewritten in the angle sums of parallel joints: for a run of revolute joints with
-        twist 0 between them (Puma joints 2, 3), the ring variables ``s_j, c_j`` of the later joints
+        twist 0 between them (Puma joints 2, 3), the ring variables ``s_j, c_j`` of the later
+        joints
         come to mean ``sin, cos(q_first + ... + q_j)`` (``s_23, c_23``); still canonical."""
         return self.reduce(p.compose(self._sum_subs)) if self._sum_subs and p else p
 
@@ -195,6 +202,6 @@ def _flat(t: SymbolicDH):
     yield from t.alpha + t.a + t.d + t.offset + t.theta + t.mass + t.armature + t.gravity
     for row in t.com:
         yield from row
-    for T in t.inertia:
+    for T in t.link_inertia:
         for row in T:
             yield from row

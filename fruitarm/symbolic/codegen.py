@@ -19,8 +19,20 @@ import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
 from . import straight
-from .armstrong import Armstrong, pairs
+from .explicit import Armstrong, pairs
 from .template import MODULE
+
+__all__ = [
+    "angle_joints",
+    "code_symbols",
+    "entries",
+    "FORMS",
+    "module_source",
+    "nested",
+    "op_counts",
+    "optimise",
+    "Optimised",
+]
 
 
 class _Printer(PythonCodePrinter):
@@ -36,7 +48,8 @@ class _Printer(PythonCodePrinter):
         return str(int(e))
 
     def _print_Add(self, e, order=None):
-        """Positive terms first (``b - a*c`` rather than ``-a*c + b``: no unary minus on arrays)."""
+        """Positive terms first (``b - a*c`` rather than ``-a*c + b``: no unary minus on
+        arrays)."""
         terms = list(e.args)
         pos = [t for t in terms if not t.could_extract_minus_sign()]
         neg = [-t for t in terms if t.could_extract_minus_sign()]
@@ -63,8 +76,9 @@ def _label(joints) -> str:
 
 def angle_joints(alg, sums: bool) -> list[tuple[int, ...]]:
     """The joints summed in each joint's angle variable: ``(j,)``, or for a later joint of a run of
-    parallel joints with ``sums`` the run up to it, ``(1, 2)`` (see :meth:`~.algebra.Algebra.sums`)."""
-    out = [(j,) for j in range(alg.table.n)]
+    parallel joints with ``sums`` the run up to it, ``(1, 2)``
+    (see :meth:`~.algebra.Algebra.sums`)."""
+    out: list[tuple[int, ...]] = [(j,) for j in range(alg.table.n)]
     if sums:
         for run in alg.runs:
             for k, j in enumerate(run[1:], start=2):
@@ -130,7 +144,8 @@ def _count(exprs) -> int:
 
 
 class Optimised(NamedTuple):
-    """The non-zero entries: names, nested expressions, their CSE (replacements, reduced), counts."""
+    """The non-zero entries: names, nested expressions, their CSE (replacements, reduced),
+    counts."""
 
     names: list
     nested: list

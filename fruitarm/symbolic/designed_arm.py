@@ -24,8 +24,10 @@ import sympy as sp
 
 from ..models import puma560
 from ..models.scaling import INERTIA, OFFSETS, reference_lengths, scaled_parameters  # noqa: F401
-from .armstrong import armstrong_form
+from .explicit import armstrong_form
 from .table import SymbolicDH, dh_table
+
+__all__ = ["designer_arm_dynamics", "designer_arm_table", "length_symbol"]
 
 
 def length_symbol() -> sp.Symbol:
@@ -44,7 +46,8 @@ def _scaled(value, power: int, L, L0) -> sp.Expr:
 def designer_arm_table(
     L=None, *, offsets: str = "none", inertia: str = "suspension", motor: bool = False, puma=None
 ) -> SymbolicDH:
-    """The symbolic D-H table of the designed arm with link length ``L`` (default the symbol ``L``).
+    """The symbolic D-H table of the designed arm with link length ``L`` (default the symbol
+    ``L``).
 
     ``puma`` (default ``puma560("thesis")``) is the model scaled; ``motor=True`` keeps its joint
     1-3 motor inertia ``Jm G^2`` as armature. Numbers enter as the exact decimals of the data.
@@ -82,7 +85,8 @@ def designer_arm_dynamics(L=None, *, sums: bool = True, **kw):
     linear in ``L``.
 
     >>> A, B, C, G = designer_arm_dynamics(inertia="cube")
-    >>> sp.Poly(sp.expand(A[1, 1]), length_symbol()).monoms(), sp.Poly(G[1], length_symbol()).monoms()
+    >>> L = length_symbol()
+    >>> sp.Poly(sp.expand(A[1, 1]), L).monoms(), sp.Poly(G[1], L).monoms()
     ([(3,)], [(2,)])
     """
     return armstrong_form(designer_arm_table(L, **kw), motor=kw.get("motor", False), sums=sums)

@@ -12,8 +12,10 @@ import sys
 from pathlib import Path
 
 from ..models import puma560
-from .armstrong import armstrong
 from .codegen import module_source
+from .explicit import armstrong
+
+__all__ = ["main", "source", "TARGET"]
 
 #: Where the generated module lives.
 TARGET = Path(__file__).resolve().parent / "generated" / "puma560.py"

@@ -13,6 +13,8 @@ import sympy as sp
 
 from .table import SymbolicDH, as_table, dh_table, entry, exact_trig  # noqa: F401 (dh_table: doctest)
 
+__all__ = ["abbreviate", "fkine", "joint_symbols", "link_transform", "link_transforms"]
+
 
 def joint_symbols(n: int) -> tuple[tuple, tuple, tuple]:
     """The symbols ``(q1..qn), (qd1..qdn), (qdd1..qddn)`` used by every steps.
@@ -22,7 +24,8 @@ def joint_symbols(n: int) -> tuple[tuple, tuple, tuple]:
     """
     if not isinstance(n, int) or n < 1:
         raise ValueError(f"n must be a positive integer, got {n!r}")
-    return tuple(tuple(sp.Symbol(f"{p}{i}") for i in range(1, n + 1)) for p in ("q", "qd", "qdd"))
+    q, qd, qdd = (tuple(sp.Symbol(f"{p}{i}") for i in range(1, n + 1)) for p in ("q", "qd", "qdd"))
+    return q, qd, qdd
 
 
 def link_transform(theta, d, a, alpha) -> sp.Matrix:
@@ -52,7 +55,8 @@ def link_transform(theta, d, a, alpha) -> sp.Matrix:
 
 
 def _joint_trig(table: SymbolicDH, j: int, q) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
-    """(theta, cos theta, sin theta) of joint ``j``; ``theta = q_j + offset_j`` for a revolute joint."""
+    """(theta, cos theta, sin theta) of joint ``j``; ``theta = q_j + offset_j`` for a revolute
+    joint."""
     if table.prismatic[j]:
         c, s = exact_trig(table.theta[j])
         return table.theta[j], c, s
@@ -69,7 +73,8 @@ def link_transforms(robot, q=None) -> list[sp.Matrix]:
     """The link transforms ``A_1 ... A_n`` of a D-H table (or numeric robot) in the joint symbols.
 
     ``q`` defaults to :func:`joint_symbols` ``q1 ... qn``. As in :class:`fruitarm.dh.Robot`, a
-    revolute joint has ``theta = q + offset``, a prismatic one ``d = q + offset`` (angle ``theta``).
+    revolute joint has ``theta = q + offset``, a prismatic one ``d = q + offset`` (angle
+    ``theta``).
     """
     t = as_table(robot)
     q = joint_symbols(t.n)[0] if q is None else tuple(q)

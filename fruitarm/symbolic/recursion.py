@@ -9,7 +9,8 @@ One recursion per frame, generic over the arithmetic of its scalars:
 
 The arithmetic is an object with ``zero``, ``add(x, y)``, ``sub(x, y)``, ``mul(x, y)``,
 ``sum(*xs)`` and ``tidy(x)`` (applied after each step). Three use it:
-:mod:`.rne` (exact polynomials, ``tidy`` = reduction modulo ``sin^2 + cos^2 = 1``), :mod:`.steps`
+:mod:`.newton_euler` (exact polynomials, ``tidy`` = reduction modulo ``sin^2 + cos^2 = 1``),
+:mod:`.steps`
 (plain sympy, keeping every intermediate for the book) and :mod:`.straight` (a tape recording
 straight-line code). :class:`Plain` is the arithmetic of objects with ``+ - *``.
 
@@ -21,7 +22,25 @@ acceleration ``-g`` (``vd0``). For prismatic joints the standard Luh-Walker-Paul
 
 from __future__ import annotations
 
-from typing import Callable, NamedTuple
+from collections.abc import Callable
+from typing import NamedTuple
+
+__all__ = [
+    "base_frame",
+    "cross",
+    "dot",
+    "Link",
+    "link_frame",
+    "matmul",
+    "matvec",
+    "Plain",
+    "rotate",
+    "rotate_back",
+    "rotation",
+    "scale",
+    "transpose",
+    "vadd",
+]
 
 
 class Plain:

@@ -1,6 +1,6 @@
 r"""The recursive Newton-Euler equations of thesis chapter 2, step by step, in plain sympy.
 
-:mod:`fruitarm.symbolic.rne` computes the joint torques fast, in exact polynomial arithmetic, and
+:func:`fruitarm.symbolic.rne` computes the joint torques fast, in exact polynomial arithmetic, and
 returns only the torques. This module runs the same two recursions (:mod:`.recursion`, written
 once) on plain sympy expressions and keeps every intermediate quantity, so the book can print
 each equation of the chapter for a small arm (one link after the other) and the tests can check
@@ -14,7 +14,8 @@ It is meant for arms of two or three links; for the Puma use :mod:`fruitarm.symb
 Gravity enters as the thesis's boundary condition: the base accelerates by ``-gravity`` (upwards
 by ``g`` for ``gravity = (0, 0, -g)``), ``omega_0 = omegadot_0 = 0``. For a prismatic joint the
 standard Luh-Walker-Paul terms use ``z_{i-1}``, where eqs. 2-20 and 2-21 print ``{}^{i-1}z_i``; the
-torque of eq. 2-31 is ``n_i . ({}^iR_{i-1} z_0)`` (the thesis prints ``{}^iR_{i+1}\,{}^{i-1}z_{i-1}``).
+torque of eq. 2-31 is ``n_i . ({}^iR_{i-1} z_0)`` (the thesis prints
+``{}^iR_{i+1}\,{}^{i-1}z_{i-1}``).
 Motor inertia (``armature``) adds ``armature_i qdd_i`` to ``tau_i``.
 
 >>> import sympy as sp
@@ -35,6 +36,8 @@ from . import recursion as rec
 from .kinematics import joint_symbols, link_transforms
 from .table import SymbolicDH, as_table, dh_table, exact_trig
 
+__all__ = ["base_frame", "link_frame", "planar_arm", "Steps"]
+
 _Z0 = sp.Matrix([0, 0, 1])
 
 
@@ -43,7 +46,8 @@ class Steps(NamedTuple):
 
     ``frame`` is ``"link"`` (each vector in frame ``i``) or ``"base"`` (in frame 0). ``z`` is the
     joint axis ``z_{i-1}`` (in frame ``i-1`` for ``"link"``, i.e. ``(0, 0, 1)``), ``pstar`` the
-    vector ``p*_i`` from origin ``i-1`` to origin ``i``, ``r`` the vector ``r*_i`` from origin ``i``
+    vector ``p*_i`` from origin ``i-1`` to origin ``i``, ``r`` the vector ``r*_i`` from origin
+    ``i``
     to the centre of mass; ``w, wd`` angular velocity and acceleration, ``vd`` the linear
     acceleration of origin ``i`` (``pdd_i``), ``rdd`` that of the centre of mass, ``F, N`` the
     total force and moment on the link (eqs. 2-23, 2-24), ``f, n`` the force and moment exerted on
@@ -114,13 +118,13 @@ class _Simplifier:
             terms = {mono: coeff}
             for k in range(len(pairs)):
                 i_s, i_c = 2 * k, 2 * k + 1
-                nxt = {}
+                nxt: dict = {}
                 for m, c in terms.items():
                     half, rest = divmod(m[i_s], 2)
                     for r in range(half + 1):  # (1 - c^2)^half = sum binom (-1)^r c^(2r)
-                        mm = list(m)
-                        mm[i_s], mm[i_c] = rest, m[i_c] + 2 * r
-                        mm = tuple(mm)
+                        ml = list(m)
+                        ml[i_s], ml[i_c] = rest, m[i_c] + 2 * r
+                        mm = tuple(ml)
                         nxt[mm] = nxt.get(mm, 0) + c * sp.binomial(half, r) * (-1) ** r
                 terms = nxt
             for m, c in terms.items():
@@ -180,7 +184,7 @@ def _setup(robot):
                 sa,
                 [t.a[j], d * sa, d * ca],
                 list(t.com[j]),
-                [list(row) for row in t.inertia[j]],
+                [list(row) for row in t.link_inertia[j]],
                 t.mass[j],
                 bool(t.prismatic[j]),
                 t.armature[j],
@@ -231,7 +235,7 @@ class _Keeper:
         self.out[name][j] = self.tidy(sp.Matrix(vector))
 
     def steps(self, frame, tau) -> Steps:
-        return Steps(frame, *(self.out[k] for k in self.KEYS), self.tidy(sp.Matrix(tau)))
+        return Steps(frame, *(self.out[k] for k in self.KEYS), self.tidy(sp.Matrix(tau)))  # type: ignore[call-arg]  # one per KEYS field
 
 
 def planar_arm(n: int = 2, gravity: str = "y"):

@@ -1,4 +1,5 @@
-"""Straight-line torque code from the link-frame Newton-Euler recursion (thesis eqs. 2-12 ... 2-31).
+"""Straight-line torque code from the link-frame Newton-Euler recursion (thesis eqs. 2-12 ...
+2-31).
 
 :func:`tau_statements` walks the recursion of :func:`~.recursion.link_frame` once, at generation
 time, on a small tape instead of on numbers: every value is ``k * x``, a float ``k`` times a
@@ -22,6 +23,8 @@ from __future__ import annotations
 
 from .recursion import Link, link_frame
 from .table import exact_trig
+
+__all__ = ["op_count", "print_lines", "symmetric_last", "Tape", "tau_statements"]
 
 _ZERO = (0.0, None)
 
@@ -126,7 +129,7 @@ def _c(x):
 def symmetric_last(t) -> bool:
     """Whether the last link is revolute and symmetric about its joint axis (see module doc)."""
     j = t.n - 1
-    I = [[float(x) for x in row] for row in t.inertia[j]]
+    I = [[float(x) for x in row] for row in t.link_inertia[j]]
     return (
         not t.prismatic[j]
         and exact_trig(t.alpha[j]) == (1, 0)
@@ -156,7 +159,7 @@ def _links(tp: Tape, t) -> list[Link]:
                 sa,
                 [_c(t.a[j]), tp.mul(d, sa), tp.mul(d, ca)],
                 [_c(x) for x in t.com[j]],
-                [[_c(x) for x in row] for row in t.inertia[j]],
+                [[_c(x) for x in row] for row in t.link_inertia[j]],
                 _c(t.mass[j]),
                 False,
                 _c(t.armature[j]),
@@ -209,7 +212,8 @@ def print_lines(stmts, outputs, indent="    ") -> list[str]:
             if isinstance(x, str):
                 last[x] = k
     temps = {st[0]: st[1] != "=" for st in stmts}  # name -> holds an array of its own
-    store, lines = {}, []
+    store: dict = {}
+    lines: list = []
 
     def dead(x, k):
         return isinstance(x, str) and temps.get(x) and last[x] == k and x not in outputs

@@ -14,14 +14,26 @@ Twists (and offsets) that are within 1e-12 rad of a multiple of pi/2 are made ex
 from __future__ import annotations
 
 import dataclasses
-
 import math
 import numbers
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
+from typing import Any
 
 import numpy as np
 import sympy as sp
+
+__all__ = [
+    "as_table",
+    "dh_table",
+    "entry",
+    "exact_trig",
+    "from_robot",
+    "rational",
+    "SNAP",
+    "SymbolicDH",
+]
 
 #: Tolerance (rad) under which a float angle is taken as the exact multiple of pi/2.
 SNAP = 1e-12
@@ -83,7 +95,8 @@ def exact_trig(angle: sp.Expr) -> tuple[sp.Expr, sp.Expr]:
 
 
 def rational(x: sp.Expr) -> sp.Expr:
-    """``x`` with every ``Float`` replaced by the decimal fraction it prints as (0.4318 -> 2159/5000),
+    """``x`` with every ``Float`` replaced by the decimal fraction it prints as (0.4318 ->
+    2159/5000),
     so that derivations run in exact arithmetic on the numbers the caller wrote."""
     floats = x.atoms(sp.Float)
     if not floats:
@@ -128,23 +141,23 @@ class SymbolicDH:
 
     Fields as in :class:`fruitarm.dh.Robot`: ``alpha, a, d, offset`` (rad, m), ``theta`` (the
     constant joint angle of a prismatic joint, whose ``d = q + offset``), ``prismatic``,
-    ``mass`` (kg), ``com`` (n x 3, m, in the link frame), ``inertia`` (n x 3 x 3 about the centre
-    of mass, link frame), ``armature`` (motor inertia referred to the joint, Jm G^2) and
+    ``mass`` (kg), ``com`` (n x 3, m, in the link frame), ``link_inertia`` (n x 3 x 3 about the
+    centre of mass, link frame), ``armature`` (motor inertia referred to the joint, Jm G^2) and
     ``gravity`` (gravitational acceleration in the base frame, default (0, 0, -9.81) m/s^2).
     Construct it through :func:`dh_table` or :func:`from_robot`; direct construction validates too.
     """
 
-    alpha: tuple
-    a: tuple
-    d: tuple
-    offset: tuple
-    theta: tuple
-    prismatic: tuple
-    mass: tuple
-    com: tuple
-    inertia: tuple
-    armature: tuple
-    gravity: tuple = field(default=(0, 0, sp.Float(-9.81)))
+    alpha: Sequence[Any]
+    a: Sequence[Any]
+    d: Sequence[Any]
+    offset: Sequence[Any]
+    theta: Sequence[Any]
+    prismatic: Sequence[Any]
+    mass: Sequence[Any]
+    com: Sequence[Any]
+    link_inertia: Sequence[Any]
+    armature: Sequence[Any]
+    gravity: Sequence[Any] = field(default=(0, 0, sp.Float(-9.81)))
     name: str = "symbolic robot"
 
     def __post_init__(self):
@@ -158,7 +171,9 @@ class SymbolicDH:
         for key in ("alpha", "a", "d", "offset", "theta", "mass", "armature"):
             object.__setattr__(self, key, _vector(getattr(self, key), n, key))
         object.__setattr__(self, "com", _vector(self.com, n, "com", conv=_triple))
-        object.__setattr__(self, "inertia", _vector(self.inertia, n, "inertia", conv=_tensor6))
+        object.__setattr__(
+            self, "link_inertia", _vector(self.link_inertia, n, "link_inertia", conv=_tensor6)
+        )
         object.__setattr__(self, "gravity", _vector(self.gravity, 3, "gravity"))
         pr = self.prismatic
         if isinstance(pr, (str, bytes)) or not hasattr(pr, "__len__") or len(pr) != n:
@@ -184,13 +199,13 @@ class SymbolicDH:
         for row in self.com:
             for v in row:
                 out |= v.free_symbols
-        for tensor in self.inertia:
+        for tensor in self.link_inertia:
             for row in tensor:
                 for v in row:
                     out |= v.free_symbols
         return out
 
-    def nomotor(self) -> "SymbolicDH":
+    def nomotor(self) -> SymbolicDH:
         """The same table without motor inertia (rigid links only)."""
         return dataclasses.replace(self, armature=(0,) * self.n)
 
@@ -240,7 +255,7 @@ def dh_table(
         prismatic=tuple(j == "P" for j in joint),
         mass=zeros if mass is None else mass,
         com=[(0, 0, 0)] * n if com is None else com,
-        inertia=[[(0, 0, 0)] * 3] * n if inertia is None else inertia,
+        link_inertia=[[(0, 0, 0)] * 3] * n if inertia is None else inertia,
         armature=zeros if armature is None else armature,
         gravity=(0, 0, sp.Float(-9.81)) if gravity is None else gravity,
         name=name,
@@ -252,7 +267,8 @@ def from_robot(robot, *, motor: bool = False, lengths: str = "numeric") -> Symbo
 
     motor: include the motor inertia ``Jm G^2`` (the Toolbox's ``rne`` does) as ``armature``.
     lengths: ``"numeric"`` keeps the lengths as numbers; ``"symbolic"`` replaces every non-zero
-        ``a_j`` and ``d_j`` by the symbol ``a_j`` / ``d_j`` (for readable kinematics, as in Paul's T6).
+        ``a_j`` and ``d_j`` by the symbol ``a_j`` / ``d_j`` (for readable kinematics, as in Paul's
+        T6).
 
     >>> from fruitarm import puma560
     >>> t = from_robot(puma560(), lengths="symbolic")
@@ -277,7 +293,9 @@ def from_robot(robot, *, motor: bool = False, lengths: str = "numeric") -> Symbo
         prismatic=tuple(bool(p) for p in robot.prismatic),
         mass=[float(x) for x in robot.mass],
         com=[[float(x) for x in row] for row in robot.com],
-        inertia=[[[float(x) for x in row] for row in tensor] for tensor in robot.link_inertia],
+        link_inertia=[
+            [[float(x) for x in row] for row in tensor] for tensor in robot.link_inertia
+        ],
         armature=[float(x) for x in robot.armature] if motor else [0] * n,
         gravity=[float(x) for x in robot.base[:3, :3].T @ robot.gravity],  # into the base frame
         name=robot.name,

@@ -1,4 +1,7 @@
-"""The text of a generated dynamics module (filled in by :func:`fruitarm.symbolic.codegen.module_source`)."""
+"""The text of a generated dynamics module (filled in by
+:func:`fruitarm.symbolic.codegen.module_source`)."""
+
+__all__ = ["MODULE"]
 
 MODULE = '''\
 """{title}

@@ -8,16 +8,36 @@ designer uses it too: :func:`fruitarm.models.thesis_time`, :func:`~fruitarm.mode
 :func:`~fruitarm.models.qready`; they are re-exported here.
 """
 
-from ..models import qready, thesis_pause, thesis_time  # noqa: F401 (the listings' setting)
+from ..models import qready, thesis_pause, thesis_time
 from .ch3 import (
     FKExample,
     IKExample,
     fit_degree,
     fk_example,
-    ik_example,  # noqa: F401
+    ik_example,
     matching_branch,
     reach_pause_return,
     reach_pose,
 )
-from .ch4 import IDExample, gravity_share, id_example, max_torque_vs_duration  # noqa: F401
-from .params import Reported, reported  # noqa: F401
+from .ch4 import IDExample, gravity_share, id_example, max_torque_vs_duration
+from .params import Reported, reported
+
+__all__ = [
+    "fit_degree",
+    "fk_example",
+    "FKExample",
+    "gravity_share",
+    "id_example",
+    "IDExample",
+    "ik_example",
+    "IKExample",
+    "matching_branch",
+    "max_torque_vs_duration",
+    "qready",
+    "reach_pause_return",
+    "reach_pose",
+    "Reported",
+    "reported",
+    "thesis_pause",
+    "thesis_time",
+]

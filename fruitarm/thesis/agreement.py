@@ -1,4 +1,5 @@
-"""The library checked against independent references, as numbers for the book's validation appendix.
+"""The library checked against independent references, as numbers for the book's validation
+appendix.
 
 - :func:`pinocchio_agreement` — largest absolute difference between our kinematics and dynamics
   and Pinocchio's at random states (forward kinematics, rne with and without motor inertia,
@@ -22,6 +23,15 @@ import numpy as np
 from ..models import puma560
 from ..pinocchio import fkine_pin, load_pinocchio, pin_batch, to_pinocchio
 from ..symbolic.generated import puma560 as gen
+
+__all__ = [
+    "closed_form_timing",
+    "pinocchio_agreement",
+    "pinocchio_timing",
+    "QUANTITIES",
+    "random_states",
+    "symbolic_agreement",
+]
 
 #: The quantities :func:`pinocchio_agreement` compares, in display order, with their units.
 QUANTITIES = {

@@ -18,10 +18,21 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..ikine import ikine
-from ..models.results import thesis_vector
+from ..ik import ikine
 from ..models import puma560, qready, thesis_pause, thesis_time
+from ..models.results import thesis_vector
 from ..trajectory import ctraj, jtraj, transl
+
+__all__ = [
+    "fit_degree",
+    "fk_example",
+    "FKExample",
+    "ik_example",
+    "IKExample",
+    "matching_branch",
+    "reach_pause_return",
+    "reach_pose",
+]
 
 
 class FKExample(NamedTuple):
@@ -167,6 +178,7 @@ def fit_degree(t, y, max_degree: int = 9, rtol: float = 1e-9) -> int:
 
 def reach_pose(robot, preach) -> np.ndarray:
     """``qreach = puma560InverK(preach)``: the last ikine solution along the straight line from
-    the ready pose to ``transl(preach)`` (36 steps, whatever the later motion's duration). (6,) rad.
+    the ready pose to ``transl(preach)`` (36 steps, whatever the later motion's duration). (6,)
+    rad.
     """
     return _reach_path(robot, preach, len(thesis_time()))[3][-1]

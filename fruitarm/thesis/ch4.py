@@ -13,10 +13,12 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..models.results import thesis_vector
 from ..models import puma560, qready, thesis_time
+from ..models.results import thesis_vector
 from ..trajectory import jtraj
 from .ch3 import reach_pose
+
+__all__ = ["gravity_share", "id_example", "IDExample", "max_torque_vs_duration"]
 
 
 class IDExample(NamedTuple):

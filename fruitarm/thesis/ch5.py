@@ -31,10 +31,38 @@ import numpy as np
 from ..designer.arm import scaled_arm
 from ..designer.cycle import peak_torques, solve_reach
 from ..designer.fruits import FruitSet, load_fruits
-from ..designer.sizing import size_arm
+from ..designer.sizing import Sizing, size_arm
 from ..io import data_path, read_table
-from ..models.results import thesis_results
 from ..models import thesis_time
+from ..models.results import thesis_results
+
+__all__ = [
+    "ABS_TORQUE",
+    "ASSUMPTIONS",
+    "Cell",
+    "cells_summary",
+    "compare_rules",
+    "compare_tables",
+    "documented_deviations",
+    "Evidence",
+    "LENGTH",
+    "model_evidence",
+    "REL",
+    "reproduce_table_5_1",
+    "reproduce_table_5_2",
+    "RuleRow",
+    "T51_COLUMNS",
+    "T51_FRUITS",
+    "T52_COLUMNS",
+    "Table51",
+    "Table52",
+    "thesis_table_5_1",
+    "thesis_table_5_2",
+    "tree_peaks",
+    "typical_tree",
+    "typical_trees",
+    "variants",
+]
 
 #: Fruits of Table 5-1 (the side-most fruit is the worse of left and right) and joints.
 T51_FRUITS = ("highest", "lowest", "side")
@@ -89,7 +117,7 @@ class Table52(NamedTuple):
         return self.torque[:, T52_COLUMNS.index(name)]
 
 
-def tree_peaks(fruits: FruitSet, t=None, **arm_kw) -> tuple[object, np.ndarray]:
+def tree_peaks(fruits: FruitSet, t=None, **arm_kw) -> tuple[Sizing, np.ndarray]:
     """Sizing and peak torques (5, 3) N m of one tree's five fruits."""
     s = size_arm(fruits)
     robot = scaled_arm(s.a, s.b, s.d, **arm_kw)
@@ -150,8 +178,9 @@ def documented_deviations() -> dict[tuple[str, int, str], tuple[float, str]]:
 class Cell(NamedTuple):
     """One compared cell: ``table`` ("5-1"/"5-2"), ``row`` (1-based), ``column`` (CSV name),
     ``reproduced``, ``thesis``, ``deviation`` (reproduced - thesis), ``relative`` (deviation /
-    |thesis|, NaN for 0), ``unit``, ``tolerance``, ``ok`` (|deviation| <= tolerance), ``default_ok``
-    (within the default tolerance) and ``reason`` (the documented explanation, or "")."""
+    |thesis|, NaN for 0), ``unit``, ``tolerance``, ``ok`` (|deviation| <= tolerance),
+    ``default_ok`` (within the default tolerance) and ``reason`` (the documented explanation,
+    or "")."""
 
     table: str
     row: int
@@ -288,7 +317,8 @@ ASSUMPTIONS = (
     (
         "sizing constant",
         "a = R / sqrt(5/2 - sqrt 2) = 0.959683 R",
-        "the fully extended arm 2a reaches R off-axis one link length deeper than the front fruit; "
+        "the fully extended arm 2a reaches R off-axis one link length deeper than the front "
+        "fruit; "
         "every printed three-decimal a and d of peach, citrus, hedge and rows 5-10 follows, "
         "except row 9's d; the rounded 0.96 misses the peach's d and row 7's d",
     ),
@@ -311,12 +341,14 @@ ASSUMPTIONS = (
     (
         "arm offsets",
         "none: no shoulder offset d2, no elbow offset a3, no lateral CoG of link 2",
-        "joint 1 prints 0 for the highest and lowest fruit; the Puma's offsets make it carry torque",
+        "joint 1 prints 0 for the highest and lowest fruit; the Puma's offsets make it "
+        "carry torque",
     ),
     (
         "inertia scaling",
         "k^3 about the axes across each link, k about its own long axis",
-        "the suspension model (eq. 5-1) with the cross-section kept; fits Table 5-1's joint-1 column, "
+        "the suspension model (eq. 5-1) with the cross-section kept; fits Table 5-1's "
+        "joint-1 column, "
         "k^3 about every axis over-predicts it",
     ),
     (

@@ -10,6 +10,8 @@ import numpy as np
 from ..io import DataError
 from ..models.results import thesis_ids, thesis_results
 
+__all__ = ["Reported", "reported"]
+
 
 class Reported(NamedTuple):
     """Numbers the thesis reports: ids, values, tolerances (half a unit of the last printed

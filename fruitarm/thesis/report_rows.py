@@ -26,11 +26,26 @@ import numpy as np
 
 from ..designer import design_arm, load_fruits, qready3
 from ..io import data_path
-from ..models.results import thesis_results
 from ..models import puma560, qready, thesis_pause, thesis_time
+from ..models.results import thesis_results
 from . import ch5
 from .ch3 import fk_example, ik_example, reach_pose
 from .params import reported
+
+__all__ = [
+    "COLUMNS",
+    "computed_values",
+    "counts",
+    "counts_by_group",
+    "half_unit",
+    "INFERRED",
+    "printed_values",
+    "reach_pose_rows",
+    "reproduction_rows",
+    "results_rows",
+    "STATUSES",
+    "table_rows",
+]
 
 STATUSES = ("reproduced", "differs: explained", "differs: unexplained", "input", "not computed")
 #: Columns of a row (the keys of every dict :func:`reproduction_rows` returns).
@@ -111,13 +126,17 @@ def computed_values() -> dict[str, tuple[float, str]]:
     out["ch3.t.step"] = (t[1] - t[0], f"t = [0:0.056:2] has {t.size} samples")
     out["ch3.t.end"] = (
         reported("ch3.t").value[1],
-        f"upper bound of the vector; its last sample is {t[-1]:.2f} s, so each motion lasts {t[-1]:.2f} s",
+        f"upper bound of the vector; its last sample is {t[-1]:.2f} s, so each motion lasts "
+        f"{t[-1]:.2f} s",
     )
     out["ch3.ik.pause"] = (thesis_pause(), "pause at the fruit in the pick cycle")
     for case in ("peach", "citrus", "hedge"):
         d = design_arm(load_fruits(case))
-        for k in ("a", "b", "d"):
-            out[f"ch5.{case}.{k}"] = (getattr(d, k), f"design_arm(load_fruits({case!r})).{k}")
+        for key in ("a", "b", "d"):
+            out[f"ch5.{case}.{key}"] = (
+                getattr(d, key),
+                f"design_arm(load_fruits({case!r})).{key}",
+            )
         if case == "peach":
             c = d.pick_cycle()
             peak = np.abs(c.tau).max(axis=0)
@@ -189,7 +208,8 @@ def reach_pose_rows() -> list[dict]:
             {
                 "id": f"ch4.id.qreach.{j + 1}",
                 "group": "Ch. 4 inverse dynamics",
-                "quantity": f"joint {j + 1} of the reach pose puma560InverK([0.5 0.6 0.3]) vs the Ch. 3 qreach",
+                "quantity": f"joint {j + 1} of the reach pose puma560InverK([0.5 0.6 0.3]) "
+                "vs the Ch. 3 qreach",
                 "unit": "rad",
                 "thesis": float(value),
                 "printed": printed[rid],
@@ -197,7 +217,8 @@ def reach_pose_rows() -> list[dict]:
                 "deviation": dev,
                 "tolerance": tol,
                 "status": _status(dev, tol, False),
-                "explanation": "ikine along ctraj from the ready pose (the listing's puma560InverK)",
+                "explanation": "ikine along ctraj from the ready pose (the listing's "
+                "puma560InverK)",
                 "source": "data/thesis/results.csv (ch3.fk.qreach)",
             }
         )
@@ -250,7 +271,8 @@ def table_rows(cells=None) -> list[dict]:
 
 
 def reproduction_rows() -> list[dict]:
-    """Every row of the report (:data:`COLUMNS`): results.csv, the reach pose, Tables 5-1 and 5-2."""
+    """Every row of the report (:data:`COLUMNS`): results.csv, the reach pose, Tables 5-1 and
+    5-2."""
     return [{k: r[k] for k in COLUMNS} for r in results_rows() + reach_pose_rows() + table_rows()]
 
 

@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
+__all__ = ["AXIS_COLORS", "cube", "set_limits", "triad"]
+
 
 def cube(*arrays, pad: float = 0.1) -> list[tuple[float, float]]:
     """Equal-range x, y, z limits (m) around every point of the given (..., 3) arrays, ``pad``

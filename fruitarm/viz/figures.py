@@ -15,6 +15,22 @@ from matplotlib.figure import Figure
 from . import style
 from .axes3d import cube, set_limits, triad
 
+__all__ = [
+    "fig_3_10",
+    "fig_3_4",
+    "fig_3_5",
+    "fig_3_6",
+    "fig_3_7",
+    "fig_3_8",
+    "fig_3_9",
+    "fig_4_1",
+    "fig_4_2",
+    "fig_4_3",
+    "fig_4_4",
+    "fig_4_5",
+    "fig_ikine_all",
+]
+
 _JOINTS3 = (0, 1, 2)
 _JOINTS6 = (0, 1, 2, 3, 4, 5)
 
@@ -182,7 +198,8 @@ def fig_3_9(t, q, t_goal=None) -> Figure:
 
 @style.styled
 def fig_3_10(p) -> Figure:
-    """Figure 3-10: the end-effector's straight-line path, inverse-kinematics example. p: (N, 3) m."""
+    """Figure 3-10: the end-effector's straight-line path, inverse-kinematics example. p: (N, 3)
+    m."""
     return _trajectory3d(p, "End-effector 3D trajectory")
 
 
@@ -236,7 +253,8 @@ def fig_4_1(t, qd, qdd, joints=_JOINTS6) -> Figure:
 
 @style.styled
 def fig_4_2(t, tau, joints=_JOINTS6) -> Figure:
-    """Figure 4-2: joint torques (N m) of the model without motor friction. t: (N,) s; tau: (N, n)."""
+    """Figure 4-2: joint torques (N m) of the model without motor friction. t: (N,) s; tau: (N,
+    n)."""
     fig, (ax,) = style.figure()
     _series(ax, t, tau, joints, "Torque (N m)", "Joint torque, no motor friction")
     return fig

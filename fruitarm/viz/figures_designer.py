@@ -16,6 +16,18 @@ from . import style
 from .axes3d import cube, set_limits
 from .skeleton import skeleton
 
+__all__ = [
+    "fig_5_11",
+    "fig_5_13",
+    "fig_5_15",
+    "fig_5_6",
+    "fig_5_9",
+    "fig_arm_3d",
+    "fig_pick_angles",
+    "fig_pick_torques",
+    "fig_torque_map",
+]
+
 _FRUIT = "#E69F00"  # fruit markers (the thesis highlights the fruits in orange)
 _ARM = style.POSE_COLORS["initial"]
 

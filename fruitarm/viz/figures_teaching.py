@@ -26,6 +26,8 @@ from . import style
 from .axes3d import cube, set_limits, triad
 from .skeleton import link_corners, link_frames, skeleton
 
+__all__ = ["fig_b_1", "fig_b_2", "fig_b_3"]
+
 _ARM = "0.35"
 
 

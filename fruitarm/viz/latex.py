@@ -11,17 +11,22 @@ Each row is ``(lhs, rhs, tag)``: ``lhs`` a LaTeX string, ``rhs`` a sympy express
 - ``digits`` rounds the floating-point numbers to that many significant digits, so stored
   outputs stay short and deterministic;
 - ``collect`` (symbols such as the joint rates) groups the terms of each entry by them, each
-  coefficient factored: ``(I_2 + l_2^2 m_2) \ddot q_2`` rather than ``I_2 \ddot q_2 + l_2^2 m_2 \ddot q_2``;
+  coefficient factored: ``(I_2 + l_2^2 m_2) \ddot q_2`` rather than ``I_2 \ddot q_2 + l_2^2 m_2
+  \ddot q_2``;
 - ``split`` writes a column vector as one row per component: ``"xyz"`` for a vector in space,
   ``(v)_x = ...``, ``"joints"`` for one entry per joint, ``(G)_1 = ...``;
-- ``wrap`` breaks a sum after that many terms onto continuation lines, so long entries fit the page.
+- ``wrap`` breaks a sum after that many terms onto continuation lines, so long entries fit the
+  page.
 """
 
 from __future__ import annotations
 
 import re
+from typing import Any
 
 import sympy as sp
+
+__all__ = ["Equations"]
 
 _TEX_NAMES = re.compile(r"\\([A-Za-z]+)")
 _AXES = "xyz"
@@ -96,8 +101,9 @@ class Equations:
     >>> e = Equations((r"\omega_1", sp.Matrix([0, 0, q]), "2-8"), digits=3)
     >>> print(repr(e))
     omega1 = [[0], [0], [q1]]   (2-8)
-    >>> print(e._repr_latex_())
-    $$\begin{aligned}\omega_1 &= \left[\begin{matrix}0\\0\\q_{1}\end{matrix}\right] && \text{(2-8)}\end{aligned}$$
+    >>> print(e._repr_latex_())  # doctest: +NORMALIZE_WHITESPACE
+    $$\begin{aligned}\omega_1 &= \left[\begin{matrix}0\\0\\q_{1}\end{matrix}\right] &&
+    \text{(2-8)}\end{aligned}$$
     """
 
     def __init__(
@@ -124,7 +130,7 @@ class Equations:
         if split not in (None, "xyz", "joints"):
             raise ValueError(f"split must be None, 'xyz' or 'joints', got {split!r}")
         self.digits, self.wrap = digits, wrap
-        self.rows = []
+        out: list[tuple[str, Any, Any]] = []
         for lhs, rhs, tag in rows:
             rhs = _collect(_round(rhs, digits), collect)
             if (
@@ -135,12 +141,10 @@ class Equations:
             ):
                 for k in range(rhs.shape[0]):
                     sub = _AXES[k] if split == "xyz" else str(k + 1)
-                    self.rows.append(
-                        (rf"\left({lhs}\right)_{sub}", rhs[k], tag if k == 0 else None)
-                    )
+                    out.append((rf"\left({lhs}\right)_{sub}", rhs[k], tag if k == 0 else None))
             else:
-                self.rows.append((lhs, rhs, tag))
-        self.rows = tuple(self.rows)
+                out.append((lhs, rhs, tag))
+        self.rows = tuple(out)
 
     def _repr_latex_(self) -> str:
         lines = []

@@ -1,7 +1,8 @@
 """Live meshcat for JupyterLab, bound to 127.0.0.1 only.
 
 meshcat 0.3.2's own server binds its ZeroMQ socket to 127.0.0.1 but starts its web server with
-tornado's default address, i.e. on every interface. :class:`LocalBridge` is the same bridge with the
+tornado's default address, i.e. on every interface. :class:`LocalBridge` is the same bridge with
+the
 web server's ``listen`` pinned to 127.0.0.1; ``python -m fruitarm.viz.live`` runs it and prints
 ``zmq_url=...`` and ``web_url=...`` like meshcat's server. :func:`live_viewer` starts that process
 and connects a Visualizer to it.
@@ -19,6 +20,8 @@ from dataclasses import dataclass
 
 import tornado.web
 
+__all__ = ["HOST", "live_viewer", "LiveViewer", "LocalBridge", "main"]
+
 with warnings.catch_warnings():  # meshcat imports pyzmq's deprecated zmq.eventloop.ioloop
     warnings.simplefilter("ignore", DeprecationWarning)
     import meshcat
@@ -28,7 +31,7 @@ HOST = "127.0.0.1"
 
 
 class _LocalApplication(tornado.web.Application):
-    def listen(self, port, address=HOST, **kwargs):  # noqa: D102 - tornado's signature
+    def listen(self, port, address=HOST, **kwargs):
         return super().listen(port, address=HOST, **kwargs)
 
 
@@ -86,7 +89,7 @@ class LiveViewer:
             if stream is not None:
                 stream.close()
 
-    def __enter__(self) -> "LiveViewer":
+    def __enter__(self) -> LiveViewer:
         return self
 
     def __exit__(self, *exc) -> None:
@@ -95,7 +98,9 @@ class LiveViewer:
 
 def _read_urls(proc: subprocess.Popen, timeout: float) -> dict[str, str]:
     """Read the server's ``zmq_url=...`` and ``web_url=...`` lines within ``timeout`` s."""
-    fd, buf, urls = proc.stdout.fileno(), b"", {}
+    assert proc.stdout is not None and proc.stderr is not None  # started with PIPEs
+    fd, buf = proc.stdout.fileno(), b""
+    urls: dict[str, str] = {}
     deadline = time.monotonic() + timeout
     while len(urls) < 2:
         left = deadline - time.monotonic()

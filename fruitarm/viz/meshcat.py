@@ -38,6 +38,24 @@ from ..checks import joints
 from .live import LiveViewer, live_viewer  # noqa: F401  (re-exported: the live viewer)
 from .skeleton import link_corners, link_frames
 
+__all__ = [
+    "add_canopy",
+    "add_fruits",
+    "add_path",
+    "add_robot",
+    "animate",
+    "book_animation",
+    "BOOK_PAGES",
+    "BOOK_PAGES_URL",
+    "COLORS",
+    "recorder",
+    "RecordingWindow",
+    "set_camera",
+    "set_pose",
+    "static_html",
+    "write_page",
+]
+
 #: Colours (0xRRGGBB) of the scene elements.
 COLORS = {
     "link": 0xE69F00,
@@ -365,7 +383,8 @@ def set_camera(vis, eye, target=(0.0, 0.0, 0.0)) -> None:
     """Look from ``eye`` (3,) m at ``target`` (3,) m (world coordinates).
 
     meshcat 0.3.2 has no camera helper and its orbit controls always turn about the origin, so
-    the scene root ``/meshcat``, the world axes and the grid are shifted by ``-target`` and the camera object (in meshcat's y-up "rotated"
+    the scene root ``/meshcat``, the world axes and the grid are shifted by ``-target`` and the
+    camera object (in meshcat's y-up "rotated"
     frame) is placed at ``eye - target``.
     """
     e, c = np.asarray(eye, dtype=float), np.asarray(target, dtype=float)

@@ -15,6 +15,8 @@ from ..models import puma560
 from . import meshcat as mc
 from .meshcat import g  # meshcat.geometry, imported there with pyzmq's warning silenced
 
+__all__ = ["add_chain", "add_forearm", "add_trunk", "crown", "pick_scene", "TRUNK"]
+
 #: Colour of the trunk (0xRRGGBB).
 TRUNK = 0x8B5A2B
 

@@ -14,6 +14,8 @@ from ..kinematics import fkine_all
 from . import meshcat as mc
 from .meshcat import g  # meshcat.geometry, imported there with pyzmq's warning silenced
 
+__all__ = ["dh_frames_scene"]
+
 
 def dh_frames_scene(robot, q, scale: float = 0.12, vis=None):
     """Record ``robot`` at ``q`` (n,) rad with a triad of ``scale`` m per D-H frame 0..n.

@@ -14,6 +14,8 @@ import numpy as np
 from ..checks import joints, like
 from ..kinematics import fkine_all
 
+__all__ = ["link_corners", "link_frames", "skeleton"]
+
 
 def link_corners(robot) -> np.ndarray:
     """Corner points of every link in its own frame: (n, 3, 3) m, ``[link][start, elbow, end]``.

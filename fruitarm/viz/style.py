@@ -13,10 +13,23 @@ from __future__ import annotations
 
 import functools
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+
+__all__ = [
+    "COLORS",
+    "DPI",
+    "FIGSIZE",
+    "figure",
+    "LINESTYLES",
+    "POSE_COLORS",
+    "RC",
+    "save",
+    "styled",
+]
 
 #: Default figure size (inches) and resolution (dots per inch).
 FIGSIZE = (6.4, 4.0)
@@ -33,7 +46,7 @@ COLORS = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#000000", "#999933")
 POSE_COLORS = {"initial": "#0072B2", "final": "black", "between": "0.7"}
 
 #: rcParams applied to every figure built here (via :func:`figure`).
-RC = {
+RC: dict[Any, Any] = {
     "font.size": 9.0,
     "axes.titlesize": 10.0,
     "axes.labelsize": 9.0,

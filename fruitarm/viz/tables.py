@@ -13,6 +13,20 @@ from dataclasses import dataclass
 
 import numpy as np
 
+__all__ = [
+    "cog_table",
+    "comparison_table",
+    "dh_parameter_table",
+    "fmt",
+    "inertia_table",
+    "mass_table",
+    "matrix",
+    "motor_table",
+    "num",
+    "Table",
+    "text_vs_code_table",
+]
+
 
 @dataclass(frozen=True)
 class Table:

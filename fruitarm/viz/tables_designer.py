@@ -9,6 +9,21 @@ import numpy as np
 
 from .tables import Table, fmt
 
+__all__ = [
+    "assumptions_table",
+    "coverage_table",
+    "design_table",
+    "deviation_table_5_1",
+    "documented_table",
+    "evidence_table",
+    "maxima_table",
+    "motor_sizing_table",
+    "printed_table_5_1",
+    "rules_table",
+    "table_5_1",
+    "table_5_2",
+]
+
 _T51_FRUITS = ("highest", "lowest", "side")
 _T51_HEAD = tuple(f"{f.capitalize()} J{j}" for f in _T51_FRUITS for j in (1, 2, 3))
 

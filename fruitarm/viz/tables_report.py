@@ -10,9 +10,19 @@ import math
 from ..thesis.report_rows import STATUSES
 from .tables import Table, fmt
 
+__all__ = [
+    "agreement_table",
+    "counts_table",
+    "differences_table",
+    "harvesting_table",
+    "reproduction_table",
+    "timing_table",
+]
+
 
 def harvesting_table(t: dict, caption: str) -> Table:
-    """The reviewed harvesting manipulators, from ``read_table(data/thesis/harvesting_manipulators.csv)``."""
+    """The reviewed harvesting manipulators, from
+    ``read_table(data/thesis/harvesting_manipulators.csv)``."""
     rows = tuple(
         (m, dev, crop, j, str(int(dof)), act, fig)
         for m, dev, crop, j, dof, act, fig in zip(
@@ -53,7 +63,8 @@ def _printed(r) -> str:
 def reproduction_table(rows, caption: str, notes: bool = False) -> Table:
     """One line per reported number (:func:`fruitarm.thesis.report_rows.reproduction_rows`): the
     quantity and its unit, the thesis's value as printed, ours to one more digit than printed (at
-    least one decimal, at most six), the deviation, the tolerance and the status; ``notes`` adds the
+    least one decimal, at most six), the deviation, the tolerance and the status; ``notes`` adds
+    the
     explanation of every row (long: the documented evidence, and for the arm sizes of Table 5-1
     that their inputs were inferred from them)."""
     out = []

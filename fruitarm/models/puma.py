@@ -12,8 +12,10 @@ import numpy as np
 
 from ..dh import Robot, inertia_tensor
 from ..io import DataError, data_path, read_table
+from ..lazy import lazy_constants as _lazy_constants
 from .results import thesis_vector
-from ..lazy import lazy_constants
+
+__all__ = ["PARAMS", "puma560", "QREADY", "qready", "QZERO"]
 
 PARAMS = ("thesis", "thesis-text", "consensus")
 
@@ -46,10 +48,10 @@ def qready() -> np.ndarray:
     return q
 
 
-__getattr__ = lazy_constants(__name__, QREADY=qready)  # read from data/ on first access
+__getattr__ = _lazy_constants(__name__, QREADY=qready)  # read from data/ on first access
 
 
-def _links(folder: str, text: bool):
+def _links(folder: tuple[str, ...], text: bool):
     lk = read_table(data_path(*folder, "links.csv"), _LINK_UNITS)
     if text:
         diff = read_table(data_path("puma560", "text_vs_code.csv"))
@@ -66,13 +68,15 @@ def puma560(params: str = "thesis", friction_model: str = "rtb8") -> Robot:
     """The Puma 560 as a :class:`~fruitarm.dh.Robot`.
 
     params:
-        ``"thesis"`` — the thesis's model as its listings built it (Paul's inertials; where Table 4-3
+        ``"thesis"`` — the thesis's model as its listings built it (Paul's inertials; where Table
+        4-3
         prints Iyy4 = 2.53e-3 the listing has 2.5e-3, and Table 4-2 prints z6 = 0.0 where the
         listing has 0.01: the listing's values are used, since they produced the thesis's figures);
         ``"thesis-text"`` — the same with the tables' values; ``"consensus"`` — Corke &
         Armstrong-Helouvry (1994) inertials, with their own D-H frames (offset 0.15005 on link 3).
     friction_model:
-        ``"rtb8"`` (default) — joint friction as the Toolbox releases 7-8 of the thesis computed it,
+        ``"rtb8"`` (default) — joint friction as the Toolbox releases 7-8 of the thesis computed
+        it,
         ``G * (B qd + Tc)``; ``"rtb9"`` — as Toolbox 9 and later, ``|G| (|G| B qd + Tc)``.
         See :func:`fruitarm.dynamics.friction`.
 
@@ -99,7 +103,7 @@ def puma560(params: str = "thesis", friction_model: str = "rtb8") -> Robot:
         d=dh["d"],
         offset=dh["offset"],
         theta=np.zeros(n),
-        prismatic=[j.strip() == "P" for j in dh["joint"]],
+        prismatic=np.array([j.strip() == "P" for j in dh["joint"]], dtype=bool),
         qlim=qlim,
         mass=mass,
         com=com,

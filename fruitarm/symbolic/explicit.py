@@ -13,7 +13,8 @@ recursion with special inputs (``method="special"``, the default and the fast wa
 - column ``j`` of ``C`` — ``qd = e_j``, ``qdd = 0``, no gravity;
 - column ``(j, k)`` of ``B`` — ``qd = e_j + e_k`` minus the two ``C`` columns.
 
-``method="diff"`` derives the full ``tau(q, qd, qdd)`` once and differentiates it (slower; a check).
+``method="diff"`` derives the full ``tau(q, qd, qdd)`` once and differentiates it (slower; a
+check).
 """
 
 from __future__ import annotations
@@ -24,8 +25,18 @@ import sympy as sp
 
 from .algebra import Algebra
 from .kinematics import joint_symbols
-from .rne import recursion
+from .newton_euler import recursion
 from .table import as_table
+
+__all__ = [
+    "Armstrong",
+    "armstrong",
+    "armstrong_form",
+    "METHODS",
+    "pairs",
+    "torque",
+    "velocity_products",
+]
 
 METHODS = ("special", "diff")
 
@@ -40,7 +51,8 @@ def pairs(n: int) -> list[tuple[int, int]]:
 
 
 def velocity_products(qd) -> tuple[sp.Matrix, sp.Matrix]:
-    """The vectors ``[qd qd]`` (n(n-1)/2, 1) and ``[qd^2]`` (n, 1) of eq. 2-7 for symbols or numbers.
+    """The vectors ``[qd qd]`` (n(n-1)/2, 1) and ``[qd^2]`` (n, 1) of eq. 2-7 for symbols or
+    numbers.
 
     >>> velocity_products(joint_symbols(3)[1])
     (Matrix([
@@ -66,7 +78,8 @@ class Armstrong(NamedTuple):
 
     def matrices(self, sums: bool = True) -> tuple[sp.Matrix, sp.Matrix, sp.Matrix, sp.Matrix]:
         """``(A, B, C, G)`` as sympy Matrices (``G`` is (n, 1)); with ``sums``, each entry in
-        whichever of ``sin(q3)`` or ``sin(q2 + q3)`` (:meth:`~.algebra.Algebra.shortest`) is shorter."""
+        whichever of ``sin(q3)`` or ``sin(q2 + q3)`` (:meth:`~.algebra.Algebra.shortest`) is
+        shorter."""
         n = self.alg.table.n
 
         def e(p):

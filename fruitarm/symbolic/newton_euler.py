@@ -16,6 +16,8 @@ from .algebra import Algebra
 from .recursion import Link, Plain, base_frame, link_frame
 from .table import as_table
 
+__all__ = ["FRAMES", "links", "recursion", "rne", "rne_base", "rne_link"]
+
 FRAMES = ("link", "base")
 
 
@@ -42,7 +44,7 @@ def links(alg: Algebra) -> list[Link]:
                 sa,
                 [k(t.a[j]), d * sa, d * ca],
                 [k(x) for x in t.com[j]],
-                [[k(x) for x in row] for row in t.inertia[j]],
+                [[k(x) for x in row] for row in t.link_inertia[j]],
                 k(t.mass[j]),
                 bool(t.prismatic[j]),
                 k(t.armature[j]),
@@ -86,7 +88,8 @@ def recursion(frame: str):
 
 
 def rne(robot, frame: str = "link", motor: bool = False, gravity: bool = True) -> sp.Matrix:
-    """The joint torques ``tau(q, qd, qdd)`` of a D-H robot as an (n, 1) sympy Matrix in the symbols
+    """The joint torques ``tau(q, qd, qdd)`` of a D-H robot as an (n, 1) sympy Matrix in the
+    symbols
     ``q1..qn, qd1..qdn, qdd1..qddn`` (:func:`~.kinematics.joint_symbols`).
 
     robot: a numeric :class:`fruitarm.dh.Robot` or a :class:`~.table.SymbolicDH`.

@@ -79,9 +79,11 @@ def pose_error(T_target, T) -> np.ndarray:
 
 
 def within_limits(robot, q) -> np.ndarray | bool:
-    """Whether every joint of ``q`` lies in ``robot.qlim`` (inclusive): (n,) -> bool, (N, n) -> (N,).
+    """Whether every joint of ``q`` lies in ``robot.qlim`` (inclusive): (n,) -> bool, (N, n) ->
+    (N,).
 
     >>> from fruitarm import puma560, QREADY
+    >>> from fruitarm.kinematics import fkine
     >>> within_limits(puma560(), QREADY), within_limits(puma560(), [3.0, 0, 0, 0, 0, 0])
     (True, False)
     """
@@ -249,6 +251,7 @@ def ikine(
     converge (e.g. out of reach), ValueError for bad shapes or non-finite input.
 
     >>> from fruitarm import puma560, QREADY
+    >>> from fruitarm.kinematics import fkine
     >>> r = puma560()
     >>> q = ikine(r, fkine(r, QREADY), q0=[0.1, -0.6, 0.6, 0.1, 0.1, 0.1])
     >>> bool(np.allclose(fkine(r, q), fkine(r, QREADY), atol=1e-10))
