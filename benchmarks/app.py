@@ -19,12 +19,12 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from timing import best  # noqa: E402
+from timing import best
 
-from fruitarm.app.designer_app import make_server  # noqa: E402
-from fruitarm.designer import FRUIT_NAMES, design_arm, load_fruits  # noqa: E402
-from fruitarm.designer.cycle import pick_cycle  # noqa: E402
-from fruitarm.designer.orchard import Orchard, design_orchard  # noqa: E402
+from fruitarm.app.designer_app import make_server
+from fruitarm.designer import design_arm, load_fruits
+from fruitarm.designer.cycle import pick_cycle
+from fruitarm.designer.orchard import Orchard, design_orchard
 
 
 def random_orchard(n: int, rng) -> Orchard:

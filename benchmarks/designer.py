@@ -1,4 +1,5 @@
-"""Timings of the Fruit Picking Arm Designer (thesis Ch. 5). Run: ``.venv/bin/python benchmarks/designer.py``.
+"""Timings of the Fruit Picking Arm Designer (thesis Ch. 5). Run: ``.venv/bin/python
+benchmarks/designer.py``.
 
 Targets of issue 4: Tables 5-1 and 5-2 together under 1 s; a canopy of 10,000 fruits under 10 s.
 The canopy's dynamics (10,000 approach legs x 36 samples in one batch RNE) is also timed against
@@ -11,13 +12,13 @@ import time
 
 import numpy as np
 import pinocchio as pin
+from timing import best
 
 from fruitarm.designer import design_arm, load_fruits
 from fruitarm.designer.coverage import coverage, ellipsoid
 from fruitarm.designer.cycle import approach
-from fruitarm.thesis.ch5 import compare_tables, reproduce_table_5_1, reproduce_table_5_2
 from fruitarm.pinocchio import to_pinocchio
-from timing import best
+from fruitarm.thesis.ch5 import compare_tables, reproduce_table_5_1, reproduce_table_5_2
 
 
 def main():

@@ -14,10 +14,10 @@ from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
+from timing import best_of, pin_loop, warm_allocator
 
 import fruitarm as fa
 from fruitarm.pinocchio import to_pinocchio
-from timing import best_of, pin_loop, warm_allocator
 
 
 def rne_rows(robot, model, rng, label):
@@ -27,7 +27,8 @@ def rne_rows(robot, model, rng, label):
         ours = best_of(lambda: robot.rne(q, qd, qdd), reps) / N * 1e6
         ref = best_of(lambda: pin_loop(model, pin.rnea, q, qd, qdd), reps) / N * 1e6
         print(
-            f"{'rne (batch) vs pin.rnea, ' + label:34s} {N:6d} {ours:15.2f} {ref:19.2f} {ref / ours:9.2f}"
+            f"{'rne (batch) vs pin.rnea, ' + label:34s} {N:6d} {ours:15.2f} {ref:19.2f} "
+            f"{ref / ours:9.2f}"
         )
 
 
@@ -36,7 +37,8 @@ def main():
     robot = fa.puma560().nofriction("all")
     model = to_pinocchio(robot)
     print(
-        f"{'what':34s} {'N':>6s} {'ours us/sample':>15s} {'pin loop us/sample':>19s} {'pin/ours':>9s}"
+        f"{'what':34s} {'N':>6s} {'ours us/sample':>15s} {'pin loop us/sample':>19s} "
+        f"{'pin/ours':>9s}"
     )
     rne_rows(robot, model, rng, "cold")
     warm_allocator()
@@ -49,7 +51,7 @@ def main():
     def pin_fk():
         for qi in q:
             pin.framesForwardKinematics(model, data, qi)
-            data.oMf[fid].homogeneous
+            _ = data.oMf[fid].homogeneous  # the (4, 4) pose, as fkine returns it
 
     ours = best_of(lambda: robot.fkine(q)) / N * 1e6
     ref = best_of(pin_fk) / N * 1e6
@@ -57,7 +59,7 @@ def main():
         f"{'fkine vs pin.framesForwardKin.':34s} {N:6d} {ours:15.2f} {ref:19.2f} {ref / ours:9.2f}"
     )
     try:
-        from fruitarm.ikine import ikine_all
+        from fruitarm.ik import ikine_all
     except ImportError:
         print("ikine_all: not available")
         return

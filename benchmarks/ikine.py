@@ -10,20 +10,19 @@ Everything is measured in this one run on this machine and printed; nothing is a
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pinocchio as pin
+from timing import best_of
 
 import fruitarm as fa
-from fruitarm.models.results import thesis_results, thesis_vector
 from fruitarm.kinematics import fkine
+from fruitarm.models.results import thesis_results, thesis_vector
 from fruitarm.pinocchio import to_pinocchio
-from timing import best_of
 
 
 def pin_ik(model, poses, q0, tol=1e-10, damp=1e-12, itmax=500):
-    """Warm-started damped Newton on ``log6(oMf^-1 oMdes)`` in the tool frame (Pinocchio example)."""
+    """Warm-started damped Newton on ``log6(oMf^-1 oMdes)`` in the tool frame (Pinocchio
+    example)."""
     data = model.createData()
     fid = model.getFrameId("tool")
     q, out = np.array(q0, dtype=float), []

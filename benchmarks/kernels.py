@@ -26,11 +26,11 @@ import numba
 import numpy as np
 import pinocchio as pin
 from scipy.integrate import solve_ivp
+from timing import best_interleaved, pin_loop, warm_allocator
 
 import fruitarm as fa
 from fruitarm import dynamics as dy
 from fruitarm.pinocchio import to_pinocchio
-from timing import best_interleaved, pin_loop, warm_allocator
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 FIRST = r"""

@@ -18,13 +18,13 @@ import time
 import numba
 import numpy as np
 import pinocchio as pin
+from timing import best_interleaved, pin_loop, warm_allocator
 
 import fruitarm as fa
 from fruitarm import symbolic as sy
 from fruitarm.pinocchio import to_pinocchio
 from fruitarm.symbolic import codegen, generate
 from fruitarm.symbolic.generated import puma560 as gen
-from timing import best_interleaved, pin_loop, warm_allocator
 
 
 def timed(fun):
@@ -132,7 +132,8 @@ def main():
     print(f"  nested (Horner)                         {counts['nested']:6d}")
     print(f"  after CSE                               {counts['cse']:6d}")
     print(
-        f"  generated tau code: arithmetic operations (straight-line link-frame recursion)  {counts['tau']:6d}"
+        f"  generated tau code: arithmetic operations (straight-line link-frame recursion)  "
+        f"{counts['tau']:6d}"
     )
 
     model = to_pinocchio(rigid, armature=False)
@@ -163,7 +164,8 @@ def main():
         us = {k: v / N * 1e6 for k, v in best.items()}
         print(
             f"{label:>7s} {us['gen']:10.2f} {us['rne']:10.2f} {us['pin']:10.2f} "
-            f"{us['rne'] / us['gen']:10.2f} {us['pin'] / us['gen']:10.2f}   max |gen - rne| = {err:.1e} N m"
+            f"{us['rne'] / us['gen']:10.2f} {us['pin'] / us['gen']:10.2f}   max |gen - rne| "
+            f"= {err:.1e} N m"
         )
     print("ratios > 1: the generated closed form is faster")
     compiled_rows(rigid, model, rng)

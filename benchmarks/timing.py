@@ -23,7 +23,8 @@ def best_of(fn, repeat: int = 5) -> float:
 
 
 def best_interleaved(funs: dict, repeat: int) -> dict:
-    """Best wall time (s) of each function, calls interleaved so that load changes hit all alike."""
+    """Best wall time (s) of each function, calls interleaved so that load changes hit all
+    alike."""
     out = {k: np.inf for k in funs}
     for _ in range(repeat):
         for k, f in funs.items():

@@ -20,7 +20,8 @@ ROOT = Path(__file__).resolve().parent.parent
 
 
 def build_without_execution(root: Path = ROOT) -> None:
-    """``jupyter-book build --all`` with ``execute_notebooks: off`` (a temporary config override)."""
+    """``jupyter-book build --all`` with ``execute_notebooks: off`` (a temporary config
+    override)."""
     config = yaml.safe_load((root / "_config.yml").read_text())
     config.setdefault("execute", {})["execute_notebooks"] = "off"
     with tempfile.NamedTemporaryFile("w", suffix=".yml", delete=False) as fh:

@@ -1,4 +1,5 @@
-"""Execute book notebooks in place, reproducibly: ``python tools/run_notebooks.py [book/X.ipynb ...]``.
+"""Execute book notebooks in place, reproducibly: ``python tools/run_notebooks.py [book/X.ipynb
+...]``.
 
 Runs each notebook from ``book/`` with nbclient (no timing metadata recorded) and strips every
 cell's ``execution`` metadata, so that re-running an unchanged notebook rewrites it byte for byte
