@@ -32,6 +32,8 @@ CORE = (
     "textsafe",
     "pinocchio",
     "urdf",
+    "inertial",
+    "engines",
     "kernels",
     "stickslip",
     "lazy",
@@ -42,6 +44,7 @@ LAYERS = {
     "models": 1,
     "designer": 2,
     "symbolic": 2,
+    "control": 2,
     "thesis": 3,
     "viz": 4,
     "app": 5,
@@ -49,7 +52,13 @@ LAYERS = {
     "__init__": 1,
 }
 #: Parts of one layer that must not import each other.
-SIBLINGS = {("designer", "symbolic"), ("symbolic", "designer")}
+SIBLINGS = {
+    ("designer", "symbolic"),
+    ("symbolic", "designer"),
+    ("designer", "control"),  # control is built on the designer, never the reverse
+    ("symbolic", "control"),
+    ("control", "symbolic"),
+}
 #: What a function may import, deferred (heavy or optional), and why.
 DEFERRABLE = {
     "pinocchio": "the reference, heavy and optional at run time",
@@ -57,6 +66,8 @@ DEFERRABLE = {
     "ipywidgets": "only in a notebook front end",
     "IPython": "only in a notebook",
     "numba": "compiled on first use",
+    "mujoco": "an engine the tests compare with, heavy and optional at run time",
+    "pybullet": "an engine the tests compare with, heavy and optional at run time",
     "fruitarm.kernels._": "the compiled kernels, which import numba",
     "scipy": "heavy, only for the integrator",
     "fruitarm.app.html_report": "imports matplotlib, only for --report",

@@ -13,7 +13,7 @@ coverage (:mod:`.coverage`), motor sizing (:mod:`.motors`), the pick-duration tr
 """
 
 from ..lazy import lazy_constants as _lazy_constants
-from .arm import base_pose, qready3, scaled_arm
+from .arm import PHYSICAL_INERTIA, base_pose, qready3, scaled_arm
 from .coverage import Coverage, ellipsoid, hedge_strip, read_fruits_csv, sphere
 from .cycle import PickCycle, peak_torques, pick_cycle
 from .design import Design, design_arm
@@ -48,6 +48,7 @@ __all__ = [
     "motor_sizing",
     "MotorSizing",
     "peak_torques",
+    "PHYSICAL_INERTIA",
     "pick_cycle",
     "PickCycle",
     "QREADY3",
