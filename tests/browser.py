@@ -65,6 +65,7 @@ import os
 import re
 import subprocess
 import threading
+import time
 from pathlib import Path
 from urllib.parse import urlsplit
 
@@ -253,14 +254,14 @@ def screenshot(page, name: str | os.PathLike, full_page: bool = True) -> Path:
 
 def wait_for(target, expression: str, timeout: float = 15.0, poll: float = 0.25):
     """Poll a JavaScript expression in a page or frame until it is truthy; return its value (the
-    last, falsy, value after ``timeout`` s)."""
-    from playwright.sync_api import TimeoutError as PlaywrightTimeoutError
-
-    try:
-        target.wait_for_function(expression, timeout=timeout * 1000, polling=poll * 1000)
-    except PlaywrightTimeoutError:
-        pass
-    return target.evaluate(expression)
+    last, falsy, value after ``timeout`` s). Evaluated from outside the page (DevTools), so a
+    Content-Security-Policy without ``'unsafe-eval'`` does not stop it."""
+    deadline = time.monotonic() + timeout
+    while True:
+        value = target.evaluate(expression)
+        if value or time.monotonic() > deadline:
+            return value
+        target.wait_for_timeout(poll * 1000)
 
 
 def stop(proc: subprocess.Popen, timeout: float = 10.0) -> None:

@@ -1,10 +1,12 @@
-"""The designer app in a real browser: headless Chromium (tests/cdp.py, DevTools over a pipe)
-against ``python -m fruitarm app --port 0`` started in a subprocess on 127.0.0.1.
+"""The designer app in a real browser: Debian's headless Chromium driven by Playwright
+(tests/browser.py) against ``python -m fruitarm app --port 0`` started in a subprocess on
+127.0.0.1.
 
 It types new coordinates into the page and checks that a, b, d equal ``design_arm`` of the new
 fruits, that the torque plot changed, that invalid entries show their message beside the field
 while the last good design stays, that uploads (fruits YAML, orchard CSV) and downloads work, with
-no console error and no request leaving 127.0.0.1. It saves the screenshot the book links to,
+no console error and no request leaving 127.0.0.1 (route interception blocks and records any).
+It saves the screenshot the book links to,
 ``book/images/app_screenshot.png``. Skipped only if ``/usr/bin/chromium`` is missing.
 """
 
@@ -20,7 +22,7 @@ from pathlib import Path
 
 import pytest
 
-from cdp import CHROMIUM, Browser, stop
+from browser import PLAYWRIGHT_TIMEOUT, Guard, chromium_or_skip, guarded_page, stop, wait_for
 from fruitarm.designer import FRUIT_NAMES, design_arm, load_fruits
 from fruitarm.designer.orchard import design_orchard, read_orchard
 from fruitarm.io import data_path
@@ -28,9 +30,10 @@ from fruitarm.io import data_path
 ROOT = Path(__file__).resolve().parent.parent
 SCREENSHOT = ROOT / "book" / "images" / "app_screenshot.png"
 
-pytestmark = pytest.mark.skipif(
-    not os.access(CHROMIUM, os.X_OK), reason=f"{CHROMIUM} is missing (make browser installs it)"
-)
+
+@pytest.fixture(scope="module", autouse=True)
+def _chromium():
+    chromium_or_skip()
 
 
 @pytest.fixture(scope="module")
@@ -55,12 +58,17 @@ def app():
 
 
 @pytest.fixture(scope="module")
-def page(app):
-    with Browser() as b:
-        p = b.open(app, settle=0.5)
-        assert p.wait_for("document.body.dataset.state === 'ok'", timeout=30), "no first design"
+def page(app, browser):
+    """One 1280 px page for the module's tests (they build on each other's state), watched by
+    its own :class:`browser.Guard` (``check_clean`` checks it)."""
+    guard = Guard()
+    with guarded_page(browser, guard) as p:
+        p.guard = guard
+        p.goto(app, timeout=PLAYWRIGHT_TIMEOUT)
+        p.wait_for_timeout(500)
+        assert wait_for(p, "document.body.dataset.state === 'ok'", timeout=30), "no first design"
         yield p
-        p.close()
+        guard.check()
 
 
 def type_into(page, field_id: str, text: str, state: str = "ok") -> None:
@@ -70,14 +78,16 @@ def type_into(page, field_id: str, text: str, state: str = "ok") -> None:
         f"document.getElementById('{field_id}').focus(); "
         f"document.getElementById('{field_id}').select()"
     )
-    page.browser.send("Input.insertText", {"text": text}, session=page.session)
+    keyboard = page.keyboard if hasattr(page, "keyboard") else page.page.keyboard  # page, frame
+    keyboard.insert_text(text)  # an input event, as typing gives
     if state == "ok":
-        assert page.wait_for(
+        assert wait_for(
+            page,
             f"Number(document.body.dataset.seq) > {seq} && document.body.dataset.state === 'ok'",
             timeout=20,
         ), "no update"
     else:
-        assert page.wait_for(f"document.body.dataset.state === '{state}'", timeout=20)
+        assert wait_for(page, f"document.body.dataset.state === '{state}'", timeout=20)
 
 
 def shown(page) -> dict:
@@ -104,20 +114,13 @@ def check_abd(page, fruits) -> None:
 
 
 def check_clean(page, base: str) -> None:
-    assert page.console_errors() == []
-    assert page.failed_requests() == []
-    foreign = [u for u in page.requests() if not u.startswith((base, "data:", "blob:", "about:"))]
-    assert foreign == [], f"requests leaving 127.0.0.1: {foreign}"
+    """No console error, failed request or request leaving 127.0.0.1 (``base``) so far."""
+    assert page.guard.foreign == [], f"requests leaving 127.0.0.1: {page.guard.foreign}"
+    page.guard.check()
 
 
 def set_file(page, input_id: str, path: Path) -> None:
-    expr = f"document.getElementById('{input_id}')"
-    obj = page.browser.send("Runtime.evaluate", {"expression": expr}, session=page.session)[
-        "result"
-    ]["objectId"]
-    page.browser.send(
-        "DOM.setFileInputFiles", {"files": [str(path)], "objectId": obj}, session=page.session
-    )
+    page.set_input_files(f"#{input_id}", str(path))
 
 
 def test_typing_a_coordinate_redesigns_the_arm(app, page):
@@ -164,12 +167,13 @@ def test_invalid_entry_shows_its_message_and_keeps_the_design(app, page, field, 
 
 def test_uploads_and_downloads(app, page):
     set_file(page, "upload", data_path("trees", "citrus.yaml"))
-    assert page.wait_for(
+    assert wait_for(
+        page,
         "document.getElementById('in-highest-z').value == '2.642' && "
         "document.body.dataset.state === 'ok'",
         timeout=20,
     )
-    page.browser.pump(1.0)
+    page.wait_for_timeout(1000)
     check_abd(page, load_fruits("citrus").as_dict())
     result = json.loads(page.evaluate("JSON.stringify(last.result)"))
     assert result["a"] == pytest.approx(design_arm(load_fruits("citrus")).a)
@@ -180,7 +184,7 @@ def test_uploads_and_downloads(app, page):
     orchard = data_path("orchards", "sample.csv")
     set_file(page, "orchard", orchard)
     page.evaluate("document.getElementById('orchard-run').click()")
-    got = page.wait_for("document.getElementById('orchard-out').dataset.result", timeout=60)
+    got = wait_for(page, "document.getElementById('orchard-out').dataset.result", timeout=60)
     ref = design_orchard(read_orchard(orchard), cover=0.9)
     assert json.loads(got) == pytest.approx({"average": ref.average.a, "cover": ref.cover.a})
     check_clean(page, app)
@@ -191,13 +195,14 @@ def test_screenshot_for_the_book(app, page):
         "document.getElementById('tree').value = 'peach'; "
         "document.getElementById('tree').dispatchEvent(new Event('change'))"
     )
-    page.browser.pump(0.3)
-    assert page.wait_for(
+    page.wait_for_timeout(300)
+    assert wait_for(
+        page,
         "document.body.dataset.state === 'ok' && "
         "document.getElementById('in-front-x').value == '0.603'",
         timeout=20,
     )
-    page.browser.pump(0.5)
+    page.wait_for_timeout(500)
     check_abd(page, load_fruits("peach").as_dict())
     SCREENSHOT.parent.mkdir(parents=True, exist_ok=True)
     SCREENSHOT.write_bytes(page.screenshot(full_page=True))

@@ -1,7 +1,8 @@
 """The same designer GUI inside JupyterLab: ``jupyter lab --ip 127.0.0.1 --no-browser`` with a
 token on a free port in a temporary folder, a notebook whose one cell is
 ``fruitarm.app.designer_app.show()`` (the app served from the kernel, shown in an iframe), run in
-headless Chromium and driven as in tests/test_app_browser.py: a typed coordinate gives
+headless Chromium (Playwright, tests/browser.py) and driven as in tests/test_app_browser.py: a
+typed coordinate gives
 ``design_arm``'s a, b, d and a new torque plot, an invalid entry its message; no request leaves
 127.0.0.1. Skipped if /usr/bin/chromium or JupyterLab (requirements.txt) is missing."""
 
@@ -19,13 +20,12 @@ from pathlib import Path
 
 import pytest
 
-from cdp import CHROMIUM, Browser, Page, stop
+from browser import chromium_or_skip, stop, wait_for
 from test_app_browser import check_abd, page_fruits, shown, type_into
 
 ROOT = Path(__file__).resolve().parent.parent
 
 pytestmark = [
-    pytest.mark.skipif(not os.access(CHROMIUM, os.X_OK), reason=f"{CHROMIUM} is missing"),
     pytest.mark.skipif(
         subprocess.run([sys.executable, "-c", "import jupyterlab"]).returncode != 0,
         reason="JupyterLab is not installed (requirements.txt pins it)",
@@ -49,26 +49,6 @@ NOTEBOOK = {
     "nbformat": 4,
     "nbformat_minor": 5,
 }
-
-
-class Frame(Page):
-    """The app's iframe inside the JupyterLab tab: JavaScript runs in an isolated world of it."""
-
-    def __init__(self, page: Page, context: int):
-        super().__init__(page.browser, page.target, page.session, page._start)
-        self.context = context
-
-    def evaluate(self, expression: str):
-        params = {
-            "expression": expression,
-            "returnByValue": True,
-            "awaitPromise": True,
-            "contextId": self.context,
-        }
-        res = self.browser.send("Runtime.evaluate", params, session=self.session)
-        if "exceptionDetails" in res:
-            raise RuntimeError(f"JavaScript error: {res['exceptionDetails']}")
-        return res["result"].get("value")
 
 
 def free_port() -> int:
@@ -132,52 +112,37 @@ def lab(tmp_path_factory):
         log.close()
 
 
-def test_the_gui_inside_jupyterlab(lab):
+def test_the_gui_inside_jupyterlab(lab, page, guard):
+    chromium_or_skip()
     base, token = lab
-    with Browser() as b:
-        page = b.open(f"{base}/lab/tree/designer.ipynb?token={token}", settle=2.0, timeout=120)
-        kernel = (
-            "(() => { const w = window.jupyterapp && jupyterapp.shell.currentWidget;"
-            " const k = w && w.sessionContext && w.sessionContext.session &&"
-            " w.sessionContext.session.kernel; return !!k && k.status === 'idle'; })()"
-        )
-        assert page.wait_for(kernel, timeout=120), "the notebook's kernel did not start"
-        page.evaluate("jupyterapp.commands.execute('notebook:run-all-cells').then(() => true)")
-        src = page.wait_for(
-            "(document.querySelector('.jp-OutputArea iframe') || {}).src", timeout=120
-        )
-        assert src and src.startswith("http://127.0.0.1:"), src
-        frames = []
-        deadline = time.monotonic() + 60
-        while not any(f["frame"]["url"].startswith(src) for f in frames):
-            assert time.monotonic() < deadline, f"no app frame: {frames}"
-            b.pump(0.5)
-            frames = b.send("Page.getFrameTree", session=page.session)["frameTree"].get(
-                "childFrames", []
-            )
-        frame_id = next(f["frame"]["id"] for f in frames if f["frame"]["url"].startswith(src))
-        ctx = b.send(
-            "Page.createIsolatedWorld",
-            {"frameId": frame_id, "worldName": "test"},
-            session=page.session,
-        )["executionContextId"]
-        app = Frame(page, ctx)
-        assert app.wait_for("document.body && document.body.dataset.state === 'ok'", timeout=60)
-        torque = app.evaluate("document.getElementById('plot-torques').innerHTML")
-        type_into(app, "in-front-x", "0.75")
-        check_abd(app, page_fruits(app))
-        assert app.evaluate("document.getElementById('plot-torques').innerHTML") != torque
-        before = shown(app)
-        type_into(app, "in-lowest-z", "abc", state="invalid")
-        assert "lowest.z: 'abc' is not a number" in app.evaluate(
-            "document.getElementById('err-lowest').textContent"
-        )
-        assert shown(app) == before
-        foreign = [
-            u
-            for u in page.requests()
-            if not u.startswith(("http://127.0.0.1:", "data:", "blob:", "about:"))
-        ]
-        assert foreign == [], f"requests leaving 127.0.0.1: {foreign}"
-        assert page.console_errors() == []
-        page.close()
+    page.goto(f"{base}/lab/tree/designer.ipynb?token={token}", timeout=120_000)
+    page.wait_for_timeout(2000)
+    kernel = (
+        "(() => { const w = window.jupyterapp && jupyterapp.shell.currentWidget;"
+        " const k = w && w.sessionContext && w.sessionContext.session &&"
+        " w.sessionContext.session.kernel; return !!k && k.status === 'idle'; })()"
+    )
+    assert wait_for(page, kernel, timeout=120), "the notebook's kernel did not start"
+    page.evaluate("jupyterapp.commands.execute('notebook:run-all-cells').then(() => true)")
+    src = wait_for(
+        page, "(document.querySelector('.jp-OutputArea iframe') || {}).src", timeout=120
+    )
+    assert src and src.startswith("http://127.0.0.1:"), src
+    deadline = time.monotonic() + 60
+    while not any(f.url.startswith(src) for f in page.frames):
+        assert time.monotonic() < deadline, f"no app frame: {[f.url for f in page.frames]}"
+        page.wait_for_timeout(500)
+    app = next(f for f in page.frames if f.url.startswith(src))
+    assert wait_for(app, "document.body && document.body.dataset.state === 'ok'", timeout=60)
+    torque = app.evaluate("document.getElementById('plot-torques').innerHTML")
+    type_into(app, "in-front-x", "0.75")
+    check_abd(app, page_fruits(app))
+    assert app.evaluate("document.getElementById('plot-torques').innerHTML") != torque
+    before = shown(app)
+    type_into(app, "in-lowest-z", "abc", state="invalid")
+    assert "lowest.z: 'abc' is not a number" in app.evaluate(
+        "document.getElementById('err-lowest').textContent"
+    )
+    assert shown(app) == before
+    assert guard.foreign == [], f"requests leaving 127.0.0.1: {guard.foreign}"
+    guard.check()
