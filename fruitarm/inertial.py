@@ -12,7 +12,7 @@ the parameters ``(m, c, I)`` of a link can be a real body only if
    it implies 3); equality is a flat body (a lamina or a rod);
 5. ``pseudo-inertia``: the pseudo-inertia matrix about the link frame's origin
    ``J = [[Sigma_o, m c], [m c^T, m]]``, ``Sigma_o = Sigma + m c c^T``, positive semi-definite
-   (Wensing, Kim & Slotine 2017, "Linear matrix inequalities for physically consistent inertial
+   (Wensing, Kim & Slotine 2018, "Linear matrix inequalities for physically consistent inertial
    parameter identification"); for ``m > 0`` it is equivalent to 4, and it also says that a
    body of zero mass has no inertia (``m = 0`` forces ``Sigma_o = 0``);
 6. ``massless inertia``: that last consequence of 5 named on its own (``m = 0`` but ``I != 0``).
@@ -178,10 +178,19 @@ def link_findings(j: int, mass, com, inertia, rtol: float = RTOL) -> list[Findin
     if lam[-1] - lam[0] - lam[1] > tol:
         excess, text = _triangle_message(I, lam, tol)
         fail("triangle inequality", excess, text)
+    # J's signs of eigenvalues are those of A^-1 J A^-T (Sylvester), A = [[1, c], [0, 1]] the
+    # move to the centre of mass: tested there, so a far centre of mass hides no deficit
     J = pseudo_inertia(max(m, 0.0), com, I)
-    lj = float(np.linalg.eigvalsh(J)[0])
-    if lj < -rtol * (abs(float(np.trace(J))) + float(np.abs(J).max())):
-        fail("pseudo-inertia", lj, f"smallest eigenvalue of J {_g(lj)} < 0")
+    A_inv = np.eye(4)
+    A_inv[:3, 3] = -np.asarray(com, dtype=float)
+    Jc = A_inv @ J @ A_inv.T
+    lj = float(np.linalg.eigvalsh(0.5 * (Jc + Jc.T))[0])
+    if lj < -rtol * (abs(float(np.trace(Jc))) + float(np.abs(Jc).max())):
+        fail(
+            "pseudo-inertia",
+            lj,
+            f"smallest eigenvalue of J {_g(lj)} < 0 (J moved to the centre of mass)",
+        )
     if m == 0 and scale > 0:
         fail("massless inertia", scale, f"mass = 0 but inertia {_g(np.abs(I).max())} kg m^2 != 0")
     return out
