@@ -13,6 +13,7 @@ chapters:
   - file: book/ch5_exercises
   - file: book/ch6_summary
   - file: book/ch6_exercises
+  - file: book/beyond_physical
   - file: book/reproduction_report
   - file: book/appendix_validation
   - file: book/teachers

@@ -25,7 +25,9 @@ What each engine needs to answer the same question:
 
 from __future__ import annotations
 
+import contextlib
 import os
+import sys
 import tempfile
 from typing import NamedTuple
 
@@ -47,10 +49,34 @@ def load_mujoco():
     return mujoco
 
 
-def load_pybullet():
-    """The ``pybullet`` module, imported on first use (a heavy optional dependency)."""
+@contextlib.contextmanager
+def _captured(fd: int):
+    """What C code writes to file descriptor ``fd`` (1 or 2) inside the block, into the list
+    yielded (one string, appended on exit) instead of the terminal or the notebook."""
+    (sys.stdout if fd == 1 else sys.stderr).flush()
+    out: list[str] = []
+    saved = os.dup(fd)
     try:
-        import pybullet  # deferred: heavy optional dependency, only for checks
+        with tempfile.TemporaryFile() as sink:
+            os.dup2(sink.fileno(), fd)
+            try:
+                yield out
+            finally:
+                os.dup2(saved, fd)
+                sink.seek(0)
+                out.append(sink.read().decode("utf-8", "replace"))
+    finally:
+        os.close(saved)
+
+
+def load_pybullet():
+    """The ``pybullet`` module, imported on first use (a heavy optional dependency), without the
+    build-time banner its C code prints on import."""
+    if "pybullet" in sys.modules:
+        return sys.modules["pybullet"]
+    try:
+        with _captured(2):
+            import pybullet  # deferred: heavy optional dependency, only for checks
     except ImportError as exc:  # pragma: no cover - pybullet is in requirements.txt
         raise ImportError("fruitarm.engines needs PyBullet: pip install pybullet") from exc
     return pybullet
@@ -153,12 +179,15 @@ def mujoco_arm(xml: str, robot, armature: bool = False) -> MujocoArm:
 # ------------------------------------------------------------------------------------- PyBullet
 class PyBulletArm(NamedTuple):
     """A body in its own PyBullet ``DIRECT`` client: ``client``, ``body``, the movable joint
-    indices, the ``tool`` link index. :meth:`close` disconnects."""
+    indices, the ``tool`` link index, and ``messages``: what PyBullet printed while loading the
+    file ("" for a clean load; e.g. "Bad inertia tensor properties, setting inertia to zero").
+    :meth:`close` disconnects."""
 
     client: int
     body: int
     joints: tuple
     tool: int
+    messages: str = ""
 
     def inverse(self, q, qd, qdd) -> np.ndarray:
         """``calculateInverseDynamics`` (N, n) N m."""
@@ -200,9 +229,13 @@ def pybullet_arm(xml: str, robot) -> PyBulletArm:
             path = os.path.join(tmp, "robot.urdf")
             with open(path, "w", encoding="utf-8") as fh:
                 fh.write(xml)
-            body = pb.loadURDF(
-                path, useFixedBase=True, flags=pb.URDF_USE_INERTIA_FROM_FILE, physicsClientId=cid
-            )
+            with _captured(1) as said, _captured(2) as warned:
+                body = pb.loadURDF(
+                    path,
+                    useFixedBase=True,
+                    flags=pb.URDF_USE_INERTIA_FROM_FILE,
+                    physicsClientId=cid,
+                )
         pb.setGravity(*map(float, robot.gravity), physicsClientId=cid)
         info = [
             pb.getJointInfo(body, i, physicsClientId=cid)
@@ -216,18 +249,20 @@ def pybullet_arm(xml: str, robot) -> PyBulletArm:
     if len(joints) != robot.n:
         pb.disconnect(physicsClientId=cid)
         raise ValueError(f"PyBullet read {len(joints)} movable joints, robot.n={robot.n}")
-    return PyBulletArm(cid, body, joints, tool)
+    return PyBulletArm(cid, body, joints, tool, "".join(said + warned))
 
 
 # ------------------------------------------------------------------------------------ comparison
 class Agreement(NamedTuple):
     """Max absolute differences of one engine from fruitarm on a batch of states: ``rne`` (N m)
-    and ``fkine`` (m, every entry of the 4x4 pose) over ``states`` samples."""
+    and ``fkine`` (m, every entry of the 4x4 pose) over ``states`` samples; ``messages``: what
+    the engine printed while loading the URDF ("" for a clean load)."""
 
     engine: str
     rne: float
     fkine: float
     states: int
+    messages: str = ""
 
 
 def random_states(robot, n: int, rng) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -263,5 +298,5 @@ def compare_engines(
         finally:
             if name == "pybullet":
                 arm.close()
-        out.append(Agreement(name, d_tau, d_T, len(q)))
+        out.append(Agreement(name, d_tau, d_T, len(q), getattr(arm, "messages", "")))
     return out

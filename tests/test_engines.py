@@ -83,7 +83,7 @@ def test_three_engines_agree_with_rne_and_fkine(results, key):
     got = {a.engine: a for a in results[key]}
     assert set(got) == {"pinocchio", "mujoco", "pybullet"}
     for name, a in got.items():
-        assert a.states == N
+        assert a.states == N and a.messages == ""
         assert a.rne < RNE_TOL, (name, a)
         assert a.fkine < (PYBULLET_FKINE_TOL if name == "pybullet" else FKINE_TOL), (name, a)
 
@@ -97,7 +97,7 @@ def test_loading_prints_no_warning(key, capfd):
     pb = pybullet_arm(xml, robot)
     pb.close()
     out, err = capfd.readouterr()
-    assert out == "" and err == ""
+    assert out == "" and err == "" and pb.messages == ""
     assert mj.model.nbody == robot.n + 3  # world, base_link, links, tool: nothing fused
     assert mj.model.nv == robot.n and len(pb.joints) == robot.n
 
@@ -148,6 +148,8 @@ def test_the_consensus_puma_cannot_be_simulated_faithfully():
     states = random_states(robot, 100, np.random.default_rng(6))
     pin, pb = compare_engines(robot, *states, ("pinocchio", "pybullet"), allow_impossible=True)
     assert pin.rne < RNE_TOL and pb.rne > 0.1
+    assert pb.messages.count("Bad inertia tensor properties, setting inertia to zero") >= 2
+    assert "link1" in pb.messages and "link3" in pb.messages
 
 
 def test_unknown_engine():

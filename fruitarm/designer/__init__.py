@@ -4,7 +4,8 @@ Five fruit positions in (tree frame of Figure 5-5), an arm out: link length ``a`
 ``b``, base distance ``d`` (:mod:`.sizing`), the scaled Puma arm (:mod:`.arm`), its pick cycle
 with inverse kinematics and inverse dynamics (:mod:`.cycle`) and, beyond the thesis, canopy
 coverage (:mod:`.coverage`), motor sizing (:mod:`.motors`), the pick-duration trade-off
-(:mod:`.duration`) and orchards of many trees (:mod:`.orchard`).
+(:mod:`.duration`), orchards of many trees (:mod:`.orchard`) and the physically possible mass
+model against the thesis's (:mod:`.massmodel`).
 
 >>> from fruitarm.designer import design_arm, load_fruits
 >>> d = design_arm(load_fruits("citrus"))
