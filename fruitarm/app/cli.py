@@ -10,6 +10,11 @@ Subcommand ``design`` — the Fruit Picking Arm Designer of thesis Ch. 5::
     python -m fruitarm design --fruits peach --inertia suspension   # the thesis's mass model
     python -m fruitarm design --orchard data/orchards/sample.csv --cover 0.9 [--json]
 
+Subcommand ``control`` — a controller over the pick cycle (beyond the thesis,
+:mod:`fruitarm.app.cli_control`)::
+
+    python -m fruitarm control --fruits peach --controller computed-torque|pd-gravity|pid --json
+
 Subcommand ``app`` — the designer in the browser, served on 127.0.0.1 only::
 
     python -m fruitarm app [--port 8765]
@@ -26,7 +31,7 @@ is refused above a = 0.513 m unless ``--allow-impossible``).
 Exit status: 0 on success, 2 for bad input (one line on stderr naming the field and the problem,
 at most 400 characters with every echoed value shortened; no traceback, no output files), 1 if
 the report cannot be written. Input files must be regular files (a directory, device or FIFO is
-named as such) within the readers' documented limits (``fruitarm.io.YAML_LIMITS`` for
+named as such) within the readers' documented limits (``fruitarm.safeyaml.YAML_LIMITS`` for
 ``--fruits``, ``fruitarm.designer.orchard.MAX_BYTES`` and ``YAML_LIMITS`` for ``--orchard``).
 """
 
@@ -44,6 +49,7 @@ from ..inertial import ImpossibleInertiaError
 from ..models import INERTIA
 from ..textsafe import LINE_CHARS, shorten
 from ..urdf import write_urdf
+from . import cli_control
 
 PROG = "fruitarm"
 
@@ -51,7 +57,7 @@ PROG = "fruitarm"
 class _Parser(argparse.ArgumentParser):
     """argparse with one-line errors (exit 2) instead of usage + message."""
 
-    def error(self, message):  # noqa: D102 - argparse API
+    def error(self, message):
         self.exit(2, shorten(f"{self.prog}: error: {message}", LINE_CHARS) + "\n")
 
 
@@ -94,6 +100,7 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--json", action="store_true", help="print the result as JSON")
     d.add_argument("--report", metavar="DIR", help="write PNG plots and report.html into DIR")
     _add_app_options(sub, d)
+    cli_control.add_parser(sub)
     return p
 
 
@@ -123,6 +130,8 @@ def main(argv=None) -> int:
         return 2
     if args.command == "app":
         return _run_app(args)
+    if args.command == "control":
+        return cli_control.main(args, _error)
     if args.orchard is not None or args.cover is not None:
         return _run_orchard(args)
     try:
