@@ -37,7 +37,7 @@ import argparse
 import json
 import sys
 
-from . import cli_control
+from . import cli_control, cli_tour
 from ..designer import design_arm
 from ..designer.orchard import design_orchard, read_orchard
 from ..designer.fruits import FRUIT_NAMES, bundled_trees, fruit_set, load_fruits
@@ -86,6 +86,7 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--json", action="store_true", help="print the result as JSON")
     d.add_argument("--report", metavar="DIR", help="write PNG plots and report.html into DIR")
     _add_app_options(sub, d)
+    cli_tour.add_options(d)
     cli_control.add_parser(sub)
     return p
 
@@ -122,7 +123,8 @@ def main(argv=None) -> int:
         return _run_orchard(args)
     try:
         design = _design(args)
-    except ValueError as exc:  # FruitError and the sizing rule's errors
+        extra = cli_tour.extend(design, args) if cli_tour.wanted(args) else {}
+    except ValueError as exc:  # FruitError, the sizing rule's and the options' errors
         _error(f"{PROG} design: error: {exc}")
         return 2
     bad = design.unreachable()
@@ -140,9 +142,9 @@ def main(argv=None) -> int:
     if args.urdf and _write_urdf(design, args.urdf):
         return 1
     if args.json:
-        print(json.dumps(design.to_dict(), indent=2))
+        print(json.dumps({**design.to_dict(), **extra}, indent=2))
     else:
-        print(design.summary())
+        print("\n".join([design.summary(), *cli_tour.text(extra)]))
         if args.report:
             print(f"report written to {args.report}")
     return 0

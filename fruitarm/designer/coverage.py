@@ -55,6 +55,22 @@ def ellipsoid(center, semi_axes, n: int, rng=None, surface: bool = False) -> np.
     return c + u * r * s
 
 
+def crown(points, margin: float = 0.25) -> tuple[np.ndarray, np.ndarray]:
+    """Centre and full size (3,), (3,) m of an ellipsoidal crown around the trunk that holds
+    ``points`` (K, 3) m: centred on the trunk (x = 0) and on the fruits' span in y and z."""
+    P = np.atleast_2d(np.asarray(points, dtype=float))
+    lo, hi = P.min(axis=0), P.max(axis=0)
+    center = np.array([0.0, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2])
+    size = np.array([2 * np.abs(P[:, 0]).max(), hi[1] - lo[1], hi[2] - lo[2]]) + 2 * margin
+    return center, size
+
+
+def crown_fruits(points, n: int, rng=None) -> np.ndarray:
+    """``n`` fruits (n, 3) m uniform in the :func:`crown` around ``points`` (K, 3) m."""
+    center, size = crown(points)
+    return ellipsoid(center, size / 2, n, rng)
+
+
 def sphere(center, radius: float, n: int, rng=None, surface: bool = False) -> np.ndarray:
     """``n`` fruit positions (n, 3) m uniform in (or on) a sphere of ``radius`` m."""
     return ellipsoid(center, [radius] * 3, n, rng, surface)

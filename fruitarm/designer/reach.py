@@ -93,3 +93,46 @@ def reach_angles(robot, points) -> Reach:
     with np.errstate(invalid="ignore"):
         inside = np.all((q >= lo - _TOL) & (q <= hi + _TOL), axis=1)
     return Reach(q, reachable, reachable & inside)
+
+
+#: The closed-form branches of :func:`reach_branches`: (shoulder, elbow) with the shoulder
+#: facing the point (+1) or turned half a revolution and reaching back over the base (-1), the
+#: elbow bend ``beta`` (+1, the ready pose's, :func:`reach_angles`) or ``-beta`` (-1).
+BRANCHES = ((1, 1), (1, -1), (-1, 1), (-1, -1))
+
+
+def reach_branches(robot, points) -> Reach:
+    """All closed-form joint angles of the designed arm at points (N, 3) m (world frame), one per
+    :data:`BRANCHES`: a :class:`Reach` whose arrays have a leading axis of 4 (branch), i.e.
+    ``q`` (4, N, 3) rad; branch 0 is :func:`reach_angles`'. ``q1`` is wrapped into (-pi, pi].
+
+    >>> from fruitarm.designer.arm import scaled_arm
+    >>> r = scaled_arm(1.0, b=1.0, d=2.0)
+    >>> p = np.array([[1.2, 0.3, 1.5]])
+    >>> br = reach_branches(r, p)
+    >>> bool(np.allclose([r.fkine(q[0])[:3, 3] for q in br.q], p))
+    True
+    """
+    a2, L = _geometry(robot)
+    pb = np.atleast_2d(to_base(robot, points))
+    x, y, z = pb[:, 0], pb[:, 1], pb[:, 2]
+    X = np.hypot(x, y)
+    c = (X**2 + z**2 - a2**2 - L**2) / (2.0 * a2 * L)
+    reachable = np.abs(c) <= 1.0 + _TOL
+    beta0 = np.arccos(np.clip(c, -1.0, 1.0))
+    qs, oks, ins = [], [], []
+    lo, hi = robot.qlim[:, 0], robot.qlim[:, 1]
+    for shoulder, elbow in BRANCHES:
+        beta = elbow * beta0
+        q1 = np.arctan2(y, x) + (0.0 if shoulder > 0 else np.pi)
+        q1 = np.where(q1 > np.pi, q1 - 2 * np.pi, q1)
+        q2 = np.arctan2(z, shoulder * X) - np.arctan2(L * np.sin(beta), a2 + L * np.cos(beta))
+        q2 = np.where(q2 <= -np.pi, q2 + 2 * np.pi, q2)
+        q = np.column_stack([q1, q2, beta - np.pi / 2])
+        q[~reachable] = np.nan
+        with np.errstate(invalid="ignore"):
+            inside = np.all((q >= lo - _TOL) & (q <= hi + _TOL), axis=1)
+        qs.append(q)
+        oks.append(reachable)
+        ins.append(reachable & inside)
+    return Reach(np.stack(qs), np.stack(oks), np.stack(ins))

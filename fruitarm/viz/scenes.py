@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..designer.coverage import crown  # noqa: F401 (the canopy's shape lives there)
 from ..models import puma560
 from . import meshcat as mc
 from .meshcat import g  # meshcat.geometry, imported there with pyzmq's warning silenced
@@ -41,16 +42,6 @@ def add_trunk(vis, height: float, radius: float = 0.08, name: str = "trunk") -> 
         raise ValueError(f"height must be > 0 m, got {height!r}")
     vis[name].set_object(g.Cylinder(float(height), radius), mc._material(TRUNK))
     vis[name].set_transform(_along([0.0, 0.0, float(height)]))
-
-
-def crown(points, margin: float = 0.25) -> tuple[np.ndarray, np.ndarray]:
-    """Centre and full size (3,), (3,) m of an ellipsoidal crown around the trunk that holds
-    ``points`` (K, 3) m: centred on the trunk (x = 0) and on the fruits' span in y and z."""
-    P = np.atleast_2d(np.asarray(points, dtype=float))
-    lo, hi = P.min(axis=0), P.max(axis=0)
-    center = np.array([0.0, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2])
-    size = np.array([2 * np.abs(P[:, 0]).max(), hi[1] - lo[1], hi[2] - lo[2]]) + 2 * margin
-    return center, size
 
 
 def pick_scene(design, cycle, canopy: str = "crown", points=None, hedge=None, camera=None):
