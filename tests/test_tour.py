@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fruitarm.designer import design_arm, load_fruits
+from fruitarm.designer import PHYSICAL_INERTIA, design_arm, load_fruits
 from fruitarm.designer.coverage import crown_fruits
 from fruitarm.designer.manipulability import manipulability
 from fruitarm.designer.reach import BRANCHES, reach_angles, reach_branches
@@ -175,7 +175,7 @@ def test_cli_tour_json(designs):
     rc, out, err = _cli("--fruits", "peach", "--tour", "--manipulability", "--json")
     assert rc == 0, err
     doc = json.loads(out)
-    lib = picking_tour(designs["peach"])
+    lib = picking_tour(design_arm(load_fruits("peach"), inertia=PHYSICAL_INERTIA))  # the CLI's
     assert doc["tour"]["order"] == lib.order.tolist()
     assert doc["tour"]["total_time_s"] == pytest.approx(lib.total_time, rel=1e-12)
     for k in ("total_time_s", "energy_j"):
