@@ -13,6 +13,10 @@ chapters:
   - file: book/ch5_exercises
   - file: book/ch6_summary
   - file: book/ch6_exercises
+  - file: book/beyond
+    sections:
+      # beyond_physical (the physical helper's page) goes here, first, once it is on main
+      - file: book/beyond_control
   - file: book/reproduction_report
   - file: book/appendix_validation
   - file: book/teachers
