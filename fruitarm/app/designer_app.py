@@ -70,6 +70,7 @@ from ..viz.skeleton import skeleton
 from .designer_page import PAGE
 from .html_report import write_report
 from .server import HOST, LIMITS, AppServer, Guard, Limits, Refused, read_json, refusal, run
+from .tour_api import tour_payload
 
 #: Largest fruits YAML (bytes) accepted by ``/api/fruits``.
 MAX_YAML = 64 * 1024
@@ -383,6 +384,11 @@ def make_app(server) -> Starlette:
             methods=["POST"],
         ),
         Route("/api/orchard", _orchard, methods=["POST"]),
+        Route(
+            "/api/tour",
+            _design_endpoint(tour_payload, "quick", SECONDS["design"], None),
+            methods=["POST"],
+        ),
     ]
     handlers = {Refused: _refused, 404: _not_found, 405: _not_allowed, Exception: _internal}
     app = Starlette(routes=routes, exception_handlers=handlers)
