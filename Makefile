@@ -9,7 +9,7 @@ MJ_SRC  := $(VENV)/mathjax/node_modules/mathjax/es5
 MATHJAX := $(VENV)/mathjax/extra/_mathjax/tex-chtml.js
 NOTEBOOKS := $(shell find book -name '*.ipynb' -not -path '*/.ipynb_checkpoints/*' -not -path '*/_build/*' 2>/dev/null | sort)
 
-.PHONY: test unit nbval book book-student lab venv benchmarks clean mathjax browser notebooks html app
+.PHONY: test unit nbval book book-student lab venv benchmarks clean mathjax browser notebooks html app pdf poppler
 
 venv: $(STAMP)
 
@@ -20,7 +20,7 @@ $(STAMP): requirements.txt pyproject.toml
 	$(PY) -m pip install --quiet --no-deps --no-build-isolation -e .
 	touch $(STAMP)
 
-test: browser html unit nbval
+test: browser poppler html unit nbval
 
 # The book's HTML from the committed notebook outputs, for the tests of the built book.
 html: $(STAMP) $(MATHJAX)
@@ -68,6 +68,20 @@ browser: $(STAMP) $(MATHJAX)
 	  if [ "$$(id -u)" = 0 ]; then apt-get update && apt-get install -y chromium; \
 	  else echo "browser: /usr/bin/chromium is missing and we are not root: tests/test_browser.py will skip"; fi; \
 	fi
+
+# Debian's poppler-utils (pdftotext, pdfimages, pdfinfo: the tests of the PDF read it with them),
+# installed when missing and we are root, like chromium.
+poppler:
+	@if ! command -v pdftotext >/dev/null; then \
+	  if [ "$$(id -u)" = 0 ]; then apt-get update && apt-get install -y poppler-utils; \
+	  else echo "poppler: pdftotext is missing and we are not root: tests/test_book_pdf.py will skip"; fi; \
+	fi
+
+# The whole book as one PDF, offline (tools/build_pdf.py): the single-page HTML build of the
+# committed outputs printed by the headless Chromium, in _build/pdf/fruitarm.pdf and in the HTML
+# build's downloads (_build/html/_downloads/fruitarm.pdf, linked from the front page).
+pdf: browser poppler
+	$(PY) tools/build_pdf.py
 
 # Re-execute the notebooks in place (commit them with their outputs; nbval checks they reproduce).
 notebooks: $(STAMP)
