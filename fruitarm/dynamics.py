@@ -61,7 +61,10 @@ def friction(robot, qd) -> np.ndarray:
       and 3) the term has the sign of ``G``: reproduced as the thesis's Toolbox computed it.
     - ``"rtb9"`` — Toolbox 9 and later: ``|G| (|G| B qd + Tc)``, always opposing the motion.
 
-    At ``qd = 0`` both are zero (no Coulomb term), so ``gravload`` and ``inertia`` are unaffected.
+    At rest both are zero (no Coulomb term), so ``gravload`` and ``inertia`` are unaffected. A
+    joint is at rest for ``|qd| <= 1e-12`` rad/s (:data:`fruitarm.friction.QD_REST`): a smaller
+    speed is the round-off of a joint that does not move, which the Toolbox (no dead band) would
+    answer with the full Coulomb torque (the chapter-4 example's joint 4).
 
     >>> from fruitarm import puma560
     >>> friction(puma560(), [1, 0, 0, 0, 0, 0]).round(3)[:2]

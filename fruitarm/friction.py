@@ -1,7 +1,8 @@
 """Joint friction models: their names, their coefficients and the Coulomb band (numba-free).
 
 Every model is written as ``tau_f = visc qd + tc(sign qd)`` at the joint, with ``tc = tc+`` for
-``qd > 0``, ``tc-`` for ``qd < 0`` and 0 at rest; a model is the function that turns a robot's
+``qd > QD_REST``, ``tc-`` for ``qd < -QD_REST`` and 0 at rest (|qd| <= QD_REST = 1e-12, the
+round-off of a joint that does not move); a model is the function that turns a robot's
 motor-side data (gear ratio ``G``, viscous ``B``, Coulomb ``Tc = (Tc+, Tc-)``) into the
 joint-side ``(visc (n,), tc (n, 2))``. The compiled kernels, the stick-slip integrator
 (:mod:`fruitarm.stickslip`, through :func:`band`) and the URDF writer (:mod:`fruitarm.urdf`)
@@ -29,7 +30,14 @@ from typing import Callable, NamedTuple
 
 import numpy as np
 
-__all__ = ["MODELS", "Model", "band", "coefficients", "rtb8", "rtb9"]
+__all__ = ["MODELS", "QD_REST", "Model", "band", "coefficients", "rtb8", "rtb9"]
+
+#: Joint speeds (rad/s, m/s) of at most this magnitude are rest for Coulomb friction: the speeds
+#: that floating-point round-off leaves on a joint that does not move (the chapter-4 example's
+#: joint 4: reach angle -1.4e-18 rad, speeds ~1e-19 rad/s along jtraj), which a model with no dead
+#: band, like the Toolbox's, answers with the full Coulomb torque. 1e-12 is far above round-off
+#: and far below any speed a motor resolves (thesis Ch. 4, Figure 4-3: joint 4 "does not move").
+QD_REST = 1e-12
 
 
 def rtb8(G: np.ndarray, B: np.ndarray, Tc: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -15,7 +15,6 @@ from pathlib import Path
 
 import pytest
 import yaml
-
 from browser import ARTIFACTS, serve
 
 ROOT = Path(__file__).resolve().parent.parent

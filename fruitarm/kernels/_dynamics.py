@@ -25,6 +25,7 @@ import math
 import numpy as np
 from numba import njit
 
+from ..friction import QD_REST
 from .layout import ARM, CA, COM, INER, MASS, OFF, PRIS, SA, TCM, TCP, THETA, VISC, A, D
 
 _jit = njit(cache=True, nogil=True, error_model="numpy")
@@ -205,10 +206,11 @@ def gravload(P, q, g, out):
 
 @_inline
 def friction_one(P, qd, tau):
-    """Add the motor terms' friction of one sample: ``visc qd + Tc(sign qd)`` (see params)."""
+    """Add the motor terms' friction of one sample: ``visc qd + Tc(sign qd)`` (see params), no
+    Coulomb term at rest, ``|qd| <= QD_REST`` (fruitarm.friction)."""
     for j in range(P.shape[0]):
         v = qd[j]
-        tc = P[j, TCP] if v > 0.0 else (P[j, TCM] if v < 0.0 else 0.0)
+        tc = P[j, TCP] if v > QD_REST else (P[j, TCM] if v < -QD_REST else 0.0)
         tau[j] += P[j, VISC] * v + tc
 
 
