@@ -78,7 +78,10 @@ PORT ?= 8765
 app: $(STAMP)
 	$(PY) -m fruitarm app --port $(PORT)
 
+# benchmarks/pin_cpp.py first builds the C++ Pinocchio loop (g++ against the pin and cmeel-eigen
+# wheels' headers; skipped with a line saying so where g++ is missing); kernels.py times against it.
 benchmarks: $(STAMP)
+	$(PY) benchmarks/pin_cpp.py --build
 	for b in benchmarks/*.py; do echo "== $$b"; $(PY) $$b; done
 
 clean:

@@ -1,11 +1,17 @@
-"""The compiled kernels against Pinocchio, measured in this run (issue 9's table; no asserts).
+"""The compiled kernels against Pinocchio, measured in this run (issues 9 and 21; no asserts).
 
     PYTHONPATH=. python benchmarks/kernels.py [--no-big]
 
-Rows: per-call time at N = 1 (argument checks included) of rne, gravload, inertia, accel against
-pin.rnea / computeGeneralizedGravity / crba / aba called from Python; per-sample rne at N = 100 and
-10,000 against a Python loop over pin.rnea with 1 and 2 threads; "fresh" is this process before
-glibc's allocator has seen a large array, "warm" after (see dynamics.py). Then fdyn of a 2 s Puma
+First issue 21's table: per sample at N = 10,000, rne, gravload, inertia (lower triangle filled)
+and accel against Pinocchio's own C++ algorithms in a C++ loop over the same samples
+(benchmarks/pin_cpp.py builds it with g++; skipped with a line saying so without g++), thread
+count matched (1 vs 1, 2 vs 2), best of interleaved rounds with the spread (best-worst of the
+rounds, each round itself a best of 3), results checked equal before timing; beside it the
+figures the issue printed. Then per-call time at N = 1 (argument checks included) of rne,
+gravload, inertia, accel against pin.rnea / computeGeneralizedGravity / crba / aba called from
+Python; per-sample rne at N = 100 and 10,000 against a Python loop over pin.rnea (one thread
+each); "fresh" is this process before glibc's allocator has seen a large array, "warm" after
+(see dynamics.py). Then fdyn of a 2 s Puma
 free fall against solve_ivp over pin.aba; the first call of every core function in a fresh
 process with the on-disk cache warm (beside the floor that numba and scipy set alone: importing
 numba, numba's first call of one cached function, importing solve_ivp), and with an empty cache
@@ -30,7 +36,8 @@ from scipy.integrate import solve_ivp
 import fruitarm as fa
 from fruitarm import dynamics as dy
 from fruitarm.pinocchio import to_pinocchio
-from timing import best_interleaved, pin_loop, warm_allocator
+from pin_cpp import run as run_cpp
+from timing import best_interleaved, pin_loop, spread, warm_allocator
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 FIRST = r"""
@@ -117,8 +124,8 @@ def n1_rows(robot, model, q, label):
 
 
 def batch_rows(robot, model, rng, label):
-    for threads in (1, 2):
-        numba.set_num_threads(threads)
+    numba.set_num_threads(1)  # the Python loop runs on one thread: so do we here
+    for threads in (1,):
         for N in (100, 10_000):
             q, qd, qdd = (rng.uniform(-np.pi, np.pi, (N, 6)) for _ in range(3))
             t = best_interleaved(
@@ -196,7 +203,6 @@ def first_call_rows():
         f"{floor['numba'] * 1e3:.0f}, numba's first cached call {floor['init'] * 1e3:.0f} incl. "
         f"its scipy.linalg import, solve_ivp import {floor['scipy'] * 1e3:.0f}; no fruitarm)"
     )
-    print(f"{'  fruitarm own share':28s} {(warm['first'] - floor['all']) * 1e3:10.1f} ms")
     with tempfile.TemporaryDirectory() as tmp:
         cold = subprocess_json(FIRST, env=dict(env, NUMBA_CACHE_DIR=tmp))
     print(f"{'first calls, cold compile':28s} {cold['first'] * 1e3:10.1f} ms")
@@ -224,6 +230,58 @@ def big_rows():
         )
 
 
+# The issue's table (ns per sample, one thread, its machine): fruitarm, Pinocchio C++, target.
+ISSUE = {
+    "rne": ("323", "693", 0.33),
+    "gravload": ("178", "436", 0.25),
+    "inertia": ("388", "341-590", 0.5),
+    "accel": ("846", "1,301", 0.33),
+}
+
+
+def cpp_table(robot, rng, N=10_000, rounds=5):
+    """Issue 21's table: fruitarm against the C++ Pinocchio loop, per sample at N, 1 and 2
+    threads, best of ``rounds`` interleaved rounds (C++ run, then ours) with the spread."""
+    q, qd, qdd, tau = rng.uniform(-np.pi, np.pi, (4, N, 6))
+    ours = {
+        "rne": lambda: dy.rne(robot, q, qd, qdd),
+        "gravload": lambda: dy.gravload(robot, q),
+        "inertia": lambda: dy.inertia(robot, q),
+        "accel": lambda: dy.accel(robot, q, qd, tau),
+    }
+    cpp, mine = {}, {}
+    for _ in range(rounds):
+        t = run_cpp(robot, q, qd, qdd, tau, repeats=3)
+        if t is None:
+            return
+        for name in ours:
+            for k in (1, 2):
+                cpp.setdefault(f"{name} {k}", []).append(min(t[f"{name} {k}"]))
+        for k in (1, 2):
+            numba.set_num_threads(k)
+            got = best_interleaved(ours, 3, every=True)
+            for name, times in got.items():
+                mine.setdefault(f"{name} {k}", []).append(min(times) / N * 1e9)
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    errs = ", ".join(f"{k} {v:.0e}" for k, v in t["errors"].items())
+    print(
+        f"Against Pinocchio {t['pinocchio']}'s C++ loop (Eigen {t['eigen']}, g++ -O3 -march=native, "
+        f"OpenMP, one Data per thread), N = {N:,}, ns/sample, best of {rounds} rounds "
+        f"(spread: best-worst round); checked first: max relative difference {errs}"
+    )
+    head = ("what", "thr", "fruitarm", "spread", "C++ pin", "spread", "ratio", "target", "issue")
+    print(f"{head[0]:10s} {head[1]:>3s} " + " ".join(f"{h:>11s}" for h in head[2:]))
+    for name, (was, pin_was, target) in ISSUE.items():
+        for k in (1, 2):
+            a, b = mine[f"{name} {k}"], cpp[f"{name} {k}"]
+            ratio = min(a) / min(b)
+            issue = f"{was}/{pin_was}" if k == 1 else ""
+            print(
+                f"{name:10s} {k:3d} {min(a):11.0f} {spread(a):>11s} {min(b):11.0f} "
+                f"{spread(b):>11s} {ratio:10.2f}x {'<= ' + str(target):>11s} {issue:>11s}"
+            )
+
+
 def main():
     rng = np.random.default_rng(0)
     robot = fa.puma560().nofriction("all")
@@ -231,6 +289,7 @@ def main():
     q = np.array(fa.QREADY) + 0.1
     robot.rne(q, q, q)
     print(f"numba {numba.__version__}, {numba.config.NUMBA_NUM_THREADS} threads available")
+    cpp_table(robot, rng)
     print(f"{'what':28s} {'fruitarm':>13s} {'pinocchio':>13s} {'ratio':>9s}")
     n1_rows(robot, model, q, "fresh")
     batch_rows(robot, model, rng, "fresh")

@@ -22,15 +22,21 @@ def best_of(fn, repeat: int = 5) -> float:
     return best(fn, repeat)[0]
 
 
-def best_interleaved(funs: dict, repeat: int) -> dict:
-    """Best wall time (s) of each function, calls interleaved so that load changes hit all alike."""
-    out = {k: np.inf for k in funs}
+def best_interleaved(funs: dict, repeat: int, every: bool = False) -> dict:
+    """Best wall time (s) of each function, calls interleaved so that load changes hit all alike;
+    ``every``: the list of all ``repeat`` times of each instead."""
+    out = {k: [] for k in funs}
     for _ in range(repeat):
         for k, f in funs.items():
             t0 = time.perf_counter()
             f()
-            out[k] = min(out[k], time.perf_counter() - t0)
-    return out
+            out[k].append(time.perf_counter() - t0)
+    return out if every else {k: min(v) for k, v in out.items()}
+
+
+def spread(times) -> str:
+    """The spread of repeated timings: ``+x%``, the worst over the best."""
+    return f"+{(max(times) / min(times) - 1) * 100:.0f}%"
 
 
 _DATA: dict = {}
