@@ -95,7 +95,14 @@ def rne(robot, q, qd, qdd, gravity=None) -> np.ndarray:
         if kernels.one.rne1(P, q, qd, qdd, g, True, out) == 0:
             return out  # else the checked path below explains
     return _run(
-        P, "rne", kernels.dyn.rne, (P,), ("q", "qd", "qdd"), (q, qd, qdd), (g, True), (P.shape[0],)
+        P,
+        "rne",
+        kernels.soa.rne,
+        (P, P),
+        ("q", "qd", "qdd"),
+        (q, qd, qdd),
+        (g, True),
+        (P.shape[0],),
     )
 
 
@@ -116,7 +123,7 @@ def gravload(robot, q, gravity=None) -> np.ndarray:
         out = np.empty(P.shape[0])
         if kernels.one.gravload1(P, q, g, out) == 0:
             return out
-    return _run(P, "gravload", kernels.dyn.gravload, (P,), ("q",), (q,), (g,), (P.shape[0],))
+    return _run(P, "gravload", kernels.soa.gravload, (P, P), ("q",), (q,), (g,), (P.shape[0],))
 
 
 def inertia(robot, q) -> np.ndarray:
@@ -137,7 +144,7 @@ def inertia(robot, q) -> np.ndarray:
         out = np.empty((n, n))
         if kernels.one.inertia1(P, q, out) == 0:
             return out
-    return _run(P, "inertia", kernels.mass.inertia, (P,), ("q",), (q,), (), (n, n))
+    return _run(P, "inertia", kernels.soa.inertia, (P, P), ("q",), (q,), (), (n, n))
 
 
 def velocity_torques(robot, q, qd) -> np.ndarray:
@@ -152,8 +159,8 @@ def velocity_torques(robot, q, qd) -> np.ndarray:
     return _run(
         P,
         "velocity_torques",
-        kernels.dyn.rne,
-        (P,),
+        kernels.soa.rne,
+        (P, P),
         ("q", "qd"),
         (q, qd),
         (z, g, False),
@@ -202,7 +209,14 @@ def accel(robot, q, qd, tau) -> np.ndarray:
         if kernels.one.accel1(P, q, qd, tau, g, out) == 0:
             return out
     return _run(
-        P, "accel", kernels.mass.accel, (P,), ("q", "qd", "tau"), (q, qd, tau), (g,), (P.shape[0],)
+        P,
+        "accel",
+        kernels.soa.accel,
+        (P, P),
+        ("q", "qd", "tau"),
+        (q, qd, tau),
+        (g,),
+        (P.shape[0],),
     )
 
 

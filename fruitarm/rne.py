@@ -8,8 +8,9 @@ pass propagates ``w, wd, vd`` (2-12 ... 2-15, prismatic 2-18 ... 2-21) and forms
 (2-22, 2-23) and ``N = I wd + w x I w`` (2-24); the inward pass accumulates ``f`` and ``n``
 (2-29, 2-30) and projects on the joint axis (2-31).
 
-The recursion runs as one compiled scalar loop per sample (:func:`fruitarm.kernels._dynamics.
-rne_core`, numba), the same code for one sample and for a batch of any size.
+The recursion runs compiled (numba): one scalar loop per sample for one sample
+(:func:`fruitarm.kernels._dynamics.rne_core`), the same steps across the vector lanes for blocks
+of samples in a batch (:mod:`fruitarm.kernels._soa`).
 """
 
 from __future__ import annotations
@@ -33,13 +34,12 @@ def rne_rigid(
     ...           np.array([0, 0, 9.81])).round(3)[0, :3]
     array([ 0.   , 35.809,  1.28 ])
     """
-    dyn = kernels.dyn
     P = kernels.params(robot)[0]
     names = ("q", "qd", "qdd")
     ins, N, _ = kernels.states(robot.n, names, (q, qd, qdd))
     g = np.ascontiguousarray(base_accel, dtype=float)
     out = np.empty((N, robot.n))
-    status = kernels.call(dyn.rne, (P,), ins, (g, False), out)
+    status = kernels.call(kernels.soa.rne, (P, P), ins, (g, False), out)
     if status:
         kernels.fail(status, "rne", robot.n, names, ins, out)
     return out

@@ -101,13 +101,20 @@ def _all_functions(robot):
 @pytest.mark.parametrize("name", list(_all_functions(PUMA)))
 @pytest.mark.parametrize("N", [7, kernels.PARALLEL_MIN + 5])
 def test_one_sample_equals_that_sample_in_a_batch(name, N):
-    """Bit for bit: the same compiled loop runs each sample, alone or in a (threaded) batch."""
+    """Bit for bit where a batch runs the scalar code (fewer samples than a block of the vector
+    kernels, and every batch of the others), else to 1e-14: a block's sin/cos may differ from the
+    C library's in the last bit (fruitarm.kernels._soa)."""
     f = _all_functions(PUMA)[name]
     rng = np.random.default_rng(7)
     q, qd = rng.uniform(-2, 2, (2, N, 6))
     batch = f(q, qd)
+    vector = name in ("rne", "gravload", "inertia", "velocity_torques", "accel")
     for i in (0, 3, N - 1):
-        np.testing.assert_array_equal(f(q[i], qd[i]), batch[i])
+        if N < kernels.soa.B or not vector:
+            np.testing.assert_array_equal(f(q[i], qd[i]), batch[i])
+        else:
+            one = f(q[i], qd[i])
+            np.testing.assert_allclose(batch[i], one, rtol=0, atol=1e-14 * np.abs(one).max())
 
 
 @pytest.mark.parametrize("name", list(_all_functions(PUMA)))

@@ -1,7 +1,7 @@
 """Compiled numeric core: packing a robot for the numba kernels, lean argument checks, dispatch.
 
-The kernels themselves are in :mod:`._dynamics`, :mod:`._mass`, :mod:`._kinematics`, :mod:`._fdyn`
-and (one sample per call) :mod:`._one`; they are imported (and,
+The kernels themselves are in :mod:`._dynamics`, :mod:`._mass`, :mod:`._kinematics`, :mod:`._fdyn`,
+(one sample per call) :mod:`._one` and (batches, the samples across the vector lanes) :mod:`._soa`; they are imported (and,
 with a warm on-disk cache, loaded; otherwise compiled, ~1 min for all) on the first call of
 :func:`jit`, because importing numba costs about 0.3 s, more than all of ``import fruitarm``.
 numba's ``cache=True`` stores the machine code beside the modules (``__pycache__``).
@@ -39,21 +39,23 @@ def jit():
 
     Deferred import: numba (~0.3 s) is loaded only when a kernel is first needed, so that
     ``import fruitarm`` stays fast. The modules are then also ``kernels.dyn``, ``kernels.kin``,
-    ``kernels.fdyn``, ``kernels.mass`` (mass matrix, forward dynamics) and ``kernels.one`` (the
-    per-call entry points of one sample).
+    ``kernels.fdyn``, ``kernels.mass`` (mass matrix, forward dynamics), ``kernels.one`` (the
+    per-call entry points of one sample) and ``kernels.soa`` (the batch kernels across the vector
+    lanes, used for every batch of rne, gravload, inertia and accel).
     """
     g = globals()
     if "dyn" not in g:
-        from . import _dynamics, _fdyn, _kinematics, _mass, _one  # deferred: numba (~0.3 s)
+        from . import _dynamics, _fdyn, _kinematics, _mass, _one, _soa  # deferred: numba (~0.3 s)
 
-        g.update(dyn=_dynamics, kin=_kinematics, fdyn=_fdyn, mass=_mass, one=_one)
+        g.update(dyn=_dynamics, kin=_kinematics, fdyn=_fdyn, mass=_mass, one=_one, soa=_soa)
     return g["dyn"], g["kin"], g["fdyn"]
 
 
 def __getattr__(name: str):
-    """``kernels.dyn``, ``kin``, ``fdyn``, ``mass``, ``one``: the compiled modules, imported by the
-    first access (then plain module attributes, a few tens of ns: the per-call path reads them)."""
-    if name in ("dyn", "kin", "fdyn", "mass", "one"):
+    """``kernels.dyn``, ``kin``, ``fdyn``, ``mass``, ``one``, ``soa``: the compiled modules, imported
+    by the first access (then plain module attributes, a few tens of ns: the per-call path reads
+    them)."""
+    if name in ("dyn", "kin", "fdyn", "mass", "one", "soa"):
         jit()
         return globals()[name]
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
