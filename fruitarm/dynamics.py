@@ -1,7 +1,7 @@
 """Inverse and forward dynamics of a D-H robot, batch over N samples (thesis chapter 4).
 
 ``rne`` is the Toolbox's ``rne``: the rigid-link recursive Newton-Euler torques
-(:mod:`fruitarm.rne`) plus, per joint, the motor (armature) inertia ``G^2 Jm qdd`` and the joint
+(:func:`fruitarm.kernels._dynamics.rne_core`, eqs. 2-12 ... 2-31) plus, per joint, the motor (armature) inertia ``G^2 Jm qdd`` and the joint
 friction of :func:`friction`. ``gravload``, ``inertia``, ``coriolis`` and ``accel`` are built on it
 exactly as the Toolbox builds them; ``accel`` is Walker & Orin's method 1, as the thesis states.
 
@@ -52,7 +52,8 @@ def _run(P, what, kernel, head, names, values, tail, shape):
 def friction(robot, qd) -> np.ndarray:
     """Joint friction torque that the motors must supply, ``(n,)`` or ``(N, n)`` N m.
 
-    Two conventions, chosen by ``robot.friction_model`` (B, Tc are referred to the motor):
+    The model is ``robot.friction_model``, one of :data:`fruitarm.friction.MODELS` (B, Tc are
+    referred to the motor); the two of the Toolbox:
 
     - ``"rtb8"`` — Robotics Toolbox releases 7 and 8 (the ``link()``/``robot()`` era of the thesis):
       ``rne`` adds ``G * (B qd + Tc)`` with ``Tc = Tc+`` for ``qd > 0``, ``Tc-`` for ``qd < 0``.
