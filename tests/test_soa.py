@@ -51,18 +51,18 @@ def test_blocks_equal_the_scalar_kernels(n, seed, N, model):
     q, qd, qdd = _states(rng, N, n)
     a, b = np.empty((N, n)), np.empty((N, n))
     for motor in (False, True):
-        assert soa.rne(P, P, q, qd, qdd, g, motor, a) == 0
+        assert soa.rne(P, P, 0, q, qd, qdd, g, motor, a) == 0
         assert dyn.rne(P, q, qd, qdd, g, motor, b) == 0
         assert _rel(a, b) <= 1e-14
         tail = N - N % B  # the samples after the last whole block: the scalar code itself
         np.testing.assert_array_equal(a[tail:], b[tail:])
-    assert soa.gravload(P, P, q, g, a) == 0 and dyn.gravload(P, q, g, b) == 0
+    assert soa.gravload(P, P, 0, q, g, a) == 0 and dyn.gravload(P, q, g, b) == 0
     assert _rel(a, b) <= 1e-14
     Ma, Mb = np.empty((N, n, n)), np.empty((N, n, n))
-    assert soa.inertia(P, P, q, Ma) == 0 and mass.inertia(P, q, Mb) == 0
+    assert soa.inertia(P, P, 0, q, Ma) == 0 and mass.inertia(P, q, Mb) == 0
     assert _rel(Ma, Mb) <= 1e-14
     np.testing.assert_array_equal(Ma, Ma.transpose(0, 2, 1))
-    assert soa.accel(P, P, q, qd, qdd, g, a) == 0 and mass.accel(P, q, qd, qdd, g, b) == 0
+    assert soa.accel(P, P, 0, q, qd, qdd, g, a) == 0 and mass.accel(P, q, qd, qdd, g, b) == 0
     # M^-1 amplifies the sin/cos's last bit by M's condition number (up to ~1e3 here)
     assert _rel(a, b) <= 1e-14 * np.linalg.cond(Mb).max()
 

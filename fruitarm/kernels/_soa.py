@@ -17,14 +17,17 @@ Parameters: ``P`` the (n, NCOL) table of :func:`fruitarm.kernels.params`; ``V`` 
 ``P`` (every sample the same robot) or an (n, NCOL, N) table, one robot per sample (the batches
 over robots of :mod:`fruitarm.batch`), from which the columns a robot's lengths, masses,
 inertias, motor inertia and friction are read per sample (:func:`pv`); the joint types, twists,
-offsets and theta always come from ``P``. Statuses as in :mod:`._dynamics`.
+offsets and theta always come from ``P``; ``base`` is the index in ``V`` of the call's first
+sample (a thread's chunk of a batch reads its robots in place), 0 for one robot. In the block
+functions ``i0`` is the index in ``V`` of the block's first sample. Statuses as in
+:mod:`._dynamics`.
 
 Imported only through :func:`fruitarm.kernels.jit`.
 
 >>> import numpy as np; from fruitarm import puma560, QREADY, kernels
 >>> P, _, g = kernels.params(puma560())
 >>> q = np.tile(QREADY, (B, 1)); z = np.zeros_like(q); tau = np.empty_like(q)
->>> rne(P, P, q, z, z, g, False, tau), tau.round(3)[-1, :3]
+>>> rne(P, P, 0, q, z, z, g, False, tau), tau.round(3)[-1, :3]
 (0, array([ 0.   , 35.809,  1.28 ]))
 """
 
@@ -36,25 +39,8 @@ import numpy as np
 from numba import njit
 from numba.extending import overload
 
-from ._dynamics import (
-    ARM,
-    CA,
-    COM,
-    INER,
-    MASS,
-    OFF,
-    PRIS,
-    SA,
-    TCM,
-    TCP,
-    THETA,
-    VISC,
-    A,
-    D,
-    gravity_core,
-    rne_sample,
-    trig,
-)
+from ._dynamics import gravity_core, rne_sample, trig
+from .layout import ARM, CA, COM, INER, MASS, OFF, PRIS, SA, TCM, TCP, THETA, VISC, A, D
 from ._mass import accel_sample, inertia_one
 
 B = 16  # samples per block (lanes); 16 measured best of 8, 16, 32 (AVX2 and AVX-512)
@@ -313,7 +299,7 @@ def store(T, i0, out):
 
 
 @_jit
-def rne(P, V, q, qd, qdd, g, motor, out):
+def rne(P, V, base, q, qd, qdd, g, motor, out):
     """Torques (N, n) as :func:`fruitarm.kernels._dynamics.rne`, blocks of samples across the
     vector lanes; ``V`` the per-sample table or ``P`` (see the module)."""
     bad = first_bad(q, qd, qdd)
@@ -330,14 +316,14 @@ def rne(P, V, q, qd, qdd, g, motor, out):
         block(q, i0, sq, X)  # the joint variables (a prismatic joint's d = q + offset)
         block(qd, i0, sv, QD)
         block(qdd, i0, sa, QDD)
-        outward(P, V, i0, X, S, C, QD, QDD, g[0], g[1], g[2], st, ws)
-        inward(P, V, i0, S, C, ws, st, T)
+        outward(P, V, base + i0, X, S, C, QD, QDD, g[0], g[1], g[2], st, ws)
+        inward(P, V, base + i0, S, C, ws, st, T)
         if motor:
-            motor_terms(P, V, i0, QD, QDD, T)
+            motor_terms(P, V, base + i0, QD, QDD, T)
         store(T, i0, out)
     cs, w1, Pi = np.empty((n, 2)), np.empty((n, 9)), np.empty(P.shape)
     for i in range(N - N % B, N):  # the rest: the scalar code
-        Ps = robot_of(P, V, i, Pi)
+        Ps = robot_of(P, V, base + i, Pi)
         rne_sample(
             Ps,
             q[i if sq else 0],
@@ -377,7 +363,7 @@ def gravity_block(P, V, i0, Q, S, C, gx, gy, gz, st, ws):
 
 
 @_jit
-def gravload(P, V, q, g, out):
+def gravload(P, V, base, q, g, out):
     """Gravity torques (N, n) as :func:`fruitarm.kernels._dynamics.gravload`, by blocks."""
     if nonfinite(q):
         return 1
@@ -389,12 +375,12 @@ def gravload(P, V, q, g, out):
         i0 = b * B
         angles(P, q, i0, sq, X, S, C)
         block(q, i0, sq, X)
-        gravity_block(P, V, i0, X, S, C, g[0], g[1], g[2], st, ws)
-        inward(P, V, i0, S, C, ws, st, T)
+        gravity_block(P, V, base + i0, X, S, C, g[0], g[1], g[2], st, ws)
+        inward(P, V, base + i0, S, C, ws, st, T)
         store(T, i0, out)
     cs, w1, Pi = np.empty((n, 2)), np.empty((n, 9)), np.empty(P.shape)
     for i in range(N - N % B, N):
-        Ps = robot_of(P, V, i, Pi)
+        Ps = robot_of(P, V, base + i, Pi)
         qi = q[i if sq else 0]
         trig(Ps, qi, cs)
         gravity_core(Ps, cs, qi, g[0], g[1], g[2], w1, out[i])
@@ -512,7 +498,7 @@ def inertia_block(P, V, i0, Q, S, C, ws, st, M):
 
 
 @_jit
-def inertia(P, V, q, out):
+def inertia(P, V, base, q, out):
     """Joint-space inertia (N, n, n) as :func:`fruitarm.kernels._mass.inertia`, by blocks."""
     if nonfinite(q):
         return 1
@@ -524,7 +510,7 @@ def inertia(P, V, q, out):
         i0 = b * B
         angles(P, q, i0, sq, X, S, C)
         block(q, i0, sq, X)
-        inertia_block(P, V, i0, X, S, C, ws, st, M)
+        inertia_block(P, V, base + i0, X, S, C, ws, st, M)
         for r in range(n):
             for c in range(n):
                 rr, cc = min(r, c), max(r, c)
@@ -532,7 +518,7 @@ def inertia(P, V, q, out):
                     out[i0 + k, r, c] = M[rr, cc, k]
     cs, w1, Pi = np.empty((n, 2)), np.empty((n, 9)), np.empty(P.shape)
     for i in range(N - N % B, N):
-        Ps = robot_of(P, V, i, Pi)
+        Ps = robot_of(P, V, base + i, Pi)
         qi = q[i if sq else 0]
         trig(Ps, qi, cs)
         inertia_one(Ps, cs, qi, w1, out[i])
@@ -592,7 +578,7 @@ def cholesky_block(M, T, L, Ld, acc, rel, scale):
 
 
 @_jit
-def accel(P, V, q, qd, tau, g, out):
+def accel(P, V, base, q, qd, tau, g, out):
     """Forward dynamics (N, n) as :func:`fruitarm.kernels._mass.accel`, by blocks; a block with
     a singular mass matrix is redone by the scalar code, which names the sample and joint."""
     bad = first_bad(q, qd, tau)
@@ -613,18 +599,18 @@ def accel(P, V, q, qd, tau, g, out):
         block(q, i0, sq, X)
         block(qd, i0, sv, QD)
         block(tau, i0, st_, U)
-        outward(P, V, i0, X, S, C, QD, Z, g[0], g[1], g[2], st, ws)
-        inward(P, V, i0, S, C, ws, st, T)
-        motor_terms(P, V, i0, QD, Z, T)
+        outward(P, V, base + i0, X, S, C, QD, Z, g[0], g[1], g[2], st, ws)
+        inward(P, V, base + i0, S, C, ws, st, T)
+        motor_terms(P, V, base + i0, QD, Z, T)
         for j in range(n):
             for k in range(B):
                 T[j, k] = U[j, k] - T[j, k]
-        inertia_block(P, V, i0, X, S, C, ws, st, M)
+        inertia_block(P, V, base + i0, X, S, C, ws, st, M)
         if cholesky_block(M, T, L, Ld, acc, 1e-14, scale) == 0:
             store(T, i0, out)
             continue
         for i in range(i0, i0 + B):  # a pivot too small: the scalar code decides and names it
-            Ps = robot_of(P, V, i, Pi)
+            Ps = robot_of(P, V, base + i, Pi)
             j = accel_sample(
                 Ps, q[i if sq else 0], qd[i if sv else 0], tau[i if st_ else 0], g,
                 cs, w1, z1, M1, L1, out[i],
@@ -632,7 +618,7 @@ def accel(P, V, q, qd, tau, g, out):
             if j >= 0:
                 return -2 - (i * n + j)
     for i in range(N - N % B, N):
-        Ps = robot_of(P, V, i, Pi)
+        Ps = robot_of(P, V, base + i, Pi)
         j = accel_sample(
             Ps, q[i if sq else 0], qd[i if sv else 0], tau[i if st_ else 0], g,
             cs, w1, z1, M1, L1, out[i],

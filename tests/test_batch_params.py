@@ -1,0 +1,87 @@
+"""Batches over robots (fruitarm.dynamics.batch_params and the *_batch_params functions): one
+call, every sample its own inertial parameters and D-H lengths, equal to N separate Robots."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import fruitarm as fa
+from fruitarm import dynamics as dy
+from fruitarm import kernels
+from test_kernels import random_robot
+
+
+def _variants(robot, N, rng, lengths):
+    """N robots: masses, centres of mass and inertias +-20 %, and (``lengths``) a and d."""
+    out = []
+    for _ in range(N):
+        f = rng.uniform(0.8, 1.2, (robot.n, 3))
+        R = robot.link_inertia * rng.uniform(0.8, 1.2, (robot.n, 1, 1))
+        kw = dict(mass=robot.mass * f[:, 0], com=robot.com * f[:, 1:2], link_inertia=R)
+        if lengths:
+            kw.update(a=robot.a * rng.uniform(0.8, 1.2, robot.n))
+            kw.update(d=robot.d * rng.uniform(0.8, 1.2, robot.n))
+        out.append(robot.replace(**kw))
+    return out
+
+
+def _rel(a, b):
+    return float(np.max(np.abs(a - b)) / max(1.0, float(np.max(np.abs(b)))))
+
+
+@settings(max_examples=12, deadline=None)
+@given(
+    n=st.integers(1, 12),
+    seed=st.integers(0, 2**32 - 1),
+    N=st.integers(1, 40),
+    lengths=st.booleans(),
+)
+def test_batch_over_robots_equals_separate_robots(n, seed, N, lengths):
+    rng = np.random.default_rng(seed)
+    robot = random_robot(n, seed)
+    robots = _variants(robot, N, rng, lengths)
+    q, qd, qdd = rng.uniform(-2, 2, (3, N, n))
+    params = np.stack([dy.robot_params(r) for r in robots])
+    a = np.stack([r.a for r in robots]) if lengths else None
+    d = np.stack([r.d for r in robots]) if lengths else None
+    for batch in (dy.batch_params(robot, params, a=a, d=d), dy.robots_batch(robots)):
+        one = np.array([r.rne(q[i], qd[i], qdd[i]) for i, r in enumerate(robots)])
+        assert _rel(dy.rne_batch_params(batch, q, qd, qdd), one) <= 1e-14
+        one = np.array([r.gravload(q[i]) for i, r in enumerate(robots)])
+        assert _rel(dy.gravload_batch_params(batch, q), one) <= 1e-14
+        one = np.array([r.inertia(q[i]) for i, r in enumerate(robots)])
+        assert _rel(dy.inertia_batch_params(batch, q), one) <= 1e-14
+        one = np.array([r.accel(q[i], qd[i], qdd[i]) for i, r in enumerate(robots)])
+        cond = max(np.linalg.cond(r.inertia(q[i])) for i, r in enumerate(robots))
+        assert _rel(dy.accel_batch_params(batch, q, qd, qdd), one) <= 1e-14 * cond
+
+
+def test_threaded_batch_over_robots_and_errors():
+    robot = fa.puma560()
+    rng = np.random.default_rng(1)
+    N = kernels.PARALLEL_MIN + 21
+    p = np.tile(dy.robot_params(robot), (N, 1, 1)) * rng.uniform(0.8, 1.2, (N, 6, 10))
+    batch = dy.batch_params(robot, p)
+    q = rng.uniform(-2, 2, (N, 6))
+    tau = dy.rne_batch_params(batch, q, q, q)
+    for i in (0, 17, N // 2 + 3, N - 1):
+        ri = robot.replace(
+            mass=p[i, :, 0],
+            com=p[i, :, 1:4],
+            link_inertia=dy.batch_params(robot, p[i : i + 1]).V[:, 11:20, 0].reshape(6, 3, 3),
+        )
+        assert _rel(tau[i], ri.rne(q[i], q[i], q[i])) <= 1e-14
+    q[N - 5, 2] = np.nan
+    with pytest.raises(ValueError, match=rf"q must be finite, got nan at index \({N - 5}, 2\)"):
+        dy.gravload_batch_params(batch, q)
+    with pytest.raises(ValueError, match=r"params must have shape \(N, 6, 10\)"):
+        dy.batch_params(robot, p[:, :, :9])
+    with pytest.raises(ValueError, match=r"params\[0, 1, 0\] \(a mass\) must be >= 0"):
+        bad = p[:2].copy()
+        bad[0, 1, 0] = -1.0
+        dy.batch_params(robot, bad)
+    with pytest.raises(ValueError, match="q has 3 samples, the batch"):
+        dy.rne_batch_params(batch, q[:3], q[:3], q[:3])
+    with pytest.raises(ValueError, match="one structure"):
+        dy.robots_batch([robot, robot.replace(alpha=robot.alpha + 0.1)])
