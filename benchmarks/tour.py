@@ -1,4 +1,6 @@
-"""Timings of the picking tour (fruitarm.designer.tour). Run: ``.venv/bin/python benchmarks/tour.py``.
+"""Timings of the picking tour (fruitarm.designer.tour).
+
+Run: ``.venv/bin/python benchmarks/tour.py``.
 
 Target of issue 18: a tour of 200 fruits under 2 s. Printed beside it, measured in the same run:
 the tour's own torque work (the leg durations, ``legs``, of its 3N + 1 legs through the batch
@@ -11,12 +13,12 @@ import time
 
 import numpy as np
 import pinocchio as pin
+from timing import best
 
 from fruitarm.designer import design_arm, load_fruits
 from fruitarm.designer.coverage import crown_fruits
 from fruitarm.designer.tour import SAMPLES, cycle_limits, legs, picking_tour
 from fruitarm.pinocchio import to_pinocchio
-from timing import best
 
 
 def main():
