@@ -38,9 +38,11 @@ def fig_tracking(results, limits=None) -> Figure:
     return fig
 
 
-def tracking_table(results, caption: str) -> Table:
-    """Max and RMS tracking error per joint (mrad), peak torque (N m) and energy (J)."""
+def tracking_table(results, caption: str, labels=None) -> Table:
+    """Max and RMS tracking error per joint (mrad), the share of saturated steps and the energy
+    (J) of each run; ``labels`` name the rows (default the laws' names)."""
     n = results[0].q.shape[1]
+    labels = [r.name for r in results] if labels is None else list(labels)
     header = (
         "controller",
         *(f"max |e{j + 1}| mrad" for j in range(n)),
@@ -50,13 +52,13 @@ def tracking_table(results, caption: str) -> Table:
     )
     rows = tuple(
         (
-            r.name,
+            label,
             *(fmt(1e3 * v, 3) for v in r.tracking_error_max),
             *(fmt(1e3 * v, 3) for v in r.tracking_error_rms),
             f"{100 * r.saturated.any(axis=1).mean():.1f}",
             f"{r.energy:.0f}",
         )
-        for r in results
+        for label, r in zip(labels, results)
     )
     return Table(caption, header, rows)
 
