@@ -12,7 +12,7 @@ import urllib.request
 import numpy as np
 import pytest
 
-from cdp import serving
+from browser import serving
 from fruitarm.app import designer_app as A
 from fruitarm.designer import FRUIT_NAMES, PHYSICAL_INERTIA, design_arm, load_fruits
 from fruitarm.io import data_path

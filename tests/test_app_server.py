@@ -23,8 +23,8 @@ import time
 from pathlib import Path
 
 import pytest
-from cdp import stop
 
+from browser import stop
 from fruitarm.designer import FRUIT_NAMES, design_arm, load_fruits
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -295,7 +295,8 @@ def test_200_simultaneous_clients_are_all_answered(server):
     designed = [r for r in results if r.startswith(b"HTTP/1.1 200") and b'"a":1.65065' in r]
     assert len(ok) == n - n // 4 and len(designed) == n // 4
     print(
-        f"\n200 simultaneous clients (50 designs): {elapsed:.2f} s, 0 resets, RSS {rss(pid)[0] / 2**20:.0f} MiB"
+        f"\n200 simultaneous clients (50 designs): {elapsed:.2f} s, 0 resets, "
+        f"RSS {rss(pid)[0] / 2**20:.0f} MiB"
     )
 
 

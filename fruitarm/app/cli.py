@@ -2,7 +2,8 @@
 
 Subcommand ``design`` — the Fruit Picking Arm Designer of thesis Ch. 5::
 
-    python -m fruitarm design --highest X Y Z --lowest X Y Z --left X Y Z --right X Y Z --front X Y Z
+    python -m fruitarm design --highest X Y Z --lowest X Y Z --left X Y Z --right X Y Z --front X Y
+    Z
     python -m fruitarm design --fruits peach            # or a YAML file: name: [x, y, z] per fruit
     python -m fruitarm design --fruits tree.yaml --json
     python -m fruitarm design --fruits tree.yaml --report out/
@@ -50,6 +51,8 @@ from ..models import INERTIA
 from ..textsafe import LINE_CHARS, shorten
 from ..urdf import write_urdf
 from . import cli_control, cli_tour
+
+__all__ = ["build_parser", "main", "PROG"]
 
 PROG = "fruitarm"
 

@@ -21,6 +21,8 @@ from ..designer import PHYSICAL_INERTIA, design_arm, load_fruits
 from ..designer.fruits import FRUIT_NAMES, bundled_trees
 from ..models import INERTIA
 
+__all__ = ["add_parser", "main"]
+
 
 def add_parser(sub) -> None:
     """The ``control`` subcommand's options."""

@@ -49,6 +49,22 @@ from starlette.requests import Request
 from starlette.responses import JSONResponse
 from uvicorn.protocols.http.h11_impl import H11Protocol
 
+__all__ = [
+    "allowed_hosts",
+    "AppServer",
+    "Guard",
+    "HOST",
+    "json_depth",
+    "LIMITS",
+    "Limits",
+    "LOCAL_NAMES",
+    "read_body",
+    "read_json",
+    "refusal",
+    "Refused",
+    "run",
+]
+
 #: The address the app listens on unless told otherwise.
 HOST = "127.0.0.1"
 #: Host names a request may address the server by (with its port).
@@ -416,7 +432,7 @@ class AppServer:
             lifespan="off",
             log_level="info" if verbose else "warning",
             access_log=verbose,
-            timeout_keep_alive=limits.keep_alive,
+            timeout_keep_alive=limits.keep_alive,  # type: ignore[arg-type]  # s; a float works
             limit_concurrency=limits.connections,
             backlog=limits.backlog,
             h11_max_incomplete_event_size=16 * 1024,

@@ -8,7 +8,7 @@ advanced by a fixed-step classical Runge-Kutta (``substeps`` per control interva
 torque constant) of the library's forward dynamics :func:`fruitarm.dynamics.accel` called on
 the whole batch. Coulomb friction enters as ``Tc sign(qd)`` at each stage (no stick-slip
 phases: near rest it chatters within ``dt Tc / M``; :func:`simulate_batch` with the exact
-model is checked against the stick-slip simulation of :func:`.simulate.simulate` in the tests).
+model is checked against the stick-slip simulation of :func:`.closed_loop.simulate` in the tests).
 The controller's model torques are one call per draw (a loop over robots until the kernels
 batch over robots).
 """
