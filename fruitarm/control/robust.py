@@ -9,8 +9,8 @@ torque constant) of the library's forward dynamics :func:`fruitarm.dynamics.acce
 the whole batch. Coulomb friction enters as ``Tc sign(qd)`` at each stage (no stick-slip
 phases: near rest it chatters within ``dt Tc / M``; :func:`simulate_batch` with the exact
 model is checked against the stick-slip simulation of :func:`.closed_loop.simulate` in the tests).
-The controller's model torques are one call per draw (a loop over robots until the kernels
-batch over robots).
+The controllers' model torques are one call of the batch kernels over robots
+(:func:`fruitarm.dynamics.rne_batch_params`: draw i's state with draw i's model).
 """
 
 from __future__ import annotations
@@ -20,7 +20,13 @@ from typing import NamedTuple
 import numpy as np
 
 from ..designer.motion import Motion
-from ..dynamics import accel, friction, gravload, rne
+from ..dynamics import (
+    accel,
+    friction,
+    gravload_batch_params,
+    rne_batch_params,
+    robots_batch,
+)
 from .laws import controller
 
 
@@ -51,21 +57,17 @@ def perturbed_models(robot, draws: int, spread: float = 0.2, rng=None) -> list:
     return out
 
 
-def _model_torques(law, models, q, qd, qr, qdr, qddr) -> np.ndarray:
-    """The law's torque (N, n) for draw i with ``models[i]`` at state ``q[i], qd[i]``."""
-    out = np.empty_like(q)
-    if law.name == "computed-torque":  # models: without Coulomb friction (see simulate_batch)
+#: The laws that use a model, whose robustness to a wrong one :func:`robustness` measures.
+MODEL_BASED = ("computed-torque", "pd-gravity")
+
+
+def _model_torques(law, batch, q, qd, qr, qdr, qddr) -> np.ndarray:
+    """The torque (N, n) of a :data:`MODEL_BASED` law for draw i with model i of ``batch`` at
+    state ``q[i], qd[i]``."""
+    if law.name == "computed-torque":  # models without Coulomb friction (see simulate_batch)
         v = qddr + law.kd * (qdr - qd) + law.kp * (qr - q)
-        for i, m in enumerate(models):
-            out[i] = rne(m, q[i], qd[i], v[i])
-        return out + friction(law.coulomb, qdr)
-    if law.name == "pd-gravity":
-        for i, m in enumerate(models):
-            out[i] = gravload(m, q[i])
-        return out + law.kp * (qr - q) + law.kd * (qdr - qd)
-    raise ValueError(
-        f"robustness needs a model-based law (computed-torque, pd-gravity), not {law.name}"
-    )
+        return rne_batch_params(batch, q, qd, v) + friction(law.coulomb, qdr)
+    return gravload_batch_params(batch, q) + law.kp * (qr - q) + law.kd * (qdr - qd)
 
 
 class Robustness(NamedTuple):
@@ -101,6 +103,11 @@ def simulate_batch(robot, law, models, reference: Motion, rate=100.0, limits=Non
     N, n = len(models), robot.n
     if law.name == "computed-torque":  # its Coulomb term is the exact one of the reference
         models = [m.nofriction("coulomb") for m in models]
+    if law.name not in MODEL_BASED:
+        raise ValueError(
+            f"robustness needs a model-based law ({', '.join(MODEL_BASED)}), not {law.name}"
+        )
+    batch = robots_batch(models)
     lim = np.full(n, np.inf) if limits is None else np.asarray(limits, dtype=float)
     t = reference.grid(float(rate))
     qr, qdr, qddr = reference.sample(t)
@@ -108,7 +115,7 @@ def simulate_batch(robot, law, models, reference: Motion, rate=100.0, limits=Non
     qd = np.zeros((N, n))
     emax, esq, peak = np.zeros((N, n)), np.zeros((N, n)), np.zeros((N, n))
     for k in range(len(t) - 1):
-        u = np.clip(_model_torques(law, models, q, qd, qr[k], qdr[k], qddr[k]), -lim, lim)
+        u = np.clip(_model_torques(law, batch, q, qd, qr[k], qdr[k], qddr[k]), -lim, lim)
         peak = np.maximum(peak, np.abs(u))
         h = (t[k + 1] - t[k]) / substeps
         for _ in range(substeps):
