@@ -7,7 +7,8 @@ and accel against Pinocchio's own C++ algorithms in a C++ loop over the same sam
 (benchmarks/pin_cpp.py builds it with g++; skipped with a line saying so without g++), thread
 count matched (1 vs 1, 2 vs 2), best of interleaved rounds with the spread (best-worst of the
 rounds, each round itself a best of 3), results checked equal before timing; beside it the
-figures the issue printed. Then per-call time at N = 1 (argument checks included) of rne,
+figures the issue printed. Then rne and accel of N different robots in one call
+(dynamics.batch_params) against N samples of one robot. Then per-call time at N = 1 (argument checks included) of rne,
 gravload, inertia, accel against pin.rnea / computeGeneralizedGravity / crba / aba called from
 Python; per-sample rne at N = 100 and 10,000 against a Python loop over pin.rnea (one thread
 each); "fresh" is this process before glibc's allocator has seen a large array, "warm" after
@@ -282,6 +283,30 @@ def cpp_table(robot, rng, N=10_000, rounds=5):
             )
 
 
+def batch_params_rows(robot, rng, N=10_000):
+    """Per-sample time of N different robots in one call (masses etc. +-20 %) against N samples
+    of one robot, one thread, best of interleaved repeats."""
+    p = dy.robot_params(robot) * rng.uniform(0.8, 1.2, (N, robot.n, 10))
+    batch = dy.batch_params(robot, p)
+    q, qd, qdd = rng.uniform(-np.pi, np.pi, (3, N, robot.n))
+    numba.set_num_threads(1)
+    pairs = {
+        "rne": (lambda: dy.rne(robot, q, qd, qdd), lambda: dy.rne_batch_params(batch, q, qd, qdd)),
+        "accel": (
+            lambda: dy.accel(robot, q, qd, qdd),
+            lambda: dy.accel_batch_params(batch, q, qd, qdd),
+        ),
+    }
+    for name, (one, many) in pairs.items():
+        t = best_interleaved({"one": one, "many": many}, 7, every=True)
+        a, b = (min(t[k]) / N * 1e9 for k in ("many", "one"))
+        print(
+            f"{name + ' N robots, 1thr':28s} {a:10.0f} ns {b:10.0f} ns {a / b:8.2f}x of one robot "
+            f"(spread {spread(t['many'])}, {spread(t['one'])})"
+        )
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+
+
 def main():
     rng = np.random.default_rng(0)
     robot = fa.puma560().nofriction("all")
@@ -290,6 +315,7 @@ def main():
     robot.rne(q, q, q)
     print(f"numba {numba.__version__}, {numba.config.NUMBA_NUM_THREADS} threads available")
     cpp_table(robot, rng)
+    batch_params_rows(robot, rng)
     print(f"{'what':28s} {'fruitarm':>13s} {'pinocchio':>13s} {'ratio':>9s}")
     n1_rows(robot, model, q, "fresh")
     batch_rows(robot, model, rng, "fresh")
