@@ -13,6 +13,10 @@ chapters:
   - file: book/ch5_exercises
   - file: book/ch6_summary
   - file: book/ch6_exercises
+  - file: book/beyond
+    sections:
+      - file: book/beyond_physical
+      - file: book/beyond_control
   - file: book/reproduction_report
   - file: book/appendix_validation
   - file: book/teachers

@@ -32,13 +32,13 @@ import time
 import numba
 import numpy as np
 import pinocchio as pin
+from pin_cpp import run as run_cpp
 from scipy.integrate import solve_ivp
+from timing import best_interleaved, pin_loop, spread, warm_allocator
 
 import fruitarm as fa
 from fruitarm import dynamics as dy
 from fruitarm.pinocchio import to_pinocchio
-from pin_cpp import run as run_cpp
-from timing import best_interleaved, pin_loop, spread, warm_allocator
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 FIRST = r"""
@@ -266,7 +266,8 @@ def cpp_table(robot, rng, N=10_000, rounds=5):
     numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
     errs = ", ".join(f"{k} {v:.0e}" for k, v in t["errors"].items())
     print(
-        f"Against Pinocchio {t['pinocchio']}'s C++ loop (Eigen {t['eigen']}, g++ -O3 -march=native, "
+        f"Against Pinocchio {t['pinocchio']}'s C++ loop (Eigen {t['eigen']}, "
+        "g++ -O3 -march=native, "
         f"OpenMP, one Data per thread), N = {N:,}, ns/sample, best of {rounds} rounds "
         f"(spread: best-worst round); checked first: max relative difference {errs}"
     )

@@ -17,8 +17,11 @@ import json
 
 from ..control import CONTROLLERS, pick_reference, plant, run, torque_limits
 from ..control.robust import robustness
-from ..designer import design_arm, load_fruits
+from ..designer import PHYSICAL_INERTIA, design_arm, load_fruits
 from ..designer.fruits import FRUIT_NAMES, bundled_trees
+from ..models import INERTIA
+
+__all__ = ["add_parser", "main"]
 
 
 def add_parser(sub) -> None:
@@ -36,6 +39,12 @@ def add_parser(sub) -> None:
         help=f"YAML file of the five fruits, or a bundled tree: {', '.join(bundled_trees())}",
     )
     c.add_argument("--controller", required=True, choices=CONTROLLERS)
+    c.add_argument(
+        "--inertia",
+        choices=INERTIA,
+        default=PHYSICAL_INERTIA,
+        help=f"mass model of the links (default: {PHYSICAL_INERTIA}, physically possible)",
+    )
     c.add_argument("--rate", type=float, default=200.0, help="control rate in Hz (default 200)")
     c.add_argument(
         "--omega", type=float, default=20.0, help="closed-loop natural frequency, rad/s"
@@ -78,7 +87,7 @@ def main(args, error) -> int:
     """Run the ``control`` subcommand; ``error(message)`` prints one line on stderr."""
     try:
         _check(args)
-        design = design_arm(load_fruits(args.fruits))
+        design = design_arm(load_fruits(args.fruits), inertia=args.inertia)
         picks = None if not args.pick else [FRUIT_NAMES.index(p) for p in args.pick]
         ref = pick_reference(design, picks)
         res = run(
