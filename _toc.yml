@@ -4,6 +4,9 @@ format: jb-book
 root: book/intro
 chapters:
   - file: book/ch2_background
+    sections:
+      - file: book/ch2b_newton_euler
+      - file: book/ch2c_armstrong
   - file: book/ch2_exercises
   - file: book/ch3_kinematics
   - file: book/ch3_exercises

@@ -21,13 +21,6 @@ ROOT = Path(__file__).resolve().parent.parent
 HTML = ROOT / "_build" / "html"
 #: The tallest a page may be at 1280 px (px): a page that ends.
 MAX_HEIGHT = 15_000
-#: Pages not yet split, with their height today (px); each is a defect to remove, not a limit.
-NOT_YET_SPLIT = {
-    "book/ch2_background": 19_500,
-    "book/ch3_kinematics": 16_500,
-    "book/ch4_dynamics": 16_000,
-    "book/reproduction_report": 28_000,
-}
 SIZES = ARTIFACTS / "book_sizes.log"
 
 #: Waits for MathJax (if the page loads it) to finish typesetting.
@@ -98,7 +91,7 @@ def _log(name: str, line: str) -> None:
 def test_page_ends_with_one_search_box_and_readable_maths(page, book, name):
     s = _open(page, book + name + ".html")
     _log(name, f"1280 px: height {s['height']} px")
-    assert s["height"] <= NOT_YET_SPLIT.get(name, MAX_HEIGHT), f"{name}: {s['height']} px tall"
+    assert s["height"] <= MAX_HEIGHT, f"{name}: {s['height']} px tall"
     assert s["search"] == 1, f"{name}: {s['search']} search boxes at 1280 px"
     assert s["small"] == 0, (
         f"{name}: {s['small']} of {s['maths']} display equations smaller than the text"
@@ -111,8 +104,3 @@ def test_page_does_not_scroll_sideways_on_a_phone(phone_page, book, name):
     _log(name, f"390 px: width {s['width']} px (viewport {s['client']} px)")
     assert s["width"] <= s["client"], f"{name}: {s['width']} px wide at 390 px"
     assert s["search"] == 1, f"{name}: {s['search']} search boxes at 390 px"
-
-
-def test_not_yet_split_pages_are_still_too_tall():
-    """An entry of NOT_YET_SPLIT whose page was split (or removed) must leave the list."""
-    assert set(NOT_YET_SPLIT) <= set(toc_pages())

@@ -145,6 +145,12 @@ def test_chapter_teaches(path):
     cells = nbformat.read(path, as_version=4).cells
     md = [c.source for c in cells if c.cell_type == "markdown"]
     assert any("Learning goals" in s for s in md[:3]), f"{path.name}: no learning goals at the top"
+    # a chapter split into pages (ch2_background, ch2b_..., ch2c_...): the summary and the link to
+    # the exercises close its last page
+    for page in _continuations(path):
+        md += [
+            c.source for c in nbformat.read(page, as_version=4).cells if c.cell_type == "markdown"
+        ]
     assert any(s.startswith("## Summary") for s in md), f"{path.name}: no summary"
     exercises = path.with_name(path.name[:4] + "exercises.ipynb")
     toc = [e["file"] for e in yaml.safe_load((ROOT / "_toc.yml").read_text())["chapters"]]
@@ -167,6 +173,11 @@ def test_chapter_teaches(path):
         assert cells[i + 2].source.startswith("```{solution-end}"), label
 
 
+def _continuations(path):
+    """The further pages of a chapter split into pages: ``ch2b_*.ipynb``, ``ch2c_*.ipynb`` ..."""
+    return sorted(path.parent.glob(f"{path.name[:3]}[b-z]_*.ipynb"))
+
+
 def test_equations_of_chapter_2_are_labelled_once_and_linked():
     """Each thesis equation tag "(2-N)" is shown once in the book, in a Markdown display of
     chapter 2 right under its target ``(eq-2-N)=``; the prose of chapters 2 to 4 links every
@@ -182,9 +193,12 @@ def test_equations_of_chapter_2_are_labelled_once_and_linked():
             for t in texts:
                 for n in re.findall(r"\\text\{\((2-\d+)\)\}", t):
                     tags[n] = tags.get(n, 0) + 1
+    pages = [ROOT / "book" / "ch2_background.ipynb"]
+    pages += _continuations(pages[0])
     ch2 = "\n".join(
         c.source
-        for c in nbformat.read(ROOT / "book" / "ch2_background.ipynb", as_version=4).cells
+        for page in pages
+        for c in nbformat.read(page, as_version=4).cells
         if c.cell_type == "markdown"
     )
     labels = re.findall(r"^\(eq-(2-\d+)\)=\n\$\$.*\\text\{\(\1\)\} \$\$$", ch2, re.M)
@@ -192,7 +206,7 @@ def test_equations_of_chapter_2_are_labelled_once_and_linked():
     assert {n for n, k in tags.items() if k > 1} == set(), f"tags shown more than once: {tags}"
     assert set(tags) == set(labels), f"tags without a label: {set(tags) - set(labels)}"
     assert {"2-2", "2-3", "2-5", "2-6"} <= set(labels)
-    for path in [p for p in NOTEBOOKS if re.match(r"ch[2-4]_", p.name)]:
+    for path in [p for p in NOTEBOOKS if re.match(r"ch[2-4][b-z]?_", p.name)]:
         for c in nbformat.read(path, as_version=4).cells:
             if c.cell_type != "markdown":
                 continue

@@ -8,8 +8,10 @@ Cells are formatted once, when the table is built, so stored outputs are determi
 
 from __future__ import annotations
 
+import csv
 import html
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -45,6 +47,26 @@ class Table:
         lines = ["  ".join(c.ljust(w) for c, w in zip(r, widths)).rstrip() for r in cells]
         lines.insert(1, "  ".join("-" * w for w in widths))
         return self.caption + "\n" + "\n".join(lines)
+
+
+def write_csv(table: Table, path) -> Path:
+    r"""Write ``table`` as CSV (its header, then its rows; the caption is the book's, not the
+    file's) to ``path``, creating its folder; returns the path. The book offers a long table
+    as such a download next to its summary (the reproduction report's every number).
+
+    >>> import tempfile, os
+    >>> t = Table("T.", ("a", "b"), (("1", "x, y"),))
+    >>> p = write_csv(t, os.path.join(tempfile.mkdtemp(), "t.csv"))
+    >>> p.read_text()
+    'a,b\n1,"x, y"\n'
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "w", newline="", encoding="utf-8") as fh:
+        writer = csv.writer(fh, lineterminator="\n")
+        writer.writerow(table.header)
+        writer.writerows(table.rows)
+    return path
 
 
 def fmt(x, digits: int = 4) -> str:
