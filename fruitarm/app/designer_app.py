@@ -70,6 +70,30 @@ from ..viz.skeleton import skeleton
 from .designer_page import PAGE
 from .html_report import write_report
 from .server import HOST, LIMITS, AppServer, Guard, Limits, Refused, read_json, refusal, run
+from .tour_api import tour_payload
+
+__all__ = [
+    "animation_html",
+    "check_orchard_size",
+    "CSP",
+    "design_payload",
+    "fruits_from_yaml",
+    "make_app",
+    "make_server",
+    "MAX_YAML",
+    "orchard_payload",
+    "ORCHARD_SECONDS",
+    "ORCHARD_TREES",
+    "orchard_trees",
+    "report_html",
+    "SECONDS",
+    "SECONDS_PER_TREE",
+    "serve",
+    "show",
+    "TooBig",
+    "trees_payload",
+    "urdf_text",
+]
 
 #: Largest fruits YAML (bytes) accepted by ``/api/fruits``.
 MAX_YAML = 64 * 1024
@@ -383,6 +407,11 @@ def make_app(server) -> Starlette:
             methods=["POST"],
         ),
         Route("/api/orchard", _orchard, methods=["POST"]),
+        Route(
+            "/api/tour",
+            _design_endpoint(tour_payload, "quick", SECONDS["design"], None),
+            methods=["POST"],
+        ),
     ]
     handlers = {Refused: _refused, 404: _not_found, 405: _not_allowed, Exception: _internal}
     app = Starlette(routes=routes, exception_handlers=handlers)
@@ -411,7 +440,7 @@ def show(port: int = 0, height: int = 1100):
     server = make_server(port)
     threading.Thread(target=server.serve_forever, daemon=True).start()
     frame = IFrame(server.url, width="100%", height=height)
-    frame.server = server
+    frame.server = server  # type: ignore[attr-defined]  # the caller may shut it down
     return frame
 
 

@@ -25,6 +25,8 @@ from ..kinematics import fkine_all
 from .cycle import approach, approach_torques
 from .reach import reach_angles
 
+__all__ = ["Coverage", "coverage", "ellipsoid", "hedge_strip", "read_fruits_csv", "sphere"]
+
 
 def _rng(rng):
     return rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
@@ -45,7 +47,8 @@ def ellipsoid(center, semi_axes, n: int, rng=None, surface: bool = False) -> np.
     c, s = np.asarray(center, dtype=float), np.asarray(semi_axes, dtype=float)
     if c.shape != (3,) or s.shape != (3,) or np.any(~np.isfinite(s)) or np.any(s <= 0):
         raise ValueError(
-            f"center and semi_axes must be (3,) with semi_axes > 0 m, got {c.tolist()}, {s.tolist()}"
+            f"center and semi_axes must be (3,) with semi_axes > 0 m, got {c.tolist()}, "
+            f"{s.tolist()}"
         )
     g = _rng(rng)
     n = _count(n)
@@ -53,6 +56,22 @@ def ellipsoid(center, semi_axes, n: int, rng=None, surface: bool = False) -> np.
     u /= np.linalg.norm(u, axis=1, keepdims=True)
     r = np.ones((n, 1)) if surface else g.random((n, 1)) ** (1.0 / 3.0)
     return c + u * r * s
+
+
+def crown(points, margin: float = 0.25) -> tuple[np.ndarray, np.ndarray]:
+    """Centre and full size (3,), (3,) m of an ellipsoidal crown around the trunk that holds
+    ``points`` (K, 3) m: centred on the trunk (x = 0) and on the fruits' span in y and z."""
+    P = np.atleast_2d(np.asarray(points, dtype=float))
+    lo, hi = P.min(axis=0), P.max(axis=0)
+    center = np.array([0.0, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2])
+    size = np.array([2 * np.abs(P[:, 0]).max(), hi[1] - lo[1], hi[2] - lo[2]]) + 2 * margin
+    return center, size
+
+
+def crown_fruits(points, n: int, rng=None) -> np.ndarray:
+    """``n`` fruits (n, 3) m uniform in the :func:`crown` around ``points`` (K, 3) m."""
+    center, size = crown(points)
+    return ellipsoid(center, size / 2, n, rng)
 
 
 def sphere(center, radius: float, n: int, rng=None, surface: bool = False) -> np.ndarray:

@@ -29,7 +29,9 @@ supplies, so the numeric arm (:func:`fruitarm.designer.scaled_arm`, floats) and 
 from __future__ import annotations
 
 import math
-from typing import Callable
+from collections.abc import Callable
+
+__all__ = ["INERTIA", "LONG_AXIS", "OFFSETS", "reference_lengths", "scaled_parameters"]
 
 OFFSETS = ("none", "puma")
 INERTIA = ("suspension", "cube", "stretch")
@@ -122,7 +124,9 @@ def suspension_limits(puma) -> list[tuple[int, str, float, float]]:
 
     >>> from fruitarm.models import puma560
     >>> [(j, c, round(lo, 4), round(hi, 4)) for j, c, lo, hi in suspension_limits(puma560())]
-    [(1, 'Ixx - (Iyy + Izz)', 0.1807, inf), (1, 'Iyy - (Ixx + Izz)', 0.0, 0.5134), (2, 'Izz - (Ixx + Iyy)', 0.0699, inf)]
+    ... # doctest: +NORMALIZE_WHITESPACE
+    [(1, 'Ixx - (Iyy + Izz)', 0.1807, inf), (1, 'Iyy - (Ixx + Izz)', 0.0, 0.5134),
+     (2, 'Izz - (Ixx + Iyy)', 0.0699, inf)]
     """
     L0 = reference_lengths(puma)
     out = []
@@ -144,6 +148,6 @@ def suspension_limits(puma) -> list[tuple[int, str, float, float]]:
             else:
                 kstar = math.sqrt(-p / q)
                 lo, hi = (0.0, kstar * L0[j]) if q < 0 else (kstar * L0[j], math.inf)
-            a, b = (f"I{'xyz'[i]}{'xyz'[i]}" for i in range(3) if i != c)
-            out.append((j, f"I{'xyz'[c]}{'xyz'[c]} - ({a} + {b})", lo, hi))
+            u, v = (f"I{'xyz'[i]}{'xyz'[i]}" for i in range(3) if i != c)
+            out.append((j, f"I{'xyz'[c]}{'xyz'[c]} - ({u} + {v})", lo, hi))
     return out
