@@ -15,6 +15,7 @@ from pathlib import Path
 
 import pytest
 import yaml
+
 from browser import ARTIFACTS, serve
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -23,8 +23,9 @@ import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tools"))
-import build_pdf
-from browser import chromium_or_skip
+import build_pdf  # noqa: E402
+
+from browser import chromium_or_skip  # noqa: E402
 
 POPPLER = ("pdftotext", "pdfimages", "pdfinfo")
 

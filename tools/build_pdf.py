@@ -33,7 +33,7 @@ DOWNLOAD = ROOT / "_build" / "html" / "_downloads" / "fruitarm.pdf"
 CHROMIUM = "/usr/bin/chromium"
 
 sys.path.insert(0, str(ROOT / "tests"))
-from browser import FLAGS, serve  # the tests' Chromium flags: nothing leaves 127.0.0.1
+from browser import FLAGS, serve  # noqa: E402 (the tests' flags: nothing leaves 127.0.0.1)
 
 #: Resolves once MathJax (if loaded) has typeset the page and every image has loaded.
 _READY = """() => {
