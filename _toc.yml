@@ -4,6 +4,9 @@ format: jb-book
 root: book/intro
 chapters:
   - file: book/ch2_background
+    sections:
+      - file: book/ch2b_newton_euler
+      - file: book/ch2c_armstrong
   - file: book/ch2_exercises
   - file: book/ch3_kinematics
   - file: book/ch3_exercises
@@ -13,6 +16,10 @@ chapters:
   - file: book/ch5_exercises
   - file: book/ch6_summary
   - file: book/ch6_exercises
+  - file: book/beyond
+    sections:
+      - file: book/beyond_physical
+      - file: book/beyond_control
   - file: book/reproduction_report
   - file: book/appendix_validation
   - file: book/teachers

@@ -21,6 +21,8 @@ from __future__ import annotations
 import re
 import reprlib
 
+__all__ = ["label", "LINE_CHARS", "printable", "short", "shorten", "VALUE_CHARS"]
+
 #: Longest echo of one value (characters).
 VALUE_CHARS = 200
 #: Longest error line the command line prints (characters).
@@ -81,12 +83,13 @@ def label(key, limit: int = 60) -> str:
     return shorten(key, limit) if isinstance(key, str) else short(key, limit)
 
 
-def shorten(text: str, limit: int = LINE_CHARS) -> str:
-    """``text`` on one line (terminal escape sequences removed, line breaks and other control
-    characters become spaces) and in at most ``limit`` characters (the middle cut out)."""
-    text = _cut(str(text), limit + 64)  # bound the work before cleaning
-    text = "".join(c if c.isprintable() else " " for c in _ESCAPE.sub("", text))
-    return _cut(text, limit)
+def shorten(text: object, limit: int = LINE_CHARS) -> str:
+    """``str(text)`` on one line (terminal escape sequences removed, line breaks and other
+    control characters become spaces) and in at most ``limit`` characters (the middle cut out).
+    """
+    s = _cut(str(text), limit + 64)  # bound the work before cleaning
+    s = "".join(c if c.isprintable() else " " for c in _ESCAPE.sub("", s))
+    return _cut(s, limit)
 
 
 #: Terminal escape sequences: CSI (``ESC [ ... final``, colours, cursor moves), OSC (``ESC ]

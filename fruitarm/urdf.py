@@ -66,6 +66,8 @@ from .inertial import ImpossibleInertiaError
 from .kinematics import joint_placements
 from .se3 import homogeneous
 
+__all__ = ["joint_friction", "rpy", "to_urdf", "UNBOUNDED", "UNLIMITED", "write_urdf"]
+
 #: MuJoCo's URDF extension (other readers skip it): keep every link a body (``base_link`` and
 #: ``tool`` would be fused into their parents) and the inertias as written (no rebalancing).
 MUJOCO_COMPILER = (

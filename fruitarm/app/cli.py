@@ -2,7 +2,8 @@
 
 Subcommand ``design`` — the Fruit Picking Arm Designer of thesis Ch. 5::
 
-    python -m fruitarm design --highest X Y Z --lowest X Y Z --left X Y Z --right X Y Z --front X Y Z
+    python -m fruitarm design --highest X Y Z --lowest X Y Z --left X Y Z --right X Y Z --front X Y
+    Z
     python -m fruitarm design --fruits peach            # or a YAML file: name: [x, y, z] per fruit
     python -m fruitarm design --fruits tree.yaml --json
     python -m fruitarm design --fruits tree.yaml --report out/
@@ -49,7 +50,9 @@ from ..inertial import ImpossibleInertiaError
 from ..models import INERTIA
 from ..textsafe import LINE_CHARS, printable, shorten
 from ..urdf import write_urdf
-from . import cli_control
+from . import cli_control, cli_tour
+
+__all__ = ["build_parser", "main", "PROG"]
 
 PROG = "fruitarm"
 
@@ -100,6 +103,7 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--json", action="store_true", help="print the result as JSON")
     d.add_argument("--report", metavar="DIR", help="write PNG plots and report.html into DIR")
     _add_app_options(sub, d)
+    cli_tour.add_options(d)
     cli_control.add_parser(sub)
     return p
 
@@ -141,7 +145,8 @@ def main(argv=None) -> int:
         return _run_orchard(args)
     try:
         design = _design(args)
-    except ValueError as exc:  # FruitError and the sizing rule's errors
+        extra = cli_tour.extend(design, args) if cli_tour.wanted(args) else {}
+    except ValueError as exc:  # FruitError, the sizing rule's and the options' errors
         _error(f"{PROG} design: error: {exc}")
         return 2
     bad = design.unreachable()
@@ -159,9 +164,9 @@ def main(argv=None) -> int:
     if args.urdf and (status := _write_urdf(design.robot, args)):
         return status
     if args.json:
-        print(json.dumps(design.to_dict(), indent=2))
+        print(json.dumps({**design.to_dict(), **extra}, indent=2))
     else:
-        print(printable(design.summary()))
+        print(printable("\n".join([design.summary(), *cli_tour.text(extra)])))
         if args.report:
             print(printable(f"report written to {args.report}"))
     return 0

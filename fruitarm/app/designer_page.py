@@ -20,6 +20,8 @@ from __future__ import annotations
 import functools
 from importlib import resources
 
+__all__ = ["ASSETS", "asset"]
+
 #: The page's files and their media types: the only names the server serves from ``static``.
 ASSETS = {
     "index.html": "text/html; charset=utf-8",

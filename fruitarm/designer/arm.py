@@ -1,4 +1,5 @@
-"""The designed arm: the first three links of the Puma 560 scaled to two equal links of length ``a``
+"""The designed arm: the first three links of the Puma 560 scaled to two equal links of length
+``a``
 (thesis Ch. 5, "Assumption" and eq. 5-1), standing at ``(d, 0, b)`` in the tree frame.
 
 Built from :func:`fruitarm.puma560` (the thesis's parameters), never from literals:
@@ -23,7 +24,8 @@ Built from :func:`fruitarm.puma560` (the thesis's parameters), never from litera
   Puma, scale as ``k^3``). Table 5-1's joint-1 column is
   reproduced to ~1 % with it; ``inertia="cube"`` (every axis ``k^3``) over-predicts joint 1 by up
   to 7 % (reproduction report). Beyond the thesis: ``"suspension"`` is not a real body above
-  ``a = 0.513 m`` (link 2's ``Iyy > Ixx + Izz``, :func:`fruitarm.models.scaling.suspension_limits`),
+  ``a = 0.513 m`` (link 2's ``Iyy > Ixx + Izz``,
+  :func:`fruitarm.models.scaling.suspension_limits`),
   so the URDF writer refuses it there; ``inertia="stretch"`` (:data:`PHYSICAL_INERTIA`) is the
   Puma's link stretched along its length at the same density, the same masses and centres of
   gravity, ``I ∝ k`` about the long axis and a real body at every length. The designer's tools
@@ -44,9 +46,11 @@ import functools
 import numpy as np
 
 from ..dh import Robot
-from ..lazy import lazy_constants
+from ..lazy import lazy_constants as _lazy_constants
 from ..models import INERTIA, LONG_AXIS, OFFSETS, puma560, qready  # noqa: F401 (re-exported)
 from ..models.scaling import reference_lengths, scaled_parameters
+
+__all__ = ["base_pose", "QREADY3", "qready3", "scaled_arm"]
 
 
 #: The physically possible mass model (:mod:`fruitarm.models.scaling`) the designer's tools use.
@@ -62,7 +66,7 @@ def qready3() -> np.ndarray:
     return q
 
 
-__getattr__ = lazy_constants(__name__, QREADY3=qready3)  # read from data/ on first access
+__getattr__ = _lazy_constants(__name__, QREADY3=qready3)  # read from data/ on first access
 
 
 def _rotz_pi() -> np.ndarray:
@@ -127,7 +131,7 @@ def scaled_arm(
         d=dlink,
         offset=p.offset[:3],
         theta=zeros,
-        prismatic=[False] * 3,
+        prismatic=np.zeros(3, dtype=bool),
         qlim=p.qlim[:3],
         mass=mass,
         com=com,

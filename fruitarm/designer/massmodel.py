@@ -21,6 +21,8 @@ from ..models.scaling import suspension_limits
 from .arm import PHYSICAL_INERTIA, scaled_arm
 from .design import design_arm
 
+__all__ = ["link_margins", "suspension_threshold", "torque_change", "TorqueChange"]
+
 
 def link_margins(a, inertia: str = "suspension", link: int = 1) -> np.ndarray:
     """The smallest triangle margin ``min_c (I_a + I_b - I_c)`` of link ``link`` (0-based;

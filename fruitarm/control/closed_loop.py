@@ -8,7 +8,8 @@ continuous motion (:func:`pick_reference`). The **controller** (:mod:`.laws`) ru
 Hz: at ``t_k = k / rate`` it reads the state (plus seeded Gaussian sensor noise if asked),
 computes the torque, clips it to the motor limits (:func:`torque_limits`) and holds it until
 ``t_{k+1}`` (zero-order hold); the plant is integrated over each interval under that constant
-torque. The PID's integral stops on a saturated joint (anti-windup by clamping). ``rate=None`` evaluates a memoryless law continuously inside the integrator (the limit
+torque. The PID's integral stops on a saturated joint (anti-windup by clamping). ``rate=None``
+evaluates a memoryless law continuously inside the integrator (the limit
 of an infinite rate: computed-torque control with the exact model then tracks to the
 integrator's tolerance).
 """
