@@ -9,7 +9,7 @@ from .app.cli import PROG, main
 from .textsafe import shorten
 
 
-def _terminated(signum, frame):
+def _terminated(_signum, _frame):
     """SIGTERM ends the command as Ctrl-C does: cleanly (a report being written is undone)."""
     raise KeyboardInterrupt
 

@@ -25,8 +25,8 @@ import numpy as np
 from ..designer.fruits import FRUIT_NAMES
 from ..textsafe import shorten
 from ..viz import figures_designer as F
-from ..viz.skeleton import skeleton
 from ..viz import style
+from ..viz.skeleton import skeleton
 
 __all__ = ["page", "PLOTS", "ReportError", "write_report"]
 

@@ -134,10 +134,9 @@ def _cells(line: str, number: int) -> list[str]:
 def _parse_csv(text: str) -> Orchard:
     # lines end at \n or \r\n only (str.splitlines would also split at \f, \x1c, U+2028, ...
     # and so number the lines differently from an editor)
-    lines = (ln.removesuffix("\r") for ln in text.split("\n"))
     rows = [
         (i, ln)
-        for i, ln in enumerate(lines, start=1)
+        for i, ln in enumerate((x.removesuffix("\r") for x in text.split("\n")), start=1)
         if ln.strip() and not ln.lstrip().startswith("#")
     ]
     if not rows:
