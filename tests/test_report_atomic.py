@@ -222,5 +222,5 @@ def test_sigterm_during_the_report_leaves_all_or_nothing(tmp_path):
             assert names in ([], NAMES), names
         if p.returncode == 0:
             assert sorted(x.name for x in d.iterdir()) == NAMES
-        else:
-            assert p.returncode == 130 and not d.exists()
+        else:  # 130: ended cleanly; -15: ended while Python was still starting, before any file
+            assert p.returncode in (130, -signal.SIGTERM) and not d.exists(), p.returncode
