@@ -272,9 +272,11 @@ def _error(exc: Exception) -> dict:
 
 
 # ----------------------------------------------------------------------------- the web app
-#: Time limits (s) of the endpoints: the design is tens of ms, the report renders three
-#: figures and an animation, the orchard scales with its trees (see :data:`ORCHARD_TREES`).
-SECONDS = {"design": 60.0, "fruits": 10.0, "report": 60.0, "urdf": 20.0, "animation": 60.0}
+#: Time limits (s) of the endpoints. The design is tens of ms and the report a few seconds, but
+#: the first request after a fresh install compiles the numba kernels (about a minute on two
+#: busy cores); their inputs are of fixed size, so the limits only end a stuck job. The orchard,
+#: which scales with its trees, is bounded before it starts (:data:`ORCHARD_TREES`).
+SECONDS = {"design": 300.0, "fruits": 30.0, "report": 300.0, "urdf": 120.0, "animation": 300.0}
 #: Estimated cost of an orchard in the app (s per tree, measured ~3 ms on 2 busy cores) and
 #: its time limit; an orchard with more trees than the limit allows is refused before it is
 #: read in full (the CLI has no such limit: ``python -m fruitarm design --orchard``).
