@@ -282,7 +282,7 @@ SECONDS = {"design": 300.0, "fruits": 30.0, "report": 300.0, "urdf": 120.0, "ani
 #: read in full (the CLI has no such limit: ``python -m fruitarm design --orchard``).
 SECONDS_PER_TREE = 0.004
 ORCHARD_SECONDS = 30.0
-ORCHARD_TREES = int(ORCHARD_SECONDS / SECONDS_PER_TREE)
+ORCHARD_TREES = int(ORCHARD_SECONDS / SECONDS_PER_TREE)  # the job's time limit: 4x (a cold cache)
 _ROW = re.compile(r"^[ \t]*[^#\s]", re.MULTILINE)
 
 
@@ -361,7 +361,13 @@ async def _orchard(request):
     try:
         check_orchard_size(text, fmt)
         out = await run(
-            request, "heavy", ORCHARD_SECONDS, orchard_payload, text, fmt, body.get("cover", 0.9)
+            request,
+            "heavy",
+            4 * ORCHARD_SECONDS,
+            orchard_payload,
+            text,
+            fmt,
+            body.get("cover", 0.9),
         )
     except TooBig as exc:
         return JSONResponse(_error(exc), status_code=413)
