@@ -15,7 +15,7 @@ import numpy as np
 import pinocchio as pin
 from timing import best
 
-from fruitarm.designer import design_arm, load_fruits
+from fruitarm.designer import PHYSICAL_INERTIA, design_arm, load_fruits
 from fruitarm.designer.coverage import crown_fruits
 from fruitarm.designer.tour import SAMPLES, cycle_limits, legs, picking_tour
 from fruitarm.pinocchio import to_pinocchio
@@ -23,7 +23,7 @@ from fruitarm.pinocchio import to_pinocchio
 
 def main():
     for tree in ("peach", "citrus", "hedge"):
-        d = design_arm(load_fruits(tree))
+        d = design_arm(load_fruits(tree), inertia=PHYSICAL_INERTIA)
         lim = cycle_limits(d)
         for n in (200, 1000):
             P = crown_fruits(d.points(), n, np.random.default_rng(1))
@@ -35,7 +35,7 @@ def main():
                 + ("   (target < 2000 ms)" if n == 200 else "")
                 + f"; {tour.total_time:7.1f} s against {rr:7.1f} s reach-and-return"
             )
-    d = design_arm(load_fruits("peach"))
+    d = design_arm(load_fruits("peach"), inertia=PHYSICAL_INERTIA)
     lim = cycle_limits(d)
     Q = picking_tour(d, crown_fruits(d.points(), 200, np.random.default_rng(1)), lim).q
     Q = Q[np.all(np.isfinite(Q), axis=1)]
