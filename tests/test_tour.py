@@ -192,3 +192,11 @@ def test_cli_tour_json(designs):
 def test_cli_tour_bad_input(args):
     rc, out, err = _cli("--fruits", "peach", *args)
     assert rc == 2 and out == "" and len(err.strip().splitlines()) == 1 and "--canopy" in err
+
+
+def test_a_canopy_out_of_reach_is_an_error_and_no_legs_are_none(designs):
+    d = designs["citrus"]
+    with pytest.raises(ValueError, match="no fruit"):
+        picking_tour(d, [[10.0, 0.0, 1.0]])
+    empty = legs(d.robot, np.zeros((0, 3)), np.zeros((0, 3)), cycle_limits(d))
+    assert empty.duration.shape == (0,) and empty.peak.shape == (0, 3)

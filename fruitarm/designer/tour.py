@@ -75,6 +75,8 @@ def legs(robot, q0, q1, limits: Limits) -> Legs:
     """Shortest durations of the legs ``q0 -> q1`` (L, n) within ``limits`` (see module doc)."""
     q0, q1 = np.atleast_2d(q0), np.atleast_2d(q1)
     L, n = q0.shape
+    if L == 0:
+        return Legs(np.zeros(0), np.zeros(0), np.zeros((0, n)))
     D = q1 - q0
     T_kin = min_duration(D, limits.speed, limits.accel)
     q = q0[:, None] + D[:, None] * _P[None, :, None]
@@ -228,6 +230,8 @@ def picking_tour(design, points=None, limits: Limits | None = None) -> Tour:
     q, branch = choose_branches(design, P, lim)
     idx = np.flatnonzero(branch >= 0)
     F = len(idx)
+    if F == 0:
+        raise ValueError("no fruit is within reach, the joint limits and the torque limits")
     Q = q[idx]
     # the thesis's way, and the legs through the ready pose: ready -> fruit, fruit -> ready
     go = legs(robot, np.tile(q0, (F, 1)), Q, lim)
