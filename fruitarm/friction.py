@@ -37,7 +37,7 @@ __all__ = ["MODELS", "QD_REST", "Model", "band", "coefficients", "rtb8", "rtb9"]
 #: that floating-point round-off leaves on a joint that does not move (the chapter-4 example's
 #: joint 4: reach angle -1.4e-18 rad, speeds ~1e-19 rad/s along jtraj), which a model with no dead
 #: band, like the Toolbox's, answers with the full Coulomb torque. 1e-12 is far above round-off
-#: and far below any speed a motor resolves (thesis Ch. 4, Figure 4-3: joint 4 "does not move").
+#: and far below any speed a motor resolves (a joint that does not move has no Coulomb step).
 QD_REST = 1e-12
 
 
