@@ -8,7 +8,8 @@ and accel against Pinocchio's own C++ algorithms in a C++ loop over the same sam
 count matched (1 vs 1, 2 vs 2), best of interleaved rounds with the spread (best-worst of the
 rounds, each round itself a best of 3), results checked equal before timing; beside it the
 figures the issue printed. Then rne and accel of N different robots in one call
-(dynamics.batch_params) against N samples of one robot. Then per-call time at N = 1 (argument checks included) of rne,
+(dynamics.batch_params) against N samples of one robot. Then per-call time at N = 1 (argument
+checks included) of rne,
 gravload, inertia, accel against pin.rnea / computeGeneralizedGravity / crba / aba called from
 Python; per-sample rne at N = 100 and 10,000 against a Python loop over pin.rnea (one thread
 each); "fresh" is this process before glibc's allocator has seen a large array, "warm" after

@@ -12,6 +12,7 @@ input (a single sample in, a single sample out).
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Callable
 from typing import NamedTuple
 
@@ -472,8 +473,6 @@ def _run_batch(batch, what, kernel, names, values, tail, shape):
         status[c] = kernel(P, V, int(lo), *part, *tail, out[lo:hi])
         if status[c] <= -2:
             status[c] -= int(lo) * n
-
-    import threading  # deferred: only batches over robots thread here
 
     pool = [threading.Thread(target=work, args=(c,)) for c in range(1, k)]
     for t in pool:

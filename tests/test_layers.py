@@ -130,7 +130,7 @@ def _edges():
 
 def _thesis_words(path: Path) -> list[str]:
     """Where the code of a module (names, imports, attributes, strings that are not docstrings,
-    comments) says ``thesis``; docstrings may cite the thesis's equations."""
+    comments) says ``thesis``; docstrings and ``#:`` attribute docs may cite the thesis."""
     text = path.read_text()
     tree = ast.parse(text)
     docs = {
@@ -158,7 +158,8 @@ def _thesis_words(path: Path) -> list[str]:
             words = [] if id(node) in docs else [node.value]
         found += [f"line {node.lineno}: {w[:60]!r}" for w in words if "thesis" in w.lower()]
     for tok in tokenize.generate_tokens(io.StringIO(text).readline):
-        if tok.type == tokenize.COMMENT and "thesis" in tok.string.lower():
+        doc_comment = tok.string.startswith("#:")  # an attribute's documentation
+        if tok.type == tokenize.COMMENT and not doc_comment and "thesis" in tok.string.lower():
             found.append(f"line {tok.start[0]}: {tok.string[:60]!r}")
     return found
 

@@ -6,8 +6,8 @@ import urllib.request
 
 import numpy as np
 import pytest
-from cdp import serving
 
+from browser import serving
 from fruitarm.app import designer_app as A
 from fruitarm.designer import PHYSICAL_INERTIA, design_arm, load_fruits
 from fruitarm.designer.tour import picking_tour

@@ -22,6 +22,8 @@ from ..designer.fruits import FRUIT_NAMES
 from ..designer.manipulability import manipulability
 from ..designer.tour import choose_branches, cycle_limits, picking_tour
 
+__all__ = ["add_options", "extend", "MAX_CANOPY", "text", "wanted"]
+
 MAX_CANOPY = 5000
 
 

@@ -17,6 +17,8 @@ from ..designer.manipulability import manipulability
 from ..designer.tour import picking_tour
 from ..viz.skeleton import skeleton
 
+__all__ = ["FPS", "tour_payload"]
+
 #: Frames per second of the animation's skeletons.
 FPS = 10.0
 

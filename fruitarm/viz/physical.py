@@ -11,6 +11,8 @@ from ..designer.fruits import FRUIT_NAMES
 from . import style
 from .tables import Table
 
+__all__ = ["engines_table", "fig_torque_change", "fig_triangle_margin", "torque_change_table"]
+
 _JOINTS = ("joint 1", "joint 2", "joint 3")
 
 

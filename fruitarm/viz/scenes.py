@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..designer.coverage import crown  # noqa: F401 (the canopy's shape lives there)
+from ..designer.coverage import crown
 from ..models import puma560
 from . import meshcat as mc
 from .meshcat import g  # meshcat.geometry, imported there with pyzmq's warning silenced
