@@ -29,10 +29,12 @@ def _robot(G, B, tcp, tcm, model):
     model=st.sampled_from(sorted(friction.MODELS)),
 )
 def test_kernel_friction_is_visc_qd_plus_coulomb(G, B, tcp, tcm, qd, model):
-    """For every model the compiled friction is ``visc qd + tc(sign qd)`` of its coefficients."""
+    """For every model the compiled friction is ``visc qd + tc(sign qd)`` of its coefficients
+    (no Coulomb term within ``QD_REST`` of rest)."""
     robot = _robot(G, B, tcp, tcm, model)
     visc, tc = friction.coefficients(robot)
-    want = visc[0] * qd + (tc[0, 0] if qd > 0 else tc[0, 1] if qd < 0 else 0.0)
+    rest = friction.QD_REST  # speeds this small are rest for the Coulomb term
+    want = visc[0] * qd + (tc[0, 0] if qd > rest else tc[0, 1] if qd < -rest else 0.0)
     assert robot.friction([qd])[0] == pytest.approx(want, rel=1e-12, abs=1e-12)
 
 
