@@ -56,3 +56,18 @@ def test_friction_is_viscous_plus_coulomb_outside_the_rest_band(qd):
     G, B, Tc = PUMA.G, PUMA.B, PUMA.Tc
     tc = np.where(qd > QD_REST, Tc[:, 0], np.where(qd < -QD_REST, Tc[:, 1], 0.0))
     np.testing.assert_allclose(PUMA.friction(qd), G * (B * qd + tc), rtol=1e-12, atol=1e-12)
+
+
+@pytest.mark.parametrize("n", [1, 36, 5000])
+def test_every_kernel_path_treats_round_off_as_rest(n):
+    """One sample, a block and a threaded batch take different kernels: all have the band."""
+    rng = np.random.default_rng(n)
+    q = rng.uniform(-np.pi, np.pi, (n, 6))
+    qd = rng.choice([-1e-18, 0.0, 1e-18], (n, 6))
+    qdd = rng.normal(size=(n, 6))
+    np.testing.assert_allclose(
+        PUMA.rne(q, qd, qdd), PUMA.nofriction().rne(q, qd, qdd), rtol=0, atol=1e-9
+    )
+    moving = np.where(qd >= 0, 1e-6, -1e-6)
+    step = PUMA.rne(q, moving, qdd) - PUMA.nofriction().rne(q, moving, qdd)
+    assert np.all(np.abs(step) > 0.1)  # the smallest Coulomb torque: 0.3 N m (joint 6)

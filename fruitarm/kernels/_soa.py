@@ -40,6 +40,7 @@ from numba import njit
 from numba.extending import overload
 
 from ._dynamics import gravity_core, rne_sample, trig
+from ..friction import QD_REST
 from .layout import ARM, CA, COM, INER, MASS, OFF, PRIS, SA, TCM, TCP, THETA, VISC, A, D
 from ._mass import accel_sample, inertia_one
 
@@ -280,12 +281,13 @@ def inward(P, V, i0, S, C, ws, st, T):
 
 @_inline
 def motor_terms(P, V, i0, QD, QDD, T):
-    """Add ``armature qdd`` and the friction ``visc qd + Tc(sign qd)`` to the block's ``T``."""
+    """Add ``armature qdd`` and the friction ``visc qd + Tc(sign qd)`` to the block's ``T``
+    (no Coulomb term at rest, ``|qd| <= QD_REST``, as in ``_dynamics.friction_one``)."""
     for j in range(P.shape[0]):
         for k in range(B):
             i = i0 + k
             v = QD[j, k]
-            tc = pv(V, j, TCP, i) if v > 0.0 else (pv(V, j, TCM, i) if v < 0.0 else 0.0)
+            tc = pv(V, j, TCP, i) if v > QD_REST else (pv(V, j, TCM, i) if v < -QD_REST else 0.0)
             T[j, k] += pv(V, j, ARM, i) * QDD[j, k]
             T[j, k] += pv(V, j, VISC, i) * v + tc
 
