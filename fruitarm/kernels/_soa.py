@@ -39,10 +39,10 @@ import numpy as np
 from numba import njit
 from numba.extending import overload
 
-from ._dynamics import gravity_core, rne_sample, trig
 from ..friction import QD_REST
-from .layout import ARM, CA, COM, INER, MASS, OFF, PRIS, SA, TCM, TCP, THETA, VISC, A, D
+from ._dynamics import gravity_core, rne_sample, trig
 from ._mass import accel_sample, inertia_one
+from .layout import ARM, CA, COM, INER, MASS, OFF, PRIS, SA, TCM, TCP, THETA, VISC, A, D
 
 B = 16  # samples per block (lanes); 16 measured best of 8, 16, 32 (AVX2 and AVX-512)
 BIG = 1e5  # |angle| (rad) above which sin/cos are the C library's (the reduction's range)
@@ -282,7 +282,7 @@ def inward(P, V, i0, S, C, ws, st, T):
 @_inline
 def motor_terms(P, V, i0, QD, QDD, T):
     """Add ``armature qdd`` and the friction ``visc qd + Tc(sign qd)`` to the block's ``T``
-    (no Coulomb term at rest, ``|qd| <= QD_REST``, as in ``_dynamics.friction_one``)."""
+    (Coulomb 0 at rest, ``|qd| <= QD_REST``, as the scalar kernel's ``friction``)."""
     for j in range(P.shape[0]):
         for k in range(B):
             i = i0 + k
