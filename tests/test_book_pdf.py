@@ -85,7 +85,9 @@ def pdf(tmp_path_factory) -> Path:
 @pytest.fixture(scope="module")
 def text(pdf) -> str:
     out = subprocess.run(["pdftotext", str(pdf), "-"], check=True, capture_output=True)
-    return re.sub(r"\s+", " ", out.stdout.decode())
+    # Sphinx prints typographic quotes (smartquotes): compare with the sources' ASCII ones
+    text = out.stdout.decode().replace("\u2019", "'").replace("\u2018", "'")
+    return re.sub(r"\s+", " ", text)
 
 
 def _opening(path: Path) -> str:
