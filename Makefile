@@ -9,7 +9,8 @@ MJ_SRC  := $(VENV)/mathjax/node_modules/mathjax/es5
 MATHJAX := $(VENV)/mathjax/extra/_mathjax/tex-chtml.js
 NOTEBOOKS := $(shell find book -name '*.ipynb' -not -path '*/.ipynb_checkpoints/*' -not -path '*/_build/*' 2>/dev/null | sort)
 
-.PHONY: test unit nbval book book-student lab venv benchmarks clean mathjax browser notebooks html app
+.PHONY: test unit nbval book book-student lab venv benchmarks clean mathjax browser notebooks html app \
+	assignments grade bwrap
 
 venv: $(STAMP)
 
@@ -20,7 +21,7 @@ $(STAMP): requirements.txt pyproject.toml
 	$(PY) -m pip install --quiet --no-deps --no-build-isolation -e .
 	touch $(STAMP)
 
-test: browser html unit nbval
+test: browser bwrap html unit nbval
 
 # The book's HTML from the committed notebook outputs, for the tests of the built book.
 html: $(STAMP) $(MATHJAX)
@@ -43,6 +44,35 @@ book: $(STAMP) $(MATHJAX)
 # _build/student/html (tests/test_book_student.py checks it).
 book-student: $(STAMP) $(MATHJAX)
 	$(PY) tools/build_student.py
+
+# The assignments of chapters 2-6 from the exercise pages (otter-grader, pinned in
+# requirements.txt): _build/assignments/<chapter>/student/ (the blank notebook) and autograder/
+# (hidden tests with points, the Gradescope zip). `make assignments CHAPTERS="ch3 ch4"` for some.
+CHAPTERS ?= ch2 ch3 ch4 ch5 ch6
+assignments: $(STAMP)
+	$(PY) tools/build_assignments.py $(CHAPTERS)
+
+# Grade the notebooks <student>.ipynb of SUBMISSIONS into OUT/grades.csv and OUT/feedback/, each
+# in a bubblewrap sandbox (read-only filesystem but its temporary folder, no network) with a
+# time limit (TIMEOUT seconds a notebook) and a memory limit (MEMORY MB); ROSTER= names the
+# students who submitted nothing; JOBS= grades several at once. Offline, no Docker.
+TIMEOUT ?= 120
+MEMORY  ?= 3000
+JOBS    ?= 1
+grade: $(STAMP) bwrap
+	@test -n "$(ASSIGNMENT)" -a -n "$(SUBMISSIONS)" -a -n "$(OUT)" || \
+	  { echo "usage: make grade ASSIGNMENT=ch4 SUBMISSIONS=DIR OUT=DIR2 [TIMEOUT=120]" >&2; exit 2; }
+	@test -f _build/assignments/$(ASSIGNMENT)/autograder/questions.json || \
+	  $(PY) tools/build_assignments.py $(ASSIGNMENT)
+	$(PY) tools/grade.py $(ASSIGNMENT) $(SUBMISSIONS) $(OUT) --timeout $(TIMEOUT) \
+	  --memory $(MEMORY) --jobs $(JOBS) $(if $(ROSTER),--roster $(ROSTER))
+
+# The grader's sandbox: Debian's bubblewrap, installed when missing and we are root.
+bwrap:
+	@if ! command -v bwrap >/dev/null; then \
+	  if [ "$$(id -u)" = 0 ]; then apt-get update && apt-get install -y bubblewrap; \
+	  else echo "bwrap: bubblewrap is missing and we are not root: the grading tests skip"; fi; \
+	fi
 
 # JupyterLab on this machine only, in the notebooks' folder, with the .venv kernel (its python3),
 # no extension manager going to PyPI; --allow-root only when run as root (e.g. in a container).

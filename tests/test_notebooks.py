@@ -139,9 +139,9 @@ def test_intro_chapter_map_names_every_page_of_the_toc():
     ids=lambda p: p.name,
 )
 def test_chapter_teaches(path):
-    """Learning goals at the top, a summary, and >= 5 exercises on the chapter's exercise page
+    """Learning goals at the top, a summary, and >= 10 exercises on the chapter's exercise page
     (book/chN_exercises.ipynb, listed right after it in _toc.yml), each with a solution that runs
-    in the notebook and asserts its result."""
+    in the notebook and asserts its result (the graded form: tests/test_assignments.py)."""
     cells = nbformat.read(path, as_version=4).cells
     md = [c.source for c in cells if c.cell_type == "markdown"]
     assert any("Learning goals" in s for s in md[:3]), f"{path.name}: no learning goals at the top"
@@ -153,18 +153,16 @@ def test_chapter_teaches(path):
     cells = nbformat.read(exercises, as_version=4).cells
     md = [c.source for c in cells if c.cell_type == "markdown"]
     labels = [m for s in md for m in re.findall(r"^```\{exercise\}.*\n:label: (\S+)", s, re.M)]
-    assert len(labels) >= 5, f"{path.name}: {len(labels)} exercises"
+    assert len(labels) >= 10, f"{path.name}: {len(labels)} exercises"
     for label in labels:
         i = next(
             i
             for i, c in enumerate(cells)
             if c.cell_type == "markdown" and c.source.startswith("```{solution-start} " + label)
         )
-        code = cells[i + 1]
-        assert code.cell_type == "code" and "assert " in code.source, (
-            f"{label}: no asserting solution"
-        )
-        assert cells[i + 2].source.startswith("```{solution-end}"), label
+        j = next(j for j in range(i, len(cells)) if cells[j].source.startswith("```{solution-end}"))
+        code = [c.source for c in cells[i + 1 : j] if c.cell_type == "code"]
+        assert code and any("assert " in s for s in code), f"{label}: no asserting solution"
 
 
 def test_equations_of_chapter_2_are_labelled_once_and_linked():
