@@ -20,8 +20,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tools"))
-import build_assignments  # noqa: E402
-import grade  # noqa: E402
+import build_assignments
+import grade
 
 PAGES = sorted((ROOT / "book").glob("ch[2-6]_exercises.ipynb"))
 needs_bwrap = pytest.mark.skipif(shutil.which("bwrap") is None, reason="bwrap is not installed")
@@ -155,7 +155,8 @@ def test_grading_gives_every_submission_its_row(small, tmp_path):
     )
     elapsed = time.monotonic() - start
     assert status == 0
-    rows = {r["student"]: r for r in csv.DictReader(open(out / "grades.csv"))}
+    with open(out / "grades.csv") as fh:
+        rows = {r["student"]: r for r in csv.DictReader(fh)}
     assert list(next(iter(rows.values()))) == ["student", "sum", "vec", "total"]
     total = {name: float(r["total"]) for name, r in rows.items()}
     assert total["ref"] == 4 and total["blank"] == 0
