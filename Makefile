@@ -10,7 +10,7 @@ MATHJAX := $(VENV)/mathjax/extra/_mathjax/tex-chtml.js
 NOTEBOOKS := $(shell find book -name '*.ipynb' -not -path '*/.ipynb_checkpoints/*' -not -path '*/_build/*' 2>/dev/null | sort)
 
 .PHONY: test unit nbval book book-student lab venv benchmarks clean mathjax browser notebooks html app \
-	assignments grade bwrap
+	assignments grade bwrap slides revealjs
 
 venv: $(STAMP)
 
@@ -21,7 +21,7 @@ $(STAMP): requirements.txt pyproject.toml
 	$(PY) -m pip install --quiet --no-deps --no-build-isolation -e .
 	touch $(STAMP)
 
-test: browser bwrap html unit nbval
+test: browser bwrap revealjs html unit nbval
 
 # The book's HTML from the committed notebook outputs, for the tests of the built book.
 html: $(STAMP) $(MATHJAX)
@@ -73,6 +73,22 @@ bwrap:
 	  if [ "$$(id -u)" = 0 ]; then apt-get update && apt-get install -y bubblewrap; \
 	  else echo "bwrap: bubblewrap is missing and we are not root: the grading tests skip"; fi; \
 	fi
+
+# The lecture slides: one reveal.js deck per chapter from the cells tagged `slide`, into
+# _build/slides, served on http://127.0.0.1:$(SLIDES_PORT)/ only (reveal.js from npm, pinned).
+REVEAL_VERSION := 5.2.1
+REVEAL_JS := $(VENV)/revealjs/node_modules/reveal.js/dist/reveal.js
+SLIDES_PORT ?= 8766
+revealjs: $(REVEAL_JS)
+
+$(REVEAL_JS):
+	mkdir -p $(VENV)/revealjs
+	cd $(VENV)/revealjs && npm install --no-audit --no-fund --no-save --silent reveal.js@$(REVEAL_VERSION)
+
+slides: $(STAMP) $(MATHJAX) $(REVEAL_JS)
+	$(PY) tools/build_slides.py
+	@echo "slides on http://127.0.0.1:$(SLIDES_PORT)/ (Ctrl-C stops)"
+	$(PY) -m http.server --bind 127.0.0.1 --directory _build/slides $(SLIDES_PORT)
 
 # JupyterLab on this machine only, in the notebooks' folder, with the .venv kernel (its python3),
 # no extension manager going to PyPI; --allow-root only when run as root (e.g. in a container).
