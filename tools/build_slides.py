@@ -44,6 +44,7 @@ TEMPLATE = """<!doctype html>
 .reveal pre.out {{ font-size: 0.4em; box-shadow: none; }}
 .reveal .caption {{ font-size: 0.45em; color: #555; }}
 .reveal section {{ font-size: 0.8em; }}
+.reveal .latex {{ font-size: 0.5em; }}
 </style>
 <script>window.MathJax = {{tex: {{inlineMath: [["$", "$"]], displayMath: [["$$", "$$"]]}},
   startup: {{typeset: false}}}};</script>
@@ -87,7 +88,8 @@ def output_html(cell) -> str:
         elif "text/html" in data:
             parts.append("".join(data["text/html"]))
         elif "text/latex" in data:
-            parts.append(html.escape("".join(data["text/latex"]), quote=False))
+            latex = html.escape("".join(data["text/latex"]), quote=False)
+            parts.append(f'<div class="latex">{latex}</div>')
         elif o.get("output_type") == "stream" or "text/plain" in data:
             text = o.get("text") or "".join(data.get("text/plain", ""))
             if text.strip() and not text.startswith("<Figure"):
