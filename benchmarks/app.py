@@ -19,12 +19,12 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from timing import best  # noqa: E402
+from timing import best
 
-from fruitarm.app.designer_app import make_server  # noqa: E402
-from fruitarm.designer import FRUIT_NAMES, design_arm, load_fruits  # noqa: E402
-from fruitarm.designer.cycle import pick_cycle  # noqa: E402
-from fruitarm.designer.orchard import Orchard, design_orchard  # noqa: E402
+from fruitarm.app.designer_app import make_server
+from fruitarm.designer import design_arm, load_fruits
+from fruitarm.designer.cycle import pick_cycle
+from fruitarm.designer.orchard import Orchard, design_orchard
 
 
 def random_orchard(n: int, rng) -> Orchard:
@@ -62,7 +62,8 @@ def main():
     for i in range(20):
         fruits["front"][0] = 0.61 + 0.005 * i  # one coordinate changed per request
         data = json.dumps({"fruits": fruits}).encode()
-        req = urllib.request.Request(url, data=data, method="POST")
+        headers = {"Content-Type": "application/json", "Origin": server.url.rstrip("/")}
+        req = urllib.request.Request(url, data=data, method="POST", headers=headers)
         t0 = time.perf_counter()
         body = json.loads(urllib.request.urlopen(req).read())
         times.append(time.perf_counter() - t0)

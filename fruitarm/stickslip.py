@@ -5,7 +5,7 @@ shrinks its step without bound (the Toolbox's advice is to remove it with ``nofr
 the motion is integrated in *phases* in which every friction torque is smooth:
 
 - a slipping joint with Coulomb friction keeps the Coulomb torque of its direction
-  (``tc+`` or ``tc-``, see :func:`fruitarm.kernels.params`); the phase ends with a
+  (``tc+`` or ``tc-``, see :mod:`fruitarm.friction`); the phase ends with a
   ``solve_ivp`` event when its ``qd_j`` reaches 0;
 - a stuck joint is held (``qd_j = qdd_j = 0``) and the friction torque ``r_j`` that holds it is
   computed from the constrained dynamics; the phase ends when ``r_j`` leaves the friction band
@@ -27,10 +27,14 @@ holding torque exceeds its band most. A budget of phases (``max_events``) and of
 from __future__ import annotations
 
 import time
+from typing import Any
 
 import numpy as np
 
-from . import kernels
+from . import friction, kernels
+from .kernels import layout
+
+__all__ = ["integrate", "Rhs"]
 
 
 class _Budget(Exception):
@@ -95,9 +99,7 @@ class Rhs:
 
 
 def _bands(P):
-    lo = np.minimum(P[:, kernels.TCP], P[:, kernels.TCM])
-    hi = np.maximum(P[:, kernels.TCP], P[:, kernels.TCM])
-    return lo, hi
+    return friction.band(P[:, [layout.TCP, layout.TCM]])
 
 
 def _stuck_set(rhs: Rhs, t, x, coulomb, lo, hi, force):
@@ -153,12 +155,16 @@ def integrate(
                 f"t={float(stop.args[0]):.6g} s of {span[1]:g} s ({rhs.calls} "
                 "evaluations); raise max_time or loosen rtol/atol"
             ) from None
+        # solve_ivp returns empty lists, not arrays, when a terminal event comes before the
+        # first time of t_eval
+        st = np.asarray(sol.t, dtype=float)
+        sy = np.asarray(sol.y, dtype=float).reshape(x.size, st.size)
         if sol.status < 0:
-            where = sol.t[-1] if sol.t.size else t
+            where = st[-1] if st.size else t
             raise RuntimeError(f"fdyn: integration failed at t={where:.6g} s: {sol.message}")
-        keep = sol.t > t
-        ts.append(sol.t[keep])
-        xs.append(sol.y.T[keep])
+        keep = st > t
+        ts.append(st[keep])
+        xs.append(sy.T[keep])
         if sol.status == 0:
             break
         hit = [k for k, e in enumerate(sol.t_events) if e.size]
@@ -181,6 +187,12 @@ def integrate(
     return np.concatenate(ts), np.concatenate(xs)
 
 
+def _event(ev: Any, direction: float, kind: str, joint: int | np.integer) -> Any:
+    """``ev`` as a terminal solve_ivp event in ``direction``, tagged with its kind and joint."""
+    ev.terminal, ev.direction, ev.kind, ev.joint = True, direction, kind, joint
+    return ev
+
+
 def _events(rhs: Rhs, coulomb, lo, hi) -> list:
     """solve_ivp event functions of a phase: slipping joints reaching rest, stuck ones breaking."""
     n, out = rhs.n, []
@@ -191,14 +203,12 @@ def _events(rhs: Rhs, coulomb, lo, hi) -> list:
                 def ev(t, x, j=j, bound=bound):
                     return rhs.holding(t, x)[j] - bound
 
-                ev.terminal, ev.direction, ev.kind, ev.joint = True, direction, kind, j
-                out.append(ev)
+                out.append(_event(ev, direction, kind, j))
         else:
             s = float(rhs.sgn[j]) or 1.0
 
             def ev(t, x, j=j, s=s):
                 return s * x[n + j]
 
-            ev.terminal, ev.direction, ev.kind, ev.joint = True, -1.0, "rest", j
-            out.append(ev)
+            out.append(_event(ev, -1.0, "rest", j))
     return out

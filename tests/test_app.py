@@ -12,9 +12,9 @@ import urllib.request
 import numpy as np
 import pytest
 
-from cdp import serving
+from browser import serving
 from fruitarm.app import designer_app as A
-from fruitarm.designer import FRUIT_NAMES, design_arm, load_fruits
+from fruitarm.designer import FRUIT_NAMES, PHYSICAL_INERTIA, design_arm, load_fruits
 from fruitarm.io import data_path
 
 
@@ -24,11 +24,11 @@ def url():
         yield base
 
 
-def post(url, path, body, raw=False):
-    if not isinstance(body, bytes):
-        body = body.encode() if raw else json.dumps(body).encode()
-    data = body
-    req = urllib.request.Request(url + path, data=data, method="POST")
+def post(url, path, body):
+    """POST ``body`` (JSON unless bytes) as the app's page does: JSON from its own Origin."""
+    data = body if isinstance(body, bytes) else json.dumps(body).encode()
+    headers = {"Content-Type": "application/json", "Origin": url}
+    req = urllib.request.Request(url + path, data=data, method="POST", headers=headers)
     try:
         with urllib.request.urlopen(req, timeout=60) as r:
             return r.status, r.read().decode()
@@ -53,7 +53,7 @@ def test_design_matches_design_arm(url, case, rule):
     fr["front"][0] += 0.05
     status, body = post(url, "/api/design", {"fruits": fr, "rule": rule})
     doc = json.loads(body)
-    ref = design_arm(fr, rule=rule)
+    ref = design_arm(fr, rule=rule, inertia=PHYSICAL_INERTIA)  # the app's mass model
     assert status == 200 and doc["ok"]
     assert (doc["a"], doc["b"], doc["d"]) == pytest.approx((ref.a, ref.b, ref.d), abs=1e-12)
     cyc = ref.pick_cycle() if not ref.unreachable() else None
@@ -114,7 +114,10 @@ def test_bad_requests_do_not_stop_the_server(url):
     assert json.loads(post(url, "/api/design", {"fruits": {}, "rule": "magic"})[1])["ok"] is False
     host, port = url.split("//")[1].split(":")
     with socket.create_connection((host, int(port))) as s:  # a lying Content-Length
-        s.sendall(b"POST /api/design HTTP/1.1\r\nHost: x\r\nContent-Length: 999999999\r\n\r\n")
+        s.sendall(
+            f"POST /api/design HTTP/1.1\r\nHost: {host}:{port}\r\nOrigin: {url}\r\n"
+            "Content-Type: application/json\r\nContent-Length: 999999999\r\n\r\n".encode()
+        )
         assert b"413" in s.recv(200)
     status, body = post(url, "/api/design", {"fruits": load_fruits("peach").as_dict()})
     assert status == 200 and json.loads(body)["ok"]
@@ -122,12 +125,12 @@ def test_bad_requests_do_not_stop_the_server(url):
 
 def test_fruits_upload_uses_safe_load(url):
     text = data_path("trees", "citrus.yaml").read_text()
-    doc = json.loads(post(url, "/api/fruits", text, raw=True)[1])
+    doc = json.loads(post(url, "/api/fruits", {"text": text})[1])
     assert doc == {"ok": True, "fruits": load_fruits("citrus").as_dict()}
     evil = "x: !!python/object/apply:os.system [id]"
-    doc = json.loads(post(url, "/api/fruits", evil, raw=True)[1])
+    doc = json.loads(post(url, "/api/fruits", {"text": evil})[1])
     assert doc["ok"] is False and "constructor" in doc["errors"]["upload"]
-    doc = json.loads(post(url, "/api/fruits", "a" * (A.MAX_YAML + 1), raw=True)[1])
+    doc = json.loads(post(url, "/api/fruits", {"text": "a" * (A.MAX_YAML + 1)})[1])
     assert doc["ok"] is False and "limit" in doc["errors"]["upload"]
 
 

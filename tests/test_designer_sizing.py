@@ -10,8 +10,8 @@ from hypothesis import strategies as st
 
 from fruitarm.designer import (
     FRUIT_NAMES,
-    READY_REACH,
     REACH_FACTOR,
+    READY_REACH,
     FruitError,
     design_arm,
     fruit_set,
@@ -19,7 +19,7 @@ from fruitarm.designer import (
     reach_angles,
     size_arm,
 )
-from fruitarm.io import thesis_results
+from fruitarm.models.results import thesis_results
 
 RES = thesis_results()
 CASES = ("peach", "citrus", "hedge")

@@ -34,7 +34,9 @@ def test_equals_the_numeric_scaled_arm(model, length):
     )
 
 
-@pytest.mark.parametrize("kw", [dict(offsets="puma"), dict(inertia="cube"), dict(motor=True)])
+@pytest.mark.parametrize(
+    "kw", [dict(offsets="puma"), dict(inertia="cube"), dict(inertia="stretch"), dict(motor=True)]
+)
 def test_variants_equal_the_numeric_arm(kw):
     length = 1.2
     A, B, C, G = sy.designer_arm_dynamics(**kw)
@@ -87,10 +89,10 @@ def test_table_states_the_assumptions_as_formulas():
     assert float(t.mass[1] / L) == pytest.approx(PUMA.mass[1] / L0, rel=1e-15)  # m = rho L
     assert float(t.mass[2] / L) == pytest.approx(PUMA.mass[2] / PUMA.d[3], rel=1e-15)
     assert float(t.com[2][2] / L) == pytest.approx(PUMA.com[2][2] / PUMA.d[3], rel=1e-15)
-    assert float(t.inertia[1][1][1] / L**3) == pytest.approx(
+    assert float(t.link_inertia[1][1][1] / L**3) == pytest.approx(
         PUMA.link_inertia[1][1][1] / L0**3, rel=1e-15
     )
-    assert float(t.inertia[1][0][0] / L) == pytest.approx(
+    assert float(t.link_inertia[1][0][0] / L) == pytest.approx(
         PUMA.link_inertia[1][0][0] / L0, rel=1e-15
     )
     assert t.com[1][2] == 0 and t.mass[0] == pytest.approx(PUMA.mass[0])

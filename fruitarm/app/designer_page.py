@@ -9,6 +9,8 @@ Element ids the browser test reads: ``in-<fruit>-<x|y|z>``, ``err-<fruit>``, ``o
 ``status``, ``plot-angles``, ``plot-torques`` (SVG), ``view3d`` (canvas), ``motors``, ``peaks``.
 """
 
+__all__ = ["PAGE"]
+
 PAGE = r"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>Fruit Picking Arm Designer</title>
 <link rel="icon" href="data:,">
@@ -103,10 +105,9 @@ function schedule(delay) {
   clearTimeout(timer);
   timer = setTimeout(update, typeof delay === "number" ? delay : 150);
 }
-async function post(path, body, raw) {
-  const r = await fetch(path, {method: "POST", headers: {"Content-Type": raw ? "text/plain" :
-    "application/json"}, body: raw ? body : JSON.stringify(body)});
-  return r;
+async function post(path, body) {
+  return await fetch(path, {method: "POST", headers: {"Content-Type": "application/json"},
+    body: JSON.stringify(body)});
 }
 function clearErrors() {
   for (const f of FRUITS) { $(`err-${f}`).textContent = "";
@@ -318,7 +319,7 @@ async function init() {
   $("upload").addEventListener("change", async () => {
     const file = $("upload").files[0]; $("err-upload").textContent = "";
     if (!file) return;
-    const res = await (await post("/api/fruits", await file.text(), true)).json();
+    const res = await (await post("/api/fruits", {text: await file.text()})).json();
     if (!res.ok) { $("err-upload").textContent = Object.values(res.errors).join("; "); return; }
     $("tree").value = ""; setFruits(res.fruits);
   });

@@ -1,4 +1,5 @@
-"""The designed arm: the first three links of the Puma 560 scaled to two equal links of length ``a``
+"""The designed arm: the first three links of the Puma 560 scaled to two equal links of length
+``a``
 (thesis Ch. 5, "Assumption" and eq. 5-1), standing at ``(d, 0, b)`` in the tree frame.
 
 Built from :func:`fruitarm.puma560` (the thesis's parameters), never from literals:
@@ -22,7 +23,14 @@ Built from :func:`fruitarm.puma560` (the thesis's parameters), never from litera
   change, so ``I ∝ k`` (``inertia="suspension"``, default; products of inertia, all zero for the
   Puma, scale as ``k^3``). Table 5-1's joint-1 column is
   reproduced to ~1 % with it; ``inertia="cube"`` (every axis ``k^3``) over-predicts joint 1 by up
-  to 7 % (reproduction report);
+  to 7 % (reproduction report). Beyond the thesis: ``"suspension"`` is not a real body above
+  ``a = 0.513 m`` (link 2's ``Iyy > Ixx + Izz``,
+  :func:`fruitarm.models.scaling.suspension_limits`),
+  so the URDF writer refuses it there; ``inertia="stretch"`` (:data:`PHYSICAL_INERTIA`) is the
+  Puma's link stretched along its length at the same density, the same masses and centres of
+  gravity, ``I ∝ k`` about the long axis and a real body at every length. The designer's tools
+  (the CLI, the app, the report and their URDF) use it by default; ``scaled_arm`` and
+  ``design_arm`` keep the thesis's default, which the reproduction of Tables 5-1 and 5-2 uses;
 - **motors** — the Puma's rotor inertia and gear ratio of joints 1-3 are kept (``Jm G^2`` at the
   joint: it lifts the small arms' joint-3 torques to the printed values); **no friction**
   (``B = Tc = 0``: "the motor internal frictions are not considered");
@@ -38,9 +46,15 @@ import functools
 import numpy as np
 
 from ..dh import Robot
-from ..lazy import lazy_constants
+from ..lazy import lazy_constants as _lazy_constants
 from ..models import INERTIA, LONG_AXIS, OFFSETS, puma560, qready  # noqa: F401 (re-exported)
 from ..models.scaling import reference_lengths, scaled_parameters
+
+__all__ = ["base_pose", "QREADY3", "qready3", "scaled_arm"]
+
+
+#: The physically possible mass model (:mod:`fruitarm.models.scaling`) the designer's tools use.
+PHYSICAL_INERTIA = "stretch"
 
 
 @functools.cache
@@ -52,7 +66,7 @@ def qready3() -> np.ndarray:
     return q
 
 
-__getattr__ = lazy_constants(__name__, QREADY3=qready3)  # read from data/ on first access
+__getattr__ = _lazy_constants(__name__, QREADY3=qready3)  # read from data/ on first access
 
 
 def _rotz_pi() -> np.ndarray:
@@ -117,7 +131,7 @@ def scaled_arm(
         d=dlink,
         offset=p.offset[:3],
         theta=zeros,
-        prismatic=[False] * 3,
+        prismatic=np.zeros(3, dtype=bool),
         qlim=p.qlim[:3],
         mass=mass,
         com=com,

@@ -15,7 +15,6 @@ import numpy as np
 from . import kernels
 from .checks import homogeneous, joints, like, reals
 from .ikine_analytic import BRANCHES, ikine_all, wrap  # noqa: F401
-from .kinematics import fkine, jacob0, link_transforms  # noqa: F401
 
 __all__ = ["IKError", "ikine", "ikine_all", "pose_error", "rotation_log", "within_limits"]
 
@@ -80,9 +79,11 @@ def pose_error(T_target, T) -> np.ndarray:
 
 
 def within_limits(robot, q) -> np.ndarray | bool:
-    """Whether every joint of ``q`` lies in ``robot.qlim`` (inclusive): (n,) -> bool, (N, n) -> (N,).
+    """Whether every joint of ``q`` lies in ``robot.qlim`` (inclusive): (n,) -> bool, (N, n) ->
+    (N,).
 
     >>> from fruitarm import puma560, QREADY
+    >>> from fruitarm.kinematics import fkine
     >>> within_limits(puma560(), QREADY), within_limits(puma560(), [3.0, 0, 0, 0, 0, 0])
     (True, False)
     """
@@ -250,6 +251,7 @@ def ikine(
     converge (e.g. out of reach), ValueError for bad shapes or non-finite input.
 
     >>> from fruitarm import puma560, QREADY
+    >>> from fruitarm.kinematics import fkine
     >>> r = puma560()
     >>> q = ikine(r, fkine(r, QREADY), q0=[0.1, -0.6, 0.6, 0.1, 0.1, 0.1])
     >>> bool(np.allclose(fkine(r, q), fkine(r, QREADY), atol=1e-10))
