@@ -20,8 +20,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tools"))
-import build_assignments
-import grade
+import build_assignments  # noqa: E402
+import grade  # noqa: E402
 
 PAGES = sorted((ROOT / "book").glob("ch[2-6]_exercises.ipynb"))
 needs_bwrap = pytest.mark.skipif(shutil.which("bwrap") is None, reason="bwrap is not installed")
@@ -33,7 +33,8 @@ def _page(path: Path) -> Path:
         md("# 9. Exercises\n\nA small page for the tests."),
         code("import numpy as np"),
         md(
-            "```{exercise} A sum\n:label: ex-ch9-sum\n\n**★ · coding**\n\nGive `s`, 1 + ... + 10.\n```"
+            "```{exercise} A sum\n:label: ex-ch9-sum\n\n**★ · coding**\n\n"
+            "Give `s`, 1 + ... + 10.\n```"
         ),
         md("```{solution-start} ex-ch9-sum\n:class: dropdown\n```\nGauss: 55."),
         code("# answer s: int, the sum of 1 to 10\ns = sum(range(1, 11))"),

@@ -17,8 +17,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tools"))
-import build_assignments
-import build_student
+import build_assignments  # noqa: E402
+import build_student  # noqa: E402
 
 STUDENT = ROOT / "_build" / "student" / "html"
 CHAPTERS = sorted((ROOT / "book").glob("ch*.ipynb"))

@@ -14,6 +14,7 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tools"))
 import build_slides  # noqa: E402
+
 from browser import serve  # noqa: E402
 
 DECKS = [

@@ -15,7 +15,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tools"))
-import build_assignments
+import build_assignments  # noqa: E402
 
 PAGE = (ROOT / "book" / "teachers.md").read_text()
 LINK = re.compile(r"\]\((\w+)\.(ipynb|md)\)((?::\s*(?:\*[^*]+\*(?:,\s*)?)+)?)")

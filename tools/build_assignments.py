@@ -17,17 +17,18 @@ The form of an exercise page (the problem bank's form, tests/test_assignments.py
   line of the body ``**★★ · coding**``), then its solution from ``{solution-start}`` to
   ``{solution-end}``: Markdown (the worked answer), one *answer* cell and one or more *test*
   cells;
-- the answer cell opens with one line per answer, ``# answer NAME: KIND, what it is``, KIND one of
+- the answer cell opens with one line per answer, ``# answer NAME: KIND, what it is`` (continued
+  on lines opening with ``#   ``), KIND one of
   ``float``, ``int``, ``bool``, ``str``, ``list``, ``sympy``, ``array(SHAPE)`` (e.g.
   ``array(3,)``): the student's blank cell asks for these names, and the public tests check
   their type (and shape);
-- a test cell opens with ``# test (P points): what it checks``, followed by asserts on the
-  answer variables only (and on the setup's objects). Each is one hidden test of the question
-  worth P points, so an exercise with several parts gives partial credit. In the book the test
-  cells run against the reference answer: the solutions check themselves;
+- a test cell opens with ``# test (P points): what it checks`` (continued likewise), then
+  asserts on the answer variables only (and on the setup's objects). Each is one hidden test
+  of the question worth P points, so an exercise with several parts gives partial credit. In
+  the book the test cells run against the reference answer: the solutions check themselves;
 - an exercise without an answer cell (a design question) is graded by hand: its solution's
-  Markdown (or its text) says ``Rubric (P points)`` and otter makes it a manual question; a code cell of its
-  solution opening with ``# example`` is a worked example, not graded.
+  Markdown (or its text) says ``Rubric (P points)`` and otter makes it a manual question; a code
+  cell of its solution opening with ``# example`` is a worked example, not graded.
 """
 
 from __future__ import annotations
@@ -129,17 +130,24 @@ def parse_page(path: Path) -> Page:
         elif inside and cell.cell_type == "code":
             first = src.splitlines()[0] if src.strip() else ""
             if TEST.match(first):
-                t = TEST.match(first)
-                current.tests.append((float(t["points"]), t["what"], src.split("\n", 1)[1]))
+                t, lines = TEST.match(first), src.split("\n")[1:]
+                what = t["what"]
+                while lines and lines[0].startswith("#   "):
+                    what += " " + lines.pop(0)[1:].strip()
+                current.tests.append((float(t["points"]), what, "\n".join(lines)))
             elif ANSWER.match(first):
                 if current.answer:
                     raise ValueError(f"{current.label}: more than one answer cell")
                 current.answer = src
                 for line in src.splitlines():
                     a = ANSWER.match(line)
-                    if not a:
+                    if a:
+                        current.answers.append((a["name"], a["kind"].strip(), a["what"].strip()))
+                    elif line.startswith("#   ") and current.answers:
+                        n, k, w = current.answers[-1]
+                        current.answers[-1] = (n, k, f"{w} {line[1:].strip()}")
+                    else:
                         break
-                    current.answers.append((a["name"], a["kind"].strip(), a["what"].strip()))
             elif first.startswith("# example"):
                 current.solution_md.append(f"```python\n{src}\n```")
             else:

@@ -29,7 +29,7 @@ MATH = re.compile(r"\$\$.+?\$\$|\$[^$\n]+?\$", re.DOTALL)
 ADMONITION = re.compile(r"```\{admonition\}\s*(.*?)\n(?::[^\n]*\n)*\n?(.*?)```", re.DOTALL)
 
 sys.path.insert(0, str(ROOT / "tools"))
-from build_assignments import plain_markdown
+from build_assignments import plain_markdown  # noqa: E402
 
 TEMPLATE = """<!doctype html>
 <html lang="en"><head><meta charset="utf-8">

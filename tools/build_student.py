@@ -40,7 +40,8 @@ ANSWER_GLUE = {"half_j1": "ex-ch5-speed", "half_j2": "ex-ch5-speed"}
 PROSE = {
     "ch4_dynamics.ipynb": [
         (
-            "For joint 2, for example,\nthis is $200\\times10^{-6}\\cdot107.8^2 \\approx 2.3$ kg·m². ",
+            "For joint 2, for example,\n"
+            "this is $200\\times10^{-6}\\cdot107.8^2 \\approx 2.3$ kg·m². ",
             "For joint 2 it is the subject of {ref}`ex-ch4-armature`. ",
         )
     ],

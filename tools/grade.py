@@ -288,7 +288,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"grade: SUBMISSIONS={args.submissions} is not a folder", file=sys.stderr)
         return 2
     if not args.no_sandbox and BWRAP is None:
-        print("grade: bwrap (Debian package bubblewrap) is missing: make grade installs it as root, "
+        print("grade: bwrap (Debian package bubblewrap) is missing: make grade installs it "
+              "as root, "
               "or pass --no-sandbox", file=sys.stderr)  # fmt: skip
         return 2
     if args.timeout <= 0 or args.memory < 256:
