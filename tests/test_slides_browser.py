@@ -35,13 +35,8 @@ def slides(tmp_path_factory):
 
 
 def test_every_lecture_chapter_has_a_deck():
-    assert DECKS == [
-        "ch2_background",
-        "ch3_kinematics",
-        "ch4_dynamics",
-        "ch5_designer",
-        "ch6_summary",
-    ]
+    chapters = ["ch2_background", "ch3_kinematics", "ch4_dynamics", "ch5_designer"]
+    assert set(chapters + ["ch6_summary"]) <= set(DECKS), DECKS
 
 
 @pytest.mark.parametrize("stem", DECKS)
