@@ -38,6 +38,9 @@ ASSIGNMENTS = ROOT / "_build" / "assignments"
 ANSWER_GLUE = {"half_j1": "ex-ch5-speed", "half_j2": "ex-ch5-speed"}
 #: sentences of the chapters that work out an exercise's answer, and what the student reads instead
 PROSE = {
+    "beyond_physical.ipynb": [
+        ("the citrus's 0.869 m, ", "the citrus's (its arm is {ref}`ex-ch5-citrus`), ")
+    ],
     "ch4_dynamics.ipynb": [
         (
             "For joint 2, for example,\n"
@@ -47,7 +50,10 @@ PROSE = {
     ],
 }
 #: rows of a notebook's tables that hold an exercise's answer, by the id in the row
-REMOVE_ROWS = {"reproduction_report.ipynb": ("ch5.citrus.",)}
+REMOVE_ROWS = {
+    "reproduction_report.ipynb": ("ch5.citrus.",),
+    "beyond_physical.ipynb": ("<td>citrus</td><td>0.869</td>", "citrus  0.869"),
+}
 TEACHER_STUB = """# For teachers
 
 The teaching kit (the module plan, the assignments with their points, the rubrics, a sample
