@@ -166,7 +166,8 @@ def test_chapter_teaches(path):
             for i, c in enumerate(cells)
             if c.cell_type == "markdown" and c.source.startswith("```{solution-start} " + label)
         )
-        j = next(j for j in range(i, len(cells)) if cells[j].source.startswith("```{solution-end}"))
+        ends = (j for j in range(i, len(cells)) if cells[j].source.startswith("```{solution-end}"))
+        j = next(ends)
         code = [c.source for c in cells[i + 1 : j] if c.cell_type == "code"]
         assert code and any("assert " in s for s in code), f"{label}: no asserting solution"
 
