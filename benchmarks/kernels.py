@@ -8,15 +8,14 @@ and accel against Pinocchio's own C++ algorithms in a C++ loop over the same sam
 count matched (1 vs 1, 2 vs 2), best of interleaved rounds with the spread (best-worst of the
 rounds, each round itself a best of 3), results checked equal before timing; beside it the
 figures the issue printed. Then rne and accel of N different robots in one call
-(dynamics.batch_params) against N samples of one robot. Then per-call time at N = 1 (argument checks included) of rne,
-gravload, inertia, accel against pin.rnea / computeGeneralizedGravity / crba / aba called from
-Python; per-sample rne at N = 100 and 10,000 against a Python loop over pin.rnea (one thread
-each); "fresh" is this process before glibc's allocator has seen a large array, "warm" after
-(see dynamics.py). Then fdyn of a 2 s Puma
-free fall against solve_ivp over pin.aba; the first call of every core function in a fresh
-process with the on-disk cache warm (beside the floor that numba and scipy set alone: importing
-numba, numba's first call of one cached function, importing solve_ivp), and with an empty cache
-(cold compile); last, time per
+(dynamics.batch_params) against N samples of one robot. Then per-call time at N = 1 (argument
+checks included) of rne, gravload, inertia, accel against pin.rnea / computeGeneralizedGravity /
+crba / aba called from Python; per-sample rne at N = 100 and 10,000 against a Python loop over
+pin.rnea (one thread each); "fresh" is this process before glibc's allocator has seen a large
+array, "warm" after (see dynamics.py). Then fdyn of a 2 s Puma free fall against solve_ivp over
+pin.aba; the first call of every core function in a fresh process with the on-disk cache warm
+(beside the floor that numba and scipy set alone: importing numba, numba's first call of one
+cached function, importing solve_ivp), and with an empty cache (cold compile); last, time per
 sample and peak memory (ru_maxrss of a fresh process) at 10^4 and 10^6 samples.
 """
 

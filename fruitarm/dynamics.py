@@ -12,6 +12,7 @@ input (a single sample in, a single sample out).
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Callable
 from typing import NamedTuple
 
@@ -25,16 +26,25 @@ from .kinematics import fkine_all
 from .stickslip import integrate
 
 __all__ = [
+    "PARAM_NAMES",
+    "RobotBatch",
     "accel",
+    "accel_batch_params",
+    "batch_params",
     "coriolis",
     "fdyn",
     "FdynResult",
     "friction",
     "gravload",
+    "gravload_batch_params",
     "inertia",
+    "inertia_batch_params",
     "kinetic_energy",
     "potential_energy",
     "rne",
+    "rne_batch_params",
+    "robot_params",
+    "robots_batch",
     "velocity_torques",
 ]
 
@@ -431,7 +441,8 @@ def robot_params(robot) -> np.ndarray:
 
 def robots_batch(robots) -> RobotBatch:
     """The :class:`RobotBatch` of N robots of one structure (same joints, twists, offsets,
-    theta, base, tool and gravity; lengths, masses, inertias, motors and friction free)."""
+    theta and gravity in the base frame; lengths, masses, inertias, motors, friction and where
+    the base stands free: the dynamics see only the base's rotation)."""
     robots = list(robots)
     if not robots:
         raise ValueError("robots_batch needs at least one robot")
@@ -441,12 +452,11 @@ def robots_batch(robots) -> RobotBatch:
     for i, r in enumerate(robots):
         P = kernels.params(r)[0]
         same = P.shape == P0.shape and np.array_equal(P[:, shared], P0[:, shared])
-        if not (
-            same and np.array_equal(r.base, r0.base) and np.array_equal(r.gravity, r0.gravity)
-        ):
+        same = same and np.array_equal(kernels.params(r)[2], kernels.params(r0)[2])
+        if not same:
             raise ValueError(
-                f"robots[{i}] ({r.name!r}) differs from robots[0] in its joints, twists, offsets, "
-                "base or gravity: a batch holds robots of one structure"
+                f"robots[{i}] ({r.name!r}) differs from robots[0] in its joints, twists, offsets "
+                "or gravity in its base frame: a batch holds robots of one structure"
             )
     return RobotBatch(r0, np.stack([kernels.params(r)[0] for r in robots], axis=-1))
 
@@ -472,8 +482,6 @@ def _run_batch(batch, what, kernel, names, values, tail, shape):
         status[c] = kernel(P, V, int(lo), *part, *tail, out[lo:hi])
         if status[c] <= -2:
             status[c] -= int(lo) * n
-
-    import threading  # deferred: only batches over robots thread here
 
     pool = [threading.Thread(target=work, args=(c,)) for c in range(1, k)]
     for t in pool:

@@ -85,3 +85,13 @@ def test_threaded_batch_over_robots_and_errors():
         dy.rne_batch_params(batch, q[:3], q[:3], q[:3])
     with pytest.raises(ValueError, match="one structure"):
         dy.robots_batch([robot, robot.replace(alpha=robot.alpha + 0.1)])
+    tipped = np.eye(4)
+    tipped[:3, :3] = [[1, 0, 0], [0, 0, -1], [0, 1, 0]]  # about x: gravity turns in the base
+    with pytest.raises(ValueError, match="gravity in its base frame"):
+        dy.robots_batch([robot, robot.replace(base=tipped)])
+    moved = np.eye(4)
+    moved[:3, :3] = [[0, -1, 0], [1, 0, 0], [0, 0, 1]]  # about the vertical, and moved
+    moved[:3, 3] = [0.3, -0.2, 0.5]
+    other = robot.replace(base=moved)
+    tau = dy.rne_batch_params(dy.robots_batch([robot, other]), q[:2], q[:2], q[:2])
+    assert _rel(tau[1], other.rne(q[1], q[1], q[1])) <= 1e-14

@@ -1,8 +1,9 @@
 """Compiled numeric core: packing a robot for the numba kernels, lean argument checks, dispatch.
 
-The kernels themselves are in :mod:`._dynamics`, :mod:`._mass`, :mod:`._kinematics`, :mod:`._fdyn`,
-(one sample per call) :mod:`._one` and (batches, the samples across the vector lanes) :mod:`._soa`; they are imported (and,
-with a warm on-disk cache, loaded; otherwise compiled, ~1 min for all) on the first call of
+The kernels themselves are in :mod:`._dynamics`, :mod:`._mass`, :mod:`._kinematics`,
+:mod:`._fdyn`, (one sample per call) :mod:`._one` and (batches, the samples across the vector
+lanes) :mod:`._soa`; they are imported (and, with a warm on-disk cache, loaded; otherwise
+compiled, a few minutes for all) on the first call of
 :func:`jit`, because importing numba costs about 0.3 s, more than all of ``import fruitarm``.
 numba's ``cache=True`` stores the machine code beside the modules (``__pycache__``).
 
@@ -68,9 +69,9 @@ def jit():
 
 
 def __getattr__(name: str):
-    """``kernels.dyn``, ``kin``, ``fdyn``, ``mass``, ``one``, ``soa``: the compiled modules, imported
-    by the first access (then plain module attributes, a few tens of ns: the per-call path reads
-    them)."""
+    """``kernels.dyn``, ``kin``, ``fdyn``, ``mass``, ``one``, ``soa``: the compiled modules,
+    imported by the first access (then plain module attributes, a few tens of ns: the per-call
+    path reads them)."""
     if name in ("dyn", "kin", "fdyn", "mass", "one", "soa"):
         jit()
         return globals()[name]

@@ -40,8 +40,8 @@ from numba import njit
 from numba.extending import overload
 
 from ._dynamics import gravity_core, rne_sample, trig
-from .layout import ARM, CA, COM, INER, MASS, OFF, PRIS, SA, TCM, TCP, THETA, VISC, A, D
 from ._mass import accel_sample, inertia_one
+from .layout import ARM, CA, COM, INER, MASS, OFF, PRIS, SA, TCM, TCP, THETA, VISC, A, D
 
 B = 16  # samples per block (lanes); 16 measured best of 8, 16, 32 (AVX2 and AVX-512)
 BIG = 1e5  # |angle| (rad) above which sin/cos are the C library's (the reduction's range)
