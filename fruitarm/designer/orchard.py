@@ -46,10 +46,10 @@ from typing import NamedTuple
 import numpy as np
 
 from ..io import DataError, read_capped
-from ..models import puma560
+from ..models import puma560, thesis_time
 from ..safeyaml import YamlLimits, parse_yaml
 from ..textsafe import label, short, shorten
-from .arm import scaled_arm
+from .arm import qready3, scaled_arm
 from .cycle import peak_torques
 from .design import Design
 from .fruits import FRUIT_NAMES, FruitError, fruit_set, load_fruits  # noqa: F401 - doctest
@@ -514,11 +514,12 @@ def design_orchard(orchard: Orchard, cover: float = 0.9, rule: str = "thesis") -
     miss = ~r.within_limits.reshape(T, 5)
     q = r.q.reshape(T, 5, 3)
     peak = np.full((T, 3), np.nan)
+    t, ready = thesis_time(), qready3()  # once, not read again for every tree
     for i in range(T):
         if not miss[i].all():
             robot = scaled_arm(a[i], b[i], d[i], puma=puma)
             ok = ~miss[i]
-            peak[i] = peak_torques(robot, q[i][ok]).max(axis=0)
+            peak[i] = peak_torques(robot, q[i][ok], t, ready).max(axis=0)
     mean = _design(dict(zip(FRUIT_NAMES, pts.mean(axis=0))), rule, puma)
     cov_design, quantile = _cover_design(pts, cover, rule, puma)
     return OrchardDesign(
