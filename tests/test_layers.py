@@ -30,6 +30,7 @@ CORE = (
     "fastmath",
     "io",
     "textsafe",
+    "jsonable",
     "pinocchio",
     "urdf",
     "inertial",

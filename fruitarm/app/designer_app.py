@@ -65,6 +65,7 @@ from ..designer import (
 )
 from ..designer.fruits import fruits_from_text
 from ..designer.orchard import FieldTooLong, design_orchard, parse_orchard
+from ..jsonable import finite_or_none
 from ..textsafe import LINE_CHARS, shorten
 from ..viz.skeleton import skeleton
 from .designer_page import ASSETS, asset
@@ -110,12 +111,7 @@ _RENDER = threading.Lock()  # matplotlib's rc_context (used by the report) is gl
 
 def _r(x, nd=4):
     """Rounded nested lists for JSON (NaN -> None)."""
-    a = np.round(np.asarray(x, dtype=float), nd)
-    return (
-        [None if not np.isfinite(v) else float(v) for v in a]
-        if a.ndim == 1
-        else [_r(row, nd) for row in a]
-    )
+    return finite_or_none(x, nd)
 
 
 def _warnings(design) -> list[str]:

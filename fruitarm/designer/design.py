@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from ..dh import Robot
+from ..jsonable import finite_or_none
 from ..kinematics import fkine_all
 from ..models import thesis_pause, thesis_time
 from .arm import qready3, scaled_arm
@@ -196,9 +197,7 @@ class Design:
         """``{"a", "b", "d", "max_torque": {fruit: [t1, t2, t3]}}`` (m, N m; None if
         unreachable)."""
 
-        def num(x):
-            return None if not np.isfinite(x) else float(x)
-
+        num = finite_or_none
         return {
             "a": self.a,
             "b": self.b,

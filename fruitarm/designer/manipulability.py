@@ -23,6 +23,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ..jsonable import finite_or_none
 from ..kinematics import jacob0
 
 #: Inverse condition number below which a fruit counts as reached near a singularity.
@@ -42,9 +43,7 @@ class Manipulability(NamedTuple):
     def to_dict(self) -> dict:
         """Plain lists (None where not reached) and the count of near-singular points."""
 
-        def num(a):
-            return [None if not np.isfinite(v) else float(v) for v in a]
-
+        num = finite_or_none
         return {
             "yoshikawa": num(self.w),
             "sigma_min": num(self.sigma_min),

@@ -46,6 +46,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..io import DataError, read_capped
+from ..jsonable import finite_or_none
 from ..models import puma560, thesis_time
 from ..safeyaml import YamlLimits, parse_yaml
 from ..textsafe import label, short, shorten
@@ -426,7 +427,7 @@ class OrchardDesign:
         """JSON-ready: per-tree designs and the two orchard designs with what they miss."""
 
         def num(v):
-            return [None if not np.isfinite(x) else round(float(x), 4) for x in np.ravel(v)]
+            return finite_or_none(np.ravel(v), 4)
 
         def ev(name):
             e = getattr(self, name)
