@@ -13,6 +13,7 @@ from hypothesis import strategies as st
 
 from fruitarm.designer import FRUIT_NAMES, design_arm, load_fruits
 from fruitarm.designer import orchard as O
+from fruitarm.designer import orchard_files as OF
 from fruitarm.designer.reach import reach_angles
 from fruitarm.io import data_path
 from fruitarm.kinematics import fkine
@@ -176,13 +177,13 @@ def test_bad_yaml_names_its_line():
 
 
 def test_size_limits(tmp_path, monkeypatch):
-    monkeypatch.setattr(O, "MAX_BYTES", 100)
+    monkeypatch.setattr(OF, "MAX_BYTES", 100)  # the limits live with the file formats
     big = tmp_path / "big.csv"
     big.write_text("tree,fruit,x,y,z\n" + "t,highest,0,0,1\n" * 20)
     with pytest.raises(O.OrchardError, match="limit"):
         O.read_orchard(big)
-    monkeypatch.setattr(O, "MAX_BYTES", 10**7)
-    monkeypatch.setattr(O, "MAX_TREES", 2)
+    monkeypatch.setattr(OF, "MAX_BYTES", 10**7)
+    monkeypatch.setattr(OF, "MAX_TREES", 2)
     with pytest.raises(O.OrchardError, match="more than 2 trees"):
         O.parse_orchard(csv_text({f"t{i}": load_fruits("peach").as_dict() for i in range(4)}))
 

@@ -44,7 +44,7 @@ import sys
 
 from ..designer import PHYSICAL_INERTIA, design_arm, scaled_arm
 from ..designer.fruits import FRUIT_NAMES, bundled_trees, fruit_set, load_fruits
-from ..designer.orchard import design_orchard, read_orchard
+from ..designer.orchard import OrchardError, design_orchard, read_orchard
 from ..designer.sizing import RULES
 from ..inertial import ImpossibleInertiaError
 from ..models import INERTIA
@@ -260,8 +260,9 @@ def _run_orchard(args) -> int:
             cover=0.9 if args.cover is None else args.cover,
             rule=args.rule,
         )
-    except ValueError as exc:  # OrchardError: names the line or the option
-        _error(f"{PROG} design: error: {exc}")
+    except ValueError as exc:  # OrchardError: its field names the option, the message the line
+        named = f"--{exc.field}: {exc}" if isinstance(exc, OrchardError) else str(exc)
+        _error(f"{PROG} design: error: {named}")
         return 2
     if args.urdf:
         cover = result.cover.design  # the same arm in the mass model asked for

@@ -64,7 +64,7 @@ from ..designer import (
     motor_sizing,
 )
 from ..designer.fruits import fruits_from_text
-from ..designer.orchard import FieldTooLong, design_orchard, parse_orchard
+from ..designer.orchard import FieldTooLong, OrchardError, design_orchard, parse_orchard
 from ..jsonable import finite_or_none
 from ..textsafe import LINE_CHARS, shorten
 from ..viz.skeleton import skeleton
@@ -262,8 +262,10 @@ def orchard_payload(text: str, fmt: str = "csv", cover: float = 0.9) -> dict:
 def _error(exc: Exception) -> dict:
     """A bad upload or request as JSON: the field and one bounded line (values shortened),
     worded for the page: ``cover: ...``, not the command line's ``--cover: ...``."""
-    field = shorten(getattr(exc, "field", None) or "input", 100).removeprefix("--")
-    text = re.sub(r"^--([a-z]+): ", r"\1: ", shorten(str(exc), LINE_CHARS))
+    named = getattr(exc, "field", None)
+    field = shorten(named or "input", 100).removeprefix("--")
+    text = shorten(f"{field}: {exc}" if isinstance(exc, OrchardError) else str(exc), LINE_CHARS)
+    text = re.sub(r"^--([a-z]+): ", r"\1: ", text)
     return {"ok": False, "errors": {field: text}}
 
 

@@ -21,11 +21,7 @@ of T trees (m, each in its own tree frame of Figure 5-5):
 Each design reports the trees and fruits it misses and its peak joint torques (N m) over the
 fruits it reaches (:func:`~fruitarm.designer.coverage.coverage`).
 
-Files (:func:`read_orchard`): CSV with the header ``tree,fruit,x,y,z`` (``x[m]`` also accepted),
-one fruit per line, ``#`` comments; or YAML ``trees: {tree name: {highest: [x, y, z], ...}}`` (or a
-list of mappings with a ``name``), read with the safe loader within :data:`YAML_LIMITS`. A
-regular file of at most :data:`MAX_BYTES` bytes and :data:`MAX_TREES` trees; every error names
-the line and echoes values shortened.
+Files: :mod:`.orchard_files` (:func:`read_orchard`, :func:`parse_orchard`, re-exported here).
 
 >>> o = parse_orchard("tree,fruit,x,y,z\\n" + "".join(f"t1,{n},{x},{y},{z}\\n" for n, (x, y, z)
 ...                   in load_fruits("peach").as_dict().items()))
@@ -36,30 +32,35 @@ the line and echoes values shortened.
 
 from __future__ import annotations
 
-import csv
-import math
-import os
 from dataclasses import dataclass
-from pathlib import Path
-from typing import NamedTuple
 
 import numpy as np
 
-from ..io import DataError, read_capped
 from ..jsonable import finite_or_none
 from ..models import puma560, thesis_time
-from ..safeyaml import YamlLimits, parse_yaml
-from ..textsafe import label, short, shorten
+from ..textsafe import short
 from .arm import qready3, scaled_arm
 from .cycle import peak_torques
 from .design import Design
-from .fruits import FRUIT_NAMES, FruitError, fruit_set, load_fruits  # noqa: F401 - doctest
+from .fruits import FRUIT_NAMES, fruit_set, load_fruits  # noqa: F401 - doctest
+from .orchard_files import (
+    MAX_BYTES,
+    MAX_TREES,
+    YAML_LIMITS,
+    YAML_TREES,
+    FieldTooLong,
+    Orchard,
+    OrchardError,
+    parse_orchard,
+    read_orchard,
+)
 from .reach import reach_angles
 from .sizing import Sizing, base_distance, size_arm
 
 __all__ = [
     "design_orchard",
     "Evaluation",
+    "FieldTooLong",
     "MAX_BYTES",
     "MAX_TREES",
     "Orchard",
@@ -68,228 +69,8 @@ __all__ = [
     "parse_orchard",
     "read_orchard",
     "YAML_LIMITS",
+    "YAML_TREES",
 ]
-
-#: Largest orchard file (bytes) read.
-MAX_BYTES = 8 * 1024 * 1024
-#: Most trees in one orchard.
-MAX_TREES = 100_000
-#: What an orchard YAML file may hold: :data:`MAX_BYTES`, 10,000 aliases, 60,000 values (a tree
-#: is some 27: about 2,200 trees, read in about 2 s by the pure-Python safe loader; larger
-#: orchards as CSV) and 10 levels of nesting (a tree's coordinate is 5 deep).
-YAML_LIMITS = YamlLimits(max_bytes=MAX_BYTES, max_aliases=10_000, max_nodes=60_000, max_depth=10)
-#: Trees a YAML orchard can hold within :data:`YAML_LIMITS` (a tree is about 27 values).
-YAML_TREES = YAML_LIMITS.max_nodes // 27
-_AX = ("x", "y", "z")
-
-
-class OrchardError(ValueError):
-    """A bad orchard file or option; ``field`` is ``--orchard`` or ``--cover``."""
-
-    def __init__(self, message: str, field: str = "--orchard"):
-        super().__init__(message)
-        self.field = field
-
-
-class FieldTooLong(OrchardError):
-    """A CSV field over the csv module's limit (``csv.field_size_limit()``): not an orchard."""
-
-
-class Orchard(NamedTuple):
-    """T trees: ``names`` (T,), ``points`` (T, 5, 3) m in FRUIT_NAMES order, ``lines`` (T,)
-    the file line where each tree starts."""
-
-    names: tuple
-    points: np.ndarray
-    lines: tuple
-
-
-def _check_trees(names, pts, lines, fruit_lines) -> Orchard:
-    if not names:
-        raise OrchardError("--orchard: no trees in the file")
-    if len(names) > MAX_TREES:
-        raise OrchardError(f"--orchard: {len(names)} trees, the limit is {MAX_TREES}")
-    for i, name in enumerate(names):
-        try:
-            fruit_set(dict(zip(FRUIT_NAMES, pts[i])))
-        except FruitError as exc:
-            fruit = exc.field.split(".")[0]
-            line = fruit_lines[i].get(fruit, lines[i])
-            raise OrchardError(f"--orchard: line {line}: tree {short(name, 80)}: {exc}") from None
-    return Orchard(tuple(names), np.asarray(pts, dtype=float), tuple(lines))
-
-
-def _cells(line: str, number: int) -> list[str]:
-    """The cells of one CSV line; a field over the csv module's limit is an error naming the
-    line (not csv's own exception)."""
-    try:
-        return next(csv.reader([line]))
-    except csv.Error as exc:
-        limit = csv.field_size_limit()
-        raise FieldTooLong(
-            f"--orchard: line {number}: a field longer than {limit} characters "
-            f"({shorten(exc, 80)})"
-        ) from None
-
-
-def _parse_csv(text: str) -> Orchard:
-    # lines end at \n or \r\n only (str.splitlines would also split at \f, \x1c, U+2028, ...
-    # and so number the lines differently from an editor)
-    rows = [
-        (i, ln)
-        for i, ln in enumerate((x.removesuffix("\r") for x in text.split("\n")), start=1)
-        if ln.strip() and not ln.lstrip().startswith("#")
-    ]
-    if not rows:
-        raise OrchardError("--orchard: the CSV file is empty (need the header tree,fruit,x,y,z)")
-    head_line, head = rows[0]
-    cols = [c.strip().lower().replace("[m]", "") for c in _cells(head, head_line)]
-    if cols != ["tree", "fruit", "x", "y", "z"]:
-        raise OrchardError(
-            f"--orchard: line {head_line}: expected the header tree,fruit,x,y,z, "
-            f"got {short(head.strip())}"
-        )
-    trees: dict[str, dict] = {}
-    first: dict[str, int] = {}
-    for i, ln in rows[1:]:
-        cells = [c.strip() for c in _cells(ln, i)]
-        if len(cells) != 5:
-            raise OrchardError(
-                f"--orchard: line {i}: {len(cells)} cells, expected 5 (tree,fruit,x,y,z)"
-            )
-        tree, fruit = cells[0], cells[1]
-        if not tree:
-            raise OrchardError(f"--orchard: line {i}: the tree name is empty")
-        if fruit not in FRUIT_NAMES:
-            raise OrchardError(
-                f"--orchard: line {i}: unknown fruit {short(fruit, 80)} (expected "
-                f"{', '.join(FRUIT_NAMES)})"
-            )
-        xyz = []
-        for ax, c in zip(_AX, cells[2:]):
-            try:
-                v = float(c)
-            except ValueError:
-                raise OrchardError(
-                    f"--orchard: line {i}: {fruit}.{ax}: {short(c)} is not a number"
-                ) from None
-            if not math.isfinite(v):
-                raise OrchardError(
-                    f"--orchard: line {i}: {fruit}.{ax}: must be finite, got {short(c, 40)}"
-                )
-            xyz.append(v)
-        t = trees.setdefault(tree, {})
-        first.setdefault(tree, i)
-        if fruit in t:
-            raise OrchardError(
-                f"--orchard: line {i}: tree {short(tree, 80)} has a second "
-                f"{fruit} fruit (the first is on line {t[fruit][1]})"
-            )
-        t[fruit] = (xyz, i)
-        if len(trees) > MAX_TREES:
-            raise OrchardError(f"--orchard: more than {MAX_TREES} trees")
-    names, pts, lines, flines = [], [], [], []
-    for tree, fr in trees.items():
-        missing = [n for n in FRUIT_NAMES if n not in fr]
-        if missing:
-            raise OrchardError(
-                f"--orchard: line {first[tree]}: tree {short(tree, 80)} lacks the "
-                f"{', '.join(missing)} fruit"
-            )
-        names.append(tree)
-        pts.append([fr[n][0] for n in FRUIT_NAMES])
-        lines.append(first[tree])
-        flines.append({n: fr[n][1] for n in FRUIT_NAMES})
-    return _check_trees(names, pts, lines, flines)
-
-
-def _parse_yaml(text: str) -> Orchard:
-    try:
-        root, doc = parse_yaml(text, YAML_LIMITS)
-    except DataError as exc:
-        hint = (
-            f" (a YAML orchard holds at most about {YAML_TREES:,} trees; a CSV file takes up to "
-            f"{MAX_TREES:,})"
-            if "values" in str(exc) or "nodes" in str(exc)
-            else ""
-        )
-        raise OrchardError(f"--orchard: {exc}{hint}") from None
-    if not isinstance(doc, dict) or "trees" not in doc:
-        raise OrchardError("--orchard: the YAML file needs a top-level 'trees' key")
-    node = next(v for k, v in root.value if k.value == "trees")
-    trees = doc["trees"]
-    if isinstance(trees, dict):
-        items = [
-            (label(k, 80), v, kn.start_mark.line + 1, vn)
-            for (k, v), (kn, vn) in zip(trees.items(), node.value)
-        ]
-    elif isinstance(trees, list):
-        items = [
-            (
-                label(v.get("name", f"tree {j + 1}"), 80)
-                if isinstance(v, dict)
-                else f"tree {j + 1}",
-                v,
-                vn.start_mark.line + 1,
-                vn,
-            )
-            for j, (v, vn) in enumerate(zip(trees, node.value))
-        ]
-    else:
-        raise OrchardError("--orchard: 'trees' must be a mapping or a list of trees")
-    names, pts, lines, flines = [], [], [], []
-    for name, fr, line, vn in items:
-        if not isinstance(fr, dict):
-            raise OrchardError(
-                f"--orchard: line {line}: tree {short(name, 80)} is not a mapping of fruits"
-            )
-        fr = {k: v for k, v in fr.items() if k != "name"}
-        fl = {k.value: k.start_mark.line + 1 for k, _ in vn.value} if hasattr(vn, "value") else {}
-        try:
-            f = fruit_set(fr)
-        except FruitError as exc:
-            raise OrchardError(
-                f"--orchard: line {fl.get(exc.field.split('.')[0], line)}: tree "
-                f"{short(name, 80)}: {exc}"
-            ) from None
-        names.append(name)
-        pts.append(f.array())
-        lines.append(line)
-        flines.append(fl)
-    return _check_trees(names, pts, lines, flines)
-
-
-def parse_orchard(text: str, fmt: str = "csv") -> Orchard:
-    """An :class:`Orchard` from a file's text; ``fmt`` ``"csv"`` or ``"yaml"``."""
-    if len(text.encode("utf-8")) > MAX_BYTES:
-        raise OrchardError(f"--orchard: larger than the limit of {MAX_BYTES // 2**20} MiB")
-    text = text.removeprefix("\ufeff")  # a UTF-8 byte-order mark (spreadsheet exports)
-    if fmt == "csv":
-        return _parse_csv(text)
-    if fmt in ("yaml", "yml"):
-        return _parse_yaml(text)
-    raise OrchardError(f"--orchard: unknown format {short(fmt, 40)} (csv or yaml)")
-
-
-def read_orchard(path) -> Orchard:
-    """Read an orchard file (``.csv``, ``.yaml`` / ``.yml``; a regular file of at most
-    :data:`MAX_BYTES`; YAML within :data:`YAML_LIMITS`)."""
-    path = Path(path)
-    name = shorten(path, 200)
-    fmt = path.suffix.lower().lstrip(".")
-    if fmt not in ("csv", "yaml", "yml"):
-        raise OrchardError(f"--orchard: {name}: expected a .csv or .yaml file")
-    if not os.path.lexists(path):
-        raise OrchardError(f"--orchard: cannot read {name}: no such file")
-    try:
-        raw = read_capped(path, MAX_BYTES)
-    except DataError as exc:
-        raise OrchardError(f"--orchard: {exc}") from None
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError:
-        raise OrchardError(f"--orchard: {name} is not UTF-8 text") from None
-    return parse_orchard(text, fmt)
 
 
 @dataclass(frozen=True, eq=False)
@@ -511,11 +292,9 @@ def design_orchard(orchard: Orchard, cover: float = 0.9, rule: str = "thesis") -
     try:
         cover = float(cover)
     except (TypeError, ValueError):
-        raise OrchardError(f"--cover: {short(cover, 40)} is not a number", "--cover") from None
+        raise OrchardError(f"{short(cover, 40)} is not a number", "cover") from None
     if not (0.0 < cover <= 1.0):
-        raise OrchardError(
-            f"--cover: must be a share of the trees in (0, 1], got {cover:g}", "--cover"
-        )
+        raise OrchardError(f"must be a share of the trees in (0, 1], got {cover:g}", "cover")
     pts = orchard.points
     T = len(pts)
     a, b, d = np.empty(T), np.empty(T), np.empty(T)

@@ -1,0 +1,248 @@
+"""Orchard files: the formats of :mod:`.orchard` (the design search lives there).
+
+Orchard files (:func:`read_orchard`, :func:`parse_orchard`): CSV with the header
+``tree,fruit,x,y,z`` (``x[m]`` also accepted), one fruit per line, ``#`` comments; or YAML
+``trees: {tree name: {highest: [x, y, z], ...}}`` (or a list of mappings with a ``name``), read
+with the safe loader within :data:`YAML_LIMITS`. A regular file of at most :data:`MAX_BYTES`
+bytes and :data:`MAX_TREES` trees; every error names the line and echoes values shortened.
+
+Errors are :class:`OrchardError` with the field they concern (``orchard``); the message names
+the line, the CLI and the app add their own words for the field.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import os
+from pathlib import Path
+from typing import NamedTuple
+
+import numpy as np
+
+from ..io import DataError, read_capped
+from ..safeyaml import YamlLimits, parse_yaml
+from ..textsafe import label, short, shorten
+from .fruits import FRUIT_NAMES, FruitError, fruit_set
+
+__all__ = [
+    "FieldTooLong",
+    "MAX_BYTES",
+    "MAX_TREES",
+    "Orchard",
+    "OrchardError",
+    "parse_orchard",
+    "read_orchard",
+    "YAML_LIMITS",
+    "YAML_TREES",
+]
+
+#: Largest orchard file (bytes) read.
+MAX_BYTES = 8 * 1024 * 1024
+#: Most trees in one orchard.
+MAX_TREES = 100_000
+#: What an orchard YAML file may hold: :data:`MAX_BYTES`, 10,000 aliases, 60,000 values (a tree
+#: is some 27: about 2,200 trees, read in about 2 s by the pure-Python safe loader; larger
+#: orchards as CSV) and 10 levels of nesting (a tree's coordinate is 5 deep).
+YAML_LIMITS = YamlLimits(max_bytes=MAX_BYTES, max_aliases=10_000, max_nodes=60_000, max_depth=10)
+#: Trees a YAML orchard can hold within :data:`YAML_LIMITS` (a tree is about 27 values).
+YAML_TREES = YAML_LIMITS.max_nodes // 27
+_AX = ("x", "y", "z")
+
+
+class OrchardError(ValueError):
+    """A bad orchard file or option; ``field`` names it (``orchard``, the file, or ``cover``, the
+    share of the trees); the message does not (the CLI says ``--orchard: ...``, the app
+    ``orchard: ...``)."""
+
+    def __init__(self, message: str, field: str = "orchard"):
+        super().__init__(message)
+        self.field = field
+
+
+class FieldTooLong(OrchardError):
+    """A CSV field over the csv module's limit (``csv.field_size_limit()``): not an orchard."""
+
+
+class Orchard(NamedTuple):
+    """T trees: ``names`` (T,), ``points`` (T, 5, 3) m in FRUIT_NAMES order, ``lines`` (T,)
+    the file line where each tree starts."""
+
+    names: tuple
+    points: np.ndarray
+    lines: tuple
+
+
+def _check_trees(names, pts, lines, fruit_lines) -> Orchard:
+    if not names:
+        raise OrchardError("no trees in the file")
+    if len(names) > MAX_TREES:
+        raise OrchardError(f"{len(names)} trees, the limit is {MAX_TREES}")
+    for i, name in enumerate(names):
+        try:
+            fruit_set(dict(zip(FRUIT_NAMES, pts[i])))
+        except FruitError as exc:
+            fruit = exc.field.split(".")[0]
+            line = fruit_lines[i].get(fruit, lines[i])
+            raise OrchardError(f"line {line}: tree {short(name, 80)}: {exc}") from None
+    return Orchard(tuple(names), np.asarray(pts, dtype=float), tuple(lines))
+
+
+def _cells(line: str, number: int) -> list[str]:
+    """The cells of one CSV line; a field over the csv module's limit is an error naming the
+    line (not csv's own exception)."""
+    try:
+        return next(csv.reader([line]))
+    except csv.Error as exc:
+        limit = csv.field_size_limit()
+        raise FieldTooLong(
+            f"line {number}: a field longer than {limit} characters ({shorten(exc, 80)})"
+        ) from None
+
+
+def _parse_csv(text: str) -> Orchard:
+    # lines end at \n or \r\n only (str.splitlines would also split at \f, \x1c, U+2028, ...
+    # and so number the lines differently from an editor)
+    rows = [
+        (i, ln)
+        for i, ln in enumerate((x.removesuffix("\r") for x in text.split("\n")), start=1)
+        if ln.strip() and not ln.lstrip().startswith("#")
+    ]
+    if not rows:
+        raise OrchardError("the CSV file is empty (need the header tree,fruit,x,y,z)")
+    head_line, head = rows[0]
+    cols = [c.strip().lower().replace("[m]", "") for c in _cells(head, head_line)]
+    if cols != ["tree", "fruit", "x", "y", "z"]:
+        raise OrchardError(
+            f"line {head_line}: expected the header tree,fruit,x,y,z, got {short(head.strip())}"
+        )
+    trees: dict[str, dict] = {}
+    first: dict[str, int] = {}
+    for i, ln in rows[1:]:
+        cells = [c.strip() for c in _cells(ln, i)]
+        if len(cells) != 5:
+            raise OrchardError(f"line {i}: {len(cells)} cells, expected 5 (tree,fruit,x,y,z)")
+        tree, fruit = cells[0], cells[1]
+        if not tree:
+            raise OrchardError(f"line {i}: the tree name is empty")
+        if fruit not in FRUIT_NAMES:
+            raise OrchardError(
+                f"line {i}: unknown fruit {short(fruit, 80)} (expected {', '.join(FRUIT_NAMES)})"
+            )
+        xyz = []
+        for ax, c in zip(_AX, cells[2:]):
+            try:
+                v = float(c)
+            except ValueError:
+                raise OrchardError(f"line {i}: {fruit}.{ax}: {short(c)} is not a number") from None
+            if not math.isfinite(v):
+                raise OrchardError(f"line {i}: {fruit}.{ax}: must be finite, got {short(c, 40)}")
+            xyz.append(v)
+        t = trees.setdefault(tree, {})
+        first.setdefault(tree, i)
+        if fruit in t:
+            raise OrchardError(
+                f"line {i}: tree {short(tree, 80)} has a second "
+                f"{fruit} fruit (the first is on line {t[fruit][1]})"
+            )
+        t[fruit] = (xyz, i)
+        if len(trees) > MAX_TREES:
+            raise OrchardError(f"more than {MAX_TREES} trees")
+    names, pts, lines, flines = [], [], [], []
+    for tree, fr in trees.items():
+        missing = [n for n in FRUIT_NAMES if n not in fr]
+        if missing:
+            raise OrchardError(
+                f"line {first[tree]}: tree {short(tree, 80)} lacks the {', '.join(missing)} fruit"
+            )
+        names.append(tree)
+        pts.append([fr[n][0] for n in FRUIT_NAMES])
+        lines.append(first[tree])
+        flines.append({n: fr[n][1] for n in FRUIT_NAMES})
+    return _check_trees(names, pts, lines, flines)
+
+
+def _parse_yaml(text: str) -> Orchard:
+    try:
+        root, doc = parse_yaml(text, YAML_LIMITS)
+    except DataError as exc:
+        hint = (
+            f" (a YAML orchard holds at most about {YAML_TREES:,} trees; a CSV file takes up to "
+            f"{MAX_TREES:,})"
+            if "values" in str(exc) or "nodes" in str(exc)
+            else ""
+        )
+        raise OrchardError(f"{exc}{hint}") from None
+    if not isinstance(doc, dict) or "trees" not in doc:
+        raise OrchardError("the YAML file needs a top-level 'trees' key")
+    node = next(v for k, v in root.value if k.value == "trees")
+    trees = doc["trees"]
+    if isinstance(trees, dict):
+        items = [
+            (label(k, 80), v, kn.start_mark.line + 1, vn)
+            for (k, v), (kn, vn) in zip(trees.items(), node.value)
+        ]
+    elif isinstance(trees, list):
+        items = [
+            (
+                label(v.get("name", f"tree {j + 1}"), 80)
+                if isinstance(v, dict)
+                else f"tree {j + 1}",
+                v,
+                vn.start_mark.line + 1,
+                vn,
+            )
+            for j, (v, vn) in enumerate(zip(trees, node.value))
+        ]
+    else:
+        raise OrchardError("'trees' must be a mapping or a list of trees")
+    names, pts, lines, flines = [], [], [], []
+    for name, fr, line, vn in items:
+        if not isinstance(fr, dict):
+            raise OrchardError(f"line {line}: tree {short(name, 80)} is not a mapping of fruits")
+        fr = {k: v for k, v in fr.items() if k != "name"}
+        fl = {k.value: k.start_mark.line + 1 for k, _ in vn.value} if hasattr(vn, "value") else {}
+        try:
+            f = fruit_set(fr)
+        except FruitError as exc:
+            raise OrchardError(
+                f"line {fl.get(exc.field.split('.')[0], line)}: tree {short(name, 80)}: {exc}"
+            ) from None
+        names.append(name)
+        pts.append(f.array())
+        lines.append(line)
+        flines.append(fl)
+    return _check_trees(names, pts, lines, flines)
+
+
+def parse_orchard(text: str, fmt: str = "csv") -> Orchard:
+    """An :class:`Orchard` from a file's text; ``fmt`` ``"csv"`` or ``"yaml"``."""
+    if len(text.encode("utf-8")) > MAX_BYTES:
+        raise OrchardError(f"larger than the limit of {MAX_BYTES // 2**20} MiB")
+    text = text.removeprefix("\ufeff")  # a UTF-8 byte-order mark (spreadsheet exports)
+    if fmt == "csv":
+        return _parse_csv(text)
+    if fmt in ("yaml", "yml"):
+        return _parse_yaml(text)
+    raise OrchardError(f"unknown format {short(fmt, 40)} (csv or yaml)")
+
+
+def read_orchard(path) -> Orchard:
+    """Read an orchard file (``.csv``, ``.yaml`` / ``.yml``; a regular file of at most
+    :data:`MAX_BYTES`; YAML within :data:`YAML_LIMITS`)."""
+    path = Path(path)
+    name = shorten(path, 200)
+    fmt = path.suffix.lower().lstrip(".")
+    if fmt not in ("csv", "yaml", "yml"):
+        raise OrchardError(f"{name}: expected a .csv or .yaml file")
+    if not os.path.lexists(path):
+        raise OrchardError(f"cannot read {name}: no such file")
+    try:
+        raw = read_capped(path, MAX_BYTES)
+    except DataError as exc:
+        raise OrchardError(f"{exc}") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        raise OrchardError(f"{name} is not UTF-8 text") from None
+    return parse_orchard(text, fmt)
