@@ -79,7 +79,12 @@ def pdf(tmp_path_factory) -> Path:
     missing = [t for t in POPPLER if not shutil.which(t)]
     if missing:
         pytest.skip(f"poppler-utils missing ({missing}): `make pdf` installs it when run as root")
-    return build_pdf.build(tmp_path_factory.mktemp("pdf") / "fruitarm.pdf")
+    # In its own process: Playwright's sync API refuses to run inside the asyncio loop that
+    # pytest-playwright's fixtures leave running in this one (when other browser tests ran first).
+    out = tmp_path_factory.mktemp("pdf") / "fruitarm.pdf"
+    tool = Path(build_pdf.__file__)
+    subprocess.run([sys.executable, str(tool), str(out)], check=True, cwd=tool.parent.parent)
+    return out
 
 
 @pytest.fixture(scope="module")
