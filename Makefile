@@ -21,7 +21,7 @@ $(STAMP): requirements.txt pyproject.toml
 	$(PY) -m pip install --quiet --no-deps --no-build-isolation -e .
 	touch $(STAMP)
 
-test: lint browser poppler bwrap revealjs html unit nbval
+test: lint browser poppler bwrap revealjs html assignments unit nbval
 
 # Static checks (pyproject.toml configures each): ruff lint and format over the library, tests,
 # benchmarks, tools and the book's notebooks; vulture (dead code); mypy over the library.
