@@ -70,6 +70,7 @@ from pathlib import Path
 from urllib.parse import urlsplit
 
 import pytest
+import yaml
 
 __all__ = [
     "ARTIFACTS",
@@ -86,11 +87,13 @@ __all__ = [
     "serve",
     "serving",
     "stop",
+    "toc_pages",
     "wait_for",
 ]
 
 CHROMIUM = "/usr/bin/chromium"
 ARTIFACTS = Path(__file__).resolve().parent / "artifacts"
+ROOT = Path(__file__).resolve().parent.parent  # the repository (its _toc.yml)
 LOCAL_HOSTS = ("127.0.0.1", "localhost")
 #: Navigation timeout (ms) for pages that build themselves (the book, the app, JupyterLab).
 PLAYWRIGHT_TIMEOUT = 60_000
@@ -300,3 +303,21 @@ def serve(folder: str | os.PathLike):
     )
     with serving(server) as base:
         yield base
+
+
+def toc_pages() -> list[str]:
+    """Every page of the book's _toc.yml, as paths without suffix (``book/ch3_kinematics``)."""
+    toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
+    pages = [toc["root"]]
+
+    def walk(entries):
+        for e in entries or []:
+            if "file" in e:
+                pages.append(e["file"])
+            walk(e.get("sections"))
+            walk(e.get("chapters"))
+
+    walk(toc.get("chapters"))
+    for part in toc.get("parts") or []:
+        walk(part.get("chapters"))
+    return [str(Path(p).with_suffix("")) for p in pages]

@@ -14,9 +14,8 @@ import sys
 from pathlib import Path
 
 import pytest
-import yaml
 
-from browser import ARTIFACTS, serve
+from browser import ARTIFACTS, serve, toc_pages
 
 ROOT = Path(__file__).resolve().parent.parent
 HTML = ROOT / "_build" / "html"
@@ -42,24 +41,6 @@ _SIZES = """() => {
           body: p ? parseFloat(getComputedStyle(p).fontSize) : null, small: small.length,
           maths: maths.length};
 }"""
-
-
-def toc_pages() -> list[str]:
-    """Every page of _toc.yml, as paths without suffix (``book/ch3_kinematics``)."""
-    toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
-    pages = [toc["root"]]
-
-    def walk(entries):
-        for e in entries or []:
-            if "file" in e:
-                pages.append(e["file"])
-            walk(e.get("sections"))
-            walk(e.get("chapters"))
-
-    walk(toc.get("chapters"))
-    for part in toc.get("parts") or []:
-        walk(part.get("chapters"))
-    return [str(Path(p).with_suffix("")) for p in pages]
 
 
 @pytest.fixture(scope="module")

@@ -19,32 +19,20 @@ import sys
 from pathlib import Path
 
 import pytest
-import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tools"))
 import build_pdf  # noqa: E402
 
-from browser import chromium_or_skip  # noqa: E402
+from browser import chromium_or_skip, toc_pages  # noqa: E402
 
 POPPLER = ("pdftotext", "pdfimages", "pdfinfo")
 
 
 def _toc_files() -> list[Path]:
-    toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
-    files = [toc["root"]]
-
-    def walk(entries):
-        for e in entries or []:
-            if "file" in e:
-                files.append(e["file"])
-            walk(e.get("sections"))
-
-    walk(toc.get("chapters"))
-    for part in toc.get("parts") or []:
-        walk(part.get("chapters"))
+    """The source file (.ipynb or .md) of every page of the book, in order."""
     out = []
-    for f in files:
+    for f in toc_pages():
         p = ROOT / f
         out.append(next(p.with_suffix(s) for s in (".ipynb", ".md") if p.with_suffix(s).exists()))
     return out

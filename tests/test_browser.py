@@ -24,10 +24,9 @@ import time
 from pathlib import Path
 
 import pytest
-import yaml
 from playwright.sync_api import TimeoutError as PlaywrightTimeout
 
-from browser import chromium_or_skip, screenshot, serve
+from browser import chromium_or_skip, screenshot, serve, toc_pages
 
 ROOT = Path(__file__).resolve().parent.parent
 HTML = ROOT / "_build" / "html"
@@ -100,23 +99,6 @@ _CANVAS_JS = (
 )
 
 
-def _toc_pages() -> list[str]:
-    toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
-    pages = [toc["root"]]
-
-    def walk(entries):
-        for e in entries or []:
-            if "file" in e:
-                pages.append(e["file"])
-            walk(e.get("sections"))
-            walk(e.get("chapters"))
-
-    walk(toc.get("chapters"))
-    for part in toc.get("parts") or []:
-        walk(part.get("chapters"))
-    return [str(Path(p).with_suffix("")) for p in pages]
-
-
 def _build_without_execution() -> None:
     """``tools/build_html.py``: the book from the committed outputs (``make test`` runs it
     first)."""
@@ -166,7 +148,7 @@ def _check_clean(guard) -> None:
     guard.check()
 
 
-@pytest.mark.parametrize("page_name", _toc_pages())
+@pytest.mark.parametrize("page_name", toc_pages())
 def test_page_loads_cleanly(site, page, guard, page_name):
     _open(page, site + page_name + ".html")
     _check_clean(guard)
