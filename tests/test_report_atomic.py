@@ -224,3 +224,31 @@ def test_sigterm_during_the_report_leaves_all_or_nothing(tmp_path):
             assert sorted(x.name for x in d.iterdir()) == NAMES
         else:  # 130: ended cleanly; -15: ended while Python was still starting, before any file
             assert p.returncode in (130, -signal.SIGTERM) and not d.exists(), p.returncode
+
+
+def test_an_interrupt_inside_a_finaliser_still_ends_the_command(tmp_path):
+    """Python swallows an exception raised in a finaliser (how the SIGTERM of the test above once
+    landed in a matplotlib weakref callback) and prints a traceback: the command delivers it again
+    and ends with 130, quietly. Without the hook the child would print and sleep on."""
+    code = (
+        "import sys, time, fruitarm.__main__ as m\n"
+        "class Finaliser:\n"
+        "    def __del__(self):\n"
+        "        raise KeyboardInterrupt\n"
+        "def body():\n"
+        "    Finaliser()\n"
+        "    time.sleep(60)\n"
+        "    return 0\n"
+        "m.main = body\n"
+        "sys.exit(m.run())\n"
+    )
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    p = subprocess.run(
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        timeout=30,
+        env=env,
+        cwd=tmp_path,
+    )
+    assert (p.returncode, p.stderr) == (130, "")
