@@ -25,7 +25,7 @@ from fruitarm.io import DataError
 from fruitarm.safeyaml import YAML_LIMITS, read_yaml
 
 LINE = 500  # longest stderr line (characters)
-SECONDS = 5.0  # longest run of one case
+SECONDS = 30.0  # a hang guard (a bomb runs for minutes), not a speed figure: CI may be loaded
 RSS_MB = 500  # largest peak resident memory of one CLI process
 
 
