@@ -207,7 +207,7 @@ def test_no_reachable_fruit_every_endpoint_says_so(url, monkeypatch):
     assert doc["no_cycle"].startswith("no pick cycle: the arm reaches none of the five fruits")
     assert doc["no_cycle"] in doc["warnings"] and doc["scene"]["poses"] == []
     assert doc["result"]["pick_cycle"]["fruits"] == [] and "motors" not in doc["result"]
-    for path in ("/api/report", "/api/animation"):
+    for path in ("/api/report", "/api/animation", "/api/tour", "/api/tour-animation"):
         status, body = post(url, path, {"fruits": fr})
         assert status == 200, path
         msg = " ".join(json.loads(body)["errors"].values())

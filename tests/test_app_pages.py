@@ -20,6 +20,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from browser import screenshot, stop
@@ -151,10 +152,12 @@ def touch(cdp, kind, points):
 def test_phone_layout_touch_and_help(phone_page, app):
     page = phone_page
     open_app(page, app)
+    page.wait_for_function(TOUR_SHOWN, timeout=60_000)
     assert "width=device-width" in page.get_attribute("meta[name=viewport]", "content")
-    # one column that fits 390 px: nothing wider than the screen, plots and view included
+    # one column that fits 390 px: nothing wider than the screen, plots, view and tour included
     assert page.evaluate("document.documentElement.scrollWidth") <= 390
-    for sel in ("#plot-angles", "#plot-torques", "#view3d", "#inputs", "#outputs"):
+    boxes = ("#plot-angles", "#plot-torques", "#view3d", "#inputs", "#outputs", "#tour")
+    for sel in boxes + ("#tour-play", "#tour-time", "#tour-totals", "#tour-manip"):
         box = page.locator(sel).bounding_box()
         assert box["x"] >= 0 and box["x"] + box["width"] <= 390, sel
     assert page.evaluate("parseFloat(getComputedStyle(document.body).fontSize)") >= 14
@@ -198,3 +201,75 @@ def test_phone_layout_touch_and_help(phone_page, app):
     page.evaluate("window.scrollTo(0, 0)")
     shot = screenshot(page, IMAGES / "app_phone.png")
     assert shot.stat().st_size > 20_000
+
+
+TOUR_SHOWN = "() => document.getElementById('tour').dataset.state === 'ok'"
+SCRUB = """() => {
+  const s = document.getElementById('tour-time'), out = [];
+  for (let k = 0; k <= Number(s.max); k++) {
+    s.value = String(k); s.dispatchEvent(new Event('input'));
+    out.push(JSON.parse(document.getElementById('view3d').dataset.tourTool));
+  }
+  return out;
+}"""
+
+
+def test_the_tour_section_shows_and_animates_the_tour(page, app):
+    """The picking tour of the design on the page: the numbers ``/api/tour`` gives for the
+    page's inputs, and the 3-D view's animation through the tour's own frames."""
+    open_app(page, app)
+    page.wait_for_function(TOUR_SHOWN, timeout=60_000)
+    api = page.evaluate(
+        "async () => await (await post('/api/tour', {fruits: last.result.fruits, "
+        "rule: last.rule})).json()"
+    )
+    assert api["ok"] and api["design"]["a"] == float(page.get_attribute("#out-a", "data-value"))
+    assert page.locator("#tour-order li").all_inner_texts() == api["names"]
+    t, rr = api["tour"], api["reach_and_return"]
+    rows = [r.split("\t") for r in page.inner_text("#tour-totals").splitlines()]
+    assert rows[1][1:] == [f"{t['total_time_s']:.2f}", f"{t['energy_j']:.1f}"]
+    assert rows[2][1:] == [f"{rr['total_time_s']:.2f}", f"{rr['energy_j']:.1f}"]
+    peaks = [r.split("\t") for r in page.inner_text("#tour-peaks").splitlines()[1:]]
+    for j, row in enumerate(peaks):
+        assert row[1] == f"{t['peak_torque_nm'][j]:.1f}"
+        assert row[3] == f"{api['sizing']['peak_torque_nm'][j]:.1f}"
+    manip = [r.split("\t") for r in page.inner_text("#tour-manip").splitlines()[1:]]
+    m = api["manipulability"]
+    assert [r[3] for r in manip] == [f"{v:.3f}" for v in m["inverse_condition"]]
+    assert [r[4] for r in manip] == ["yes" if v else "no" for v in m["near_singular"]]
+    # the animation: every frame of the slider is the tour's frame, fruit to fruit in order
+    frames = np.array(api["animation"]["frames"])
+    tools = np.array(page.evaluate(SCRUB))
+    np.testing.assert_allclose(tools, frames[:, -1], atol=1e-12)
+    fruits = np.array(page.evaluate("last.scene.fruits"))
+    at = np.linalg.norm(tools[:, None] - fruits[None], axis=2) < 1e-3
+    first = [int(np.argmax(at[:, i])) for i in t["order"]]
+    assert all(at[:, i].any() for i in range(5)) and first == sorted(first)
+    assert page.get_attribute("#view3d", "data-framed") == "true"
+    # playing it moves the arm along the tour in the 3-D view
+    page.evaluate(
+        "() => { const s = document.getElementById('tour-time'); s.value = '0';"
+        " s.dispatchEvent(new Event('input')); }"
+    )
+    page.click("#tour-play")
+    assert page.inner_text("#tour-play") == "Pause"
+    page.wait_for_function(
+        "() => Number(document.getElementById('view3d').dataset.tourFrame) >= 5",
+        timeout=10_000,
+    )
+    page.click("#tour-play")
+    assert page.inner_text("#tour-play") == "Play the tour"
+    # another design: another tour, of that design
+    typed(page, "in-front-x", "0.75")
+    page.wait_for_function(
+        f"() => document.getElementById('tour').dataset.state === 'ok' && "
+        f"!document.getElementById('tour-status').textContent.includes("
+        f"'{t['total_time_s']:.2f} s against')",
+        timeout=60_000,
+    )
+    again = page.evaluate(
+        "async () => await (await post('/api/tour', {fruits: last.result.fruits, "
+        "rule: last.rule})).json()"
+    )
+    rows = [r.split("\t") for r in page.inner_text("#tour-totals").splitlines()]
+    assert rows[1][1] == f"{again['tour']['total_time_s']:.2f}" != f"{t['total_time_s']:.2f}"

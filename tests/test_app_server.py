@@ -22,10 +22,14 @@ import threading
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from browser import stop
+from fruitarm.app.designer_app import app_design
 from fruitarm.designer import FRUIT_NAMES, design_arm, load_fruits
+from fruitarm.designer.manipulability import manipulability
+from fruitarm.designer.tour import picking_tour
 
 ROOT = Path(__file__).resolve().parent.parent
 #: The limits the tests run the server with: short waits for slow clients.
@@ -420,10 +424,101 @@ def test_the_page_is_static_files_under_a_strict_csp(server):
     csp = h["content-security-policy"]
     assert status == 200 and "unsafe-inline" not in csp and "script-src 'self'" in csp
     assert b"<script>" not in page and b"<style>" not in page and b"style=" not in page
-    for name, kind in (("app.js", "text/javascript"), ("app.css", "text/css")):
+    names = (
+        ("app.js", "text/javascript"),
+        ("tour.js", "text/javascript"),
+        ("app.css", "text/css"),
+    )
+    for name, kind in names:
         status, h, body = request(port, "GET", f"/static/{name}")
         assert status == 200 and h["content-type"].startswith(kind) and len(body) > 500
     for path in ("/static/index.htm", "/static/..%2Fdesigner_app.py", "/static/../server.py"):
         assert request(port, "GET", path)[0] == 404, path
     src = (ROOT / "fruitarm" / "app" / "designer_page.py").read_text()
     assert "<html" not in src and "<div" not in src and "function " not in src
+
+
+# ------------------------------------------------------------------- the picking tour (issue 18)
+def post_json(port, path, body):
+    status, _, answer = request(port, "POST", path, body)
+    return status, json.loads(answer)
+
+
+def test_the_tour_belongs_to_the_posted_design(server):
+    """``/api/tour`` plans the tour of the design ``/api/design`` answers for the same body
+    (its a, b, d, IK and motor sizing), and it is the library's tour of that design."""
+    _, port, _ = server
+    citrus = load_fruits("citrus").as_dict()
+    status, doc = post_json(port, "/api/tour", {"fruits": citrus})
+    _, page = post_json(port, "/api/design", {"fruits": citrus})
+    assert status == 200 and doc["ok"] is True and page["ok"] is True
+    assert [doc["design"][k] for k in "abd"] == [page[k] for k in "abd"]
+    assert doc["design"]["ik"] == page["cycle"]["ik"] == "closed"
+    sizing = np.array(doc["sizing"]["peak_torque_nm"])
+    np.testing.assert_allclose(sizing, page["motors"]["peak_torque"], atol=6e-4)  # rounded
+    lib = picking_tour(app_design(citrus))
+    assert doc["tour"]["order"] == lib.order.tolist()
+    assert doc["names"] == [FRUIT_NAMES[i] for i in lib.order]
+    assert doc["tour"]["total_time_s"] == pytest.approx(lib.total_time, rel=1e-12)
+    assert doc["tour"]["energy_j"] == pytest.approx(lib.energy, rel=1e-12)
+    rr = doc["reach_and_return"]
+    assert rr["total_time_s"] == pytest.approx(lib.reach_and_return["total_time"], rel=1e-12)
+    assert doc["tour"]["total_time_s"] < rr["total_time_s"]
+    assert np.all(np.array(doc["tour"]["peak_torque_nm"]) <= sizing * (1 + 1e-9))
+    m = manipulability(app_design(citrus).robot, lib.q).to_dict()
+    assert doc["manipulability"]["inverse_condition"] == pytest.approx(m["inverse_condition"])
+    # another rule, another design: the tour follows it
+    _, text = post_json(port, "/api/tour", {"fruits": citrus, "rule": "text"})
+    _, text_page = post_json(port, "/api/design", {"fruits": citrus, "rule": "text"})
+    assert text["design"]["a"] == text_page["a"] != doc["design"]["a"]
+
+
+def test_the_tour_animation_goes_fruit_to_fruit(server):
+    """The frames start and end in the ready pose, sit on each fruit in the tour's order and
+    never return to the ready pose in between (no leg of the five fruits goes via ready)."""
+    _, port, _ = server
+    _, doc = post_json(port, "/api/tour", {"fruits": PEACH})
+    _, page = post_json(port, "/api/design", {"fruits": PEACH})
+    a = doc["animation"]
+    t, frames = np.array(a["t"]), np.array(a["frames"])
+    assert frames.shape == (len(t), 8, 3) and len(t) > 100
+    np.testing.assert_allclose(np.diff(t)[:-1], 0.1, rtol=1e-9)  # 10 frames a second
+    assert 0 < t[-1] - t[-2] <= 0.1 and t[-1] == pytest.approx(doc["tour"]["total_time_s"])
+    ready = np.array(page["scene"]["ready"])
+    np.testing.assert_allclose(frames[0], ready, atol=2e-4)
+    np.testing.assert_allclose(frames[-1], ready, atol=2e-4)
+    tool, fruits = frames[:, -1], np.array(page["scene"]["fruits"])
+    at = np.linalg.norm(tool[:, None] - fruits[None], axis=2) < 1e-3  # (K, 5)
+    first = [int(np.argmax(at[:, i])) for i in doc["tour"]["order"]]
+    assert all(at[:, i].any() for i in range(5)) and first == sorted(first)
+    assert doc["tour"]["legs_via_ready"] == 0
+    between = slice(first[0], first[-1])
+    assert np.linalg.norm(frames[between] - ready, axis=(1, 2)).min() > 0.1
+
+
+def test_tour_errors_are_answered_as_the_other_endpoints(server):
+    _, port, _ = server
+    bad = dict(PEACH, highest=[PEACH["highest"][0], PEACH["highest"][1], "x"])
+    for path in ("/api/tour", "/api/design"):
+        status, doc = post_json(port, path, {"fruits": bad})
+        assert status == 200 and doc["ok"] is False and "highest" in " ".join(doc["errors"])
+        status, doc = post_json(port, path, {"fruits": PEACH, "rule": "magic"})
+        assert status == 200 and doc["ok"] is False
+        assert "rule must be one of" in " ".join(doc["errors"].values())
+    body = json.dumps({"fruits": PEACH}).encode()
+    for path in ("/api/tour", "/api/tour-animation"):
+        headers = {"Content-Type": "text/plain", "Origin": "http://evil.example"}
+        status, _, answer = request(port, "POST", path, body, headers)
+        assert status == 403 and "a POST must" in error(answer)
+        deep = json.dumps({"fruits": [[[[[[[[[[0]]]]]]]]]]}).encode()
+        own = {"Content-Type": "application/json", "Origin": f"http://127.0.0.1:{port}"}
+        status, _, answer = request(port, "POST", path, deep, own)
+        assert status == 400 and "nested" in error(answer)
+
+
+def test_the_tour_animation_page_is_the_tour(server):
+    """``/api/tour-animation``: a self-contained meshcat page of the same tour's frames."""
+    _, port, _ = server
+    status, h, page = request(port, "POST", "/api/tour-animation", {"fruits": PEACH})
+    assert status == 200 and h["content-type"].startswith("text/html")
+    assert b"Picking tour of the designed arm" in page and b"http://" not in page[:2000]

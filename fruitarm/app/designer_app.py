@@ -30,7 +30,11 @@ message}``; a bug 500 - the server keeps serving):
   the HTML report, the URDF (``fruitarm.urdf``), the meshcat animation page (text);
 - ``POST /api/orchard`` ``{"text", "format": "csv"|"yaml", "cover"}`` -> the orchard designs
   (:func:`fruitarm.designer.orchard.design_orchard`), at most :data:`ORCHARD_TREES` trees
-  (413 beyond, before the work starts).
+  (413 beyond, before the work starts);
+- ``POST /api/tour`` / ``/api/tour-animation`` the same body as ``/api/design`` -> the picking
+  tour of the same design (:mod:`.tour_api`: order, time and energy against reach-and-return,
+  peak torques against the motor sizing, the velocity kinematics at each fruit, the skeleton's
+  frames the page animates) / the tour as a meshcat page (text).
 
 >>> p = design_payload(load_fruits("peach"))
 >>> round(p["a"], 3), round(p["b"], 3), round(p["d"], 3), len(p["cycle"]["t"])
@@ -71,7 +75,7 @@ from ..viz.skeleton import skeleton
 from .designer_page import ASSETS, asset
 from .html_report import ReportError, animation_page, write_report
 from .server import HOST, LIMITS, AppServer, Guard, Limits, Refused, read_json, refusal, run
-from .tour_api import tour_payload
+from .tour_api import tour_animation, tour_payload
 
 __all__ = [
     "animation_html",
@@ -92,6 +96,8 @@ __all__ = [
     "serve",
     "show",
     "TooBig",
+    "tour_html",
+    "tour_json",
     "trees_payload",
     "urdf_text",
 ]
@@ -252,6 +258,16 @@ def animation_html(fruits, rule: str = "thesis") -> str:
     if page is None:  # pragma: no cover - meshcat is in requirements.txt
         raise ImportError("meshcat is not installed")
     return page
+
+
+def tour_json(fruits, rule: str = "thesis") -> dict:
+    """The picking tour of the app's design (:func:`.tour_api.tour_payload`)."""
+    return tour_payload(app_design(fruits, rule))
+
+
+def tour_html(fruits, rule: str = "thesis") -> str:
+    """The app's design's picking tour as a meshcat page (:func:`.tour_api.tour_animation`)."""
+    return tour_animation(app_design(fruits, rule))
 
 
 def orchard_payload(text: str, fmt: str = "csv", cover: float = 0.9) -> dict:
@@ -429,7 +445,12 @@ def make_app(server) -> Starlette:
         Route("/api/orchard", _orchard, methods=["POST"]),
         Route(
             "/api/tour",
-            _design_endpoint(tour_payload, "quick", SECONDS["design"], None),
+            _design_endpoint(tour_json, "quick", SECONDS["design"], None),
+            methods=["POST"],
+        ),
+        Route(
+            "/api/tour-animation",
+            _design_endpoint(tour_html, "heavy", SECONDS["animation"], "text/html"),
             methods=["POST"],
         ),
     ]

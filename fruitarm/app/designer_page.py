@@ -7,10 +7,13 @@ tables, the downloads and the orchard mode.
 
 Element ids the browser test reads: ``in-<fruit>-<x|y|z>``, ``err-<fruit>``, ``out-a``,
 ``out-b``, ``out-d`` (text: 3 decimals, ``data-value``: full precision), ``warnings``,
-``status``, ``plot-angles``, ``plot-torques`` (SVG), ``view3d`` (canvas), ``motors``, ``peaks``.
+``status``, ``plot-angles``, ``plot-torques`` (SVG), ``view3d`` (canvas), ``motors``, ``peaks``;
+the picking tour (``tour.js``): ``tour`` (``data-state`` ok / none), ``tour-order``,
+``tour-totals``, ``tour-peaks``, ``tour-manip``, ``tour-play``, ``tour-time`` (the frame shown:
+``view3d``'s ``data-tour-frame`` and ``data-tour-tool``).
 
 >>> sorted(ASSETS)
-['app.css', 'app.js', 'index.html']
+['app.css', 'app.js', 'index.html', 'tour.js']
 >>> b"static/app.js" in asset("index.html")
 True
 """
@@ -27,6 +30,7 @@ ASSETS = {
     "index.html": "text/html; charset=utf-8",
     "app.css": "text/css; charset=utf-8",
     "app.js": "text/javascript; charset=utf-8",
+    "tour.js": "text/javascript; charset=utf-8",
 }
 
 

@@ -28,7 +28,7 @@ from ..viz import figures_designer as F
 from ..viz import style
 from ..viz.skeleton import skeleton
 
-__all__ = ["page", "PLOTS", "ReportError", "write_report"]
+__all__ = ["animation_page", "motion_page", "page", "PLOTS", "ReportError", "write_report"]
 
 #: The PNG files of a report, in page order, with their captions.
 PLOTS = (
@@ -68,19 +68,26 @@ def animation_page(design, cycle) -> str | None:
     """The pick cycle ``cycle`` of ``design`` as a self-contained meshcat page (None without
     meshcat), the camera framing the arm, its poses at the fruits and the fruits (not inside
     the base's post); the report embeds it, the app's ``/api/animation`` serves it."""
+    return motion_page(design, cycle.t, cycle.q, cycle.qreach, "Pick cycle of the designed arm")
+
+
+def motion_page(design, t, q, poses, title: str) -> str | None:
+    """``design``'s arm moving along ``q`` (N, 3) rad at times ``t`` (N,) s as a self-contained
+    meshcat page (None without meshcat), the camera framing the fruits, the base and the arm in
+    its ready pose and in ``poses`` (P, 3) rad (those at the fruits)."""
     try:
         from ..viz import meshcat as mc  # deferred: meshcat is heavy, only for the animation
     except ImportError:  # pragma: no cover - optional helper
         return None
     vis = mc.recorder()
-    mc.add_robot(vis, design.robot, cycle.q[0], ground=0.0)
+    mc.add_robot(vis, design.robot, q[0], ground=0.0)
     mc.add_fruits(vis, design.points())
-    mc.animate(vis, design.robot, cycle.t, cycle.q)
+    mc.animate(vis, design.robot, t, q)
     pts = [design.points(), [[design.d, 0.0, 0.0], [0.0, 0.0, 0.0]]]
-    pts += [skeleton(design.robot, q) for q in (design.qready, *cycle.qreach)]
+    pts += [skeleton(design.robot, p) for p in (design.qready, *poses)]
     eye, target = view_of(np.concatenate(pts))
     mc.set_camera(vis, eye=eye, target=target)
-    return mc.static_html(vis, title="Pick cycle of the designed arm")
+    return mc.static_html(vis, title=title)
 
 
 def view_of(points, direction=(1.0, -1.1, 0.6)) -> tuple[np.ndarray, np.ndarray]:

@@ -9,6 +9,7 @@ const COLORS = ["#0072B2", "#D55E00", "#009E73"], DASH = ["", "6,3", "8,3,2,3"];
 const $ = id => document.getElementById(id);
 let trees = {}, last = null, seq = 0, shown = 0, timer = null, edited = null;
 let yaw = -0.9, pitch = 0.35, zoom = 1, busy = 0;
+let tourView = null;                            // tour.js: {path, extent, frame} to draw
 
 function el(tag, attrs, text) {
   const e = document.createElementNS(tag === "svg" || attrs.svg ? "http://www.w3.org/2000/svg"
@@ -108,6 +109,7 @@ async function update() {
   $("status").dataset.ms = String(Math.round(performance.now() - t0));
   document.body.dataset.state = "ok";
   document.body.dataset.seq = String(my);
+  document.dispatchEvent(new CustomEvent("designed"));  // tour.js: the tour of this design
 }
 function render(r) {
   for (const k of ["a", "b", "d"]) { $(`out-${k}`).textContent = r[k].toFixed(3);
@@ -229,7 +231,7 @@ function draw3d() {
   const cy = Math.cos(yaw), sy = Math.sin(yaw), cp = Math.cos(pitch), sp = Math.sin(pitch);
   // the camera frames the arm (ready pose and every pose), the fruits, the base and the trunk
   const all = [...s.fruits, ...s.ready, ...s.poses.flat(), [0, 0, 0], [s.base[0], 0, 0],
-    [0, 0, s.trunk]];
+    [0, 0, s.trunk], ...(tourView ? tourView.extent : [])];
   const lo = [0, 1, 2].map(i => Math.min(...all.map(p => p[i])));
   const hi = [0, 1, 2].map(i => Math.max(...all.map(p => p[i])));
   const ctr = [0, 1, 2].map(i => (lo[i] + hi[i]) / 2);
@@ -249,6 +251,10 @@ function draw3d() {
   line([[s.base[0], 0, 0], s.base], "#777", 5);
   for (const p of s.poses) line(p, "rgba(110,110,110,0.6)", 1.5);
   line(s.ready, "#0072B2", 3);
+  if (tourView) {                               // the tour: its tool path, the arm along it
+    g.setLineDash([4, 3]); line(tourView.path, "rgba(204,121,167,0.9)", 1.5); g.setLineDash([]);
+    if (tourView.frame) line(tourView.frame, "#CC79A7", 3.5);
+  }
   g.font = "12px sans-serif";
   const marks = s.fruits.map((p, i) => ({q: P(p), name: s.names[i]}));
   for (const m of marks) { g.fillStyle = "#E69F00"; g.beginPath();
@@ -383,7 +389,8 @@ async function init() {
     JSON.stringify(last.result, null, 2), "application/json"); });
   for (const [id, path, name, type] of [["dl-report", "/api/report", "report.html", "text/html"],
       ["dl-urdf", "/api/urdf", "arm.urdf", "application/xml"],
-      ["dl-anim", "/api/animation", "animation.html", "text/html"]])
+      ["dl-anim", "/api/animation", "animation.html", "text/html"],
+      ["dl-tour", "/api/tour-animation", "tour-animation.html", "text/html"]])
     $(id).addEventListener("click", () => download(path, name, type));
   $("orchard-run").addEventListener("click", orchard);
   const first = trees.peach ? "peach" : Object.keys(trees)[0];
