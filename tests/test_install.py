@@ -13,6 +13,8 @@ from pathlib import Path
 
 import pytest
 
+from fruitarm.app.designer_page import ASSETS
+
 ROOT = Path(__file__).resolve().parent.parent
 
 
@@ -51,9 +53,7 @@ def test_wheel_holds_the_data_and_no_repository_files(wheel):
         "fruitarm/data/trees/peach.yaml",
         "fruitarm/py.typed",
         "fruitarm/symbolic/generated/puma560.py",
-        "fruitarm/app/static/index.html",
-        "fruitarm/app/static/app.css",
-        "fruitarm/app/static/app.js",
+        *(f"fruitarm/app/static/{name}" for name in ASSETS),  # every file the page loads
     ):
         assert f in names, f
     assert not [n for n in names if n.startswith(("tests/", "book/", "data/", "benchmarks/"))]
