@@ -233,3 +233,24 @@ def test_fdyn_on_a_short_interval_where_a_joint_comes_to_rest(peach):
     u = robot.gravload(q0)
     res = robot.fdyn(np.array([0.0, 0.01]), q0, np.array([1e-3, 0.0, 0.0]), lambda t, q, qd: u)
     assert res.t.tolist() == [0.0, 0.01] and res.qd[-1, 0] == 0.0  # joint 1 stopped and stuck
+
+
+def test_the_pids_motor_damping_is_the_friction_models(peach, monkeypatch):
+    """MotorPID takes the motor-side viscous coefficient from fruitarm.friction (the module that
+    owns the friction models), not from a test of the model's name: a model registered there
+    (half the Toolbox-9 friction) changes the PID's damping gain by its own coefficient."""
+    from fruitarm import friction
+
+    def halved(G, B, Tc):
+        visc, tc = friction.rtb9(G, B, Tc)
+        return visc / 2, tc / 2
+
+    monkeypatch.setitem(friction.MODELS, "half", friction.Model(halved))
+    robot = plant(peach)
+    np.testing.assert_array_equal(friction.motor_viscous(robot), robot.B)
+    half = robot.replace(friction_model="half")
+    np.testing.assert_allclose(friction.motor_viscous(half), robot.B / 2, rtol=1e-12)
+    full, halfd = (controller("pid", r, peach.qready) for r in (robot, half))
+    expected = np.maximum(full.kd + robot.B - robot.B / 2, 0.0)  # kd = 3 J omega - B
+    np.testing.assert_allclose(halfd.kd, expected, rtol=1e-12)
+    np.testing.assert_array_equal(halfd.kp, full.kp)

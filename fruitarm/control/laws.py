@@ -15,7 +15,9 @@ With the tracking error ``e = q_r - q``, ``ed = qd_r - qd`` and the natural freq
   ready pose);
 - :class:`MotorPID` (independent joint, motor side): each motor angle ``theta = G q`` is
   controlled alone as the rotor inertia ``J = Jm + M_jj,links(q_ready) / G^2`` with viscous
-  friction ``B``: ``u_m = Kp e_m + Ki int(e_m) + Kd ed_m`` with a triple pole at ``-omega``
+  friction ``B`` (the motor-side coefficient of the model's friction model,
+  :func:`fruitarm.friction.motor_viscous`): ``u_m = Kp e_m + Ki int(e_m) + Kd ed_m`` with a
+  triple pole at ``-omega``
   (``Kp = 3 J omega^2``, ``Ki = J omega^3``, ``Kd = 3 J omega - B``); the joint receives
   ``G u_m``. It knows nothing of gravity or coupling (the integral term learns the load).
 
@@ -32,6 +34,7 @@ import numpy as np
 
 from ..dh import Robot
 from ..dynamics import friction, gravload, inertia, rne
+from ..friction import motor_viscous
 
 CONTROLLERS = ("computed-torque", "pd-gravity", "pid")
 
@@ -106,7 +109,7 @@ def controller(name: str, model: Robot, qready, omega: float = 20.0):
         return PDGravity(model, m * omega**2, 2.0 * m * omega)
     G = np.where(model.G == 0, 1.0, model.G)
     J = model.Jm + _diag(model.nomotor(), np.asarray(qready, dtype=float)) / G**2
-    B = model.B if model.friction_model == "rtb9" else np.abs(model.B)
+    B = motor_viscous(model)
     kd = np.maximum(3.0 * J * omega - B, 0.0)
     return MotorPID(3.0 * J * omega**2, J * omega**3, kd, G.copy())
 
