@@ -18,9 +18,18 @@ What each engine needs to answer the same question:
   hold), so ``qfrc_inverse`` is the rigid (or rigid + rotor) inverse dynamics.
 - **PyBullet** (``loadURDF(useFixedBase=True, flags=URDF_USE_INERTIA_FROM_FILE)`` in a
   ``DIRECT`` client; ``calculateInverseDynamics``, ``getLinkState(computeForwardKinematics=
-  True)``): the inverse dynamics run in double precision, but the link states of PyBullet's
-  wheel are single precision (``float32``: the values returned are exact ``float32`` numbers),
-  so its tool frame agrees with ``fkine`` to ~1e-7 m, not 1e-12.
+  True)``): the wheel is built with ``BT_USE_DOUBLE_PRECISION`` (bullet3 ``setup.py``), so the
+  server's multibody, its inverse dynamics and the link states it sends (``double
+  m_linkState[7 * MAX_NUM_LINKS]``, ``SendActualStateSharedMemoryStorage`` in
+  ``examples/SharedMemory/SharedMemoryCommands.h``) are double. But ``getLinkState``'s link
+  *frame* (items 4 and 5, ``worldLinkFramePosition`` / ``Orientation``) is computed on the
+  client, in ``b3GetLinkState`` (``examples/SharedMemory/PhysicsClientC_API.cpp``: ``wlf = com
+  * inertial.inverse()``), with ``b3Transform`` of ``Bullet3Common``, whose ``b3Scalar`` is
+  ``float`` unless ``B3_USE_DOUBLE_PRECISION`` (``src/Bullet3Common/b3Scalar.h``), which the
+  wheel does not define: those numbers are exact ``float32`` (~1e-7 m). Items 0-3 (the
+  centre-of-mass frame ``linkWorldPosition`` / ``Orientation`` and the local inertial frame)
+  are passed through as doubles, so :meth:`PyBulletArm.tool_pose` composes the same product in
+  float64 (numpy): the tool frame then agrees with ``fkine`` to ~1e-15 m.
 """
 
 from __future__ import annotations
@@ -101,6 +110,20 @@ def _pose(R, p) -> np.ndarray:
     T = np.eye(4)
     T[:3, :3], T[:3, 3] = R, p
     return T
+
+
+def _quat_pose(p, quat) -> np.ndarray:
+    """The pose (4, 4) of position ``p`` (3,) and unit quaternion ``quat`` (x, y, z, w), in
+    float64 (PyBullet's ``getMatrixFromQuaternion`` is float32)."""
+    x, y, z, w = np.asarray(quat, dtype=float) / np.linalg.norm(quat)
+    R = np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+    return _pose(R, np.asarray(p, dtype=float))
 
 
 # ------------------------------------------------------------------------------------ Pinocchio
@@ -217,7 +240,10 @@ class PyBulletArm(NamedTuple):
         )
 
     def tool_pose(self, q) -> np.ndarray:
-        """World pose of link ``tool`` (N, 4, 4) (float32 precision, see the module doc)."""
+        """World pose of link ``tool`` (N, 4, 4), in double precision: the centre-of-mass
+        frame and the local inertial frame ``getLinkState`` passes through as doubles,
+        composed here (``com @ inv(inertial)``) rather than by PyBullet's client in float32
+        (items 4 and 5; see the module doc)."""
         pb = load_pybullet()
         out = np.empty((len(q), 4, 4))
         for i, a in enumerate(q):
@@ -226,8 +252,21 @@ class PyBulletArm(NamedTuple):
             s = pb.getLinkState(
                 self.body, self.tool, computeForwardKinematics=True, physicsClientId=self.client
             )
-            R = np.array(pb.getMatrixFromQuaternion(s[5])).reshape(3, 3)
-            out[i] = _pose(R, s[4])
+            out[i] = _quat_pose(s[0], s[1]) @ np.linalg.inv(_quat_pose(s[2], s[3]))
+        return out
+
+    def tool_pose_float32(self, q) -> np.ndarray:
+        """World pose of link ``tool`` (N, 4, 4) as ``getLinkState`` gives it (items 4 and 5,
+        composed by PyBullet's client in float32; see the module doc)."""
+        pb = load_pybullet()
+        out = np.empty((len(q), 4, 4))
+        for i, a in enumerate(q):
+            for j, v in zip(self.joints, a):
+                pb.resetJointState(self.body, j, float(v), physicsClientId=self.client)
+            s = pb.getLinkState(
+                self.body, self.tool, computeForwardKinematics=True, physicsClientId=self.client
+            )
+            out[i] = _quat_pose(s[4], s[5])
         return out
 
     def close(self) -> None:

@@ -1,6 +1,8 @@
 """Pinocchio, MuJoCo and PyBullet read the URDF fruitarm writes with no error or warning, and
 their inverse dynamics equal the rigid ``rne`` to 1e-9 N m and their tool frame ``fkine`` to
-1e-9 m on 1,000 random states (PyBullet's link states are float32: 1e-6 m, tested as such)."""
+1e-9 m on 1,000 random states. PyBullet's ``getLinkState`` link frame (items 4, 5) is float32
+(composed by its client in ``b3Transform``); the tool frame is taken from the double items 0-3
+instead (:meth:`fruitarm.engines.PyBulletArm.tool_pose`), and the float32 one is tested as such."""
 
 import numpy as np
 import pytest
@@ -23,9 +25,9 @@ from fruitarm.urdf import to_urdf
 N = 1000
 RNE_TOL = 1e-9
 FKINE_TOL = 1e-9
-#: PyBullet returns link states as float32 numbers (its wheel's dynamics world is single
-#: precision; its inverse dynamics are double): about 6e-8 of the arm's size.
-PYBULLET_FKINE_TOL = 1e-6
+#: What PyBullet's own float32 link frame (getLinkState items 4, 5) is good for: ~6e-8 of the
+#: arm's size.
+FLOAT32_FKINE_TOL = 1e-6
 
 load_pybullet()  # its banner ("pybullet build time ...") is printed once, on import
 
@@ -85,7 +87,7 @@ def test_three_engines_agree_with_rne_and_fkine(results, key):
     for name, a in got.items():
         assert a.states == N and a.messages == ""
         assert a.rne < RNE_TOL, (name, a)
-        assert a.fkine < (PYBULLET_FKINE_TOL if name == "pybullet" else FKINE_TOL), (name, a)
+        assert a.fkine < FKINE_TOL, (name, a)
 
 
 @pytest.mark.parametrize("key", ["puma thesis", "peach arm", "random 3"])
@@ -102,17 +104,28 @@ def test_loading_prints_no_warning(key, capfd):
     assert mj.model.nv == robot.n and len(pb.joints) == robot.n
 
 
-def test_pybullet_link_states_are_float32():
-    """Why its tool frame is compared at 1e-6 m: every number it returns is a float32."""
+def test_pybullet_link_frame_is_float32_and_its_com_frame_double():
+    """Why the tool frame is composed from getLinkState's items 0-3: PyBullet's own link frame
+    (items 4, 5, ``b3GetLinkState``'s ``wlf = com * inertial.inverse()`` in float ``b3Scalar``)
+    holds exact float32 numbers and misses ``fkine`` by ~1e-7 m; the centre-of-mass frame it
+    is composed from (items 0, 1: the server's double ``m_linkState``) does not, and the
+    product in float64 meets ``fkine`` to round-off."""
     robot = ROBOTS["peach arm"]
     q = random_states(robot, 20, np.random.default_rng(3))[0]
     pb = pybullet_arm(to_urdf(robot.nomotor()), robot)
     try:
-        T = pb.tool_pose(q)
+        T32, T = pb.tool_pose_float32(q), pb.tool_pose(q)
+        s = load_pybullet().getLinkState(
+            pb.body, pb.tool, computeForwardKinematics=True, physicsClientId=pb.client
+        )
     finally:
         pb.close()
-    assert np.all(T[:, :3, 3] == T[:, :3, 3].astype(np.float32))
-    assert 1e-9 < np.abs(T - robot.fkine(q)).max() < PYBULLET_FKINE_TOL
+    assert np.all(T32[:, :3, 3] == T32[:, :3, 3].astype(np.float32))
+    assert 1e-9 < np.abs(T32 - robot.fkine(q)).max() < FLOAT32_FKINE_TOL
+    com = np.array(s[0])
+    assert np.any(com != com.astype(np.float32))  # a double, not a float32
+    assert np.abs(T - robot.fkine(q)).max() < 1e-12
+    np.testing.assert_allclose(T, T32, atol=FLOAT32_FKINE_TOL)  # the same frame
 
 
 def test_mujoco_armature_is_the_motor_inertia():
@@ -165,4 +178,4 @@ def test_random_robots_agree_in_mujoco_and_pybullet(seed):
     states = random_states(robot, 20, np.random.default_rng(seed))
     for a in compare_engines(robot, *states, ("mujoco", "pybullet")):
         assert a.rne < RNE_TOL
-        assert a.fkine < (PYBULLET_FKINE_TOL if a.engine == "pybullet" else FKINE_TOL)
+        assert a.fkine < FKINE_TOL, a

@@ -25,7 +25,8 @@ def engines_table(
 ) -> Table:
     """``{model: [Agreement, ...]}`` -> one row per model, two columns per engine: the largest
     |tau - rne| (N m) and |tool pose - fkine| (m). ``floor``: smaller values show as ``< floor``;
-    ``pose_floor``: ``{engine: floor}`` of an engine's pose column instead (PyBullet's float32).
+    ``pose_floor``: ``{engine: floor}`` of an engine's pose column instead (an engine with float32
+    poses).
     """
     models = list(results)
     engines = [a.engine for a in results[models[0]]]
