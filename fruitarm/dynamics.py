@@ -20,7 +20,6 @@ import numpy as np
 
 from . import kernels
 from .checks import joints, reals
-from .kernels import F64, ND
 from .kernels import layout as lay
 from .kinematics import fkine_all
 from .stickslip import integrate
@@ -119,11 +118,7 @@ def rne(robot, q, qd, qdd, gravity=None) -> np.ndarray:
     P, _, g = kernels.params(robot)
     if gravity is not None:
         g = _gravity(robot, g, gravity)
-    if (
-        type(q) is type(qd) is type(qdd) is ND
-        and q.ndim == qd.ndim == qdd.ndim == 1
-        and q.dtype is qd.dtype is qdd.dtype is F64
-    ):
+    if kernels.is_one3(q, qd, qdd):
         out = np.empty(P.shape[0])
         if kernels.one.rne1(P, q, qd, qdd, g, True, out) == 0:
             return out  # else the checked path below explains
@@ -152,7 +147,7 @@ def gravload(robot, q, gravity=None) -> np.ndarray:
     P, _, g = kernels.params(robot)
     if gravity is not None:
         g = _gravity(robot, g, gravity)
-    if type(q) is ND and q.ndim == 1 and q.dtype is F64:
+    if kernels.is_one(q):
         out = np.empty(P.shape[0])
         if kernels.one.gravload1(P, q, g, out) == 0:
             return out
@@ -173,7 +168,7 @@ def inertia(robot, q) -> np.ndarray:
     """
     P = kernels.params(robot)[0]
     n = P.shape[0]
-    if type(q) is ND and q.ndim == 1 and q.dtype is F64:
+    if kernels.is_one(q):
         out = np.empty((n, n))
         if kernels.one.inertia1(P, q, out) == 0:
             return out
@@ -233,11 +228,7 @@ def accel(robot, q, qd, tau) -> np.ndarray:
     True
     """
     P, _, g = kernels.params(robot)
-    if (
-        type(q) is type(qd) is type(tau) is ND
-        and q.ndim == qd.ndim == tau.ndim == 1
-        and q.dtype is qd.dtype is tau.dtype is F64
-    ):
+    if kernels.is_one3(q, qd, tau):
         out = np.empty(P.shape[0])
         if kernels.one.accel1(P, q, qd, tau, g, out) == 0:
             return out

@@ -9,7 +9,6 @@ from __future__ import annotations
 import numpy as np
 
 from . import kernels
-from .kernels import F64, ND
 
 __all__ = ["fkine", "fkine_all", "jacob0", "joint_placements"]
 
@@ -58,9 +57,9 @@ def joint_placements(robot) -> tuple[np.ndarray, np.ndarray]:
 
 def _run(robot, kernel, one, q, shape):
     """Run a kinematics kernel on q (n,) or (N, n) into a new (N, *shape) output; ``one`` is
-    its per-call entry point for a float64 (n,) array (see :data:`fruitarm.kernels.ND`)."""
+    its per-call entry point for a float64 (n,) array (see :func:`fruitarm.kernels.is_one`)."""
     P, BT, _ = kernels.params(robot)
-    if type(q) is ND and q.ndim == 1 and q.dtype is F64:
+    if kernels.is_one(q):
         out = np.empty(shape)
         if one(P, BT, q, out) == 0:
             return out  # else the checked path below explains

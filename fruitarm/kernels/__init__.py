@@ -30,6 +30,8 @@ __all__ = [
     "call",
     "F64",
     "fail",
+    "is_one",
+    "is_one3",
     "jit",
     "layout",
     "ND",
@@ -44,11 +46,25 @@ __all__ = [
 
 _ZEROS: dict = {}
 PARALLEL_MIN = 4096  # samples below which one thread does all (measured break-even)
-# One sample as float64 (n,) arrays goes straight to a per-call kernel (:mod:`._one`); anything
-# else (a batch, a list, another dtype) takes the checked batch path. The callers check with these
-# two (``type(q) is ND and q.ndim == 1 and q.dtype is F64``) because a kernel given another type
-# raises numba's TypeError, which costs ~0.1 ms.
 ND, F64 = np.ndarray, np.dtype(float)
+
+
+def is_one(q) -> bool:
+    """True when ``q`` is one sample as a float64 (n,) ndarray: the callers then go straight to a
+    per-call kernel (:mod:`._one`); anything else (a batch, a list, another dtype) takes the
+    checked batch path. Checked here, not by calling the kernel, because a kernel given another
+    type raises numba's TypeError, which costs ~0.1 ms. :func:`is_one3` for three arrays."""
+    return type(q) is ND and q.ndim == 1 and q.dtype is F64
+
+
+def is_one3(q, qd, x) -> bool:
+    """:func:`is_one` of three arrays (``q, qd`` and ``qdd`` or ``tau``), in one expression (a
+    loop over :func:`single` costs more than the per-call kernel saves)."""
+    return (
+        type(q) is type(qd) is type(x) is ND
+        and q.ndim == qd.ndim == x.ndim == 1
+        and q.dtype is qd.dtype is x.dtype is F64
+    )
 
 
 def jit():
