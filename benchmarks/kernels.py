@@ -7,7 +7,8 @@ and accel against Pinocchio's own C++ algorithms in a C++ loop over the same sam
 (benchmarks/pin_cpp.py builds it with g++; skipped with a line saying so without g++), thread
 count matched (1 vs 1, 2 vs 2), best of interleaved rounds with the spread (best-worst of the
 rounds, each round itself a best of 3), results checked equal before timing; beside it the
-figures the issue printed. Then rne and accel of N different robots in one call
+figures the issue printed; then the general D-H rne against the Puma's generated closed form
+(target within 1.5x). Then rne and accel of N different robots in one call
 (dynamics.batch_params) against N samples of one robot. Then per-call time at N = 1 (argument
 checks included) of rne, gravload, inertia, accel against pin.rnea / computeGeneralizedGravity /
 crba / aba called from Python; per-sample rne at N = 100 and 10,000 against a Python loop over
@@ -33,6 +34,7 @@ import numpy as np
 import pinocchio as pin
 from pin_cpp import run as run_cpp
 from scipy.integrate import solve_ivp
+from symbolic import compiled_closed_form
 from timing import best_interleaved, pin_loop, spread, warm_allocator
 
 import fruitarm as fa
@@ -283,6 +285,30 @@ def cpp_table(robot, rng, N=10_000, rounds=5):
             )
 
 
+def closed_form_row(rng, N=10_000):
+    """The general D-H rne kernel against the Puma's generated closed form (benchmarks/symbolic:
+    the same physics, link inertias only, compiled by numba too), one thread, N samples."""
+    rigid = fa.puma560().nomotor().nofriction("all")
+    q, qd, qdd = rng.uniform(-np.pi, np.pi, (3, N, 6))
+    out = np.empty((N, 6))
+    gen = compiled_closed_form()
+    gen(q, qd, qdd, out)
+    err = np.abs(out - dy.rne(rigid, q, qd, qdd)).max()
+    numba.set_num_threads(1)
+    t = best_interleaved(
+        {"rne": lambda: dy.rne(rigid, q, qd, qdd), "gen": lambda: gen(q, qd, qdd, out)},
+        15,
+        every=True,
+    )
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    a, b = (min(t[k]) / N * 1e9 for k in ("rne", "gen"))
+    print(
+        f"{'rne (D-H) vs closed form':28s} {a:10.0f} ns {b:10.0f} ns {a / b:8.2f}x of the closed "
+        f"form (target <= 1.5; spread {spread(t['rne'])}, {spread(t['gen'])}; "
+        f"max difference {err:.0e} N m)"
+    )
+
+
 def batch_params_rows(robot, rng, N=10_000):
     """Per-sample time of N different robots in one call (masses etc. +-20 %) against N samples
     of one robot, one thread, best of interleaved repeats."""
@@ -298,6 +324,7 @@ def batch_params_rows(robot, rng, N=10_000):
         ),
     }
     for name, (one, many) in pairs.items():
+        one(), many()  # compiled and the pages touched before the clock runs
         t = best_interleaved({"one": one, "many": many}, 7, every=True)
         a, b = (min(t[k]) / N * 1e9 for k in ("many", "one"))
         print(
@@ -315,6 +342,7 @@ def main():
     robot.rne(q, q, q)
     print(f"numba {numba.__version__}, {numba.config.NUMBA_NUM_THREADS} threads available")
     cpp_table(robot, rng)
+    closed_form_row(rng)
     batch_params_rows(robot, rng)
     print(f"{'what':28s} {'fruitarm':>13s} {'pinocchio':>13s} {'ratio':>9s}")
     n1_rows(robot, model, q, "fresh")
