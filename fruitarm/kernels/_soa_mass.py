@@ -1,0 +1,265 @@
+"""The mass matrix and forward dynamics across the lanes: :func:`inertia` (the composite-rigid-
+body algorithm) and :func:`accel` (bias torques by :mod:`._soa_rne`, then Cholesky) of a batch
+(see :mod:`._soa`; the scalar code they follow lane by lane is :mod:`._mass`).
+
+Imported only through :func:`fruitarm.kernels.jit`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from ._dynamics import trig
+from ._lanes import B, angles, block, first_bad, nonfinite, pv, robot_of, store
+from ._mass import accel_sample, inertia_one
+from ._soa_rne import inward, motor_terms, outward
+from .layout import ARM, CA, COM, INER, MASS, OFF, PRIS, SA, A, D
+
+__all__ = ["accel", "cholesky_block", "inertia", "inertia_block"]
+
+_jit = njit(cache=True, nogil=True, error_model="numpy")
+_inline = njit(cache=True, nogil=True, error_model="numpy", inline="always")
+
+
+@_inline
+def inertia_block(P, V, i0, Q, S, C, ws, st, M):
+    """``M(q)`` (n, n, B) of a block, upper triangle (rows <= columns): :func:`fruitarm.kernels.
+    _mass.inertia_one` lane by lane; ``ws`` (n, 9, B) and ``st`` (16, B) scratch (the composite
+    body: mass, h, J; then f, n)."""
+    n = P.shape[0]
+    for j in range(n):
+        pris = P[j, PRIS] != 0.0
+        off, sa, ca = P[j, OFF], P[j, SA], P[j, CA]
+        for k in range(B):
+            d = Q[j, k] + off if pris else pv(V, j, D, i0 + k)
+            ws[j, 0, k], ws[j, 1, k], ws[j, 2, k] = pv(V, j, A, i0 + k), d * sa, d * ca
+    for k in range(B):
+        for r in range(10):
+            st[r, k] = 0.0
+    for j in range(n - 1, -1, -1):
+        last = j == n - 1
+        ca1 = P[j + 1, CA] if not last else 1.0
+        sa1 = P[j + 1, SA] if not last else 0.0
+        zy, zz = P[j, SA], P[j, CA]
+        pris = P[j, PRIS] != 0.0
+        for k in range(B):
+            i = i0 + k
+            mc, hx, hy, hz = st[0, k], st[1, k], st[2, k], st[3, k]
+            J00, J01, J02 = st[4, k], st[5, k], st[6, k]
+            J11, J12, J22 = st[7, k], st[8, k], st[9, k]
+            if not last:
+                ct, stj = C[j + 1, k], S[j + 1, k]
+                R00, R01, R02 = ct, -stj * ca1, stj * sa1
+                R10, R11, R12 = stj, ct * ca1, -ct * sa1
+                R21, R22 = sa1, ca1
+                hx, hy, hz = (
+                    R00 * hx + R01 * hy + R02 * hz,
+                    R10 * hx + R11 * hy + R12 * hz,
+                    R21 * hy + R22 * hz,
+                )
+                A00 = R00 * J00 + R01 * J01 + R02 * J02
+                A01 = R00 * J01 + R01 * J11 + R02 * J12
+                A02 = R00 * J02 + R01 * J12 + R02 * J22
+                A10 = R10 * J00 + R11 * J01 + R12 * J02
+                A11 = R10 * J01 + R11 * J11 + R12 * J12
+                A12 = R10 * J02 + R11 * J12 + R12 * J22
+                A21, A22 = R21 * J11 + R22 * J12, R21 * J12 + R22 * J22
+                J00, J01, J02 = (
+                    A00 * R00 + A01 * R01 + A02 * R02,
+                    A00 * R10 + A01 * R11 + A02 * R12,
+                    A01 * R21 + A02 * R22,
+                )
+                J11, J12, J22 = (
+                    A10 * R10 + A11 * R11 + A12 * R12,
+                    A11 * R21 + A12 * R22,
+                    A21 * R21 + A22 * R22,
+                )
+            tx, ty, tz = ws[j, 0, k], ws[j, 1, k], ws[j, 2, k]
+            s = 2.0 * (hx * tx + hy * ty + hz * tz) + mc * (tx * tx + ty * ty + tz * tz)
+            J00 += s - 2.0 * tx * hx - mc * tx * tx
+            J11 += s - 2.0 * ty * hy - mc * ty * ty
+            J22 += s - 2.0 * tz * hz - mc * tz * tz
+            J01 -= tx * hy + hx * ty + mc * tx * ty
+            J02 -= tx * hz + hx * tz + mc * tx * tz
+            J12 -= ty * hz + hy * tz + mc * ty * tz
+            hx, hy, hz = hx + mc * tx, hy + mc * ty, hz + mc * tz
+            m = pv(V, j, MASS, i)
+            ux, uy = tx + pv(V, j, COM, i), ty + pv(V, j, COM + 1, i)
+            uz = tz + pv(V, j, COM + 2, i)
+            uu = ux * ux + uy * uy + uz * uz
+            J00 += pv(V, j, INER, i) + m * (uu - ux * ux)
+            J11 += pv(V, j, INER + 4, i) + m * (uu - uy * uy)
+            J22 += pv(V, j, INER + 8, i) + m * (uu - uz * uz)
+            J01 += pv(V, j, INER + 1, i) - m * ux * uy
+            J02 += pv(V, j, INER + 2, i) - m * ux * uz
+            J12 += pv(V, j, INER + 5, i) - m * uy * uz
+            hx, hy, hz = hx + m * ux, hy + m * uy, hz + m * uz
+            mc += m
+            if pris:
+                fx, fy, fz = 0.0, mc * zy, mc * zz
+                nx, ny, nz = hy * zz - hz * zy, -hx * zz, hx * zy
+                v = zy * fy + zz * fz
+            else:
+                fx, fy, fz = zy * hz - zz * hy, zz * hx, -zy * hx
+                nx, ny, nz = J01 * zy + J02 * zz, J11 * zy + J12 * zz, J12 * zy + J22 * zz
+                v = zy * ny + zz * nz
+            M[j, j, k] = v + pv(V, j, ARM, i)
+            st[0, k], st[1, k], st[2, k], st[3, k] = mc, hx, hy, hz
+            st[4, k], st[5, k], st[6, k] = J00, J01, J02
+            st[7, k], st[8, k], st[9, k] = J11, J12, J22
+            st[10, k], st[11, k], st[12, k] = fx, fy, fz
+            st[13, k], st[14, k], st[15, k] = nx, ny, nz
+        for r in range(j - 1, -1, -1):  # inward, as in rne_core
+            ca, sa = P[r + 1, CA], P[r + 1, SA]
+            prisr = P[r, PRIS] != 0.0
+            zyr, zzr = P[r, SA], P[r, CA]
+            for k in range(B):
+                fx, fy, fz = st[10, k], st[11, k], st[12, k]
+                nx, ny, nz = st[13, k], st[14, k], st[15, k]
+                ct, stj = C[r + 1, k], S[r + 1, k]
+                y = ca * fy - sa * fz
+                fx, fy, fz = ct * fx - stj * y, stj * fx + ct * y, sa * fy + ca * fz
+                y = ca * ny - sa * nz
+                nx, ny, nz = ct * nx - stj * y, stj * nx + ct * y, sa * ny + ca * nz
+                px, py, pz = ws[r, 0, k], ws[r, 1, k], ws[r, 2, k]
+                nx += py * fz - pz * fy
+                ny += pz * fx - px * fz
+                nz += px * fy - py * fx
+                v = zyr * fy + zzr * fz if prisr else zyr * ny + zzr * nz
+                M[r, j, k] = v  # the upper triangle only (one store: the lanes vectorise)
+                st[10, k], st[11, k], st[12, k] = fx, fy, fz
+                st[13, k], st[14, k], st[15, k] = nx, ny, nz
+
+
+@_jit
+def inertia(P, V, base, q, out):
+    """Joint-space inertia (N, n, n) as :func:`fruitarm.kernels._mass.inertia`, by blocks."""
+    if nonfinite(q):
+        return 1
+    n, N = P.shape[0], out.shape[0]
+    sq = q.shape[0] > 1
+    X, S, C = np.empty((n, B)), np.empty((n, B)), np.empty((n, B))
+    st, ws, M = np.empty((16, B)), np.empty((n, 9, B)), np.empty((n, n, B))
+    for b in range(N // B):
+        i0 = b * B
+        angles(P, q, i0, sq, X, S, C)
+        block(q, i0, sq, X)
+        inertia_block(P, V, base + i0, X, S, C, ws, st, M)
+        for r in range(n):
+            for c in range(n):
+                rr, cc = min(r, c), max(r, c)
+                for k in range(B):
+                    out[i0 + k, r, c] = M[rr, cc, k]
+    cs, w1, Pi = np.empty((n, 2)), np.empty((n, 9)), np.empty(P.shape)
+    for i in range(N - N % B, N):
+        Ps = robot_of(P, V, base + i, Pi)
+        qi = q[i if sq else 0]
+        trig(Ps, qi, cs)
+        inertia_one(Ps, cs, qi, w1, out[i])
+    return -1 if nonfinite(out) else 0
+
+
+@_inline
+def cholesky_block(M, T, L, Ld, acc, rel, scale):
+    """Solve ``M x = T`` lane by lane (T becomes x) as :func:`fruitarm.kernels._mass.
+    cholesky_solve`, from the upper triangle of ``M`` (n, n, B); ``L`` (n, n, B), ``Ld`` (n, B)
+    (its diagonal), ``acc`` and ``scale`` (B,) scratch: every lane loop writes one array and reads
+    others, so that it vectorises. Returns how many pivots were not above ``rel`` times their
+    lane's largest diagonal element (0: every lane solved)."""
+    n = M.shape[0]
+    for k in range(B):
+        scale[k] = 0.0
+    for r in range(n):
+        for k in range(B):
+            scale[k] = max(scale[k], abs(M[r, r, k]))
+    for k in range(B):
+        scale[k] = rel * scale[k] if scale[k] > 0.0 else 1e-300
+    bad = 0
+    for r in range(n):
+        for c in range(r + 1):
+            for k in range(B):
+                acc[k] = M[c, r, k]
+            for m in range(c):
+                for k in range(B):
+                    acc[k] -= L[r, m, k] * L[c, m, k]
+            if r == c:
+                for k in range(B):
+                    ok = acc[k] > scale[k]
+                    bad += not ok
+                    Ld[r, k] = math.sqrt(acc[k] if ok else 1.0)
+                for k in range(B):
+                    L[r, r, k] = Ld[r, k]
+            else:
+                for k in range(B):
+                    L[r, c, k] = acc[k] / Ld[c, k]
+    for r in range(n):
+        for k in range(B):
+            acc[k] = T[r, k]
+        for m in range(r):
+            for k in range(B):
+                acc[k] -= L[r, m, k] * T[m, k]
+        for k in range(B):
+            T[r, k] = acc[k] / Ld[r, k]
+    for r in range(n - 1, -1, -1):
+        for k in range(B):
+            acc[k] = T[r, k]
+        for m in range(r + 1, n):
+            for k in range(B):
+                acc[k] -= L[m, r, k] * T[m, k]
+        for k in range(B):
+            T[r, k] = acc[k] / Ld[r, k]
+    return bad
+
+
+@_jit
+def accel(P, V, base, q, qd, tau, g, out):
+    """Forward dynamics (N, n) as :func:`fruitarm.kernels._mass.accel`, by blocks; a block with
+    a singular mass matrix is redone by the scalar code, which names the sample and joint."""
+    bad = first_bad(q, qd, tau)
+    if bad:
+        return bad
+    n, N = P.shape[0], out.shape[0]
+    sq, sv, st_ = q.shape[0] > 1, qd.shape[0] > 1, tau.shape[0] > 1
+    X, S, C = np.empty((n, B)), np.empty((n, B)), np.empty((n, B))
+    QD, Z, T, U = np.empty((n, B)), np.zeros((n, B)), np.empty((n, B)), np.empty((n, B))
+    st, ws = np.empty((16, B)), np.empty((n, 9, B))
+    M, L, Ld = np.empty((n, n, B)), np.empty((n, n, B)), np.empty((n, B))
+    acc, scale = np.empty(B), np.empty(B)
+    cs, w1, z1, Pi = np.empty((n, 2)), np.empty((n, 9)), np.zeros(n), np.empty(P.shape)
+    M1, L1 = np.empty((n, n)), np.empty((n, n))
+    for b in range(N // B):
+        i0 = b * B
+        angles(P, q, i0, sq, X, S, C)
+        block(q, i0, sq, X)
+        block(qd, i0, sv, QD)
+        block(tau, i0, st_, U)
+        outward(P, V, base + i0, X, S, C, QD, Z, g[0], g[1], g[2], st, ws)
+        inward(P, V, base + i0, S, C, ws, st, T)
+        motor_terms(P, V, base + i0, QD, Z, T)
+        for j in range(n):
+            for k in range(B):
+                T[j, k] = U[j, k] - T[j, k]
+        inertia_block(P, V, base + i0, X, S, C, ws, st, M)
+        if cholesky_block(M, T, L, Ld, acc, 1e-14, scale) == 0:
+            store(T, i0, out)
+            continue
+        for i in range(i0, i0 + B):  # a pivot too small: the scalar code decides and names it
+            Ps = robot_of(P, V, base + i, Pi)
+            j = accel_sample(
+                Ps, q[i if sq else 0], qd[i if sv else 0], tau[i if st_ else 0], g,
+                cs, w1, z1, M1, L1, out[i],
+            )  # fmt: skip
+            if j >= 0:
+                return -2 - (i * n + j)
+    for i in range(N - N % B, N):
+        Ps = robot_of(P, V, base + i, Pi)
+        j = accel_sample(
+            Ps, q[i if sq else 0], qd[i if sv else 0], tau[i if st_ else 0], g,
+            cs, w1, z1, M1, L1, out[i],
+        )  # fmt: skip
+        if j >= 0:
+            return -2 - (i * n + j)
+    return -1 if nonfinite(out) else 0
