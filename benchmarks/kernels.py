@@ -9,7 +9,7 @@ count matched (1 vs 1, 2 vs 2), best of interleaved rounds with the spread (best
 rounds, each round itself a best of 3), results checked equal before timing; beside it the
 figures the issue printed; then the general D-H rne against the Puma's generated closed form
 (target within 1.5x). Then rne and accel of N different robots in one call
-(dynamics.batch_params) against N samples of one robot. Then per-call time at N = 1 (argument
+(fruitarm.batch) against N samples of one robot. Then per-call time at N = 1 (argument
 checks included) of rne, gravload, inertia, accel against pin.rnea / computeGeneralizedGravity /
 crba / aba called from Python; per-sample rne at N = 100 and 10,000 against a Python loop over
 pin.rnea (one thread each); "fresh" is this process before glibc's allocator has seen a large
@@ -38,6 +38,7 @@ from symbolic import compiled_closed_form
 from timing import best_interleaved, pin_loop, spread, warm_allocator
 
 import fruitarm as fa
+from fruitarm import batch as bt
 from fruitarm import dynamics as dy
 from fruitarm.pinocchio import to_pinocchio
 
@@ -312,15 +313,15 @@ def closed_form_row(rng, N=10_000):
 def batch_params_rows(robot, rng, N=10_000):
     """Per-sample time of N different robots in one call (masses etc. +-20 %) against N samples
     of one robot, one thread, best of interleaved repeats."""
-    p = dy.robot_params(robot) * rng.uniform(0.8, 1.2, (N, robot.n, 10))
-    batch = dy.batch_params(robot, p)
+    p = bt.robot_params(robot) * rng.uniform(0.8, 1.2, (N, robot.n, 10))
+    batch = bt.batch_params(robot, p)
     q, qd, qdd = rng.uniform(-np.pi, np.pi, (3, N, robot.n))
     numba.set_num_threads(1)
     pairs = {
-        "rne": (lambda: dy.rne(robot, q, qd, qdd), lambda: dy.rne_batch_params(batch, q, qd, qdd)),
+        "rne": (lambda: dy.rne(robot, q, qd, qdd), lambda: bt.rne_batch_params(batch, q, qd, qdd)),
         "accel": (
             lambda: dy.accel(robot, q, qd, qdd),
-            lambda: dy.accel_batch_params(batch, q, qd, qdd),
+            lambda: bt.accel_batch_params(batch, q, qd, qdd),
         ),
     }
     for name, (one, many) in pairs.items():

@@ -1,4 +1,4 @@
-"""Batches over robots (fruitarm.dynamics.batch_params and the *_batch_params functions): one
+"""Batches over robots (fruitarm.batch.batch_params and the *_batch_params functions): one
 call, every sample its own inertial parameters and D-H lengths, equal to N separate Robots."""
 
 import numpy as np
@@ -7,7 +7,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import fruitarm as fa
-from fruitarm import dynamics as dy
+from fruitarm import batch as bt
 from fruitarm import kernels
 from test_kernels import random_robot
 
@@ -42,56 +42,56 @@ def test_batch_over_robots_equals_separate_robots(n, seed, N, lengths):
     robot = random_robot(n, seed)
     robots = _variants(robot, N, rng, lengths)
     q, qd, qdd = rng.uniform(-2, 2, (3, N, n))
-    params = np.stack([dy.robot_params(r) for r in robots])
+    params = np.stack([bt.robot_params(r) for r in robots])
     a = np.stack([r.a for r in robots]) if lengths else None
     d = np.stack([r.d for r in robots]) if lengths else None
-    for batch in (dy.batch_params(robot, params, a=a, d=d), dy.robots_batch(robots)):
+    for batch in (bt.batch_params(robot, params, a=a, d=d), bt.robots_batch(robots)):
         one = np.array([r.rne(q[i], qd[i], qdd[i]) for i, r in enumerate(robots)])
-        assert _rel(dy.rne_batch_params(batch, q, qd, qdd), one) <= 1e-14
+        assert _rel(bt.rne_batch_params(batch, q, qd, qdd), one) <= 1e-14
         one = np.array([r.gravload(q[i]) for i, r in enumerate(robots)])
-        assert _rel(dy.gravload_batch_params(batch, q), one) <= 1e-14
+        assert _rel(bt.gravload_batch_params(batch, q), one) <= 1e-14
         one = np.array([r.inertia(q[i]) for i, r in enumerate(robots)])
-        assert _rel(dy.inertia_batch_params(batch, q), one) <= 1e-14
+        assert _rel(bt.inertia_batch_params(batch, q), one) <= 1e-14
         one = np.array([r.accel(q[i], qd[i], qdd[i]) for i, r in enumerate(robots)])
         cond = max(np.linalg.cond(r.inertia(q[i])) for i, r in enumerate(robots))
-        assert _rel(dy.accel_batch_params(batch, q, qd, qdd), one) <= 1e-14 * cond
+        assert _rel(bt.accel_batch_params(batch, q, qd, qdd), one) <= 1e-14 * cond
 
 
 def test_threaded_batch_over_robots_and_errors():
     robot = fa.puma560()
     rng = np.random.default_rng(1)
     N = kernels.PARALLEL_MIN + 21
-    p = np.tile(dy.robot_params(robot), (N, 1, 1)) * rng.uniform(0.8, 1.2, (N, 6, 10))
-    batch = dy.batch_params(robot, p)
+    p = np.tile(bt.robot_params(robot), (N, 1, 1)) * rng.uniform(0.8, 1.2, (N, 6, 10))
+    batch = bt.batch_params(robot, p)
     q = rng.uniform(-2, 2, (N, 6))
-    tau = dy.rne_batch_params(batch, q, q, q)
+    tau = bt.rne_batch_params(batch, q, q, q)
     for i in (0, 17, N // 2 + 3, N - 1):
         ri = robot.replace(
             mass=p[i, :, 0],
             com=p[i, :, 1:4],
-            link_inertia=dy.batch_params(robot, p[i : i + 1]).V[:, 11:20, 0].reshape(6, 3, 3),
+            link_inertia=bt.batch_params(robot, p[i : i + 1]).V[:, 11:20, 0].reshape(6, 3, 3),
         )
         assert _rel(tau[i], ri.rne(q[i], q[i], q[i])) <= 1e-14
     q[N - 5, 2] = np.nan
     with pytest.raises(ValueError, match=rf"q must be finite, got nan at index \({N - 5}, 2\)"):
-        dy.gravload_batch_params(batch, q)
+        bt.gravload_batch_params(batch, q)
     with pytest.raises(ValueError, match=r"params must have shape \(N, 6, 10\)"):
-        dy.batch_params(robot, p[:, :, :9])
+        bt.batch_params(robot, p[:, :, :9])
     with pytest.raises(ValueError, match=r"params\[0, 1, 0\] \(a mass\) must be >= 0"):
         bad = p[:2].copy()
         bad[0, 1, 0] = -1.0
-        dy.batch_params(robot, bad)
+        bt.batch_params(robot, bad)
     with pytest.raises(ValueError, match="q has 3 samples, the batch"):
-        dy.rne_batch_params(batch, q[:3], q[:3], q[:3])
+        bt.rne_batch_params(batch, q[:3], q[:3], q[:3])
     with pytest.raises(ValueError, match="one structure"):
-        dy.robots_batch([robot, robot.replace(alpha=robot.alpha + 0.1)])
+        bt.robots_batch([robot, robot.replace(alpha=robot.alpha + 0.1)])
     tipped = np.eye(4)
     tipped[:3, :3] = [[1, 0, 0], [0, 0, -1], [0, 1, 0]]  # about x: gravity turns in the base
     with pytest.raises(ValueError, match="gravity in its base frame"):
-        dy.robots_batch([robot, robot.replace(base=tipped)])
+        bt.robots_batch([robot, robot.replace(base=tipped)])
     moved = np.eye(4)
     moved[:3, :3] = [[0, -1, 0], [1, 0, 0], [0, 0, 1]]  # about the vertical, and moved
     moved[:3, 3] = [0.3, -0.2, 0.5]
     other = robot.replace(base=moved)
-    tau = dy.rne_batch_params(dy.robots_batch([robot, other]), q[:2], q[:2], q[:2])
+    tau = bt.rne_batch_params(bt.robots_batch([robot, other]), q[:2], q[:2], q[:2])
     assert _rel(tau[1], other.rne(q[1], q[1], q[1])) <= 1e-14

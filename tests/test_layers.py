@@ -26,6 +26,7 @@ CORE = (
     "ikine_analytic",
     "trajectory",
     "dynamics",
+    "batch",
     "friction",
     "fastmath",
     "io",

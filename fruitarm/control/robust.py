@@ -10,7 +10,7 @@ the whole batch. Coulomb friction enters as ``Tc sign(qd)`` at each stage (no st
 phases: near rest it chatters within ``dt Tc / M``; :func:`simulate_batch` with the exact
 model is checked against the stick-slip simulation of :func:`.closed_loop.simulate` in the tests).
 The controllers' model torques are one call of the batch kernels over robots
-(:func:`fruitarm.dynamics.rne_batch_params`: draw i's state with draw i's model).
+(:func:`fruitarm.batch.rne_batch_params`: draw i's state with draw i's model).
 """
 
 from __future__ import annotations
@@ -19,14 +19,9 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ..batch import gravload_batch_params, rne_batch_params, robots_batch
 from ..designer.motion import Motion
-from ..dynamics import (
-    accel,
-    friction,
-    gravload_batch_params,
-    rne_batch_params,
-    robots_batch,
-)
+from ..dynamics import accel, friction
 from .laws import controller
 
 
