@@ -11,7 +11,6 @@ that robot (tested to 1e-14 against N separate robots).
 
 from __future__ import annotations
 
-import threading
 from typing import NamedTuple
 
 import numpy as np
@@ -152,26 +151,9 @@ def _run_batch(batch, what, kernel, names, values, tail, shape):
     if M not in (1, N):
         raise ValueError(f"{names[0]} has {M} samples, the batch {N} robots")
     out = np.empty((N,) + shape)
-    k = kernels.threads() if N >= kernels.PARALLEL_MIN else 1
-    edges = np.linspace(0, N, k + 1).astype(int)
-    status = [0] * k
-
-    def work(c):
-        lo, hi = edges[c], edges[c + 1]
-        part = [a if a.shape[0] == 1 else a[lo:hi] for a in ins]
-        status[c] = kernel(P, V, int(lo), *part, *tail, out[lo:hi])
-        if status[c] <= -2:
-            status[c] -= int(lo) * n
-
-    pool = [threading.Thread(target=work, args=(c,)) for c in range(1, k)]
-    for t in pool:
-        t.start()
-    work(0)
-    for t in pool:
-        t.join()
-    bad = [s for s in status if s > 0] or [s for s in status if s != 0]
-    if bad:
-        kernels.fail(min(bad) if bad[0] > 0 else bad[0], what, n, names, ins, out, values)
+    status = kernels.call(kernel, (P, V), ins, tail, out, based=True)
+    if status:
+        kernels.fail(status, what, n, names, ins, out, values)
     return out
 
 

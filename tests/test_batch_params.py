@@ -95,3 +95,15 @@ def test_threaded_batch_over_robots_and_errors():
     other = robot.replace(base=moved)
     tau = bt.rne_batch_params(bt.robots_batch([robot, other]), q[:2], q[:2], q[:2])
     assert _rel(tau[1], other.rne(q[1], q[1], q[1])) <= 1e-14
+
+
+def test_a_singular_robot_in_the_second_chunk_is_named_by_its_sample():
+    """A robot of the batch that moves no mass at joint 6 (no armature either): accel names its
+    sample in the whole batch (the threads' chunk offsets added), not in its chunk."""
+    robot = fa.puma560().nomotor()
+    N = kernels.PARALLEL_MIN + 21
+    p = np.tile(bt.robot_params(robot), (N, 1, 1))
+    p[N - 3, 5, :] = 0.0  # link 6 of robot N - 3: no mass, no inertia
+    q = np.random.default_rng(2).uniform(-2, 2, (N, 6))
+    with pytest.raises(ValueError, match=rf"sample {N - 3}\b.*joint 6|joint 6.*sample {N - 3}\b"):
+        bt.accel_batch_params(bt.batch_params(robot, p), q, q, q)

@@ -178,21 +178,23 @@ def threads() -> int:
     return numba.get_num_threads()
 
 
-def call(kernel, head: tuple, ins: list, tail: tuple, out: np.ndarray) -> int:
+def call(kernel, head: tuple, ins: list, tail: tuple, out: np.ndarray, based: bool = False) -> int:
     """Run ``kernel(*head, *ins, *tail, out)``; large N in one chunk per thread.
 
-    Returns the kernel's status; a singular-sample status is shifted to the batch's index."""
+    ``based``: the kernel takes, after ``head``, the index of its chunk's first sample (the lane
+    kernels' ``base``: a batch over robots reads each chunk's robots in place). Returns the
+    kernel's status; a singular-sample status is shifted to the batch's index."""
     N = out.shape[0]
     k = threads() if N >= PARALLEL_MIN else 1
     if k <= 1:
-        return kernel(*head, *ins, *tail, out)
+        return kernel(*head, *((0,) if based else ()), *ins, *tail, out)
     edges = np.linspace(0, N, k + 1).astype(int)
     status = [0] * k
 
     def work(c):
-        lo, hi = edges[c], edges[c + 1]
+        lo, hi = int(edges[c]), int(edges[c + 1])
         part = [a if a.shape[0] == 1 else a[lo:hi] for a in ins]
-        status[c] = kernel(*head, *part, *tail, out[lo:hi])
+        status[c] = kernel(*head, *((lo,) if based else ()), *part, *tail, out[lo:hi])
 
     pool = [threading.Thread(target=work, args=(c,)) for c in range(1, k)]
     for t in pool:
