@@ -333,3 +333,30 @@ def test_gravity_is_given_in_the_world_frame():
     np.testing.assert_allclose(g_base, [0, -9.81, 0], atol=1e-15)
     np.testing.assert_allclose(turned.gravload(q), PUMA.gravload(q, gravity=g_base), atol=1e-12)
     np.testing.assert_allclose(turned.gravload(q, gravity=[0, 0, -9.81]), turned.gravload(q))
+
+
+def _threaded_rne_in_child(conn):
+    r = fa.puma560()
+    q = np.linspace(-2, 2, 6 * (kernels.PARALLEL_MIN + 3)).reshape(-1, 6)
+    conn.send(dy.rne(r, q, q, q))
+
+
+def test_a_forked_child_runs_threaded_batches_after_its_parent():
+    """The chunks of a large batch run on a pool of threads kept for the process; a child forked
+    after the parent made it (multiprocessing's default on Linux) has none of those threads and
+    must make its own, not wait forever on the parent's."""
+    import multiprocessing
+
+    r = fa.puma560()
+    q = np.linspace(-2, 2, 6 * (kernels.PARALLEL_MIN + 3)).reshape(-1, 6)
+    want = dy.rne(r, q, q, q)  # makes the pool here (2 threads on the CI machine)
+    ctx = multiprocessing.get_context("fork")
+    a, b = ctx.Pipe()
+    p = ctx.Process(target=_threaded_rne_in_child, args=(b,))
+    p.start()
+    got = a.recv() if a.poll(120) else None
+    p.join(30)
+    if p.is_alive():
+        p.kill()
+    assert got is not None and p.exitcode == 0
+    assert np.array_equal(got, want)

@@ -8,8 +8,10 @@ compiled, a few minutes for all) on the first call of
 numba's ``cache=True`` stores the machine code beside the modules (``__pycache__``).
 
 Large batches are split into contiguous chunks, one per thread (``numba.get_num_threads()``,
-set with ``NUMBA_NUM_THREADS`` or ``numba.set_num_threads``); the kernels release the GIL and
-allocate only their output and a few n-sized scratch arrays, so memory stays at the output size.
+set with ``NUMBA_NUM_THREADS`` or ``numba.set_num_threads``), run by a pool of threads kept for
+the process (:func:`_pool`: starting a thread costs ~0.1 ms, a tenth of a 10,000-sample call);
+the kernels release the GIL and allocate only their output and a few n-sized scratch arrays, so
+memory stays at the output size.
 
 >>> from fruitarm import puma560
 >>> P, BT, g = params(puma560())
@@ -19,7 +21,9 @@ allocate only their output and a few n-sized scratch arrays, so memory stays at 
 
 from __future__ import annotations
 
+import os
 import threading
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
@@ -178,6 +182,34 @@ def threads() -> int:
     return numba.get_num_threads()
 
 
+_POOL: dict = {}
+_POOL_LOCK = threading.Lock()
+
+
+def _pool(workers: int) -> ThreadPoolExecutor:
+    """The process's pool of at least ``workers`` threads for :func:`call`'s chunks (the caller's
+    thread runs the first chunk). A forked child forgets its parent's (:func:`_forget_pool`)."""
+    with _POOL_LOCK:
+        size, pool = _POOL.get("pool", (0, None))
+        if pool is None or size < workers:
+            if pool is not None:
+                pool.shutdown(wait=False)
+            pool = ThreadPoolExecutor(workers, thread_name_prefix="fruitarm-kernel")
+            _POOL["pool"] = (workers, pool)
+        return pool
+
+
+def _forget_pool() -> None:
+    """In a forked child: the parent's pool threads do not exist there, and its lock may have
+    been held by one of them at the fork; start with neither."""
+    global _POOL_LOCK
+    _POOL.clear()
+    _POOL_LOCK = threading.Lock()
+
+
+os.register_at_fork(after_in_child=_forget_pool)
+
+
 def call(kernel, head: tuple, ins: list, tail: tuple, out: np.ndarray, based: bool = False) -> int:
     """Run ``kernel(*head, *ins, *tail, out)``; large N in one chunk per thread.
 
@@ -196,12 +228,11 @@ def call(kernel, head: tuple, ins: list, tail: tuple, out: np.ndarray, based: bo
         part = [a if a.shape[0] == 1 else a[lo:hi] for a in ins]
         status[c] = kernel(*head, *((lo,) if based else ()), *part, *tail, out[lo:hi])
 
-    pool = [threading.Thread(target=work, args=(c,)) for c in range(1, k)]
-    for t in pool:
-        t.start()
+    pool = _pool(k - 1)
+    done = [pool.submit(work, c) for c in range(1, k)]
     work(0)
-    for t in pool:
-        t.join()
+    for f in done:
+        f.result()
     bad = [s for s in status if s > 0]
     if bad:
         return min(bad)
