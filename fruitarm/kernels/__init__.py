@@ -8,8 +8,10 @@ compiled, a few minutes for all) on the first call of
 numba's ``cache=True`` stores the machine code beside the modules (``__pycache__``).
 
 Large batches are split into contiguous chunks, one per thread (``numba.get_num_threads()``,
-set with ``NUMBA_NUM_THREADS`` or ``numba.set_num_threads``); the kernels release the GIL and
-allocate only their output and a few n-sized scratch arrays, so memory stays at the output size.
+set with ``NUMBA_NUM_THREADS`` or ``numba.set_num_threads``), run by a pool of threads kept for
+the process (:func:`_pool`: starting a thread costs ~0.1 ms, a tenth of a 10,000-sample call);
+the kernels release the GIL and allocate only their output and a few n-sized scratch arrays, so
+memory stays at the output size.
 
 >>> from fruitarm import puma560
 >>> P, BT, g = params(puma560())
@@ -19,7 +21,9 @@ allocate only their output and a few n-sized scratch arrays, so memory stays at 
 
 from __future__ import annotations
 
+import os
 import threading
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
@@ -30,6 +34,8 @@ __all__ = [
     "call",
     "F64",
     "fail",
+    "is_one",
+    "is_one3",
     "jit",
     "layout",
     "ND",
@@ -44,11 +50,25 @@ __all__ = [
 
 _ZEROS: dict = {}
 PARALLEL_MIN = 4096  # samples below which one thread does all (measured break-even)
-# One sample as float64 (n,) arrays goes straight to a per-call kernel (:mod:`._one`); anything
-# else (a batch, a list, another dtype) takes the checked batch path. The callers check with these
-# two (``type(q) is ND and q.ndim == 1 and q.dtype is F64``) because a kernel given another type
-# raises numba's TypeError, which costs ~0.1 ms.
 ND, F64 = np.ndarray, np.dtype(float)
+
+
+def is_one(q) -> bool:
+    """True when ``q`` is one sample as a float64 (n,) ndarray: the callers then go straight to a
+    per-call kernel (:mod:`._one`); anything else (a batch, a list, another dtype) takes the
+    checked batch path. Checked here, not by calling the kernel, because a kernel given another
+    type raises numba's TypeError, which costs ~0.1 ms. :func:`is_one3` for three arrays."""
+    return type(q) is ND and q.ndim == 1 and q.dtype is F64
+
+
+def is_one3(q, qd, x) -> bool:
+    """:func:`is_one` of three arrays (``q, qd`` and ``qdd`` or ``tau``), in one expression (a
+    loop over :func:`single` costs more than the per-call kernel saves)."""
+    return (
+        type(q) is type(qd) is type(x) is ND
+        and q.ndim == qd.ndim == x.ndim == 1
+        and q.dtype is qd.dtype is x.dtype is F64
+    )
 
 
 def jit():
@@ -162,28 +182,57 @@ def threads() -> int:
     return numba.get_num_threads()
 
 
-def call(kernel, head: tuple, ins: list, tail: tuple, out: np.ndarray) -> int:
+_POOL: dict = {}
+_POOL_LOCK = threading.Lock()
+
+
+def _pool(workers: int) -> ThreadPoolExecutor:
+    """The process's pool of at least ``workers`` threads for :func:`call`'s chunks (the caller's
+    thread runs the first chunk). A forked child forgets its parent's (:func:`_forget_pool`)."""
+    with _POOL_LOCK:
+        size, pool = _POOL.get("pool", (0, None))
+        if pool is None or size < workers:
+            if pool is not None:
+                pool.shutdown(wait=False)
+            pool = ThreadPoolExecutor(workers, thread_name_prefix="fruitarm-kernel")
+            _POOL["pool"] = (workers, pool)
+        return pool
+
+
+def _forget_pool() -> None:
+    """In a forked child: the parent's pool threads do not exist there, and its lock may have
+    been held by one of them at the fork; start with neither."""
+    global _POOL_LOCK
+    _POOL.clear()
+    _POOL_LOCK = threading.Lock()
+
+
+os.register_at_fork(after_in_child=_forget_pool)
+
+
+def call(kernel, head: tuple, ins: list, tail: tuple, out: np.ndarray, based: bool = False) -> int:
     """Run ``kernel(*head, *ins, *tail, out)``; large N in one chunk per thread.
 
-    Returns the kernel's status; a singular-sample status is shifted to the batch's index."""
+    ``based``: the kernel takes, after ``head``, the index of its chunk's first sample (the lane
+    kernels' ``base``: a batch over robots reads each chunk's robots in place). Returns the
+    kernel's status; a singular-sample status is shifted to the batch's index."""
     N = out.shape[0]
     k = threads() if N >= PARALLEL_MIN else 1
     if k <= 1:
-        return kernel(*head, *ins, *tail, out)
+        return kernel(*head, *((0,) if based else ()), *ins, *tail, out)
     edges = np.linspace(0, N, k + 1).astype(int)
     status = [0] * k
 
     def work(c):
-        lo, hi = edges[c], edges[c + 1]
+        lo, hi = int(edges[c]), int(edges[c + 1])
         part = [a if a.shape[0] == 1 else a[lo:hi] for a in ins]
-        status[c] = kernel(*head, *part, *tail, out[lo:hi])
+        status[c] = kernel(*head, *((lo,) if based else ()), *part, *tail, out[lo:hi])
 
-    pool = [threading.Thread(target=work, args=(c,)) for c in range(1, k)]
-    for t in pool:
-        t.start()
+    pool = _pool(k - 1)
+    done = [pool.submit(work, c) for c in range(1, k)]
     work(0)
-    for t in pool:
-        t.join()
+    for f in done:
+        f.result()
     bad = [s for s in status if s > 0]
     if bad:
         return min(bad)
