@@ -46,11 +46,12 @@ import functools
 import numpy as np
 
 from ..dh import Robot
+from ..dynamics import RobotBatch, batch_params
 from ..lazy import lazy_constants as _lazy_constants
 from ..models import INERTIA, LONG_AXIS, OFFSETS, puma560, qready  # noqa: F401 (re-exported)
 from ..models.scaling import reference_lengths, scaled_parameters
 
-__all__ = ["base_pose", "QREADY3", "qready3", "scaled_arm"]
+__all__ = ["base_pose", "QREADY3", "qready3", "scaled_arm", "scaled_arms"]
 
 
 #: The physically possible mass model (:mod:`fruitarm.models.scaling`) the designer's tools use.
@@ -145,3 +146,48 @@ def scaled_arm(
         tool=tool,
         friction_model=p.friction_model,
     )
+
+
+def _power(k: np.ndarray, pw: int) -> np.ndarray:
+    """``k**pw`` element by element as :func:`scaled_arm` computes it for one ``k`` (the C
+    library's ``pow``; numpy's vector power differs in the last bit now and then)."""
+    if pw == 0:
+        return np.ones_like(k)
+    if pw == 1:
+        return k
+    return np.array([x**pw for x in k.tolist()])
+
+
+def scaled_arms(
+    a, *, offsets: str = "none", inertia: str = "suspension", motors: bool = True, puma=None
+) -> RobotBatch:
+    """The designed arms of T link lengths ``a`` (T,) m at once, as the batch over robots of
+    :func:`fruitarm.dynamics.batch_params` (for :func:`fruitarm.dynamics.rne_batch_params` and
+    the others): arm i has the lengths, masses, centres of gravity and inertias of
+    ``scaled_arm(a[i], ...)`` to the last bit (the same arithmetic). The dynamics see the base's
+    rotation only, the same for every base ``(d, 0, b)``; ``batch.robot`` is ``scaled_arm(1)``.
+
+    >>> from fruitarm.dynamics import rne_batch_params
+    >>> q, z = np.array([0.0, -0.5, 0.7]), np.zeros(3)
+    >>> tau = rne_batch_params(scaled_arms([0.5, 1.2]), q, z, z)
+    >>> bool(np.array_equal(tau[1], scaled_arm(1.2, 1.0, 2.0).rne(q, z, z)))
+    True
+    """
+    a = np.asarray(a, dtype=float)
+    if a.ndim != 1 or a.size == 0 or not np.all(np.isfinite(a) & (a > 0)):
+        raise ValueError(f"a must be a non-empty (T,) array of finite lengths > 0 m, got {a!r}")
+    p = puma560("thesis") if puma is None else puma
+    unit = scaled_arm(1.0, offsets=offsets, inertia=inertia, motors=motors, puma=p)
+    k = a[:, None] / np.array(reference_lengths(p))
+    k[:, 0] = 1.0  # link 1: no length, kept as is
+    par = scaled_parameters(
+        p, lambda v, pw, j: v * _power(k[:, j], pw), a, offsets=offsets, inertia=inertia
+    )
+    mass, com, I, alink, dlink = (
+        np.moveaxis(np.array(par[f], dtype=float), -1, 0)
+        for f in ("mass", "com", "inertia", "a", "d")
+    )  # (T, 3), (T, 3, 3), (T, 3, 3, 3), (T, 3), (T, 3)
+    params = np.concatenate(
+        [mass[..., None], com, I[:, :, [0, 1, 2, 0, 1, 0], [0, 1, 2, 1, 2, 2]]], axis=2
+    )  # PARAM_NAMES: m, r, Ixx Iyy Izz Ixy Iyz Ixz (the upper triangle, as the dynamics read)
+    return batch_params(unit, params, a=alink, d=dlink)

@@ -26,7 +26,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..dynamics import gravload, rne
+from ..dynamics import RobotBatch, gravload, rne, rne_batch_params
 from ..ik import IKError, ikine
 from ..models import thesis_pause, thesis_time
 from ..trajectory import ctraj, jtraj, transl
@@ -85,9 +85,60 @@ def approach_torques(robot, qreach, t=None, qready=None) -> np.ndarray:
     return out
 
 
+def _legs(Q, t, qready) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The approach legs to F targets Q (F, n) as one sample array each, time-major: q, qd, qdd
+    (M F, n), sample ``m F + f`` at time ``t[m]`` of target f (jtraj's own layout, no copy)."""
+    F, n = Q.shape
+    q0 = np.broadcast_to(_ready(qready), (F, n))
+    q, qd, qdd = jtraj(q0.ravel(), Q.ravel(), t)
+    return q.reshape(-1, n), qd.reshape(-1, n), qdd.reshape(-1, n)
+
+
 def peak_torques(robot, qreach, t=None, qready=None) -> np.ndarray:
-    """Peak ``|tau|`` of picking each target, (F, n) N m (the thesis's ``max(abs(tau))``)."""
-    return np.abs(approach_torques(robot, qreach, t, qready)).max(axis=1)
+    """Peak ``|tau|`` of picking each target, (F, n) N m (the thesis's ``max(abs(tau))``) over
+    the approach legs of :func:`approach_torques`; NaN rows for NaN targets."""
+    Q = np.atleast_2d(np.asarray(qreach, dtype=float))
+    t = _time(t)
+    out = np.full((Q.shape[0], robot.n), np.nan)
+    ok = np.all(np.isfinite(Q), axis=1)
+    if np.any(ok):
+        tau = rne(robot, *_legs(Q[ok], t, qready))
+        out[ok] = np.abs(tau.reshape(t.size, -1, robot.n)).max(axis=0)
+    return out
+
+
+def peak_torques_batch(batch: RobotBatch, qreach, t=None, qready=None, chunk: int = 128):
+    """:func:`peak_torques` of N robots at once, robot i of ``batch`` (a
+    :class:`~fruitarm.dynamics.RobotBatch`, e.g. :func:`.arm.scaled_arms`) picking target i:
+    qreach (N, n) rad -> (N, n) N m (NaN rows for NaN targets). One batch RNE over robots per
+    ``chunk`` targets (``chunk * len(t)`` samples: memory stays bounded for any N, and a chunk's
+    arrays stay in the cache: 128 measured best of 32 ... 4096); equal to
+    ``peak_torques(robot_i, qreach[i])`` up to the last bit of a sin/cos (~1e-16 relative).
+
+    >>> from fruitarm.designer.arm import scaled_arm, scaled_arms
+    >>> Q = np.array([[0.3, -0.2, 0.9], [-0.1, 0.4, 0.2]])
+    >>> ref = [peak_torques(scaled_arm(a), q[None])[0] for a, q in zip((0.5, 1.2), Q)]
+    >>> bool(np.allclose(peak_torques_batch(scaled_arms([0.5, 1.2]), Q), ref, rtol=1e-14))
+    True
+    """
+    if not isinstance(batch, RobotBatch):
+        raise TypeError(f"batch must be a RobotBatch, got {type(batch).__name__}")
+    n, N = batch.V.shape[0], batch.N
+    Q = np.atleast_2d(np.asarray(qreach, dtype=float))
+    if Q.shape != (N, n):
+        raise ValueError(f"qreach must have shape ({N}, {n}) for the batch, got {Q.shape}")
+    if int(chunk) < 1:
+        raise ValueError(f"chunk must be at least 1 target, got {chunk!r}")
+    t = _time(t)
+    M = t.size
+    out = np.full((N, n), np.nan)
+    ok = np.flatnonzero(np.all(np.isfinite(Q), axis=1))
+    for s in range(0, ok.size, int(chunk)):
+        k = ok[s : s + int(chunk)]
+        robots = RobotBatch(batch.robot, np.tile(batch.V[:, :, k], M))  # sample m F + f: k[f]
+        tau = rne_batch_params(robots, *_legs(Q[k], t, qready))
+        out[k] = np.abs(tau.reshape(M, k.size, n)).max(axis=0)
+    return out
 
 
 IK_METHODS = ("numeric", "closed")
@@ -239,6 +290,7 @@ __all__ = [
     "approach_torques",
     "ik_path",
     "peak_torques",
+    "peak_torques_batch",
     "pick_cycle",
     "solve_reach",
 ]

@@ -30,6 +30,7 @@ __all__ = [
     "FruitError",
     "fruits_from_text",
     "FruitSet",
+    "fruit_sets_valid",
     "load_fruits",
     "MAX_COORDINATE",
     "TEXT_KEYS",
@@ -194,6 +195,30 @@ def fruit_set(fruits) -> FruitSet:
     _extreme(pos, "right", 1, +1, "right-most")
     _extreme(pos, "front", 0, +1, "front-most")
     return FruitSet(**pos)
+
+
+def fruit_sets_valid(points) -> np.ndarray:
+    """Which of T trees' five fruits :func:`fruit_set` accepts, at once: points (T, 5, 3) m in
+    :data:`FRUIT_NAMES` order -> (T,) bool (the same rules and comparisons; call
+    :func:`fruit_set` on a rejected tree for its error).
+
+    >>> p = np.array([load_fruits("peach").array(), load_fruits("citrus").array()])
+    >>> p[1, 4, 0] = -1.0  # citrus's front fruit behind the trunk
+    >>> fruit_sets_valid(p).tolist()
+    [True, False]
+    """
+    p = np.asarray(points, dtype=float)
+    if p.ndim != 3 or p.shape[1:] != (5, 3):
+        raise ValueError(f"points must have shape (T, 5, 3), got {p.shape}")
+    with np.errstate(invalid="ignore"):
+        ok = np.all(np.isfinite(p) & (np.abs(p) <= MAX_COORDINATE), axis=(1, 2))
+        ok &= np.all((p[:, :, 0] >= 0) & (p[:, :, 2] >= 0), axis=1)
+        ok &= p[:, 1, 2] <= p[:, 0, 2]  # lowest below highest
+        ok &= p[:, 2, 1] <= p[:, 3, 1]  # left of right
+        for j, axis, sign in ((0, 2, 1), (1, 2, -1), (2, 1, -1), (3, 1, 1), (4, 0, 1)):
+            mine = p[:, j, axis][:, None]
+            ok &= np.all(~(sign * (p[:, :, axis] - mine) > 1e-12), axis=1)  # as _extreme
+    return ok
 
 
 def bundled_trees() -> tuple[str, ...]:

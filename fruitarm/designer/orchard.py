@@ -39,8 +39,8 @@ import numpy as np
 from ..jsonable import finite_or_none
 from ..models import puma560, thesis_time
 from ..textsafe import short
-from .arm import qready3, scaled_arm
-from .cycle import peak_torques
+from .arm import qready3, scaled_arm, scaled_arms
+from .cycle import peak_torques, peak_torques_batch
 from .design import Design
 from .fruits import FRUIT_NAMES, fruit_set, load_fruits  # noqa: F401 - doctest
 from .orchard_files import (
@@ -55,7 +55,7 @@ from .orchard_files import (
     read_orchard,
 )
 from .reach import reach_angles
-from .sizing import Sizing, base_distance, size_arm
+from .sizing import RULES, Sizing, base_distance, size_arm, size_arms
 
 __all__ = [
     "design_orchard",
@@ -98,16 +98,23 @@ class Evaluation:
         return np.nanmax(self.peak.reshape(-1, 3), axis=0)
 
 
-def _evaluate(design: Design, pts: np.ndarray, chunk: int = 4096) -> Evaluation:
+#: Fruits handled at once (reach, pick cycles): the working memory is bounded by this, not by
+#: the orchard's size (one pick-cycle batch of 1,024 fruits is ~40 MB).
+CHUNK = 1024
+
+
+def _evaluate(design: Design, pts: np.ndarray, chunk: int = CHUNK) -> Evaluation:
     """Reach (closed form) and peak torques (one batch RNE per chunk) of every fruit."""
-    T = len(pts)
-    r = reach_angles(design.robot, pts.reshape(-1, 3))
-    peak = np.full((5 * T, 3), np.nan)
-    idx = np.flatnonzero(r.within_limits)
-    for s in range(0, idx.size, chunk):
-        k = idx[s : s + chunk]
-        peak[k] = peak_torques(design.robot, r.q[k], design.t, design.qready)
-    return Evaluation(design, r.within_limits.reshape(T, 5), peak.reshape(T, 5, 3))
+    P = pts.reshape(-1, 3)
+    reached = np.zeros(len(P), dtype=bool)
+    peak = np.full((len(P), 3), np.nan)
+    for s in range(0, len(P), chunk):
+        r = reach_angles(design.robot, P[s : s + chunk])
+        reached[s : s + chunk] = ok = r.within_limits
+        if ok.any():
+            k = s + np.flatnonzero(ok)
+            peak[k] = peak_torques(design.robot, r.q[ok], design.t, design.qready)
+    return Evaluation(design, reached.reshape(-1, 5), peak.reshape(-1, 5, 3))
 
 
 def _quantile_fruits(pts: np.ndarray, q: float) -> dict:
@@ -135,43 +142,55 @@ def _design(fruits, rule: str, puma) -> Design:
     return Design(fruit_set(fruits), s, scaled_arm(s.a, s.b, s.d, puma=puma))
 
 
-def _full_share(robot, pts) -> float:
-    ok = reach_angles(robot, pts.reshape(-1, 3)).within_limits.reshape(-1, 5)
-    return float(ok.all(1).mean())
+def _covers(robot, pts, need: float, chunk: int = 4 * CHUNK) -> bool:
+    """Whether ``robot`` reaches every fruit of a share ``>= need`` of the trees (T, 5, 3)
+    (closed form), trees in chunks; it stops once the chunks so far decide it (the share of the
+    trees reached so far is enough, or the share not yet missed is too small)."""
+    T, step = len(pts), max(1, chunk // 5)
+    full = missed = 0
+    for s in range(0, T, step):
+        ok = reach_angles(robot, pts[s : s + step].reshape(-1, 3)).within_limits
+        n = int(ok.reshape(-1, 5).all(1).sum())
+        full, missed = full + n, missed + (min(T, s + step) - s - n)
+        if full / T >= need:
+            return True
+        if (T - missed) / T < need:
+            return False
+    return full / T >= need
 
 
 def _cover_design(pts: np.ndarray, cover: float, rule: str, puma) -> tuple[Design, float]:
     """The cover design and its quantile (see the module doc); > 1: grown past the envelope."""
     need = cover - 1e-12
     top = _design(_quantile_fruits(pts, 1.0), rule, puma)
-    if _full_share(top.robot, pts) < need:  # the envelope of all trees misses too many
+    if not _covers(top.robot, pts, need):  # the envelope of all trees misses too many
         s0, xf = top.sizing, float(np.max(pts[:, 4, 0]))
         for k in range(1, 41):
             a = s0.a * 1.05**k
             s = Sizing(a, s0.b, base_distance(xf, a), s0.half_height, s0.half_width, "cover")
             top = Design(top.fruits, s, scaled_arm(a, s.b, s.d, puma=puma))
-            if _full_share(top.robot, pts) >= need:
+            if _covers(top.robot, pts, need):
                 break
         return top, 1.0 + 0.05 * k
     lo, hi, best = 0.5, 1.0, (top, 1.0)
     low = _design(_quantile_fruits(pts, lo), rule, puma)
-    if _full_share(low.robot, pts) >= need:  # the median arm is enough: shrink it
+    if _covers(low.robot, pts, need):  # the median arm is enough: shrink it
         s0, xf = low.sizing, float(np.quantile(pts[:, 4, 0], lo))
-        lo, hi, best = 0.0, 1.0, (low, lo)
-        for _ in range(20):  # bisection on the scale of a, to 1e-6
-            scale = (lo + hi) / 2
+        s_lo, s_hi, best = 0.0, 1.0, (low, lo)
+        for _ in range(20):  # bisection on the scale k of a (s_lo < k <= s_hi), to 1e-6
+            scale = (s_lo + s_hi) / 2
             a = s0.a * scale
             s = Sizing(a, s0.b, base_distance(xf, a), s0.half_height, s0.half_width, "cover")
             d = Design(low.fruits, s, scaled_arm(a, s.b, s.d, puma=puma))
-            if _full_share(d.robot, pts) >= need:
-                hi, best = scale, (d, lo * scale)
+            if _covers(d.robot, pts, need):
+                s_hi, best = scale, (d, lo * scale)  # quantile k/2: lo is 1/2, the median
             else:
-                lo = scale
+                s_lo = scale
         return best
     for _ in range(20):  # bisection on the quantile, to 1e-6
         mid = (lo + hi) / 2
         d = _design(_quantile_fruits(pts, mid), rule, puma)
-        if _full_share(d.robot, pts) >= need:
+        if _covers(d.robot, pts, need):
             hi, best = mid, (d, mid)
         else:
             lo = mid
@@ -284,6 +303,50 @@ class OrchardDesign:
         return "\n".join(out)
 
 
+def _sizes(orchard: Orchard, rule: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Each tree's ``a, b, d`` (T,) m: :func:`size_arm` of every tree at once (:func:`size_arms`,
+    the same to the last bit); a tree it cannot size is an error naming the tree's line."""
+    try:
+        s = size_arms(orchard.points, rule)
+    except ValueError:
+        for name, line, p in zip(orchard.names, orchard.lines, orchard.points):
+            try:
+                size_arm(dict(zip(FRUIT_NAMES, p)), rule=rule)
+            except ValueError as exc:
+                raise OrchardError(f"line {line}: tree {short(name, 80)}: {exc}") from None
+        raise
+    return s.a, s.b, s.d
+
+
+def _own_designs(pts, a, b, d, puma, chunk: int = CHUNK) -> tuple[np.ndarray, np.ndarray]:
+    """Every tree's own arm over its own fruits: misses (T, 5) bool and peak torques (T, 3) N m
+    (NaN: no fruit reached), trees in chunks of ``chunk`` fruits (bounded memory).
+
+    Reach is scale-free: tree i's arm at p is the unit arm at ``(p - base_i) / a_i``. The pick
+    cycles of all the trees' reached fruits are one batch over robots (:func:`scaled_arms`,
+    :func:`peak_torques_batch`): every tree's arm differs only in its lengths and inertias."""
+    T = len(pts)
+    unit = scaled_arm(1.0, puma=puma)
+    t, ready = thesis_time(), qready3()  # once, not read again for every tree
+    miss, peak = np.zeros((T, 5), dtype=bool), np.full((T, 3), np.nan)
+    step = max(1, chunk // 5)
+    for s in range(0, T, step):
+        c = slice(s, min(T, s + step))
+        base = np.stack([d[c], np.zeros(len(d[c])), b[c]], axis=1)[:, None, :]
+        r = reach_angles(unit, ((pts[c] - base) / a[c, None, None]).reshape(-1, 3))
+        ok = r.within_limits
+        miss[c] = ~ok.reshape(-1, 5)
+        if not ok.any():
+            continue
+        k = np.flatnonzero(ok)
+        arms = scaled_arms(a[c], puma=puma)
+        arms = arms._replace(V=arms.V[:, :, k // 5])  # fruit k is picked by its tree's arm
+        fruit = np.full((len(ok), 3), np.nan)
+        fruit[k] = peak_torques_batch(arms, r.q[k], t, ready)
+        peak[c] = np.fmax.reduce(fruit.reshape(-1, 5, 3), axis=1)  # NaN: none reached
+    return miss, peak
+
+
 def design_orchard(orchard: Orchard, cover: float = 0.9, rule: str = "thesis") -> OrchardDesign:
     """Per-tree, average and cover designs of an :class:`Orchard` (see the module doc).
 
@@ -295,26 +358,12 @@ def design_orchard(orchard: Orchard, cover: float = 0.9, rule: str = "thesis") -
         raise OrchardError(f"{short(cover, 40)} is not a number", "cover") from None
     if not (0.0 < cover <= 1.0):
         raise OrchardError(f"must be a share of the trees in (0, 1], got {cover:g}", "cover")
+    if rule not in RULES:
+        raise ValueError(f"rule must be one of {RULES}, got {rule!r}")
     pts = orchard.points
-    T = len(pts)
-    a, b, d = np.empty(T), np.empty(T), np.empty(T)
     puma = puma560("thesis")
-    for i, p in enumerate(pts):
-        sz = size_arm(dict(zip(FRUIT_NAMES, p)), rule=rule)
-        a[i], b[i], d[i] = sz.a, sz.b, sz.d
-    # reach is scale-free: tree i's arm at p is the unit arm at (p - base_i) / a_i
-    unit = scaled_arm(1.0, puma=puma)
-    local = (pts - np.stack([d, np.zeros(T), b], axis=1)[:, None, :]) / a[:, None, None]
-    r = reach_angles(unit, local.reshape(-1, 3))
-    miss = ~r.within_limits.reshape(T, 5)
-    q = r.q.reshape(T, 5, 3)
-    peak = np.full((T, 3), np.nan)
-    t, ready = thesis_time(), qready3()  # once, not read again for every tree
-    for i in range(T):
-        if not miss[i].all():
-            robot = scaled_arm(a[i], b[i], d[i], puma=puma)
-            ok = ~miss[i]
-            peak[i] = peak_torques(robot, q[i][ok], t, ready).max(axis=0)
+    a, b, d = _sizes(orchard, rule)
+    miss, peak = _own_designs(pts, a, b, d, puma)
     mean = _design(dict(zip(FRUIT_NAMES, pts.mean(axis=0))), rule, puma)
     cov_design, quantile = _cover_design(pts, cover, rule, puma)
     return OrchardDesign(

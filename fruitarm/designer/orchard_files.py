@@ -23,7 +23,7 @@ import numpy as np
 from ..io import DataError, read_capped
 from ..safeyaml import YamlLimits, parse_yaml
 from ..textsafe import label, short, shorten
-from .fruits import FRUIT_NAMES, FruitError, fruit_set
+from .fruits import FRUIT_NAMES, FruitError, fruit_set, fruit_sets_valid
 
 __all__ = [
     "FieldTooLong",
@@ -78,14 +78,21 @@ def _check_trees(names, pts, lines, fruit_lines) -> Orchard:
         raise OrchardError("no trees in the file")
     if len(names) > MAX_TREES:
         raise OrchardError(f"{len(names)} trees, the limit is {MAX_TREES}")
-    for i, name in enumerate(names):
+    pts = np.asarray(pts, dtype=float).reshape(len(names), 5, 3)
+    for i in np.flatnonzero(~fruit_sets_valid(pts)):  # fruit_set's rules for all trees at once
         try:
-            fruit_set(dict(zip(FRUIT_NAMES, pts[i])))
+            fruit_set(dict(zip(FRUIT_NAMES, pts[i])))  # the rejected tree's own error
         except FruitError as exc:
             fruit = exc.field.split(".")[0]
             line = fruit_lines[i].get(fruit, lines[i])
-            raise OrchardError(f"line {line}: tree {short(name, 80)}: {exc}") from None
-    return Orchard(tuple(names), np.asarray(pts, dtype=float), tuple(lines))
+            raise OrchardError(f"line {line}: tree {short(names[i], 80)}: {exc}") from None
+    return Orchard(tuple(names), pts, tuple(lines))
+
+
+def _plain(text: str) -> bool:
+    """Whether csv would read every line of ``text`` as its commas split it: no quote, no NUL
+    and no carriage return but at a line's end (the lines' length is checked apart)."""
+    return '"' not in text and "\x00" not in text and text.count("\r") == text.count("\r\n")
 
 
 def _cells(line: str, number: int) -> list[str]:
@@ -118,8 +125,10 @@ def _parse_csv(text: str) -> Orchard:
         )
     trees: dict[str, dict] = {}
     first: dict[str, int] = {}
+    plain, limit = _plain(text), csv.field_size_limit()  # then split at commas: 10x faster
     for i, ln in rows[1:]:
-        cells = [c.strip() for c in _cells(ln, i)]
+        split = ln.split(",") if plain and len(ln) <= limit else _cells(ln, i)
+        cells = [c.strip() for c in split]
         if len(cells) != 5:
             raise OrchardError(f"line {i}: {len(cells)} cells, expected 5 (tree,fruit,x,y,z)")
         tree, fruit = cells[0], cells[1]

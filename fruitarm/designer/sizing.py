@@ -46,6 +46,8 @@ import functools
 import math
 from typing import NamedTuple
 
+import numpy as np
+
 from ..lazy import lazy_constants as _lazy_constants
 from ..models import qready
 from .fruits import FruitSet, fruit_set
@@ -59,7 +61,9 @@ __all__ = [
     "ready_reach",
     "RULES",
     "size_arm",
+    "size_arms",
     "Sizing",
+    "Sizings",
 ]
 
 RULES = ("thesis", "text")
@@ -168,3 +172,61 @@ def size_arm(fruits, rule: str = "thesis") -> Sizing:
     return Sizing(
         a=a, b=b, d=base_distance(xf, a), half_height=half_h, half_width=half_w, rule=rule
     )
+
+
+class Sizings(NamedTuple):
+    """:class:`Sizing` of T trees at once (:func:`size_arms`): each field a (T,) array (m)."""
+
+    a: np.ndarray
+    b: np.ndarray
+    d: np.ndarray
+    half_height: np.ndarray
+    half_width: np.ndarray
+    rule: str
+
+
+def _squares(x: np.ndarray) -> np.ndarray:
+    """``x**2`` as :func:`size_arm` computes it, Python's float power (the C library's ``pow``,
+    which differs from ``x * x`` in the last bit now and then): the batch agrees exactly."""
+    return np.array([v**2 for v in x.tolist()])
+
+
+def size_arms(points, rule: str = "thesis") -> Sizings:
+    """:func:`size_arm` of T trees at once: points (T, 5, 3) m, each tree's five fruits in
+    :data:`~fruitarm.designer.fruits.FRUIT_NAMES` order, already checked
+    (:func:`~fruitarm.designer.fruits.fruit_set`, e.g. an orchard's) -> :class:`Sizings`, equal
+    to :func:`size_arm` tree by tree to the last bit (the same operations in the same order).
+    A tree below :data:`MIN_SPAN` raises :func:`size_arm`'s ValueError, prefixed ``tree i:``.
+
+    >>> from fruitarm.designer.fruits import load_fruits
+    >>> s = size_arms(np.array([load_fruits("peach").array(), load_fruits("citrus").array()]))
+    >>> s.a.round(3).tolist(), s.d.round(3).tolist()
+    ([1.651, 0.869], [1.77, 1.298])
+    """
+    if rule not in RULES:
+        raise ValueError(f"rule must be one of {RULES}, got {rule!r}")
+    p = np.asarray(points, dtype=float)
+    if p.ndim != 3 or p.shape[1:] != (5, 3) or not np.all(np.isfinite(p)):
+        raise ValueError(f"points must be finite (T, 5, 3) fruit positions in m, got {p.shape}")
+    z1, z2 = p[:, 0, 2], p[:, 1, 2]
+    half_h = (z1 - z2) / 2.0
+    half_w = np.maximum(np.abs(p[:, 2, 1]), np.abs(p[:, 3, 1]))
+    b = half_h + z2
+    xf = p[:, 4, 0]
+    r = ready_reach()
+    if rule == "thesis":
+        small = ~(np.maximum(half_h, half_w) >= MIN_SPAN)
+    else:
+        small = ~(np.maximum(half_h, xf) >= MIN_SPAN)
+    if small.any():
+        i = int(np.argmax(small))
+        try:
+            size_arm(dict(zip(("highest", "lowest", "left", "right", "front"), p[i])), rule)
+        except ValueError as exc:
+            raise ValueError(f"tree {i}: {exc}") from None
+    if rule == "thesis":
+        a = reach_factor() * np.maximum(half_h, half_w)
+    else:
+        A, B, C = 4.0 - r * r, -2.0 * r * xf, -(_squares(half_h) + _squares(xf))
+        a = (-B + np.sqrt(B * B - 4.0 * A * C)) / (2.0 * A)
+    return Sizings(a=a, b=b, d=xf + r * a, half_height=half_h, half_width=half_w, rule=rule)
