@@ -229,3 +229,26 @@ def test_cover_shrink_reports_the_quantile_of_its_scale():
     assert 0 < k < 1 and r.cover.trees_reached.all()
     assert r.cover_quantile == pytest.approx(k / 2, rel=1e-12)
     assert r.to_dict()["cover"]["quantile"] == r.cover_quantile
+
+
+def test_the_byte_limits_hold_their_trees(tmp_path):
+    """MAX_BYTES holds MAX_TREES trees of long names and full-precision coordinates; a CSV over
+    the YAML limit reads, a YAML file over it does not."""
+    worst = -1.2345678901234567  # 19 characters
+    tree = "".join(
+        f"block-17-row-042-tree-{OF.MAX_TREES:07d},{f},{worst!r},{worst!r},{worst!r}\n"
+        for f in FRUIT_NAMES
+    )
+    assert len("tree,fruit,x,y,z\n") + OF.MAX_TREES * len(tree) <= OF.MAX_BYTES
+    one = "tree,fruit,x,y,z\n" + "".join(
+        f"t,{f},{x!r},{y!r},{z!r}\n" for f, (x, y, z) in zip(FRUIT_NAMES, BASES[0].tolist())
+    )
+    big = tmp_path / "big.csv"
+    big.write_text("#" * (OF.YAML_BYTES + 10) + "\n" + one)
+    assert O.read_orchard(big).names == ("t",)
+    yml = tmp_path / "big.yaml"
+    yml.write_text("#" * (OF.YAML_BYTES + 10) + "\ntrees: {}\n")
+    with pytest.raises(O.OrchardError, match="limit"):
+        O.read_orchard(yml)
+    with pytest.raises(O.OrchardError, match="limit of 8 MiB"):
+        O.parse_orchard(yml.read_text(), "yaml")

@@ -107,12 +107,12 @@ def peak_torques(robot, qreach, t=None, qready=None) -> np.ndarray:
     return out
 
 
-def peak_torques_batch(batch: RobotBatch, qreach, t=None, qready=None, chunk: int = 128):
+def peak_torques_batch(batch: RobotBatch, qreach, t=None, qready=None, chunk: int = 256):
     """:func:`peak_torques` of N robots at once, robot i of ``batch`` (a
     :class:`~fruitarm.dynamics.RobotBatch`, e.g. :func:`.arm.scaled_arms`) picking target i:
     qreach (N, n) rad -> (N, n) N m (NaN rows for NaN targets). One batch RNE over robots per
     ``chunk`` targets (``chunk * len(t)`` samples: memory stays bounded for any N, and a chunk's
-    arrays stay in the cache: 128 measured best of 32 ... 4096); equal to
+    arrays stay in the cache: 256 measured best of 32 ... 1024); equal to
     ``peak_torques(robot_i, qreach[i])`` up to the last bit of a sin/cos (~1e-16 relative).
 
     >>> from fruitarm.designer.arm import scaled_arm, scaled_arms
@@ -133,10 +133,13 @@ def peak_torques_batch(batch: RobotBatch, qreach, t=None, qready=None, chunk: in
     M = t.size
     out = np.full((N, n), np.nan)
     ok = np.flatnonzero(np.all(np.isfinite(Q), axis=1))
+    V = np.empty(0)
     for s in range(0, ok.size, int(chunk)):
         k = ok[s : s + int(chunk)]
-        robots = RobotBatch(batch.robot, np.tile(batch.V[:, :, k], M))  # sample m F + f: k[f]
-        tau = rne_batch_params(robots, *_legs(Q[k], t, qready))
+        if V.size != n * batch.V.shape[1] * M * k.size:  # one table per sample, reused
+            V = np.empty(batch.V.shape[:2] + (M * k.size,))
+        V.reshape(V.shape[:2] + (M, k.size))[...] = batch.V[:, :, k][:, :, None, :]
+        tau = rne_batch_params(RobotBatch(batch.robot, V), *_legs(Q[k], t, qready))
         out[k] = np.abs(tau.reshape(M, k.size, n)).max(axis=0)
     return out
 

@@ -46,6 +46,7 @@ from .fruits import FRUIT_NAMES, fruit_set, load_fruits  # noqa: F401 - doctest
 from .orchard_files import (
     MAX_BYTES,
     MAX_TREES,
+    YAML_BYTES,
     YAML_LIMITS,
     YAML_TREES,
     FieldTooLong,
@@ -68,6 +69,7 @@ __all__ = [
     "OrchardError",
     "parse_orchard",
     "read_orchard",
+    "YAML_BYTES",
     "YAML_LIMITS",
     "YAML_TREES",
 ]

@@ -4,7 +4,8 @@ Orchard files (:func:`read_orchard`, :func:`parse_orchard`): CSV with the header
 ``tree,fruit,x,y,z`` (``x[m]`` also accepted), one fruit per line, ``#`` comments; or YAML
 ``trees: {tree name: {highest: [x, y, z], ...}}`` (or a list of mappings with a ``name``), read
 with the safe loader within :data:`YAML_LIMITS`. A regular file of at most :data:`MAX_BYTES`
-bytes and :data:`MAX_TREES` trees; every error names the line and echoes values shortened.
+bytes (CSV; :data:`YAML_BYTES` for YAML) and :data:`MAX_TREES` trees; every error names the
+line and echoes values shortened.
 
 Errors are :class:`OrchardError` with the field they concern (``orchard``); the message names
 the line, the CLI and the app add their own words for the field.
@@ -33,18 +34,24 @@ __all__ = [
     "OrchardError",
     "parse_orchard",
     "read_orchard",
+    "YAML_BYTES",
     "YAML_LIMITS",
     "YAML_TREES",
 ]
 
-#: Largest orchard file (bytes) read.
-MAX_BYTES = 8 * 1024 * 1024
 #: Most trees in one orchard.
 MAX_TREES = 100_000
-#: What an orchard YAML file may hold: :data:`MAX_BYTES`, 10,000 aliases, 60,000 values (a tree
+#: Largest orchard CSV file (bytes) read: room for :data:`MAX_TREES` trees of five lines of up
+#: to ~130 bytes (a 100,000-tree file with full-precision coordinates is ~35 MB, with 4 decimals
+#: ~20 MB); read in about 2 s, its text held once in memory.
+MAX_BYTES = 64 * 1024 * 1024
+#: Largest orchard YAML file (bytes): its values (:data:`YAML_LIMITS`) bound it to ~2,200 trees
+#: (~0.2 MB), so a larger file is not an orchard the pure-Python loader should walk through.
+YAML_BYTES = 8 * 1024 * 1024
+#: What an orchard YAML file may hold: :data:`YAML_BYTES`, 10,000 aliases, 60,000 values (a tree
 #: is some 27: about 2,200 trees, read in about 2 s by the pure-Python safe loader; larger
 #: orchards as CSV) and 10 levels of nesting (a tree's coordinate is 5 deep).
-YAML_LIMITS = YamlLimits(max_bytes=MAX_BYTES, max_aliases=10_000, max_nodes=60_000, max_depth=10)
+YAML_LIMITS = YamlLimits(max_bytes=YAML_BYTES, max_aliases=10_000, max_nodes=60_000, max_depth=10)
 #: Trees a YAML orchard can hold within :data:`YAML_LIMITS` (a tree is about 27 values).
 YAML_TREES = YAML_LIMITS.max_nodes // 27
 _AX = ("x", "y", "z")
@@ -74,6 +81,7 @@ class Orchard(NamedTuple):
 
 
 def _check_trees(names, pts, lines, fruit_lines) -> Orchard:
+    """The Orchard of checked trees; ``fruit_lines(i)``: ``{fruit: line}`` of tree i."""
     if not names:
         raise OrchardError("no trees in the file")
     if len(names) > MAX_TREES:
@@ -84,7 +92,7 @@ def _check_trees(names, pts, lines, fruit_lines) -> Orchard:
             fruit_set(dict(zip(FRUIT_NAMES, pts[i])))  # the rejected tree's own error
         except FruitError as exc:
             fruit = exc.field.split(".")[0]
-            line = fruit_lines[i].get(fruit, lines[i])
+            line = fruit_lines(i).get(fruit, lines[i])
             raise OrchardError(f"line {line}: tree {short(names[i], 80)}: {exc}") from None
     return Orchard(tuple(names), pts, tuple(lines))
 
@@ -107,26 +115,49 @@ def _cells(line: str, number: int) -> list[str]:
         ) from None
 
 
+def _lines(text: str):
+    """``(number, line)`` of the lines that are not blank or ``#`` comments. Lines end at \\n
+    or \\r\\n only (str.splitlines would also split at \\f, \\x1c, U+2028, ... and so
+    number the lines differently from an editor)."""
+    for i, x in enumerate(text.split("\n"), start=1):
+        ln = x.removesuffix("\r")
+        if ln.strip() and not ln.lstrip().startswith("#"):
+            yield i, ln
+
+
+def _numbers(cells: list[str], fruit: str, i: int) -> tuple[float, float, float]:
+    """x, y, z (m) of a data line's cells; an error names the line, fruit and axis."""
+    xyz = []
+    for ax, c in zip(_AX, cells[2:]):
+        try:
+            v = float(c)
+        except ValueError:
+            raise OrchardError(f"line {i}: {fruit}.{ax}: {short(c)} is not a number") from None
+        if not math.isfinite(v):
+            raise OrchardError(f"line {i}: {fruit}.{ax}: must be finite, got {short(c, 40)}")
+        xyz.append(v)
+    return xyz[0], xyz[1], xyz[2]
+
+
 def _parse_csv(text: str) -> Orchard:
-    # lines end at \n or \r\n only (str.splitlines would also split at \f, \x1c, U+2028, ...
-    # and so number the lines differently from an editor)
-    rows = [
-        (i, ln)
-        for i, ln in enumerate((x.removesuffix("\r") for x in text.split("\n")), start=1)
-        if ln.strip() and not ln.lstrip().startswith("#")
-    ]
-    if not rows:
+    rows = _lines(text)
+    head_line, head = next(rows, (0, ""))
+    if not head_line:
         raise OrchardError("the CSV file is empty (need the header tree,fruit,x,y,z)")
-    head_line, head = rows[0]
     cols = [c.strip().lower().replace("[m]", "") for c in _cells(head, head_line)]
     if cols != ["tree", "fruit", "x", "y", "z"]:
         raise OrchardError(
             f"line {head_line}: expected the header tree,fruit,x,y,z, got {short(head.strip())}"
         )
-    trees: dict[str, dict] = {}
-    first: dict[str, int] = {}
+    # flat lists of numbers, no container per fruit (millions of them made the collector crawl)
+    index: dict[str, int] = {}  # tree -> its number, in the order of first appearance
+    first: list[int] = []  # the line where each tree starts
+    line_of: list[int] = []  # (tree, fruit) slot -> its line (0: not yet seen)
+    slots: list[int] = []
+    vals: list[float] = []
+    fruit_index = {f: k for k, f in enumerate(FRUIT_NAMES)}
     plain, limit = _plain(text), csv.field_size_limit()  # then split at commas: 10x faster
-    for i, ln in rows[1:]:
+    for i, ln in rows:
         split = ln.split(",") if plain and len(ln) <= limit else _cells(ln, i)
         cells = [c.strip() for c in split]
         if len(cells) != 5:
@@ -134,41 +165,37 @@ def _parse_csv(text: str) -> Orchard:
         tree, fruit = cells[0], cells[1]
         if not tree:
             raise OrchardError(f"line {i}: the tree name is empty")
-        if fruit not in FRUIT_NAMES:
+        k = fruit_index.get(fruit)
+        if k is None:
             raise OrchardError(
                 f"line {i}: unknown fruit {short(fruit, 80)} (expected {', '.join(FRUIT_NAMES)})"
             )
-        xyz = []
-        for ax, c in zip(_AX, cells[2:]):
-            try:
-                v = float(c)
-            except ValueError:
-                raise OrchardError(f"line {i}: {fruit}.{ax}: {short(c)} is not a number") from None
-            if not math.isfinite(v):
-                raise OrchardError(f"line {i}: {fruit}.{ax}: must be finite, got {short(c, 40)}")
-            xyz.append(v)
-        t = trees.setdefault(tree, {})
-        first.setdefault(tree, i)
-        if fruit in t:
+        vals.extend(_numbers(cells, fruit, i))
+        t = index.get(tree)
+        if t is None:
+            t = index[tree] = len(first)
+            first.append(i)
+            line_of.extend((0, 0, 0, 0, 0))
+            if len(first) > MAX_TREES:
+                raise OrchardError(f"more than {MAX_TREES} trees")
+        slot = 5 * t + k
+        if line_of[slot]:
             raise OrchardError(
                 f"line {i}: tree {short(tree, 80)} has a second "
-                f"{fruit} fruit (the first is on line {t[fruit][1]})"
+                f"{fruit} fruit (the first is on line {line_of[slot]})"
             )
-        t[fruit] = (xyz, i)
-        if len(trees) > MAX_TREES:
-            raise OrchardError(f"more than {MAX_TREES} trees")
-    names, pts, lines, flines = [], [], [], []
-    for tree, fr in trees.items():
-        missing = [n for n in FRUIT_NAMES if n not in fr]
-        if missing:
-            raise OrchardError(
-                f"line {first[tree]}: tree {short(tree, 80)} lacks the {', '.join(missing)} fruit"
-            )
-        names.append(tree)
-        pts.append([fr[n][0] for n in FRUIT_NAMES])
-        lines.append(first[tree])
-        flines.append({n: fr[n][1] for n in FRUIT_NAMES})
-    return _check_trees(names, pts, lines, flines)
+        line_of[slot] = i
+        slots.append(slot)
+    names = list(index)
+    seen = np.array(line_of, dtype=np.int64).reshape(-1, 5)
+    for t in np.flatnonzero(~seen.all(axis=1))[:1]:  # the first tree that lacks a fruit
+        missing = [n for n, ln in zip(FRUIT_NAMES, seen[t]) if not ln]
+        raise OrchardError(
+            f"line {first[t]}: tree {short(names[t], 80)} lacks the {', '.join(missing)} fruit"
+        )
+    pts = np.empty((5 * len(names), 3))
+    pts[slots] = np.array(vals).reshape(-1, 3)
+    return _check_trees(names, pts, first, lambda t: dict(zip(FRUIT_NAMES, seen[t].tolist())))
 
 
 def _parse_yaml(text: str) -> Orchard:
@@ -221,13 +248,14 @@ def _parse_yaml(text: str) -> Orchard:
         pts.append(f.array())
         lines.append(line)
         flines.append(fl)
-    return _check_trees(names, pts, lines, flines)
+    return _check_trees(names, pts, lines, flines.__getitem__)
 
 
 def parse_orchard(text: str, fmt: str = "csv") -> Orchard:
     """An :class:`Orchard` from a file's text; ``fmt`` ``"csv"`` or ``"yaml"``."""
-    if len(text.encode("utf-8")) > MAX_BYTES:
-        raise OrchardError(f"larger than the limit of {MAX_BYTES // 2**20} MiB")
+    limit = YAML_BYTES if fmt in ("yaml", "yml") else MAX_BYTES
+    if len(text) > limit or len(text.encode("utf-8")) > limit:
+        raise OrchardError(f"larger than the limit of {limit // 2**20} MiB")
     text = text.removeprefix("\ufeff")  # a UTF-8 byte-order mark (spreadsheet exports)
     if fmt == "csv":
         return _parse_csv(text)
@@ -247,7 +275,7 @@ def read_orchard(path) -> Orchard:
     if not os.path.lexists(path):
         raise OrchardError(f"cannot read {name}: no such file")
     try:
-        raw = read_capped(path, MAX_BYTES)
+        raw = read_capped(path, MAX_BYTES if fmt == "csv" else YAML_BYTES)
     except DataError as exc:
         raise OrchardError(f"{exc}") from None
     try:

@@ -1,0 +1,117 @@
+"""Orchards at batch speed (issue 21 item 4). Run: ``.venv/bin/python benchmarks/orchard.py``.
+
+Targets: 10,000 trees designed from a CSV file in < 3 s, 100,000 in < 30 s, memory bounded.
+For 1,000 / 10,000 / 100,000 random trees (``benchmarks/app.py``'s ``random_orchard``) written
+as CSV, each size in a fresh process (so that its peak RSS, ``ru_maxrss`` from ``wait4``, is its
+own): reading the file (``read_orchard``) plus ``design_orchard`` after a warm-up (the numba
+cache loaded), and ``python -m fruitarm design --orchard FILE --json`` end to end (import, cache,
+read, design, JSON). The reference measured in the same run: ``design_arm`` and its peak torques
+tree by tree (the per-tree loop the batch replaces), on 1,000 trees.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from app import random_orchard
+
+from fruitarm.designer import FRUIT_NAMES, design_arm
+
+SIZES = (1_000, 10_000, 100_000)
+TARGET = {10_000: 3.0, 100_000: 30.0}  # s, issue 21 item 4
+
+#: Run in the fresh process: warm up on 5 trees, then time read + design + JSON of the file.
+CHILD = """
+import json, sys, time
+from fruitarm.designer.orchard import design_orchard, read_orchard
+path, small = sys.argv[1], sys.argv[2]
+design_orchard(read_orchard(small))
+t0 = time.perf_counter(); o = read_orchard(path)
+t1 = time.perf_counter(); r = design_orchard(o, cover=0.9)
+t2 = time.perf_counter(); text = json.dumps(r.to_dict())
+t3 = time.perf_counter()
+print(json.dumps({"read": t1 - t0, "design": t2 - t1, "json": t3 - t2,
+                  "cover_a": r.cover.design.a, "reached": int(r.cover.trees_reached.sum())}))
+"""
+
+
+def write_csv(path: Path, orchard) -> None:
+    rows = ["tree,fruit,x,y,z"]
+    for name, pts in zip(orchard.names, orchard.points.tolist()):
+        rows += [f"{name},{f},{x!r},{y!r},{z!r}" for f, (x, y, z) in zip(FRUIT_NAMES, pts)]
+    path.write_text("\n".join(rows) + "\n")
+
+
+def run(args: list[str], out: Path) -> tuple[float, float]:
+    """Wall time (s) and peak RSS (MB) of ``args`` in a fresh process, stdout to ``out``."""
+    with open(out, "w") as f, tempfile.TemporaryFile() as err:
+        t0 = time.perf_counter()
+        p = subprocess.Popen(args, stdout=f, stderr=err)
+        _, status, usage = os.wait4(p.pid, 0)
+        wall = time.perf_counter() - t0
+        if os.waitstatus_to_exitcode(status):
+            err.seek(0)
+            sys.exit(f"{' '.join(args[:4])} ... failed: {err.read().decode()[-500:]}")
+    return wall, usage.ru_maxrss / 1024
+
+
+def per_tree_reference(orchard) -> float:
+    """Seconds for ``design_arm`` and its peak torques, tree by tree."""
+    t0 = time.perf_counter()
+    for pts in orchard.points:
+        d = design_arm(dict(zip(FRUIT_NAMES, pts)))
+        d.max_torque_array()
+    return time.perf_counter() - t0
+
+
+def main():
+    rng = np.random.default_rng(0)
+    print(f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = Path(tmp)
+        small = tmp / "small.csv"
+        write_csv(small, random_orchard(5, rng))
+        orchards = {n: random_orchard(n, rng) for n in SIZES}
+        ref = per_tree_reference(orchards[1_000])
+        print(f"reference: design_arm + peak torques tree by tree, 1,000 trees  {ref:6.2f} s")
+        print(
+            f"{'trees':>8} {'read s':>7} {'design s':>9} {'json s':>7} {'total s':>8} "
+            f"{'peak MB':>8} {'CLI s':>6} {'CLI MB':>7}  target"
+        )
+        for n in SIZES:
+            path = tmp / f"orchard{n}.csv"
+            write_csv(path, orchards.pop(n))
+            out = tmp / "out.json"
+            _, mb = run([sys.executable, "-c", CHILD, str(path), str(small)], out)
+            t = json.loads(out.read_text())
+            cli, cli_mb = run(
+                [sys.executable, "-m", "fruitarm", "design", "--orchard", str(path), "--json"],
+                tmp / "cli.json",
+            )
+            doc = json.loads((tmp / "cli.json").read_text())
+            assert doc["trees"] == n and doc["cover"]["a"] == t["cover_a"]
+            total = t["read"] + t["design"]
+            goal = TARGET.get(n)
+            verdict = (
+                f"< {goal:g} s: {'met' if total < goal else 'MISSED'} ({total / goal:.2f}x)"
+                if goal
+                else f"{ref / total:.1f}x the per-tree loop"
+            )
+            print(
+                f"{n:>8,} {t['read']:7.2f} {t['design']:9.2f} {t['json']:7.2f} {total:8.2f} "
+                f"{mb:8.0f} {cli:6.2f} {cli_mb:7.0f}  {verdict}"
+            )
+    print(f"load average {os.getloadavg()[0]:.2f} (total = read + design; peak MB: ru_maxrss)")
+
+
+if __name__ == "__main__":
+    main()
