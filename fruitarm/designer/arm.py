@@ -45,8 +45,8 @@ import functools
 
 import numpy as np
 
+from ..batch import RobotBatch, batch_params
 from ..dh import Robot
-from ..dynamics import RobotBatch, batch_params
 from ..lazy import lazy_constants as _lazy_constants
 from ..models import INERTIA, LONG_AXIS, OFFSETS, puma560, qready  # noqa: F401 (re-exported)
 from ..models.scaling import reference_lengths, scaled_parameters
@@ -162,12 +162,12 @@ def scaled_arms(
     a, *, offsets: str = "none", inertia: str = "suspension", motors: bool = True, puma=None
 ) -> RobotBatch:
     """The designed arms of T link lengths ``a`` (T,) m at once, as the batch over robots of
-    :func:`fruitarm.dynamics.batch_params` (for :func:`fruitarm.dynamics.rne_batch_params` and
+    :func:`fruitarm.batch.batch_params` (for :func:`fruitarm.batch.rne_batch_params` and
     the others): arm i has the lengths, masses, centres of gravity and inertias of
     ``scaled_arm(a[i], ...)`` to the last bit (the same arithmetic). The dynamics see the base's
     rotation only, the same for every base ``(d, 0, b)``; ``batch.robot`` is ``scaled_arm(1)``.
 
-    >>> from fruitarm.dynamics import rne_batch_params
+    >>> from fruitarm.batch import rne_batch_params
     >>> q, z = np.array([0.0, -0.5, 0.7]), np.zeros(3)
     >>> tau = rne_batch_params(scaled_arms([0.5, 1.2]), q, z, z)
     >>> bool(np.array_equal(tau[1], scaled_arm(1.2, 1.0, 2.0).rne(q, z, z)))

@@ -26,7 +26,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..dynamics import RobotBatch, gravload, rne, rne_batch_params
+from ..batch import RobotBatch, rne_batch_params
+from ..dynamics import gravload, rne
 from ..ik import IKError, ikine
 from ..models import thesis_pause, thesis_time
 from ..trajectory import ctraj, jtraj, transl
@@ -109,7 +110,7 @@ def peak_torques(robot, qreach, t=None, qready=None) -> np.ndarray:
 
 def peak_torques_batch(batch: RobotBatch, qreach, t=None, qready=None, chunk: int = 256):
     """:func:`peak_torques` of N robots at once, robot i of ``batch`` (a
-    :class:`~fruitarm.dynamics.RobotBatch`, e.g. :func:`.arm.scaled_arms`) picking target i:
+    :class:`~fruitarm.batch.RobotBatch`, e.g. :func:`.arm.scaled_arms`) picking target i:
     qreach (N, n) rad -> (N, n) N m (NaN rows for NaN targets). One batch RNE over robots per
     ``chunk`` targets (``chunk * len(t)`` samples: memory stays bounded for any N, and a chunk's
     arrays stay in the cache: 256 measured best of 32 ... 1024); equal to
