@@ -14,6 +14,7 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
+from fruitarm.batch import robots_batch
 from fruitarm.designer import FRUIT_NAMES, design_arm, load_fruits
 from fruitarm.designer import orchard as O
 from fruitarm.designer import orchard_files as OF
@@ -22,7 +23,6 @@ from fruitarm.designer.cycle import peak_torques, peak_torques_batch
 from fruitarm.designer.fruits import FruitError, fruit_set, fruit_sets_valid
 from fruitarm.designer.reach import reach_angles
 from fruitarm.designer.sizing import MIN_SPAN, size_arm, size_arms
-from fruitarm.dynamics import robots_batch
 from fruitarm.models import puma560, thesis_time
 
 BASES = np.array([load_fruits(t).array() for t in ("peach", "citrus", "hedge")])
