@@ -24,7 +24,7 @@ import numpy as np
 import pytest
 
 from browser import screenshot, stop
-from fruitarm.designer import load_fruits
+from fruitarm.designer import FRUIT_NAMES, load_fruits
 from fruitarm.io import data_path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -237,6 +237,18 @@ def test_the_tour_section_shows_and_animates_the_tour(page, app):
     m = api["manipulability"]
     assert [r[3] for r in manip] == [f"{v:.3f}" for v in m["inverse_condition"]]
     assert [r[4] for r in manip] == ["yes" if v else "no" for v in m["near_singular"]]
+    near = json.loads(page.get_attribute("#view3d", "data-near-singular"))
+    assert near == [n for n, v in zip(FRUIT_NAMES, m["near_singular"]) if v]
+    # a fruit reached near a singularity is named in the table and ringed in the 3-D view
+    page.evaluate(
+        "window.served = tour; tourRender({...tour, manipulability: {...tour.manipulability, "
+        "near_singular: [false, true, false, false, false], near_singular_count: 1}})"
+    )
+    assert page.inner_text("#tour-manip").splitlines()[2].endswith("yes")
+    assert json.loads(page.get_attribute("#view3d", "data-near-singular")) == ["lowest"]
+    assert "1 fruit(s) near a singularity" in page.inner_text("#tour-status")
+    page.evaluate("tourRender(window.served)")  # back to the server's tour
+    assert json.loads(page.get_attribute("#view3d", "data-near-singular")) == near
     # the animation: every frame of the slider is the tour's frame, fruit to fruit in order
     frames = np.array(api["animation"]["frames"])
     tools = np.array(page.evaluate(SCRUB))

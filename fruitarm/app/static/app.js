@@ -256,10 +256,12 @@ function draw3d() {
     if (tourView.frame) line(tourView.frame, "#CC79A7", 3.5);
   }
   g.font = "12px sans-serif";
-  const marks = s.fruits.map((p, i) => ({q: P(p), name: s.names[i]}));
+  const near = (tourView && tourView.near) || [];   // reached only near a singularity: red ring
+  const marks = s.fruits.map((p, i) => ({q: P(p), name: s.names[i], near: !!near[i]}));
   for (const m of marks) { g.fillStyle = "#E69F00"; g.beginPath();
-    g.arc(m.q[0], m.q[1], 5, 0, 2 * Math.PI); g.fill(); g.strokeStyle = "#000"; g.lineWidth = 1;
-    g.stroke(); }
+    g.arc(m.q[0], m.q[1], 5, 0, 2 * Math.PI); g.fill(); g.strokeStyle = m.near ? "#D00" : "#000";
+    g.lineWidth = m.near ? 3 : 1; g.stroke(); }
+  cv.dataset.nearSingular = JSON.stringify(marks.filter(m => m.near).map(m => m.name));
   // labels that do not overlap: top to bottom, each moved below any label it would cover
   const boxes = [];
   for (const m of [...marks].sort((a, b) => a.q[1] - b.q[1])) {

@@ -62,7 +62,8 @@ function tourRender(r) {
   const fr = r.animation.frames, pts = fr.flat();
   const lo = [0, 1, 2].map(i => Math.min(...pts.map(p => p[i])));
   const hi = [0, 1, 2].map(i => Math.max(...pts.map(p => p[i])));
-  tourView = {path: fr.map(f => f[f.length - 1]), frame: null, extent: [lo, hi]};
+  tourView = {path: fr.map(f => f[f.length - 1]), frame: null, extent: [lo, hi],
+    near: m.near_singular};
   const s = $("tour-time");
   s.max = String(fr.length - 1); s.value = "0"; s.disabled = false; $("tour-play").disabled = false;
   $("tour").dataset.state = "ok";
