@@ -65,7 +65,8 @@ def page(app, browser):
         p.guard = guard
         p.goto(app, timeout=PLAYWRIGHT_TIMEOUT)
         p.wait_for_timeout(500)
-        assert wait_for(p, "document.body.dataset.state === 'ok'", timeout=30), "no first design"
+        first = wait_for(p, "document.body.dataset.state === 'ok'", timeout=300)  # a cold compile
+        assert first, "no first design"
         yield p
         guard.check()
 

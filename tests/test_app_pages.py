@@ -53,7 +53,8 @@ def app():
 
 def open_app(page, url):
     page.goto(url)
-    page.wait_for_function("() => document.body.dataset.state === 'ok'", timeout=60_000)
+    # the first design of a fresh clone compiles the kernels: minutes on a loaded machine
+    page.wait_for_function("() => document.body.dataset.state === 'ok'", timeout=300_000)
 
 
 def typed(page, field: str, text: str, state: str = "ok") -> None:

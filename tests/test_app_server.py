@@ -55,7 +55,8 @@ def server():
         line = proc.stdout.readline() if ready else ""
         assert line.startswith("http://127.0.0.1:"), f"no server: {line!r}"
         port = int(line.strip().rstrip("/").rsplit(":", 1)[1])
-        status, _, _ = request(port, "POST", "/api/design", {"fruits": PEACH})  # warm up
+        # warm up: a fresh clone compiles the kernels here (minutes on a loaded machine)
+        status, _, _ = request(port, "POST", "/api/design", {"fruits": PEACH}, timeout=600)
         assert status == 200
         yield "127.0.0.1", port, proc.pid
     finally:
