@@ -14,6 +14,7 @@ import pytest
 
 from browser import serving
 from fruitarm.app import designer_app as A
+from fruitarm.app import payloads
 from fruitarm.designer import FRUIT_NAMES, PHYSICAL_INERTIA, design_arm, load_fruits
 from fruitarm.io import data_path
 
@@ -130,7 +131,7 @@ def test_fruits_upload_uses_safe_load(url):
     evil = "x: !!python/object/apply:os.system [id]"
     doc = json.loads(post(url, "/api/fruits", {"text": evil})[1])
     assert doc["ok"] is False and "constructor" in doc["errors"]["upload"]
-    doc = json.loads(post(url, "/api/fruits", {"text": "a" * (A.MAX_YAML + 1)})[1])
+    doc = json.loads(post(url, "/api/fruits", {"text": "a" * (payloads.MAX_YAML + 1)})[1])
     assert doc["ok"] is False and "limit" in doc["errors"]["upload"]
 
 
@@ -200,7 +201,7 @@ def _short_arm(fruits, rule="thesis", **kw):
 
 
 def test_no_reachable_fruit_every_endpoint_says_so(url, monkeypatch):
-    monkeypatch.setattr(A, "app_design", _short_arm)
+    monkeypatch.setattr(payloads, "app_design", _short_arm)
     fr = load_fruits("peach").as_dict()
     doc = json.loads(post(url, "/api/design", {"fruits": fr})[1])
     assert doc["ok"] and doc["cycle"] is None and doc["motors"] is None
@@ -229,7 +230,7 @@ def test_page_report_and_cli_show_one_pick_cycle(url, tmp_path):
     IK): the report's IK plot is drawn from the same numbers the page plots."""
     fr = load_fruits("citrus").as_dict()
     doc = json.loads(post(url, "/api/design", {"fruits": fr})[1])
-    d = A.app_design(fr)
+    d = payloads.app_design(fr)
     c = d.pick_cycle()
     assert doc["cycle"]["names"] == list(c.names) == list(d.cycle_fruits())
     assert doc["cycle"]["ik"] == d.ik == "closed"
@@ -250,7 +251,7 @@ def test_the_animation_camera_frames_the_arm_and_fruits():
     from fruitarm.viz.skeleton import skeleton
 
     for tree in ("peach", "citrus", "hedge"):
-        d = A.app_design(load_fruits(tree).as_dict())
+        d = payloads.app_design(load_fruits(tree).as_dict())
         c = d.pick_cycle()
         pts = np.concatenate(
             [d.points(), [[d.d, 0, 0], [d.d, 0, d.b]]]

@@ -26,7 +26,7 @@ import numpy as np
 import pytest
 
 from browser import stop
-from fruitarm.app.designer_app import app_design
+from fruitarm.app.payloads import app_design
 from fruitarm.designer import FRUIT_NAMES, design_arm, load_fruits
 from fruitarm.designer.manipulability import manipulability
 from fruitarm.designer.tour import picking_tour

@@ -1,7 +1,7 @@
 """The picking tour of the designer app's design (beyond the thesis,
 :mod:`fruitarm.designer.tour`): ``POST /api/tour`` and the tour's meshcat animation.
 
-The app's one design (:func:`.designer_app.app_design`, the page's a, b, d and pick cycle) is
+The app's one design (:func:`.payloads.app_design`, the page's a, b, d and pick cycle) is
 passed in, so the tour belongs to the design on the page: its limits are that design's motor
 sizing and pick cycle (:func:`~fruitarm.designer.tour.cycle_limits`). :func:`tour_payload`
 answers ``{"ok", "design" {"a", "b", "d", "ik"}, "tour" {"order", "total_time_s", "energy_j",
