@@ -1,7 +1,9 @@
 """The built book as a reader gets it, in Chromium (the Playwright fixtures of tests/browser.py):
 every page of ``_toc.yml`` at 1280 px ends (at most ``MAX_HEIGHT`` px tall), shows one search box
 and display maths at least the size of the body text; at 390 px (a phone) no page scrolls
-sideways: what is wider than the column (a long equation, a wide table) scrolls in its own box.
+sideways: what is wider than the column (a long equation, a wide table) scrolls in its own box,
+and every tagged display equation keeps its tag ("(2-13)") in view, at the right of the equation at
+1280 px and 390 px alike.
 
 The book is ``_build/html`` from the committed notebook outputs (``make html``; built here when
 missing). Each page's height at 1280 px and width at 390 px go to tests/artifacts/book_sizes.log.
@@ -40,6 +42,53 @@ _SIZES = """() => {
   return {height: d.scrollHeight, width: d.scrollWidth, client: d.clientWidth, search: search,
           body: p ? parseFloat(getComputedStyle(p).fontSize) : null, small: small.length,
           maths: maths.length};
+}"""
+
+#: Every display equation MathJax typeset whose TeX carries a tag (``\tag{2-13}``, or the tag
+#: typed as text, ``\qquad \text{(2-13)}``): the tag drawn in it (its ``mjx-mtext``, whose
+#: characters are the code points of the ``mjx-cXX`` classes), the part of the tag that can be
+#: seen without scrolling (its box cut by every scrolling ancestor and the viewport), and the
+#: right edge (of what is in view) and the vertical extent of the equation's other glyphs.
+_TAGS = r"""() => {
+  const text = e => Array.from(e.querySelectorAll('mjx-c')).map(c => {
+    const m = c.className.match(/mjx-c([0-9A-F]+)/);
+    return m ? String.fromCodePoint(parseInt(m[1], 16)) : ''; }).join('');
+  const tex = /\\tag\{([^}]*)\}|\\text\{\((\d+-\d+)\)\}/;
+  const seen = e => {  // the horizontal extent of e in view: cut by the viewport and scroll boxes
+    const r = e.getBoundingClientRect(), view = document.documentElement.clientWidth;
+    let left = Math.max(r.left, 0), right = Math.min(r.right, view);
+    for (let a = e.parentElement; a && a !== document.body; a = a.parentElement) {
+      if (getComputedStyle(a).overflowX !== 'visible') {
+        const c = a.getBoundingClientRect();
+        left = Math.max(left, c.left); right = Math.min(right, c.right);
+      }
+    }
+    return [left, right];
+  };
+  const out = [];
+  if (!(window.MathJax && MathJax.startup && MathJax.startup.document)) return out;  // no maths
+  for (const item of MathJax.startup.document.math) {
+    const m = item.display && tex.exec(item.math);
+    if (!m) continue;
+    const tag = '(' + (m[1] || m[2]) + ')';
+    const root = item.typesetRoot;
+    const drawn = root ? Array.from(root.querySelectorAll('mjx-mtext'))
+      .filter(t => text(t) === tag) : [];
+    const e = {tag: tag, drawn: drawn.length};
+    if (drawn.length === 1) {
+      const t = drawn[0], r = t.getBoundingClientRect();
+      const [left, right] = seen(t);
+      const glyphs = Array.from(root.querySelectorAll('mjx-c')).filter(c => !t.contains(c))
+        .map(c => [c.getBoundingClientRect(), seen(c)]).filter(([g, v]) => v[1] > v[0]);
+      Object.assign(e, {left: r.left, right: r.right, width: r.width, seen: right - left,
+        middle: (r.top + r.bottom) / 2, em: parseFloat(getComputedStyle(t).fontSize),
+        body: Math.max(...glyphs.map(([g, v]) => v[1])),
+        top: Math.min(...glyphs.map(([g, v]) => g.top)),
+        bottom: Math.max(...glyphs.map(([g, v]) => g.bottom))});
+    }
+    out.push(e);
+  }
+  return out;
 }"""
 
 
@@ -86,3 +135,38 @@ def test_page_does_not_scroll_sideways_on_a_phone(phone_page, book, name):
     _log(name, f"390 px: width {s['width']} px (viewport {s['client']} px)")
     assert s["width"] <= s["client"], f"{name}: {s['width']} px wide at 390 px"
     assert s["search"] == 1, f"{name}: {s['search']} search boxes at 390 px"
+
+
+def _tags(page, url: str) -> tuple[dict, list[dict]]:
+    s = _open(page, url)
+    return s, page.evaluate(_TAGS)
+
+
+def _check_tags(name: str, tags: list[dict]) -> None:
+    for t in tags:
+        where = f"{name}: equation {t['tag']}"
+        assert t["drawn"] == 1, f"{where}: tag drawn {t['drawn']} times"
+        assert t["seen"] >= t["width"] - 0.5, (
+            f"{where}: tag at {t['left']:.0f}-{t['right']:.0f} px, {t['seen']:.0f} of "
+            f"{t['width']:.0f} px in view without scrolling"
+        )
+        assert t["left"] >= t["body"] + 0.5 * t["em"], (
+            f"{where}: tag at {t['left']:.0f} px, not right of the equation in view "
+            f"(ends {t['body']:.0f})"
+        )
+        assert t["top"] <= t["middle"] <= t["bottom"], f"{where}: tag not level with the equation"
+
+
+@pytest.mark.parametrize("name", toc_pages())
+def test_equation_tags_right_of_their_equations(page, book, name):
+    s, tags = _tags(page, book + name + ".html")
+    _log(name, "1280 px tags: " + " ".join(f"{t['tag']} {t.get('left', 0):.0f}" for t in tags))
+    _check_tags(name, tags)
+
+
+@pytest.mark.parametrize("name", toc_pages())
+def test_equation_tags_in_view_on_a_phone(phone_page, book, name):
+    s, tags = _tags(phone_page, book + name + ".html")
+    _log(name, "390 px tags: " + " ".join(f"{t['tag']} {t.get('left', 0):.0f}" for t in tags))
+    _check_tags(name, tags)
+    assert s["width"] <= s["client"], f"{name}: {s['width']} px wide at 390 px"
