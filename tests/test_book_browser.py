@@ -145,6 +145,8 @@ def _tags(page, url: str) -> tuple[dict, list[dict]]:
 def _check_tags(name: str, tags: list[dict]) -> None:
     for t in tags:
         where = f"{name}: equation {t['tag']}"
+        # drawn 0 times: a MathJax error, e.g. a \\ in the maths makes Sphinx wrap it in split,
+        # which allows no \tag (write rows of cases with \cr)
         assert t["drawn"] == 1, f"{where}: tag drawn {t['drawn']} times"
         assert t["seen"] >= t["width"] - 0.5, (
             f"{where}: tag at {t['left']:.0f}-{t['right']:.0f} px, {t['seen']:.0f} of "
