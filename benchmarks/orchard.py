@@ -5,7 +5,8 @@ For 1,000 / 10,000 / 100,000 random trees (``benchmarks/app.py``'s ``random_orch
 as CSV, each size in a fresh process (so that its peak RSS, ``ru_maxrss`` from ``wait4``, is its
 own): reading the file (``read_orchard``) plus ``design_orchard`` after a warm-up (the numba
 cache loaded), and ``python -m fruitarm design --orchard FILE --json`` end to end (import, cache,
-read, design, JSON). The reference measured in the same run: ``design_arm`` and its peak torques
+read, design, JSON), wall and CPU time (on a loaded machine the CPU time is the steadier
+figure). The reference measured in the same run: ``design_arm`` and its peak torques
 tree by tree (the per-tree loop the batch replaces), on 1,000 trees.
 """
 
@@ -35,11 +36,11 @@ import json, sys, time
 from fruitarm.designer.orchard import design_orchard, read_orchard
 path, small = sys.argv[1], sys.argv[2]
 design_orchard(read_orchard(small))
-t0 = time.perf_counter(); o = read_orchard(path)
+c0, t0 = time.process_time(), time.perf_counter(); o = read_orchard(path)
 t1 = time.perf_counter(); r = design_orchard(o, cover=0.9)
-t2 = time.perf_counter(); text = json.dumps(r.to_dict())
+c2, t2 = time.process_time(), time.perf_counter(); text = json.dumps(r.to_dict())
 t3 = time.perf_counter()
-print(json.dumps({"read": t1 - t0, "design": t2 - t1, "json": t3 - t2,
+print(json.dumps({"read": t1 - t0, "design": t2 - t1, "json": t3 - t2, "cpu": c2 - c0,
                   "cover_a": r.cover.design.a, "reached": int(r.cover.trees_reached.sum())}))
 """
 
@@ -51,8 +52,9 @@ def write_csv(path: Path, orchard) -> None:
     path.write_text("\n".join(rows) + "\n")
 
 
-def run(args: list[str], out: Path) -> tuple[float, float]:
-    """Wall time (s) and peak RSS (MB) of ``args`` in a fresh process, stdout to ``out``."""
+def run(args: list[str], out: Path) -> tuple[float, float, float]:
+    """Wall time (s), CPU time (s, all threads) and peak RSS (MB) of ``args`` in a fresh
+    process, stdout to ``out``."""
     with open(out, "w") as f, tempfile.TemporaryFile() as err:
         t0 = time.perf_counter()
         p = subprocess.Popen(args, stdout=f, stderr=err)
@@ -61,7 +63,7 @@ def run(args: list[str], out: Path) -> tuple[float, float]:
         if os.waitstatus_to_exitcode(status):
             err.seek(0)
             sys.exit(f"{' '.join(args[:4])} ... failed: {err.read().decode()[-500:]}")
-    return wall, usage.ru_maxrss / 1024
+    return wall, usage.ru_utime + usage.ru_stime, usage.ru_maxrss / 1024
 
 
 def per_tree_reference(orchard) -> float:
@@ -84,16 +86,16 @@ def main():
         ref = per_tree_reference(orchards[1_000])
         print(f"reference: design_arm + peak torques tree by tree, 1,000 trees  {ref:6.2f} s")
         print(
-            f"{'trees':>8} {'read s':>7} {'design s':>9} {'json s':>7} {'total s':>8} "
-            f"{'peak MB':>8} {'CLI s':>6} {'CLI MB':>7}  target"
+            f"{'trees':>8} {'read s':>7} {'design s':>9} {'total s':>8} {'CPU s':>6} "
+            f"{'peak MB':>8} {'json s':>7} {'CLI s':>6} {'CPU s':>6} {'CLI MB':>7}  target"
         )
         for n in SIZES:
             path = tmp / f"orchard{n}.csv"
             write_csv(path, orchards.pop(n))
             out = tmp / "out.json"
-            _, mb = run([sys.executable, "-c", CHILD, str(path), str(small)], out)
+            _, _, mb = run([sys.executable, "-c", CHILD, str(path), str(small)], out)
             t = json.loads(out.read_text())
-            cli, cli_mb = run(
+            cli, cli_cpu, cli_mb = run(
                 [sys.executable, "-m", "fruitarm", "design", "--orchard", str(path), "--json"],
                 tmp / "cli.json",
             )
@@ -107,10 +109,13 @@ def main():
                 else f"{ref / total:.1f}x the per-tree loop"
             )
             print(
-                f"{n:>8,} {t['read']:7.2f} {t['design']:9.2f} {t['json']:7.2f} {total:8.2f} "
-                f"{mb:8.0f} {cli:6.2f} {cli_mb:7.0f}  {verdict}"
+                f"{n:>8,} {t['read']:7.2f} {t['design']:9.2f} {total:8.2f} {t['cpu']:6.2f} "
+                f"{mb:8.0f} {t['json']:7.2f} {cli:6.2f} {cli_cpu:6.2f} {cli_mb:7.0f}  {verdict}"
             )
-    print(f"load average {os.getloadavg()[0]:.2f} (total = read + design; peak MB: ru_maxrss)")
+    print(
+        f"load average {os.getloadavg()[0]:.2f} (total = read + design, wall; CPU: of all "
+        "threads, read + design in the fresh process, everything for the CLI; peak MB: ru_maxrss)"
+    )
 
 
 if __name__ == "__main__":

@@ -106,16 +106,18 @@ CHUNK = 1024
 
 
 def _evaluate(design: Design, pts: np.ndarray, chunk: int = CHUNK) -> Evaluation:
-    """Reach (closed form) and peak torques (one batch RNE per chunk) of every fruit."""
+    """Reach (closed form, 16 chunks at once) and peak torques (one batch RNE per chunk) of
+    every fruit."""
     P = pts.reshape(-1, 3)
     reached = np.zeros(len(P), dtype=bool)
     peak = np.full((len(P), 3), np.nan)
-    for s in range(0, len(P), chunk):
-        r = reach_angles(design.robot, P[s : s + chunk])
-        reached[s : s + chunk] = ok = r.within_limits
-        if ok.any():
-            k = s + np.flatnonzero(ok)
-            peak[k] = peak_torques(design.robot, r.q[ok], design.t, design.qready)
+    for s in range(0, len(P), 16 * chunk):
+        r = reach_angles(design.robot, P[s : s + 16 * chunk])
+        reached[s : s + 16 * chunk] = r.within_limits
+        k = np.flatnonzero(r.within_limits)
+        for c in range(0, k.size, chunk):
+            kc = k[c : c + chunk]
+            peak[s + kc] = peak_torques(design.robot, r.q[kc], design.t, design.qready)
     return Evaluation(design, reached.reshape(-1, 5), peak.reshape(-1, 5, 3))
 
 
@@ -144,7 +146,7 @@ def _design(fruits, rule: str, puma) -> Design:
     return Design(fruit_set(fruits), s, scaled_arm(s.a, s.b, s.d, puma=puma))
 
 
-def _covers(robot, pts, need: float, chunk: int = 4 * CHUNK) -> bool:
+def _covers(robot, pts, need: float, chunk: int = 16 * CHUNK) -> bool:
     """Whether ``robot`` reaches every fruit of a share ``>= need`` of the trees (T, 5, 3)
     (closed form), trees in chunks; it stops once the chunks so far decide it (the share of the
     trees reached so far is enough, or the share not yet missed is too small)."""
@@ -199,6 +201,15 @@ def _cover_design(pts: np.ndarray, cover: float, rule: str, puma) -> tuple[Desig
     return best
 
 
+def _missed(names, miss: np.ndarray) -> list[tuple[str, list[str]]]:
+    """``[(tree, [fruit, ...])]`` of the trees with a fruit ``miss`` (T, 5) marks."""
+    rows = np.flatnonzero(miss.any(axis=1))
+    return [
+        (names[i], [f for f, m in zip(FRUIT_NAMES, row) if m])
+        for i, row in zip(rows.tolist(), miss[rows].tolist())
+    ]
+
+
 @dataclass(frozen=True, eq=False)
 class OrchardDesign:
     """Result of :func:`design_orchard`: ``orchard``, per-tree ``a, b, d`` (T,) m, ``own_misses``
@@ -219,11 +230,7 @@ class OrchardDesign:
     def misses(self, which: str) -> list[tuple[str, list[str]]]:
         """``[(tree, [fruit, ...])]`` the ``"average"`` or ``"cover"`` design misses."""
         ev = getattr(self, which)
-        return [
-            (n, [f for f, ok in zip(FRUIT_NAMES, row) if not ok])
-            for n, row in zip(self.orchard.names, ev.reached)
-            if not row.all()
-        ]
+        return _missed(self.orchard.names, ~ev.reached)
 
     def to_dict(self) -> dict:
         """JSON-ready: per-tree designs and the two orchard designs with what they miss."""
@@ -244,24 +251,24 @@ class OrchardDesign:
                 "misses": [{"tree": t, "fruits": f} for t, f in self.misses(name)],
             }
 
-        per = [
+        per = [  # plain lists first: one conversion per array, not one per tree and value
             {
                 "tree": n,
                 "line": ln,
-                "a": float(a),
-                "b": float(b),
-                "d": float(d),
+                "a": a,
+                "b": b,
+                "d": d,
                 "misses": [f for f, m in zip(FRUIT_NAMES, miss) if m],
-                "peak_torque": num(p),
+                "peak_torque": p,
             }
             for n, ln, a, b, d, miss, p in zip(
                 self.orchard.names,
                 self.orchard.lines,
-                self.a,
-                self.b,
-                self.d,
-                self.own_misses,
-                self.own_peak,
+                self.a.tolist(),
+                self.b.tolist(),
+                self.d.tolist(),
+                self.own_misses.tolist(),
+                finite_or_none(self.own_peak, 4),
             )
         ]
         return {
@@ -280,11 +287,7 @@ class OrchardDesign:
             f"{self.a.max():.3f} m, b = {self.b.min():.3f} ... {self.b.max():.3f} m, "
             f"d = {self.d.min():.3f} ... {self.d.max():.3f} m",
         ]
-        bad = [
-            (t, [f for f, m in zip(FRUIT_NAMES, row) if m])
-            for t, row in zip(self.orchard.names, self.own_misses)
-            if row.any()
-        ]
+        bad = _missed(self.orchard.names, self.own_misses)
         out.append(f"  trees whose own design misses a fruit: {len(bad)}")
         for title, key in (
             ("average (thesis)", "average"),
@@ -320,7 +323,7 @@ def _sizes(orchard: Orchard, rule: str) -> tuple[np.ndarray, np.ndarray, np.ndar
     return s.a, s.b, s.d
 
 
-def _own_designs(pts, a, b, d, puma, chunk: int = CHUNK) -> tuple[np.ndarray, np.ndarray]:
+def _own_designs(pts, a, b, d, puma, chunk: int = 4 * CHUNK) -> tuple[np.ndarray, np.ndarray]:
     """Every tree's own arm over its own fruits: misses (T, 5) bool and peak torques (T, 3) N m
     (NaN: no fruit reached), trees in chunks of ``chunk`` fruits (bounded memory).
 

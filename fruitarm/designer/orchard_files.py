@@ -14,8 +14,10 @@ the line, the CLI and the app add their own words for the field.
 from __future__ import annotations
 
 import csv
+import io
 import math
 import os
+from array import array
 from pathlib import Path
 from typing import NamedTuple
 
@@ -119,8 +121,8 @@ def _lines(text: str):
     """``(number, line)`` of the lines that are not blank or ``#`` comments. Lines end at \\n
     or \\r\\n only (str.splitlines would also split at \\f, \\x1c, U+2028, ... and so
     number the lines differently from an editor)."""
-    for i, x in enumerate(text.split("\n"), start=1):
-        ln = x.removesuffix("\r")
+    for i, x in enumerate(io.StringIO(text, newline="\n"), start=1):  # one line at a time
+        ln = x.removesuffix("\n").removesuffix("\r")
         if ln.strip() and not ln.lstrip().startswith("#"):
             yield i, ln
 
@@ -151,10 +153,9 @@ def _parse_csv(text: str) -> Orchard:
         )
     # flat lists of numbers, no container per fruit (millions of them made the collector crawl)
     index: dict[str, int] = {}  # tree -> its number, in the order of first appearance
-    first: list[int] = []  # the line where each tree starts
-    line_of: list[int] = []  # (tree, fruit) slot -> its line (0: not yet seen)
-    slots: list[int] = []
-    vals: list[float] = []
+    first = array("q")  # the line where each tree starts
+    line_of = array("q")  # (tree, fruit) slot -> its line (0: not yet seen)
+    slots, vals = array("q"), array("d")
     fruit_index = {f: k for k, f in enumerate(FRUIT_NAMES)}
     plain, limit = _plain(text), csv.field_size_limit()  # then split at commas: 10x faster
     for i, ln in rows:
@@ -187,15 +188,17 @@ def _parse_csv(text: str) -> Orchard:
         line_of[slot] = i
         slots.append(slot)
     names = list(index)
-    seen = np.array(line_of, dtype=np.int64).reshape(-1, 5)
+    seen = np.frombuffer(line_of, dtype=np.int64).reshape(-1, 5)
     for t in np.flatnonzero(~seen.all(axis=1))[:1]:  # the first tree that lacks a fruit
         missing = [n for n, ln in zip(FRUIT_NAMES, seen[t]) if not ln]
         raise OrchardError(
             f"line {first[t]}: tree {short(names[t], 80)} lacks the {', '.join(missing)} fruit"
         )
     pts = np.empty((5 * len(names), 3))
-    pts[slots] = np.array(vals).reshape(-1, 3)
-    return _check_trees(names, pts, first, lambda t: dict(zip(FRUIT_NAMES, seen[t].tolist())))
+    pts[np.frombuffer(slots, dtype=np.int64)] = np.frombuffer(vals).reshape(-1, 3)
+    return _check_trees(
+        names, pts, first.tolist(), lambda t: dict(zip(FRUIT_NAMES, seen[t].tolist()))
+    )
 
 
 def _parse_yaml(text: str) -> Orchard:
