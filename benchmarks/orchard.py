@@ -38,10 +38,12 @@ path, small = sys.argv[1], sys.argv[2]
 design_orchard(read_orchard(small))
 c0, t0 = time.process_time(), time.perf_counter(); o = read_orchard(path)
 t1 = time.perf_counter(); r = design_orchard(o, cover=0.9)
-c2, t2 = time.process_time(), time.perf_counter(); text = json.dumps(r.to_dict())
+c2, t2 = time.process_time(), time.perf_counter()
+hwm = next(int(x.split()[1]) for x in open("/proc/self/status") if x.startswith("VmHWM"))
+text = json.dumps(r.to_dict())
 t3 = time.perf_counter()
 print(json.dumps({"read": t1 - t0, "design": t2 - t1, "json": t3 - t2, "cpu": c2 - c0,
-                  "cover_a": r.cover.design.a, "reached": int(r.cover.trees_reached.sum())}))
+                  "hwm": hwm / 1024, "cover_a": r.cover.design.a}))
 """
 
 
@@ -87,7 +89,8 @@ def main():
         print(f"reference: design_arm + peak torques tree by tree, 1,000 trees  {ref:6.2f} s")
         print(
             f"{'trees':>8} {'read s':>7} {'design s':>9} {'total s':>8} {'CPU s':>6} "
-            f"{'peak MB':>8} {'json s':>7} {'CLI s':>6} {'CPU s':>6} {'CLI MB':>7}  target"
+            f"{'peak MB':>8} {'json s':>7} {'+json MB':>8} {'CLI s':>6} {'CPU s':>6} "
+            f"{'CLI MB':>7}  target"
         )
         for n in SIZES:
             path = tmp / f"orchard{n}.csv"
@@ -110,11 +113,13 @@ def main():
             )
             print(
                 f"{n:>8,} {t['read']:7.2f} {t['design']:9.2f} {total:8.2f} {t['cpu']:6.2f} "
-                f"{mb:8.0f} {t['json']:7.2f} {cli:6.2f} {cli_cpu:6.2f} {cli_mb:7.0f}  {verdict}"
+                f"{t['hwm']:8.0f} {t['json']:7.2f} {mb:8.0f} {cli:6.2f} {cli_cpu:6.2f} "
+                f"{cli_mb:7.0f}  {verdict}"
             )
     print(
         f"load average {os.getloadavg()[0]:.2f} (total = read + design, wall; CPU: of all "
-        "threads, read + design in the fresh process, everything for the CLI; peak MB: ru_maxrss)"
+        "threads, read + design in the fresh process, everything for the CLI; peak MB: VmHWM "
+        "after the design, +json: ru_maxrss with its JSON built too)"
     )
 
 

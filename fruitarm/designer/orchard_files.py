@@ -257,7 +257,8 @@ def _parse_yaml(text: str) -> Orchard:
 def parse_orchard(text: str, fmt: str = "csv") -> Orchard:
     """An :class:`Orchard` from a file's text; ``fmt`` ``"csv"`` or ``"yaml"``."""
     limit = YAML_BYTES if fmt in ("yaml", "yml") else MAX_BYTES
-    if len(text) > limit or len(text.encode("utf-8")) > limit:
+    nbytes = len(text) if text.isascii() else len(text.encode("utf-8"))  # no copy if ASCII
+    if nbytes > limit:
         raise OrchardError(f"larger than the limit of {limit // 2**20} MiB")
     text = text.removeprefix("\ufeff")  # a UTF-8 byte-order mark (spreadsheet exports)
     if fmt == "csv":
@@ -285,4 +286,5 @@ def read_orchard(path) -> Orchard:
         text = raw.decode("utf-8")
     except UnicodeDecodeError:
         raise OrchardError(f"{name} is not UTF-8 text") from None
+    del raw  # a 100,000-tree file is ~35 MB: hold it once, as text
     return parse_orchard(text, fmt)
