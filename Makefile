@@ -10,7 +10,7 @@ MATHJAX := $(VENV)/mathjax/extra/_mathjax/tex-chtml.js
 NOTEBOOKS := $(shell find book -name '*.ipynb' -not -path '*/.ipynb_checkpoints/*' -not -path '*/_build/*' 2>/dev/null | sort)
 
 .PHONY: test lint unit nbval book book-student lab venv benchmarks clean mathjax browser notebooks html app pdf poppler \
-	assignments grade bwrap slides revealjs
+	assignments grade bwrap slides revealjs screenshots
 
 venv: $(STAMP)
 
@@ -152,6 +152,12 @@ app: $(STAMP)
 benchmarks: $(STAMP)
 	$(PY) benchmarks/pin_cpp.py --build
 	for b in benchmarks/*.py; do echo "== $$b"; $(PY) $$b; done
+
+# The app screenshots chapter 5 shows: the browser tests take them into tests/artifacts/ (a test
+# writes nothing outside what it creates); this copies them into the book.
+screenshots: $(STAMP) browser
+	$(PY) -m pytest -q tests/test_app_pages.py -k "desktop_views or phone_layout"
+	cp tests/artifacts/app_screenshot.png tests/artifacts/app_phone.png book/images/
 
 clean:
 	rm -rf _build

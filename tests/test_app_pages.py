@@ -6,9 +6,10 @@ pick cycle: no plots, no motor table; the tree selector, the outlined field, the
 while invalid, the orchard table), and on a phone the page fits its width, the number fields
 bring up the decimal keyboard, one finger turns the 3-D view and two pinch it, the labels do not
 overlap, the camera frames the scene, and the help explains every quantity. The screenshots the
-book shows (chapter 5) are regenerated here: book/images/app_screenshot.png (desktop) and
-book/images/app_phone.png (phone). Waits are written as functions (``() => ...``): the page's
-CSP forbids the eval a plain string predicate would need.
+book shows (chapter 5) are taken here, into tests/artifacts/ (app_screenshot.png, desktop;
+app_phone.png, phone): a test writes nothing outside what it creates; ``make screenshots`` runs
+these tests and copies the two into book/images/. Waits are written as functions
+(``() => ...``): the page's CSP forbids the eval a plain string predicate would need.
 """
 
 from __future__ import annotations
@@ -28,7 +29,6 @@ from fruitarm.designer import FRUIT_NAMES, load_fruits
 from fruitarm.io import data_path
 
 ROOT = Path(__file__).resolve().parent.parent
-IMAGES = ROOT / "book" / "images"
 
 
 @pytest.fixture(scope="module")
@@ -139,7 +139,7 @@ def test_desktop_views_follow_the_inputs(page, app):
     boxes = json.loads(page.get_attribute("#view3d", "data-labels"))
     assert len(boxes) == 5 and overlaps(boxes) == []
     assert page.get_attribute("#view3d", "data-framed") == "true"
-    shot = screenshot(page, IMAGES / "app_screenshot.png")
+    shot = screenshot(page, "app_screenshot")
     assert shot.stat().st_size > 20_000
 
 
@@ -200,7 +200,7 @@ def test_phone_layout_touch_and_help(phone_page, app):
     assert page.locator("#plot-torques path").count() == 3
     typed(page, "in-front-x", str(load_fruits("peach").front[0]))
     page.evaluate("window.scrollTo(0, 0)")
-    shot = screenshot(page, IMAGES / "app_phone.png")
+    shot = screenshot(page, "app_phone")
     assert shot.stat().st_size > 20_000
 
 
