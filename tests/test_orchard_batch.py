@@ -252,3 +252,14 @@ def test_the_byte_limits_hold_their_trees(tmp_path):
         O.read_orchard(yml)
     with pytest.raises(O.OrchardError, match="limit of 8 MiB"):
         O.parse_orchard(yml.read_text(), "yaml")
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.text(st.sampled_from("ab,# \n\r\u2028\x0c"), max_size=40))
+def test_the_line_reader_numbers_lines_as_a_split_at_newlines(text):
+    want = [
+        (i, ln)
+        for i, ln in enumerate((x.removesuffix("\r") for x in text.split("\n")), start=1)
+        if ln.strip() and not ln.lstrip().startswith("#")
+    ]
+    assert list(OF._lines(text)) == want

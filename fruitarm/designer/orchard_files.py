@@ -14,7 +14,6 @@ the line, the CLI and the app add their own words for the field.
 from __future__ import annotations
 
 import csv
-import io
 import math
 import os
 from array import array
@@ -121,8 +120,12 @@ def _lines(text: str):
     """``(number, line)`` of the lines that are not blank or ``#`` comments. Lines end at \\n
     or \\r\\n only (str.splitlines would also split at \\f, \\x1c, U+2028, ... and so
     number the lines differently from an editor)."""
-    for i, x in enumerate(io.StringIO(text, newline="\n"), start=1):  # one line at a time
-        ln = x.removesuffix("\n").removesuffix("\r")
+    start, i = 0, 0
+    while start <= len(text):  # one line at a time (a list of them all, or a StringIO's
+        end = text.find("\n", start)  # 4 bytes a character, would double the file in memory)
+        end = len(text) if end < 0 else end
+        x, start, i = text[start:end], end + 1, i + 1
+        ln = x.removesuffix("\r")
         if ln.strip() and not ln.lstrip().startswith("#"):
             yield i, ln
 
