@@ -2,12 +2,12 @@
 
 Targets: 10,000 trees designed from a CSV file in < 3 s, 100,000 in < 30 s, memory bounded.
 For 1,000 / 10,000 / 100,000 random trees (``benchmarks/app.py``'s ``random_orchard``) written
-as CSV, each size in a fresh process (so that its peak RSS, ``ru_maxrss`` from ``wait4``, is its
-own): reading the file (``read_orchard``) plus ``design_orchard`` after a warm-up (the numba
-cache loaded), and ``python -m fruitarm design --orchard FILE --json`` end to end (import, cache,
-read, design, JSON), wall and CPU time (on a loaded machine the CPU time is the steadier
-figure). The reference measured in the same run: ``design_arm`` and its peak torques
-tree by tree (the per-tree loop the batch replaces), on 1,000 trees.
+as CSV, each size in a fresh process (so that its peak RSS, ``VmHWM``, is its own): reading the
+file (``read_orchard``) plus ``design_orchard`` after a warm-up (the numba cache loaded), and
+``python -m fruitarm design --orchard FILE --json`` end to end (import, cache, read, design,
+JSON), wall and CPU time (on a loaded machine the CPU time is the steadier figure). The
+reference measured in the same run: ``design_arm`` and its peak torques tree by tree (the
+per-tree loop the batch replaces), on 1,000 trees.
 """
 
 from __future__ import annotations
@@ -39,11 +39,24 @@ design_orchard(read_orchard(small))
 c0, t0 = time.process_time(), time.perf_counter(); o = read_orchard(path)
 t1 = time.perf_counter(); r = design_orchard(o, cover=0.9)
 c2, t2 = time.process_time(), time.perf_counter()
-hwm = next(int(x.split()[1]) for x in open("/proc/self/status") if x.startswith("VmHWM"))
+hwm = lambda: next(int(x.split()[1]) for x in open("/proc/self/status") if "VmHWM" in x) / 1024
+design_mb = hwm()
 text = json.dumps(r.to_dict())
 t3 = time.perf_counter()
 print(json.dumps({"read": t1 - t0, "design": t2 - t1, "json": t3 - t2, "cpu": c2 - c0,
-                  "hwm": hwm / 1024, "cover_a": r.cover.design.a}))
+                  "hwm": design_mb, "json_mb": hwm(), "cover_a": r.cover.design.a}))
+"""
+#: ``python -m fruitarm ARGS`` that writes its peak RSS (VmHWM, MB) to the file ``argv[1]`` at
+#: exit (the ``ru_maxrss`` of a child counts the parent's pages it was forked with).
+CLI = """
+import atexit, runpy, sys
+out = sys.argv.pop(1)
+def peak():
+    hwm = next(int(x.split()[1]) for x in open("/proc/self/status") if "VmHWM" in x)
+    open(out, "w").write(str(hwm / 1024))
+atexit.register(peak)
+sys.argv[0] = "fruitarm"
+runpy.run_module("fruitarm", run_name="__main__", alter_sys=True)
 """
 
 
@@ -54,9 +67,9 @@ def write_csv(path: Path, orchard) -> None:
     path.write_text("\n".join(rows) + "\n")
 
 
-def run(args: list[str], out: Path) -> tuple[float, float, float]:
-    """Wall time (s), CPU time (s, all threads) and peak RSS (MB) of ``args`` in a fresh
-    process, stdout to ``out``."""
+def run(args: list[str], out: Path) -> tuple[float, float]:
+    """Wall time (s) and CPU time (s, all threads) of ``args`` in a fresh process, stdout to
+    ``out``."""
     with open(out, "w") as f, tempfile.TemporaryFile() as err:
         t0 = time.perf_counter()
         p = subprocess.Popen(args, stdout=f, stderr=err)
@@ -65,7 +78,7 @@ def run(args: list[str], out: Path) -> tuple[float, float, float]:
         if os.waitstatus_to_exitcode(status):
             err.seek(0)
             sys.exit(f"{' '.join(args[:4])} ... failed: {err.read().decode()[-500:]}")
-    return wall, usage.ru_utime + usage.ru_stime, usage.ru_maxrss / 1024
+    return wall, usage.ru_utime + usage.ru_stime
 
 
 def per_tree_reference(orchard) -> float:
@@ -96,12 +109,14 @@ def main():
             path = tmp / f"orchard{n}.csv"
             write_csv(path, orchards.pop(n))
             out = tmp / "out.json"
-            _, _, mb = run([sys.executable, "-c", CHILD, str(path), str(small)], out)
+            run([sys.executable, "-c", CHILD, str(path), str(small)], out)
             t = json.loads(out.read_text())
-            cli, cli_cpu, cli_mb = run(
-                [sys.executable, "-m", "fruitarm", "design", "--orchard", str(path), "--json"],
+            peak = tmp / "peak.txt"
+            cli, cli_cpu = run(
+                [sys.executable, "-c", CLI, str(peak), "design", "--orchard", str(path), "--json"],
                 tmp / "cli.json",
             )
+            cli_mb = float(peak.read_text())
             doc = json.loads((tmp / "cli.json").read_text())
             assert doc["trees"] == n and doc["cover"]["a"] == t["cover_a"]
             total = t["read"] + t["design"]
@@ -113,13 +128,13 @@ def main():
             )
             print(
                 f"{n:>8,} {t['read']:7.2f} {t['design']:9.2f} {total:8.2f} {t['cpu']:6.2f} "
-                f"{t['hwm']:8.0f} {t['json']:7.2f} {mb:8.0f} {cli:6.2f} {cli_cpu:6.2f} "
+                f"{t['hwm']:8.0f} {t['json']:7.2f} {t['json_mb']:8.0f} {cli:6.2f} {cli_cpu:6.2f} "
                 f"{cli_mb:7.0f}  {verdict}"
             )
     print(
         f"load average {os.getloadavg()[0]:.2f} (total = read + design, wall; CPU: of all "
         "threads, read + design in the fresh process, everything for the CLI; peak MB: VmHWM "
-        "after the design, +json: ru_maxrss with its JSON built too)"
+        "after the design, +json: with its JSON built too)"
     )
 
 
