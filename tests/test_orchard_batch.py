@@ -220,7 +220,8 @@ def test_a_quoted_orchard_reads_as_the_plain_one():
 
 def test_cover_shrink_reports_the_quantile_of_its_scale():
     """Identical trees: the median arm reaches them all, so the cover arm is it shrunk by k and
-    its quantile is k/2 (the module doc), not 0."""
+    its quantile is k/2 (the module doc; it was the bisection's lower bracket times k, 0 until
+    a step failed)."""
     pts = np.repeat(BASES[:1], 10, axis=0)
     orchard = O.Orchard(tuple(map(str, range(10))), pts, tuple(range(10)))
     r = O.design_orchard(orchard, cover=0.9)
