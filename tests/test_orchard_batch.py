@@ -220,7 +220,8 @@ def test_a_quoted_orchard_reads_as_the_plain_one():
 
 def test_cover_shrink_reports_the_quantile_of_its_scale():
     """Identical trees: the median arm reaches them all, so the cover arm is it shrunk by k and
-    its quantile is k/2 (the module doc), not 0."""
+    its quantile is k/2 (the module doc; it was the bisection's lower bracket times k, 0 until
+    a step failed)."""
     pts = np.repeat(BASES[:1], 10, axis=0)
     orchard = O.Orchard(tuple(map(str, range(10))), pts, tuple(range(10)))
     r = O.design_orchard(orchard, cover=0.9)
@@ -252,3 +253,14 @@ def test_the_byte_limits_hold_their_trees(tmp_path):
         O.read_orchard(yml)
     with pytest.raises(O.OrchardError, match="limit of 8 MiB"):
         O.parse_orchard(yml.read_text(), "yaml")
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.text(st.sampled_from("ab,# \n\r\u2028\x0c"), max_size=40))
+def test_the_line_reader_numbers_lines_as_a_split_at_newlines(text):
+    want = [
+        (i, ln)
+        for i, ln in enumerate((x.removesuffix("\r") for x in text.split("\n")), start=1)
+        if ln.strip() and not ln.lstrip().startswith("#")
+    ]
+    assert list(OF._lines(text)) == want
