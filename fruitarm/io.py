@@ -16,7 +16,7 @@ import math
 import os
 import re
 import stat
-from collections.abc import Iterable
+from collections.abc import Iterator
 from importlib import resources
 from pathlib import Path
 
@@ -25,10 +25,13 @@ import numpy as np
 from .textsafe import shorten
 
 __all__ = [
+    "csv_cells",
+    "csv_lines",
     "csv_rows",
     "DATA_DIR",
     "data_path",
     "DataError",
+    "FieldTooLong",
     "read_capped",
     "read_rows",
     "read_table",
@@ -64,24 +67,55 @@ def data_path(*parts: str) -> Path:
     return DATA_DIR.joinpath(*parts)
 
 
-def csv_rows(lines: Iterable[str]) -> list[tuple[int, list[str]]]:
-    """``(line number, cells)`` of every non-comment (``#``), non-blank line of a CSV text.
+def csv_lines(text: str) -> Iterator[tuple[int, str]]:
+    """``(number, line)`` of the lines of a CSV text that are neither blank nor ``#`` comments,
+    one at a time (a list of them all, or a StringIO's 4 bytes a character, would double a large
+    file in memory). Lines end at \\n or \\r\\n only: ``str.splitlines`` would also split at
+    \\f, \\x1c, U+2028, ... and so number the lines differently from an editor.
 
-    >>> csv_rows(["# c", "a,b", "", ' 1,"x, y"'])
+    >>> list(csv_lines("# c\\na,b\\r\\n\\n 1,2"))
+    [(2, 'a,b'), (4, ' 1,2')]
+    """
+    start, i = 0, 0
+    while start <= len(text):
+        end = text.find("\n", start)
+        end = len(text) if end < 0 else end
+        x, start, i = text[start:end], end + 1, i + 1
+        ln = x.removesuffix("\r")
+        if ln.strip() and not ln.lstrip().startswith("#"):
+            yield i, ln
+
+
+class FieldTooLong(DataError):
+    """A CSV field over the csv module's limit (``csv.field_size_limit()``)."""
+
+
+def csv_cells(line: str, number: int) -> list[str]:
+    """The cells of one CSV line (quotes as csv reads them); a field over the csv module's limit
+    is :class:`FieldTooLong` naming the line (not csv's own exception)."""
+    try:
+        return next(csv.reader([line]))
+    except csv.Error as exc:
+        raise FieldTooLong(
+            f"line {number}: a field longer than {csv.field_size_limit()} characters "
+            f"({shorten(exc, 80)})"
+        ) from None
+
+
+def csv_rows(text: str) -> list[tuple[int, list[str]]]:
+    """``(line number, cells)`` of every non-comment (``#``), non-blank line of a CSV text
+    (:func:`csv_lines`, :func:`csv_cells`).
+
+    >>> csv_rows("# c\\na,b\\n\\n 1,\\"x, y\\"")
     [(2, ['a', 'b']), (4, [' 1', 'x, y'])]
     """
-    return [
-        (i, next(csv.reader([ln])))
-        for i, ln in enumerate(lines, start=1)
-        if ln.strip() and not ln.lstrip().startswith("#")
-    ]
+    return [(i, csv_cells(ln, i)) for i, ln in csv_lines(text)]
 
 
 def read_rows(path: str | Path) -> list[tuple[int, list[str]]]:
     """:func:`csv_rows` of a regular file (:func:`regular_file` checks it first)."""
     regular_file(path)
-    with Path(path).open(newline="") as fh:
-        return csv_rows(fh)
+    return csv_rows(Path(path).read_text(encoding="utf-8"))
 
 
 def read_table(path: str | Path, units: dict[str, str] | None = None) -> dict[str, np.ndarray]:

@@ -23,6 +23,7 @@ from fruitarm.designer.cycle import peak_torques, peak_torques_batch
 from fruitarm.designer.fruits import FruitError, fruit_set, fruit_sets_valid
 from fruitarm.designer.reach import reach_angles
 from fruitarm.designer.sizing import MIN_SPAN, size_arm, size_arms
+from fruitarm.io import csv_lines
 from fruitarm.models import puma560, thesis_time
 
 BASES = np.array([load_fruits(t).array() for t in ("peach", "citrus", "hedge")])
@@ -258,9 +259,10 @@ def test_the_byte_limits_hold_their_trees(tmp_path):
 @settings(max_examples=200, deadline=None)
 @given(st.text(st.sampled_from("ab,# \n\r\u2028\x0c"), max_size=40))
 def test_the_line_reader_numbers_lines_as_a_split_at_newlines(text):
+    """fruitarm.io.csv_lines, the orchard's and the data files' line reader."""
     want = [
         (i, ln)
         for i, ln in enumerate((x.removesuffix("\r") for x in text.split("\n")), start=1)
         if ln.strip() and not ln.lstrip().startswith("#")
     ]
-    assert list(OF._lines(text)) == want
+    assert list(csv_lines(text)) == want

@@ -22,7 +22,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..io import DataError, read_capped
+from .. import io
+from ..io import DataError, csv_cells, csv_lines, read_capped
 from ..safeyaml import YamlLimits, parse_yaml
 from ..textsafe import label, short, shorten
 from .fruits import FRUIT_NAMES, FruitError, fruit_set, fruit_sets_valid
@@ -105,29 +106,12 @@ def _plain(text: str) -> bool:
 
 
 def _cells(line: str, number: int) -> list[str]:
-    """The cells of one CSV line; a field over the csv module's limit is an error naming the
-    line (not csv's own exception)."""
+    """:func:`fruitarm.io.csv_cells`, a field over the limit as the orchard's
+    :class:`FieldTooLong`."""
     try:
-        return next(csv.reader([line]))
-    except csv.Error as exc:
-        limit = csv.field_size_limit()
-        raise FieldTooLong(
-            f"line {number}: a field longer than {limit} characters ({shorten(exc, 80)})"
-        ) from None
-
-
-def _lines(text: str):
-    """``(number, line)`` of the lines that are not blank or ``#`` comments. Lines end at \\n
-    or \\r\\n only (str.splitlines would also split at \\f, \\x1c, U+2028, ... and so
-    number the lines differently from an editor)."""
-    start, i = 0, 0
-    while start <= len(text):  # one line at a time (a list of them all, or a StringIO's
-        end = text.find("\n", start)  # 4 bytes a character, would double the file in memory)
-        end = len(text) if end < 0 else end
-        x, start, i = text[start:end], end + 1, i + 1
-        ln = x.removesuffix("\r")
-        if ln.strip() and not ln.lstrip().startswith("#"):
-            yield i, ln
+        return csv_cells(line, number)
+    except io.FieldTooLong as exc:
+        raise FieldTooLong(str(exc)) from None
 
 
 def _numbers(cells: list[str], fruit: str, i: int) -> tuple[float, float, float]:
@@ -145,7 +129,7 @@ def _numbers(cells: list[str], fruit: str, i: int) -> tuple[float, float, float]
 
 
 def _parse_csv(text: str) -> Orchard:
-    rows = _lines(text)
+    rows = csv_lines(text)
     head_line, head = next(rows, (0, ""))
     if not head_line:
         raise OrchardError("the CSV file is empty (need the header tree,fruit,x,y,z)")
