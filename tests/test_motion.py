@@ -31,8 +31,11 @@ def test_velocity_and_acceleration_are_the_derivatives(W, D):
     t = np.linspace(0, m.duration, 4001)
     q, qd, _ = m.sample(t)
     h = t[1] - t[0]
+    # a central difference is off by at most h^2/6 max|jerk|; a quintic rest-to-rest leg of
+    # amplitude dq and duration T has |jerk| <= 60 |dq| / T^3 (a 0.1 s leg of 1 rad: 0.02 rad/s)
+    jerk = 60 * np.abs(np.diff(W, axis=0)).max() / D.min() ** 3
     np.testing.assert_allclose(
-        np.gradient(q, h, axis=0)[1:-1], qd[1:-1], atol=1e-3 * (1 + abs(qd).max())
+        np.gradient(q, h, axis=0)[1:-1], qd[1:-1], atol=1.01 * h**2 / 6 * jerk + 1e-9
     )
     assert np.all(np.abs(qd) <= 15 / 8 * np.abs(np.diff(W, axis=0)).max() / D.min() + 1e-9)
 

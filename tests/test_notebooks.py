@@ -178,8 +178,9 @@ def _continuations(path):
 
 
 def test_equations_of_chapter_2_are_labelled_once_and_linked():
-    """Each thesis equation tag "(2-N)" is shown once in the book, in a Markdown display of
-    chapter 2 right under its target ``(eq-2-N)=``; the prose of chapters 2 to 4 links every
+    """Each thesis equation tag "(2-N)" (``\\tag{2-N}``; a ``\\text{(2-N)}`` typed into the
+    maths counts too) is shown once in the book, in a Markdown display of chapter 2 right under
+    its target ``(eq-2-N)=``; the prose of chapters 2 to 4 links every
     "eq. 2-N" that has a target with {ref} (a bare one names an equation the book does not "
     "show)."""
     tags: dict[str, int] = {}
@@ -191,8 +192,8 @@ def test_equations_of_chapter_2_are_labelled_once_and_linked():
                 else ["".join(o.get("data", {}).get("text/latex", "")) for o in c.outputs]
             )
             for t in texts:
-                for n in re.findall(r"\\text\{\((2-\d+)\)\}", t):
-                    tags[n] = tags.get(n, 0) + 1
+                for tag, typed in re.findall(r"\\tag\{(2-\d+)\}|\\text\{\((2-\d+)\)\}", t):
+                    tags[tag or typed] = tags.get(tag or typed, 0) + 1
     pages = [ROOT / "book" / "ch2_background.ipynb"]
     pages += _continuations(pages[0])
     ch2 = "\n".join(
@@ -201,7 +202,7 @@ def test_equations_of_chapter_2_are_labelled_once_and_linked():
         for c in nbformat.read(page, as_version=4).cells
         if c.cell_type == "markdown"
     )
-    labels = re.findall(r"^\(eq-(2-\d+)\)=\n\$\$.*\\text\{\(\1\)\} \$\$$", ch2, re.M)
+    labels = re.findall(r"^\(eq-(2-\d+)\)=\n\$\$.*\\tag\{\1\} \$\$$", ch2, re.M)
     assert len(labels) == len(set(labels)), "duplicate equation labels"
     assert {n for n, k in tags.items() if k > 1} == set(), f"tags shown more than once: {tags}"
     assert set(tags) == set(labels), f"tags without a label: {set(tags) - set(labels)}"
