@@ -239,35 +239,32 @@ class PyBulletArm(NamedTuple):
             ]
         )
 
+    def _tool_states(self, q):
+        """``getLinkState`` of link ``tool`` at each row of ``q`` (forward kinematics run)."""
+        pb = load_pybullet()
+        for a in q:
+            for j, v in zip(self.joints, a):
+                pb.resetJointState(self.body, j, float(v), physicsClientId=self.client)
+            yield pb.getLinkState(
+                self.body, self.tool, computeForwardKinematics=True, physicsClientId=self.client
+            )
+
     def tool_pose(self, q) -> np.ndarray:
         """World pose of link ``tool`` (N, 4, 4), in double precision: the centre-of-mass
         frame and the local inertial frame ``getLinkState`` passes through as doubles,
         composed here (``com @ inv(inertial)``) rather than by PyBullet's client in float32
         (items 4 and 5; see the module doc)."""
-        pb = load_pybullet()
-        out = np.empty((len(q), 4, 4))
-        for i, a in enumerate(q):
-            for j, v in zip(self.joints, a):
-                pb.resetJointState(self.body, j, float(v), physicsClientId=self.client)
-            s = pb.getLinkState(
-                self.body, self.tool, computeForwardKinematics=True, physicsClientId=self.client
-            )
-            out[i] = _quat_pose(s[0], s[1]) @ np.linalg.inv(_quat_pose(s[2], s[3]))
-        return out
+        poses = [
+            _quat_pose(s[0], s[1]) @ np.linalg.inv(_quat_pose(s[2], s[3]))
+            for s in self._tool_states(q)
+        ]
+        return np.array(poses).reshape(-1, 4, 4)
 
     def tool_pose_float32(self, q) -> np.ndarray:
         """World pose of link ``tool`` (N, 4, 4) as ``getLinkState`` gives it (items 4 and 5,
         composed by PyBullet's client in float32; see the module doc)."""
-        pb = load_pybullet()
-        out = np.empty((len(q), 4, 4))
-        for i, a in enumerate(q):
-            for j, v in zip(self.joints, a):
-                pb.resetJointState(self.body, j, float(v), physicsClientId=self.client)
-            s = pb.getLinkState(
-                self.body, self.tool, computeForwardKinematics=True, physicsClientId=self.client
-            )
-            out[i] = _quat_pose(s[4], s[5])
-        return out
+        poses = [_quat_pose(s[4], s[5]) for s in self._tool_states(q)]
+        return np.array(poses).reshape(-1, 4, 4)
 
     def close(self) -> None:
         load_pybullet().disconnect(physicsClientId=self.client)
