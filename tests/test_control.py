@@ -1,14 +1,13 @@
 """fruitarm.control: the laws, their discrete-time simulation, robustness, the CLI."""
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from cli import run_cli
 from fruitarm.control import (
     CONTROLLERS,
     controller,
@@ -170,14 +169,7 @@ def test_bad_law_and_continuous_pid_are_refused(one_pick, peach):
 
 
 def _cli(*args):
-    p = subprocess.run(
-        [sys.executable, "-m", "fruitarm", "control", *args],
-        capture_output=True,
-        text=True,
-        timeout=300,
-        check=False,
-    )
-    return p.returncode, p.stdout, p.stderr
+    return run_cli("control", *args)
 
 
 @pytest.mark.parametrize("name", CONTROLLERS)

@@ -9,22 +9,12 @@ import sys
 import numpy as np
 import pytest
 
+from cli import run_cli
 from fruitarm.designer import FRUIT_NAMES, PHYSICAL_INERTIA, design_arm, load_fruits
 from fruitarm.io import data_path
 from fruitarm.models.results import thesis_results
 
 RES = thesis_results()
-
-
-def run(*args, cwd=None):
-    p = subprocess.run(
-        [sys.executable, "-m", "fruitarm", *map(str, args)],
-        capture_output=True,
-        text=True,
-        cwd=cwd,
-        timeout=120,
-    )
-    return p.returncode, p.stdout, p.stderr
 
 
 def fruit_args(fruits):
@@ -42,7 +32,7 @@ def test_json_of_the_bundled_trees(case, inertia):
     """By default the physically possible mass model; ``--inertia suspension`` the thesis's
     (``design_arm``'s default, which reproduces the thesis's tables)."""
     extra = [] if inertia is None else ["--inertia", inertia]
-    rc, out, err = run("design", "--fruits", case, "--json", *extra)
+    rc, out, err = run_cli("design", "--fruits", case, "--json", *extra)
     assert rc == 0, err
     doc = json.loads(out)
     assert set(doc) == {"a", "b", "d", "max_torque"}
@@ -58,20 +48,20 @@ def test_json_of_the_bundled_trees(case, inertia):
 
 def test_five_options_equal_the_file():
     fr = load_fruits("peach").as_dict()
-    rc, out, err = run("design", *fruit_args(fr), "--json")
+    rc, out, err = run_cli("design", *fruit_args(fr), "--json")
     assert rc == 0, err
-    rc2, out2, _ = run("design", "--fruits", data_path("trees", "peach.yaml"), "--json")
+    rc2, out2, _ = run_cli("design", "--fruits", data_path("trees", "peach.yaml"), "--json")
     assert rc2 == 0 and json.loads(out) == json.loads(out2)
 
 
 def test_option_overrides_file_fruit():
-    rc, out, _ = run("design", "--fruits", "hedge", "--highest", "0", "0", "3.4", "--json")
+    rc, out, _ = run_cli("design", "--fruits", "hedge", "--highest", "0", "0", "3.4", "--json")
     assert rc == 0
     assert json.loads(out)["b"] == pytest.approx(1.7)
 
 
 def test_readable_summary():
-    rc, out, err = run("design", "--fruits", "citrus")
+    rc, out, err = run_cli("design", "--fruits", "citrus")
     assert rc == 0 and err == ""
     ref = RES["ch5.citrus.a"]["value"]
     assert f"a = {ref:.3f} m" in out
@@ -106,7 +96,7 @@ def _args_with(name, values):
 def test_bad_input_one_line(tmp_path, args, field, needle):
     args = args if args[0] == "design" else ["design", *args]
     out_dir = tmp_path / "report"
-    rc, out, err = run(*args, "--report", out_dir)
+    rc, out, err = run_cli(*args, "--report", out_dir)
     assert rc == 2
     lines = err.strip().splitlines()
     assert len(lines) == 1, err
@@ -126,19 +116,19 @@ def test_bad_input_one_line(tmp_path, args, field, needle):
 def test_bad_yaml(tmp_path, text, needle):
     f = tmp_path / "tree.yaml"
     f.write_text(text)
-    rc, out, err = run("design", "--fruits", f, "--report", tmp_path / "out")
+    rc, out, err = run_cli("design", "--fruits", f, "--report", tmp_path / "out")
     assert rc == 2 and out == "" and len(err.strip().splitlines()) == 1 and needle in err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["tree.yaml"]
 
 
 def test_missing_file(tmp_path):
-    rc, _, err = run("design", "--fruits", tmp_path / "none.yaml")
+    rc, _, err = run_cli("design", "--fruits", tmp_path / "none.yaml")
     assert rc == 2 and "--fruits" in err and "does not exist" in err
 
 
 def test_report(tmp_path):
     out_dir = tmp_path / "rep"
-    rc, out, err = run("design", "--fruits", "citrus", "--report", out_dir)
+    rc, out, err = run_cli("design", "--fruits", "citrus", "--report", out_dir)
     assert rc == 0, err
     names = sorted(p.name for p in out_dir.iterdir())
     assert names == ["arm_3d.png", "extended_arm.png", "pick_cycle.png", "report.html"]
@@ -155,13 +145,13 @@ def test_report(tmp_path):
 def test_report_into_a_file_is_refused(tmp_path):
     f = tmp_path / "taken"
     f.write_text("x")
-    rc, out, err = run("design", "--fruits", "peach", "--report", f)
+    rc, out, err = run_cli("design", "--fruits", "peach", "--report", f)
     assert rc == 2 and "is not a directory" in err and out == ""
     assert sorted(p.name for p in tmp_path.iterdir()) == ["taken"]
 
 
 def test_no_command():
-    rc, out, err = run()
+    rc, out, err = run_cli()
     assert rc == 2 and len(err.strip().splitlines()) == 1
 
 
@@ -182,7 +172,7 @@ def test_report_with_an_unreachable_fruit(tmp_path):
         "right": [0.0, 1.5, 1.5],
         "front": [1.0, 0.0, 1.5],
     }
-    rc, out, err = run("design", *fruit_args(fr), "--report", tmp_path / "r", "--json")
+    rc, out, err = run_cli("design", *fruit_args(fr), "--report", tmp_path / "r", "--json")
     assert rc == 0
     assert "warning" in err and "highest" in err and len(err.strip().splitlines()) == 1
     d = design_arm(fr)
@@ -241,22 +231,23 @@ def test_coordinates_beyond_the_designers_range(value, tmp_path):
     ]
     if value.startswith("-"):
         args[1:4] = ["0", value, "3"]  # a y of -60 m
-    rc, out, err = run("design", *args, "--report", tmp_path / "r")
+    rc, out, err = run_cli("design", *args, "--report", tmp_path / "r")
     assert rc == 2 and out == "" and not (tmp_path / "r").exists()
     assert err.count("\n") == 1 and f"+-{MAX_COORDINATE:g} m" in err and "highest." in err
 
 
 def test_urdf_of_the_thesis_scaling_is_refused_unless_allowed(tmp_path):
     path = tmp_path / "arm.urdf"
-    rc, out, err = run("design", "--fruits", "peach", "--inertia", "suspension", "--urdf", path)
+    args = ("--fruits", "peach", "--inertia", "suspension", "--urdf", path)
+    rc, out, err = run_cli("design", *args)
     assert rc == 1 and len(err.strip().splitlines()) == 1 and "Traceback" not in err
     assert "--urdf: robot 'designed arm a=1.651 m' is not physically possible: link 2" in err
     assert "--allow-impossible" in err and not path.exists()
-    rc, _, err = run(
+    rc, _, err = run_cli(
         "design", "--fruits", "peach", "--inertia", "suspension", "--urdf", path,
         "--allow-impossible",
     )  # fmt: skip
     assert rc == 0, err
     assert "WARNING: physically impossible inertial parameters" in path.read_text()
-    rc, _, err = run("design", "--fruits", "peach", "--urdf", path)  # the default: possible
+    rc, _, err = run_cli("design", "--fruits", "peach", "--urdf", path)  # the default: possible
     assert rc == 0 and err == "" and "WARNING" not in path.read_text()

@@ -3,14 +3,13 @@ against independent references: ``design_arm`` of the mean fruits, the thesis's 
 bundled trees, forward kinematics of the reached fruits, and line-numbered file errors."""
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from cli import run_cli
 from fruitarm.designer import FRUIT_NAMES, design_arm, load_fruits
 from fruitarm.designer import orchard as O
 from fruitarm.designer import orchard_files as OF
@@ -188,18 +187,8 @@ def test_size_limits(tmp_path, monkeypatch):
         O.parse_orchard(csv_text({f"t{i}": load_fruits("peach").as_dict() for i in range(4)}))
 
 
-def run(*args):
-    p = subprocess.run(
-        [sys.executable, "-m", "fruitarm", *map(str, args)],
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
-    return p.returncode, p.stdout, p.stderr
-
-
 def test_cli_orchard_json():
-    rc, out, err = run("design", "--orchard", SAMPLE, "--cover", "0.9", "--json")
+    rc, out, err = run_cli("design", "--orchard", SAMPLE, "--cover", "0.9", "--json")
     assert rc == 0, err
     doc = json.loads(out)
     ref = O.design_orchard(O.read_orchard(SAMPLE), cover=0.9)
@@ -210,7 +199,7 @@ def test_cli_orchard_json():
 
 
 def test_cli_orchard_text():
-    rc, out, err = run("design", "--orchard", SAMPLE)
+    rc, out, err = run_cli("design", "--orchard", SAMPLE)
     assert rc == 0, err
     assert "Orchard of 24 trees" in out and "average (thesis)" in out and "cover 0.9" in out
 
@@ -226,7 +215,7 @@ def test_cli_orchard_text():
     ],
 )
 def test_cli_orchard_errors_are_one_line(args, msg, tmp_path):
-    rc, out, err = run("design", *args)
+    rc, out, err = run_cli("design", *args)
     assert rc == 2 and out == ""
     assert err.count("\n") == 1 and msg in err and "Traceback" not in err
 
@@ -237,7 +226,7 @@ def test_cli_urdf(extra, tmp_path):
         "fruitarm.urdf", reason="fruitarm.urdf (the URDF export) is not merged yet"
     )
     path = tmp_path / "arm.urdf"
-    rc, out, err = run("design", *extra, "--urdf", path)
+    rc, out, err = run_cli("design", *extra, "--urdf", path)
     assert rc == 0, err
     assert "<robot" in path.read_text()
 

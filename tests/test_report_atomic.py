@@ -11,6 +11,7 @@ from pathlib import Path
 
 import pytest
 
+from cli import run_cli
 from fruitarm.app import html_report as H
 from fruitarm.designer import design_arm, load_fruits
 
@@ -41,19 +42,6 @@ def failing_after(n: int, monkeypatch):
 
     monkeypatch.setattr(H, "_move", move)
     return moves
-
-
-def run(*args, cwd=None):
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
-    p = subprocess.run(
-        [sys.executable, "-m", "fruitarm", *map(str, args)],
-        capture_output=True,
-        text=True,
-        cwd=cwd,
-        timeout=300,
-        env=env,
-    )
-    return p.returncode, p.stdout, p.stderr
 
 
 def test_a_failure_after_the_first_file_restores_the_old_report(design, tmp_path, monkeypatch):
@@ -111,7 +99,7 @@ def test_a_directory_named_report_html_is_refused_and_nothing_changes(tmp_path):
     (d / "report.html").mkdir(parents=True)
     (d / "pick_cycle.png").write_bytes(b"old")
     before = snapshot(d)
-    rc, out, err = run("design", "--fruits", "peach", "--report", d)
+    rc, out, err = run_cli("design", "--fruits", "peach", "--report", d)
     assert rc == 2 and out == "" and len(err.strip().splitlines()) == 1
     assert "report.html exists and is not a file" in err
     assert snapshot(d) == before

@@ -1,14 +1,13 @@
 """Picking tours (fruitarm.designer.tour), IK branches and velocity kinematics over a canopy."""
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from cli import run_cli
 from fruitarm.designer import PHYSICAL_INERTIA, design_arm, load_fruits
 from fruitarm.designer.coverage import crown_fruits
 from fruitarm.designer.manipulability import manipulability
@@ -161,14 +160,7 @@ def test_manipulability_flags_a_stretched_arm(designs):
 
 
 def _cli(*args):
-    p = subprocess.run(
-        [sys.executable, "-m", "fruitarm", "design", *args],
-        capture_output=True,
-        text=True,
-        timeout=120,
-        check=False,
-    )
-    return p.returncode, p.stdout, p.stderr
+    return run_cli("design", *args)
 
 
 def test_cli_tour_json(designs):
