@@ -35,7 +35,7 @@ ROOT = Path(__file__).resolve().parent.parent
 #: The limits the tests run the server with: short waits for slow clients.
 SERVER = (
     "from fruitarm.app.designer_app import make_server\n"
-    "from fruitarm.app.server import Limits\n"
+    "from fruitarm.app.guards import Limits\n"
     "s = make_server(0, limits=Limits(header_seconds=2, body_seconds=3, keep_alive=2))\n"
     "print(s.url, flush=True)\n"
     "s.serve_forever()\n"

@@ -53,6 +53,7 @@ from starlette.routing import Route
 from ..designer.orchard import FieldTooLong, OrchardError
 from ..textsafe import LINE_CHARS, shorten
 from .designer_page import ASSETS, asset
+from .guards import LIMITS, Guard, Limits, Refused, read_json, refusal, run
 from .payloads import (
     MAX_YAML,
     animation_html,
@@ -65,7 +66,7 @@ from .payloads import (
     trees_payload,
     urdf_text,
 )
-from .server import HOST, LIMITS, AppServer, Guard, Limits, Refused, read_json, refusal, run
+from .server import HOST, AppServer
 
 __all__ = [
     "check_orchard_size",

@@ -7,8 +7,7 @@ runs uvicorn with those limits.
 
 :class:`AppServer` binds its socket itself (so the port is known at once, also for port 0) and
 runs uvicorn in the calling thread (``serve_forever``) until ``shutdown``; it refuses any
-address but the loopback unless ``expose=True`` is passed explicitly. The names of
-:mod:`.guards` are re-exported here for the app module.
+address but the loopback unless ``expose=True`` is passed explicitly.
 """
 
 from __future__ import annotations
@@ -21,36 +20,9 @@ from concurrent.futures import ThreadPoolExecutor
 import uvicorn
 from uvicorn.protocols.http.h11_impl import H11Protocol
 
-from .guards import (
-    LIMITS,
-    LOCAL_NAMES,
-    Guard,
-    Limits,
-    Refused,
-    _Budget,
-    allowed_hosts,
-    json_depth,
-    read_body,
-    read_json,
-    refusal,
-    run,
-)
+from .guards import LIMITS, Limits, _Budget, allowed_hosts
 
-__all__ = [
-    "allowed_hosts",
-    "AppServer",
-    "Guard",
-    "HOST",
-    "json_depth",
-    "LIMITS",
-    "Limits",
-    "LOCAL_NAMES",
-    "read_body",
-    "read_json",
-    "refusal",
-    "Refused",
-    "run",
-]
+__all__ = ["AppServer", "HOST"]
 
 #: The address the app listens on unless told otherwise.
 HOST = "127.0.0.1"

@@ -79,22 +79,33 @@ def reach_angles(robot, points) -> Reach:
     >>> (reach_angles(r, p[None]).q.round(6) + 0.0).tolist()
     [[0.0, -0.785398, 0.785398]]
     """
+    a2, L, x, y, z, X, reachable, beta = _triangle(robot, points)
+    q1 = np.arctan2(y, x)
+    q2 = np.arctan2(z, X) - np.arctan2(L * np.sin(beta), a2 + L * np.cos(beta))
+    q3 = beta - np.pi / 2
+    q = np.column_stack([q1, q2, q3])
+    q[~reachable] = np.nan
+    return Reach(q, reachable, reachable & _inside(robot, q))
+
+
+def _triangle(robot, points):
+    """The shoulder-elbow-wrist triangle of each point (N, 3) m (world frame): the links a2 and
+    L, the point in the base frame ``x, y, z`` and its horizontal distance ``X``, whether the
+    triangle closes (within :data:`_TOL`) and the elbow bend ``beta`` (0 ... pi)."""
     a2, L = _geometry(robot)
     pb = np.atleast_2d(to_base(robot, points))
     x, y, z = pb[:, 0], pb[:, 1], pb[:, 2]
     X = np.hypot(x, y)
     c = (X**2 + z**2 - a2**2 - L**2) / (2.0 * a2 * L)
     reachable = np.abs(c) <= 1.0 + _TOL
-    beta = np.arccos(np.clip(c, -1.0, 1.0))
-    q1 = np.arctan2(y, x)
-    q2 = np.arctan2(z, X) - np.arctan2(L * np.sin(beta), a2 + L * np.cos(beta))
-    q3 = beta - np.pi / 2
-    q = np.column_stack([q1, q2, q3])
-    q[~reachable] = np.nan
+    return a2, L, x, y, z, X, reachable, np.arccos(np.clip(c, -1.0, 1.0))
+
+
+def _inside(robot, q) -> np.ndarray:
+    """(N,) bool: every joint angle of each row of ``q`` within the joint limits (NaN: not)."""
     lo, hi = robot.qlim[:, 0], robot.qlim[:, 1]
     with np.errstate(invalid="ignore"):
-        inside = np.all((q >= lo - _TOL) & (q <= hi + _TOL), axis=1)
-    return Reach(q, reachable, reachable & inside)
+        return np.all((q >= lo - _TOL) & (q <= hi + _TOL), axis=1)
 
 
 #: The closed-form branches of :func:`reach_branches`: (shoulder, elbow) with the shoulder
@@ -115,15 +126,8 @@ def reach_branches(robot, points) -> Reach:
     >>> bool(np.allclose([r.fkine(q[0])[:3, 3] for q in br.q], p))
     True
     """
-    a2, L = _geometry(robot)
-    pb = np.atleast_2d(to_base(robot, points))
-    x, y, z = pb[:, 0], pb[:, 1], pb[:, 2]
-    X = np.hypot(x, y)
-    c = (X**2 + z**2 - a2**2 - L**2) / (2.0 * a2 * L)
-    reachable = np.abs(c) <= 1.0 + _TOL
-    beta0 = np.arccos(np.clip(c, -1.0, 1.0))
+    a2, L, x, y, z, X, reachable, beta0 = _triangle(robot, points)
     qs, oks, ins = [], [], []
-    lo, hi = robot.qlim[:, 0], robot.qlim[:, 1]
     for shoulder, elbow in BRANCHES:
         beta = elbow * beta0
         q1 = np.arctan2(y, x) + (0.0 if shoulder > 0 else np.pi)
@@ -132,9 +136,7 @@ def reach_branches(robot, points) -> Reach:
         q2 = np.where(q2 <= -np.pi, q2 + 2 * np.pi, q2)
         q = np.column_stack([q1, q2, beta - np.pi / 2])
         q[~reachable] = np.nan
-        with np.errstate(invalid="ignore"):
-            inside = np.all((q >= lo - _TOL) & (q <= hi + _TOL), axis=1)
         qs.append(q)
         oks.append(reachable)
-        ins.append(reachable & inside)
+        ins.append(reachable & _inside(robot, q))
     return Reach(np.stack(qs), np.stack(oks), np.stack(ins))
