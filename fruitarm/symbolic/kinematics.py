@@ -11,7 +11,8 @@ from __future__ import annotations
 
 import sympy as sp
 
-from .table import SymbolicDH, as_table, dh_table, entry, exact_trig  # noqa: F401 (dh_table: doctest)
+# dh_table: used by the doctests
+from .table import SymbolicDH, as_table, dh_table, entry, exact_trig  # noqa: F401
 
 __all__ = ["abbreviate", "fkine", "joint_symbols", "link_transform", "link_transforms"]
 

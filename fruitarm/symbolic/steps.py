@@ -235,7 +235,9 @@ class _Keeper:
         self.out[name][j] = self.tidy(sp.Matrix(vector))
 
     def steps(self, frame, tau) -> Steps:
-        return Steps(frame, *(self.out[k] for k in self.KEYS), self.tidy(sp.Matrix(tau)))  # type: ignore[call-arg]  # one per KEYS field
+        # one argument per KEYS field, which mypy cannot count through the generator
+        fields = (self.out[k] for k in self.KEYS)
+        return Steps(frame, *fields, self.tidy(sp.Matrix(tau)))  # type: ignore[call-arg]
 
 
 def planar_arm(n: int = 2, gravity: str = "y"):

@@ -83,12 +83,14 @@ def A(q):
 
 
 def B(q):
-    """Coriolis matrix B(q): ({n}, {npairs}) or (N, {n}, {npairs}), N m s^2; columns in the order of PAIRS."""
+    """Coriolis matrix B(q): ({n}, {npairs}) or (N, {n}, {npairs}), N m s^2; columns in the
+    order of PAIRS."""
     return _matrix(q, "B", ({n}, {npairs}))
 
 
 def C(q):
-    """Centrifugal matrix C(q): ({n}, {n}) or (N, {n}, {n}), N m s^2; column j multiplies qd_j^2."""
+    """Centrifugal matrix C(q): ({n}, {n}) or (N, {n}, {n}), N m s^2; column j multiplies
+    qd_j^2."""
     return _matrix(q, "C", ({n}, {n}))
 
 
@@ -120,7 +122,8 @@ def tau(q, qd, qdd):
     if single:
         u, w = [float(v) for v in qd[0]], [float(v) for v in qdd[0]]
         return np.array(_tau(*_trig(q, True, TAU_ANGLES), u, w))
-    q, qd, qdd = (np.broadcast_to(a, (N, N_JOINTS)) for a in (q, qd, qdd))   # in-place sums need it
+    # the in-place sums need every input at full length
+    q, qd, qdd = (np.broadcast_to(a, (N, N_JOINTS)) for a in (q, qd, qdd))
     u, w = list(np.ascontiguousarray(qd.T)), list(np.ascontiguousarray(qdd.T))
     out = np.empty((N, N_JOINTS))
     for j, t in enumerate(_tau(*_trig(q, False, TAU_ANGLES), u, w)):

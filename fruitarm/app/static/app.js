@@ -218,7 +218,10 @@ function fitCanvas() {                          // the canvas's pixels follow it
   const cv = $("view3d"), r = window.devicePixelRatio || 1;
   const w = Math.max(200, Math.round(cv.clientWidth || 400));
   const h = Math.round(w * 0.82);
-  if (cv.width !== Math.round(w * r)) { cv.width = Math.round(w * r); cv.height = Math.round(h * r); }
+  if (cv.width !== Math.round(w * r)) {
+    cv.width = Math.round(w * r);
+    cv.height = Math.round(h * r);
+  }
   return r;
 }
 function draw3d() {
@@ -270,7 +273,8 @@ function draw3d() {
     if (x + w > W) x = m.q[0] - 7 - w;
     for (let moved = true, n = 0; moved && n < 20; n++) {
       moved = false;
-      for (const b of boxes) if (x < b[0] + b[2] && b[0] < x + w && y - 12 < b[1] && b[1] - 12 < y) {
+      const hit = b => x < b[0] + b[2] && b[0] < x + w && y - 12 < b[1] && b[1] - 12 < y;
+      for (const b of boxes) if (hit(b)) {
         y = b[1] + 13; moved = true; }
     }
     boxes.push([x, y, w]);

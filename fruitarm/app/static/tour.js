@@ -65,7 +65,8 @@ function tourRender(r) {
   tourView = {path: fr.map(f => f[f.length - 1]), frame: null, extent: [lo, hi],
     near: m.near_singular};
   const s = $("tour-time");
-  s.max = String(fr.length - 1); s.value = "0"; s.disabled = false; $("tour-play").disabled = false;
+  s.max = String(fr.length - 1); s.value = "0"; s.disabled = false;
+  $("tour-play").disabled = false;
   $("tour").dataset.state = "ok";
   $("tour").dataset.frames = String(fr.length);
   tourShow(0, false);

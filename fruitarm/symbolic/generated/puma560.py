@@ -396,12 +396,14 @@ def A(q):
 
 
 def B(q):
-    """Coriolis matrix B(q): (6, 15) or (N, 6, 15), N m s^2; columns in the order of PAIRS."""
+    """Coriolis matrix B(q): (6, 15) or (N, 6, 15), N m s^2; columns in the
+    order of PAIRS."""
     return _matrix(q, "B", (6, 15))
 
 
 def C(q):
-    """Centrifugal matrix C(q): (6, 6) or (N, 6, 6), N m s^2; column j multiplies qd_j^2."""
+    """Centrifugal matrix C(q): (6, 6) or (N, 6, 6), N m s^2; column j multiplies
+    qd_j^2."""
     return _matrix(q, "C", (6, 6))
 
 
@@ -934,7 +936,8 @@ def tau(q, qd, qdd):
     if single:
         u, w = [float(v) for v in qd[0]], [float(v) for v in qdd[0]]
         return np.array(_tau(*_trig(q, True, TAU_ANGLES), u, w))
-    q, qd, qdd = (np.broadcast_to(a, (N, N_JOINTS)) for a in (q, qd, qdd))   # in-place sums need it
+    # the in-place sums need every input at full length
+    q, qd, qdd = (np.broadcast_to(a, (N, N_JOINTS)) for a in (q, qd, qdd))
     u, w = list(np.ascontiguousarray(qd.T)), list(np.ascontiguousarray(qdd.T))
     out = np.empty((N, N_JOINTS))
     for j, t in enumerate(_tau(*_trig(q, False, TAU_ANGLES), u, w)):
