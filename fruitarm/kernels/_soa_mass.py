@@ -228,8 +228,10 @@ def accel(P, V, base, q, qd, tau, g, out):
     st, ws = np.empty((16, B)), np.empty((n, 9, B))
     M, L, Ld = np.empty((n, n, B)), np.empty((n, n, B)), np.empty((n, B))
     acc, scale = np.empty(B), np.empty(B)
-    cs, w1, z1, Pi = np.empty((n, 2)), np.empty((n, 9)), np.zeros(n), np.empty(P.shape)
-    M1, L1 = np.empty((n, n)), np.empty((n, n))
+    scratch = (  # cs, w1, z1, M1, L1, Pi of the scalar code
+        np.empty((n, 2)), np.empty((n, 9)), np.zeros(n),
+        np.empty((n, n)), np.empty((n, n)), np.empty(P.shape),
+    )  # fmt: skip
     for b in range(N // B):
         i0 = b * B
         angles(P, q, i0, sq, X, S, C)
@@ -246,15 +248,25 @@ def accel(P, V, base, q, qd, tau, g, out):
         if cholesky_block(M, T, L, Ld, acc, 1e-14, scale) == 0:
             store(T, i0, out)
             continue
-        for i in range(i0, i0 + B):  # a pivot too small: the scalar code decides and names it
-            Ps = robot_of(P, V, base + i, Pi)
-            j = accel_sample(
-                Ps, q[i if sq else 0], qd[i if sv else 0], tau[i if st_ else 0], g,
-                cs, w1, z1, M1, L1, out[i],
-            )  # fmt: skip
-            if j >= 0:
-                return -2 - (i * n + j)
-    for i in range(N - N % B, N):
+        # a pivot too small: the scalar code decides and names it
+        bad = scalar_accel(P, V, base, i0, i0 + B, q, qd, tau, g, scratch, out)
+        if bad:
+            return bad
+    bad = scalar_accel(P, V, base, N - N % B, N, q, qd, tau, g, scratch, out)
+    if bad:
+        return bad
+    return -1 if nonfinite(out) else 0
+
+
+@_inline
+def scalar_accel(P, V, base, lo, hi, q, qd, tau, g, scratch, out):
+    """Samples ``lo ... hi`` of a batch by the scalar code (:func:`._mass.accel_sample`; a
+    block with a singular mass matrix and the last ``N mod B``): 0, or the status naming the
+    first sample and joint that moves no mass. ``scratch``: its (cs, w1, z1, M1, L1, Pi)."""
+    cs, w1, z1, M1, L1, Pi = scratch
+    n = P.shape[0]
+    sq, sv, st_ = q.shape[0] > 1, qd.shape[0] > 1, tau.shape[0] > 1
+    for i in range(lo, hi):
         Ps = robot_of(P, V, base + i, Pi)
         j = accel_sample(
             Ps, q[i if sq else 0], qd[i if sv else 0], tau[i if st_ else 0], g,
@@ -262,4 +274,4 @@ def accel(P, V, base, q, qd, tau, g, out):
         )  # fmt: skip
         if j >= 0:
             return -2 - (i * n + j)
-    return -1 if nonfinite(out) else 0
+    return 0
