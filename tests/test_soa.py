@@ -1,7 +1,8 @@
 """The batch kernels across the vector lanes (fruitarm.kernels._soa): the same numbers as the
-scalar kernels (1e-14) and Pinocchio for random robots of 1 ... 12 joints, prismatic joints,
-bases, tools and both friction models; blocks and the scalar rest in one call; the vectorised
-sin/cos; the errors of a bad sample inside a block."""
+scalar kernels (1e-14) and Pinocchio for random robots of 1 ... 16 joints, prismatic joints,
+bases, tools and both friction models; blocks and the scalar rest in one call; robots of more
+than NMAX joints (the scalar code, bit for bit); the vectorised sin/cos; the errors of a bad
+sample inside a block."""
 
 import math
 
@@ -39,7 +40,7 @@ def _states(rng, N, n):
 
 @settings(max_examples=25, deadline=None)
 @given(
-    n=st.integers(1, 12),
+    n=st.integers(1, soa.NMAX),
     seed=st.integers(0, 2**32 - 1),
     N=st.integers(1, 3 * B + 5),
     model=st.sampled_from(["rtb8", "rtb9"]),
@@ -65,6 +66,31 @@ def test_blocks_equal_the_scalar_kernels(n, seed, N, model):
     assert soa.accel(P, P, 0, q, qd, qdd, g, a) == 0 and mass.accel(P, q, qd, qdd, g, b) == 0
     # M^-1 amplifies the sin/cos's last bit by M's condition number (up to ~1e3 here)
     assert _rel(a, b) <= 1e-14 * np.linalg.cond(Mb).max()
+
+
+@pytest.mark.parametrize("n", [soa.NMAX + 1, soa.NMAX + 3])
+def test_robots_of_more_than_nmax_joints_run_the_scalar_code(n):
+    """Past NMAX joints the lanes' stack scratch would grow past ~0.1 MB: every sample, blocks
+    included, is the scalar kernel's, bit for bit, for one robot and for a batch of robots."""
+    rng = np.random.default_rng(n)
+    robot = _with_friction(random_robot(n, n), rng, "rtb9")
+    P, _, g = kernels.params(robot)
+    N = 2 * B + 3
+    q, qd, qdd = _states(rng, N, n)
+    a, b = np.empty((N, n)), np.empty((N, n))
+    V = np.repeat(P[:, :, None], N, axis=2)  # the batch over robots' table, every robot the same
+    for VV in (P, V):
+        assert soa.rne(P, VV, 0, q, qd, qdd, g, True, a) == 0
+        assert dyn.rne(P, q, qd, qdd, g, True, b) == 0
+        np.testing.assert_array_equal(a, b)
+        assert soa.gravload(P, VV, 0, q, g, a) == 0 and dyn.gravload(P, q, g, b) == 0
+        np.testing.assert_array_equal(a, b)
+        Ma, Mb = np.empty((N, n, n)), np.empty((N, n, n))
+        assert soa.inertia(P, VV, 0, q, Ma) == 0 and mass.inertia(P, q, Mb) == 0
+        np.testing.assert_array_equal(Ma, Mb)
+        assert soa.accel(P, VV, 0, q, qd, qdd, g, a) == 0
+        assert mass.accel(P, q, qd, qdd, g, b) == 0
+        np.testing.assert_array_equal(a, b)
 
 
 @settings(max_examples=10, deadline=None)

@@ -16,6 +16,7 @@ import numpy as np
 from numba import njit
 from numba.extending import overload
 
+from ._stack import stack, stack3
 from .layout import CA, OFF, PRIS, SA, THETA
 
 __all__ = [
@@ -24,6 +25,9 @@ __all__ = [
     "BIG",
     "block",
     "first_bad",
+    "lanes2",
+    "lanes3",
+    "NMAX",
     "nonfinite",
     "pv",
     "robot_of",
@@ -32,6 +36,7 @@ __all__ = [
 ]
 
 B = 16  # samples per block (lanes); 16 measured best of 8, 16, 32 (AVX2 and AVX-512)
+NMAX = 16  # joints up to which a batch runs in lanes (the scratch, on the stack: ~0.1 MB)
 BIG = 1e5  # |angle| (rad) above which sin/cos are the C library's (the reduction's range)
 _jit = njit(cache=True, nogil=True, error_model="numpy")
 _inline = njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -46,6 +51,20 @@ C1, C2, C3 = 4.16666666666666019037e-02, -1.38888888888741095749e-03, 2.48015872
 C4, C5, C6 = -2.75573143513906633035e-07, 2.08757232129817482790e-09, -1.13596475577881948265e-11
 
 
+@_inline
+def lanes2(rows):
+    """A (rows, B) float64 scratch array of the lanes: as :func:`lanes3`."""
+    return stack(rows, B)
+
+
+@_inline
+def lanes3(rows, cols):
+    """A (rows, cols, B) float64 scratch array of the lanes, uninitialised, on the stack of the
+    kernel that calls it (:func:`._stack.stack`: call it once, outside any loop). On the stack
+    because LLVM then knows it from every other array, so the lane loops vectorise."""
+    return stack3(rows, cols, B)
+
+
 def pv(V, j, c, i):  # pragma: no cover - replaced by the overload below inside numba
     """Column ``c`` of joint ``j`` for sample ``i``: ``V[j, c]`` (one robot) or ``V[j, c, i]``."""
     raise NotImplementedError
@@ -55,7 +74,9 @@ def pv(V, j, c, i):  # pragma: no cover - replaced by the overload below inside 
 def _pv(V, j, c, i):
     if V.ndim == 2:
         return lambda V, j, c, i: V[j, c]
-    return lambda V, j, c, i: V[j, c, i]
+    # an unsigned sample index: no wrap-around test of a negative index, so a lane loop reads
+    # V[j, c, i0 ... i0 + B) as one vector instead of gathering it lane by lane
+    return lambda V, j, c, i: V[j, c, np.uint64(i)]
 
 
 def robot_of(P, V, i, Pi):  # pragma: no cover - replaced by the overload below inside numba
@@ -108,8 +129,9 @@ def sincos(x, s, c):
 def nonfinite(x):
     """How many elements of the C-contiguous array ``x`` are NaN or infinite (vectorisable)."""
     bad = 0
-    for v in x.reshape(x.size):
-        bad += not abs(v) <= 1.7976931348623157e308
+    flat = x.reshape(x.size)
+    for t in range(flat.shape[0]):  # by index, not iterator: a unit stride, so vectors
+        bad += not abs(flat[t]) <= 1.7976931348623157e308
     return bad
 
 
@@ -126,7 +148,7 @@ def first_bad(a, b, c):
 @_inline
 def angles(P, q, i0, sq, X, S, C):
     """Joint angles of the block's samples ``i0 ...`` (rows ``q[i0 + k]``, or row 0 when not
-    ``sq``) into ``X`` (n, B), their sin and cos into ``S``, ``C``."""
+    ``sq``) into ``X`` (n, B), their sin and cos into the first n rows of ``S``, ``C``."""
     n = P.shape[0]
     for j in range(n):
         off, th = P[j, OFF], P[j, THETA]
@@ -139,7 +161,10 @@ def angles(P, q, i0, sq, X, S, C):
         else:
             for k in range(B):
                 X[j, k] = q[0, j] + off
-    if sincos(X.reshape(n * B), S.reshape(n * B), C.reshape(n * B)):
+    big = 0
+    for j in range(n):
+        big += sincos(X[j], S[j], C[j])
+    if big:
         for j in range(n):
             for k in range(B):
                 if abs(X[j, k]) > BIG:

@@ -16,6 +16,7 @@ from numba import njit, types
 from ._dynamics import _jit, finite_out, gravity_core, rne_sample, trig
 from ._kinematics import fkine_one, frames_one, jacobian_one
 from ._mass import accel_sample, inertia_one
+from ._stack import stack
 
 # One sample, (n,) arrays in and out: the entry points of the per-call path. Their signatures
 # are fixed (each compiled or loaded on its first call): inputs are float64 (n,) arrays of
@@ -65,7 +66,7 @@ def rne1(P, q, qd, qdd, g, motor, out):
         return SHAPE
     if not (finite1(q) and finite1(qd) and finite1(qdd)):
         return 1
-    cs, ws = np.empty((n, 2)), np.empty((n, 9))
+    cs, ws = stack(n, 2), stack(n, 9)  # the stack: LLVM knows them from P, q and out
     rne_sample(P, q, qd, qdd, g, motor, cs, ws, out)
     return 0 if finite1(out) else -1
 
@@ -78,7 +79,7 @@ def gravload1(P, q, g, out):
         return SHAPE
     if not finite1(q):
         return 1
-    cs, ws = np.empty((n, 2)), np.empty((n, 9))
+    cs, ws = stack(n, 2), stack(n, 9)
     trig(P, q, cs)
     gravity_core(P, cs, q, g[0], g[1], g[2], ws, out)
     return 0 if finite1(out) else -1
@@ -92,7 +93,7 @@ def inertia1(P, q, out):
         return SHAPE
     if not finite1(q):
         return 1
-    cs, ws = np.empty((n, 2)), np.empty((n, 9))
+    cs, ws = stack(n, 2), stack(n, 9)
     trig(P, q, cs)
     inertia_one(P, cs, q, ws, out)
     return 0 if finite_out(out) else -1
@@ -106,8 +107,8 @@ def accel1(P, q, qd, tau, g, out):
         return SHAPE
     if not (finite1(q) and finite1(qd) and finite1(tau)):
         return 1
-    cs, ws, z = np.empty((n, 2)), np.empty((n, 9)), np.zeros(n)
-    bad = accel_sample(P, q, qd, tau, g, cs, ws, z, np.empty((n, n)), np.empty((n, n)), out)
+    cs, ws, z = stack(n, 2), stack(n, 9), np.zeros(n)
+    bad = accel_sample(P, q, qd, tau, g, cs, ws, z, stack(n, n), stack(n, n), out)
     if bad >= 0:
         return -2 - bad
     return 0 if finite1(out) else -1

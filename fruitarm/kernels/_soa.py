@@ -5,7 +5,14 @@ through the whole recursion: nothing for the SIMD lanes to share. Here the sampl
 blocks of :data:`B` (structure of arrays: every quantity of the recursion is a row of ``B``
 lanes, one per sample) and every step of the recursion is a loop over the lanes, innermost and
 free of branches that depend on the sample, which LLVM turns into vector instructions (AVX2 /
-AVX-512 where the machine has them). The joint angles' sin/cos come from :func:`sincos`, a
+AVX-512 where the machine has them). Two things make that happen (issue 21; measured with LLVM's
+``-pass-remarks=loop-vectorize``): the block scratch lives on the stack (:func:`._lanes.lanes3`),
+because LLVM cannot tell ``np.empty`` arrays apart and gives up on a loop needing more than eight
+run-time overlap checks; and a lane loop holds no branch around a load (both values are read,
+then selected), no branch at the last link (row n of the block's sin/cos is (0, 1), so the step
+from the link after it adds exact zeros) and no loop so small that LLVM unrolls it over the
+lanes first (the motor terms are in the inward loop). Robots of more than :data:`._lanes.NMAX`
+joints run the scalar code sample by sample. The joint angles' sin/cos come from :func:`sincos`, a
 vectorisable polynomial (fdlibm's kernels after a two-term reduction by pi/2, within 1 ulp of the
 C library; angles above :data:`BIG` rad go to ``math.sin``/``math.cos``). No fused multiply-add
 is asked for: each lane does the IEEE operations of the scalar code in the same order, so a
@@ -36,8 +43,8 @@ Imported only through :func:`fruitarm.kernels.jit`.
 
 from __future__ import annotations
 
-from ._lanes import BIG, B, sincos
+from ._lanes import BIG, NMAX, B, sincos
 from ._soa_mass import accel, inertia
 from ._soa_rne import gravload, rne
 
-__all__ = ["accel", "B", "BIG", "gravload", "inertia", "rne", "sincos"]
+__all__ = ["accel", "B", "BIG", "gravload", "inertia", "NMAX", "rne", "sincos"]

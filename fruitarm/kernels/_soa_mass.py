@@ -13,9 +13,9 @@ import numpy as np
 from numba import njit
 
 from ._dynamics import trig
-from ._lanes import B, angles, block, first_bad, nonfinite, pv, robot_of, store
+from ._lanes import B, angles, block, first_bad, lanes2, lanes3, nonfinite, pv, robot_of, store
 from ._mass import accel_sample, inertia_one
-from ._soa_rne import inward, motor_terms, outward
+from ._soa_rne import blocks, inward, outward, scratch
 from .layout import ARM, CA, COM, INER, MASS, OFF, PRIS, SA, A, D
 
 __all__ = ["accel", "cholesky_block", "inertia", "inertia_block"]
@@ -28,13 +28,15 @@ _inline = njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def inertia_block(P, V, i0, Q, S, C, ws, st, M):
     """``M(q)`` (n, n, B) of a block, upper triangle (rows <= columns): :func:`fruitarm.kernels.
     _mass.inertia_one` lane by lane; ``ws`` (n, 9, B) and ``st`` (16, B) scratch (the composite
-    body: mass, h, J; then f, n)."""
+    body: mass, h, J; then f, n); ``S``, ``C`` (n + 1, B) as :func:`._soa_rne.scratch` makes
+    them."""
     n = P.shape[0]
     for j in range(n):
         pris = P[j, PRIS] != 0.0
         off, sa, ca = P[j, OFF], P[j, SA], P[j, CA]
         for k in range(B):
-            d = Q[j, k] + off if pris else pv(V, j, D, i0 + k)
+            dq, dd = Q[j, k] + off, pv(V, j, D, i0 + k)  # both read: a select, not a branch
+            d = dq if pris else dd
             ws[j, 0, k], ws[j, 1, k], ws[j, 2, k] = pv(V, j, A, i0 + k), d * sa, d * ca
     for k in range(B):
         for r in range(10):
@@ -50,33 +52,34 @@ def inertia_block(P, V, i0, Q, S, C, ws, st, M):
             mc, hx, hy, hz = st[0, k], st[1, k], st[2, k], st[3, k]
             J00, J01, J02 = st[4, k], st[5, k], st[6, k]
             J11, J12, J22 = st[7, k], st[8, k], st[9, k]
-            if not last:
-                ct, stj = C[j + 1, k], S[j + 1, k]
-                R00, R01, R02 = ct, -stj * ca1, stj * sa1
-                R10, R11, R12 = stj, ct * ca1, -ct * sa1
-                R21, R22 = sa1, ca1
-                hx, hy, hz = (
-                    R00 * hx + R01 * hy + R02 * hz,
-                    R10 * hx + R11 * hy + R12 * hz,
-                    R21 * hy + R22 * hz,
-                )
-                A00 = R00 * J00 + R01 * J01 + R02 * J02
-                A01 = R00 * J01 + R01 * J11 + R02 * J12
-                A02 = R00 * J02 + R01 * J12 + R02 * J22
-                A10 = R10 * J00 + R11 * J01 + R12 * J02
-                A11 = R10 * J01 + R11 * J11 + R12 * J12
-                A12 = R10 * J02 + R11 * J12 + R12 * J22
-                A21, A22 = R21 * J11 + R22 * J12, R21 * J12 + R22 * J22
-                J00, J01, J02 = (
-                    A00 * R00 + A01 * R01 + A02 * R02,
-                    A00 * R10 + A01 * R11 + A02 * R12,
-                    A01 * R21 + A02 * R22,
-                )
-                J11, J12, J22 = (
-                    A10 * R10 + A11 * R11 + A12 * R12,
-                    A11 * R21 + A12 * R22,
-                    A21 * R21 + A22 * R22,
-                )
+            # the body j+1 ... into frame j; at the last link it is empty (zeros) and row n
+            # of S, C is (0, 1): exact zeros, no branch in the lane loop
+            ct, stj = C[j + 1, k], S[j + 1, k]
+            R00, R01, R02 = ct, -stj * ca1, stj * sa1
+            R10, R11, R12 = stj, ct * ca1, -ct * sa1
+            R21, R22 = sa1, ca1
+            hx, hy, hz = (
+                R00 * hx + R01 * hy + R02 * hz,
+                R10 * hx + R11 * hy + R12 * hz,
+                R21 * hy + R22 * hz,
+            )
+            A00 = R00 * J00 + R01 * J01 + R02 * J02
+            A01 = R00 * J01 + R01 * J11 + R02 * J12
+            A02 = R00 * J02 + R01 * J12 + R02 * J22
+            A10 = R10 * J00 + R11 * J01 + R12 * J02
+            A11 = R10 * J01 + R11 * J11 + R12 * J12
+            A12 = R10 * J02 + R11 * J12 + R12 * J22
+            A21, A22 = R21 * J11 + R22 * J12, R21 * J12 + R22 * J22
+            J00, J01, J02 = (
+                A00 * R00 + A01 * R01 + A02 * R02,
+                A00 * R10 + A01 * R11 + A02 * R12,
+                A01 * R21 + A02 * R22,
+            )
+            J11, J12, J22 = (
+                A10 * R10 + A11 * R11 + A12 * R12,
+                A11 * R21 + A12 * R22,
+                A21 * R21 + A22 * R22,
+            )
             tx, ty, tz = ws[j, 0, k], ws[j, 1, k], ws[j, 2, k]
             s = 2.0 * (hx * tx + hy * ty + hz * tz) + mc * (tx * tx + ty * ty + tz * tz)
             J00 += s - 2.0 * tx * hx - mc * tx * tx
@@ -141,9 +144,10 @@ def inertia(P, V, base, q, out):
         return 1
     n, N = P.shape[0], out.shape[0]
     sq = q.shape[0] > 1
-    X, S, C = np.empty((n, B)), np.empty((n, B)), np.empty((n, B))
-    st, ws, M = np.empty((16, B)), np.empty((n, 9, B)), np.empty((n, n, B))
-    for b in range(N // B):
+    nb, m = blocks(n, N)
+    X, S, C = scratch(m)
+    st, ws, M = lanes2(16), lanes3(m, 9), lanes3(m, m)
+    for b in range(nb):
         i0 = b * B
         angles(P, q, i0, sq, X, S, C)
         block(q, i0, sq, X)
@@ -154,7 +158,7 @@ def inertia(P, V, base, q, out):
                 for k in range(B):
                     out[i0 + k, r, c] = M[rr, cc, k]
     cs, w1, Pi = np.empty((n, 2)), np.empty((n, 9)), np.empty(P.shape)
-    for i in range(N - N % B, N):
+    for i in range(nb * B, N):
         Ps = robot_of(P, V, base + i, Pi)
         qi = q[i if sq else 0]
         trig(Ps, qi, cs)
@@ -223,24 +227,27 @@ def accel(P, V, base, q, qd, tau, g, out):
         return bad
     n, N = P.shape[0], out.shape[0]
     sq, sv, st_ = q.shape[0] > 1, qd.shape[0] > 1, tau.shape[0] > 1
-    X, S, C = np.empty((n, B)), np.empty((n, B)), np.empty((n, B))
-    QD, Z, T, U = np.empty((n, B)), np.zeros((n, B)), np.empty((n, B)), np.empty((n, B))
-    st, ws = np.empty((16, B)), np.empty((n, 9, B))
-    M, L, Ld = np.empty((n, n, B)), np.empty((n, n, B)), np.empty((n, B))
-    acc, scale = np.empty(B), np.empty(B)
-    scratch = (  # cs, w1, z1, M1, L1, Pi of the scalar code
+    nb, m = blocks(n, N)
+    X, S, C = scratch(m)
+    QD, Z, T, U = lanes2(m), lanes2(m), lanes2(m), lanes2(m)
+    for j in range(m):
+        for k in range(B):
+            Z[j, k] = 0.0
+    st, ws = lanes2(16), lanes3(m, 9)
+    M, L, Ld, w = lanes3(m, m), lanes3(m, m), lanes2(m), lanes2(2)
+    acc, scale = w[0], w[1]
+    one = (  # cs, w1, z1, M1, L1, Pi of the scalar code
         np.empty((n, 2)), np.empty((n, 9)), np.zeros(n),
         np.empty((n, n)), np.empty((n, n)), np.empty(P.shape),
     )  # fmt: skip
-    for b in range(N // B):
+    for b in range(nb):
         i0 = b * B
         angles(P, q, i0, sq, X, S, C)
         block(q, i0, sq, X)
         block(qd, i0, sv, QD)
         block(tau, i0, st_, U)
         outward(P, V, base + i0, X, S, C, QD, Z, g[0], g[1], g[2], st, ws)
-        inward(P, V, base + i0, S, C, ws, st, T)
-        motor_terms(P, V, base + i0, QD, Z, T)
+        inward(P, V, base + i0, S, C, ws, st, T, QD, Z, True)  # friction; Z: no armature term
         for j in range(n):
             for k in range(B):
                 T[j, k] = U[j, k] - T[j, k]
@@ -249,10 +256,10 @@ def accel(P, V, base, q, qd, tau, g, out):
             store(T, i0, out)
             continue
         # a pivot too small: the scalar code decides and names it
-        bad = scalar_accel(P, V, base, i0, i0 + B, q, qd, tau, g, scratch, out)
+        bad = scalar_accel(P, V, base, i0, i0 + B, q, qd, tau, g, one, out)
         if bad:
             return bad
-    bad = scalar_accel(P, V, base, N - N % B, N, q, qd, tau, g, scratch, out)
+    bad = scalar_accel(P, V, base, nb * B, N, q, qd, tau, g, one, out)
     if bad:
         return bad
     return -1 if nonfinite(out) else 0

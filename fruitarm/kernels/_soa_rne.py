@@ -11,13 +11,43 @@ from numba import njit
 
 from ..friction import QD_REST
 from ._dynamics import gravity_core, rne_sample, trig
-from ._lanes import B, angles, block, first_bad, nonfinite, pv, robot_of, store
+from ._lanes import (
+    NMAX,
+    B,
+    angles,
+    block,
+    first_bad,
+    lanes2,
+    lanes3,
+    nonfinite,
+    pv,
+    robot_of,
+    store,
+)
 from .layout import ARM, CA, COM, INER, MASS, OFF, PRIS, SA, TCM, TCP, VISC, A, D
 
-__all__ = ["gravload", "gravity_block", "inward", "motor_terms", "outward", "rne"]
+__all__ = ["blocks", "gravload", "gravity_block", "inward", "outward", "rne", "scratch"]
 
 _jit = njit(cache=True, nogil=True, error_model="numpy")
 _inline = njit(cache=True, nogil=True, error_model="numpy", inline="always")
+
+
+@_inline
+def blocks(n, N):
+    """``(nb, m)``: how many blocks of :data:`B` samples of an n-joint robot run in lanes (the
+    rest, ``N - nb B``, by the scalar code: none for n > :data:`NMAX`), and the joint count
+    their scratch is sized for."""
+    return (N // B, n) if n <= NMAX else (0, 1)
+
+
+@_inline
+def scratch(m):
+    """``X, S, C`` of a block of an m-joint robot: the joint variables (m, B) and their sin and
+    cos (m + 1, B), whose row m, (0, 1), stands for the rotation after the last link."""
+    X, S, C = lanes2(m), lanes2(m + 1), lanes2(m + 1)
+    for k in range(B):
+        S[m, k], C[m, k] = 0.0, 1.0
+    return X, S, C
 
 
 @_inline
@@ -38,7 +68,8 @@ def outward(P, V, i0, Q, S, C, QD, QDD, gx, gy, gz, st, ws):
             ax, ay, az = st[3, k], st[4, k], st[5, k]
             vx, vy, vz = st[6, k], st[7, k], st[8, k]
             ct, stj = C[j, k], S[j, k]
-            d = Q[j, k] + off if pris else pv(V, j, D, i)
+            dq, dd = Q[j, k] + off, pv(V, j, D, i)  # both read: a select, not a branch
+            d = dq if pris else dd
             px, py, pz = pv(V, j, A, i), d * sa, d * ca
             qdj, qddj = QD[j, k], QDD[j, k]
             if pris:
@@ -87,9 +118,15 @@ def outward(P, V, i0, Q, S, C, QD, QDD, gx, gy, gz, st, ws):
 
 
 @_inline
-def inward(P, V, i0, S, C, ws, st, T):
+def inward(P, V, i0, S, C, ws, st, T, QD, QDD, motor):
     """The inward pass (:func:`fruitarm.kernels._dynamics.inward`) for a block: joint torques
-    into ``T`` (n, B); ``st`` (6, B) scratch (f, n of the lanes)."""
+    into ``T`` (n, B); ``st`` (6, B) scratch (f, n of the lanes); ``S``, ``C`` (n + 1, B) with
+    row n (0, 1) (see :func:`scratch`).
+
+    With ``motor`` each torque gets ``armature QDD`` and the friction ``visc QD + Tc(sign QD)``
+    (Coulomb 0 at rest, ``|qd| <= QD_REST``), added as the scalar ``rne_sample`` and
+    ``friction_one`` add them. They are in this loop, not one of their own: a loop that small is
+    unrolled over its 16 lanes first and then runs a joint at a time."""
     n = P.shape[0]
     for k in range(B):
         for r in range(6):
@@ -105,15 +142,16 @@ def inward(P, V, i0, S, C, ws, st, T):
             fx, fy, fz = st[0, k], st[1, k], st[2, k]
             nx, ny, nz = st[3, k], st[4, k], st[5, k]
             px, py, pz = ws[j, 0, k], ws[j, 1, k], ws[j, 2, k]
-            if not last:
-                ct, stj = C[j + 1, k], S[j + 1, k]
-                y = ca1 * fy - sa1 * fz
-                fx, fy, fz = ct * fx - stj * y, stj * fx + ct * y, sa1 * fy + ca1 * fz
-                y = ca1 * ny - sa1 * nz
-                nx, ny, nz = ct * nx - stj * y, stj * nx + ct * y, sa1 * ny + ca1 * nz
-                nx += py * fz - pz * fy
-                ny += pz * fx - px * fz
-                nz += px * fy - py * fx
+            # link j+1's f, n into frame j; at the last link f = n = 0 and row n of S, C is
+            # (0, 1), so the step adds exact zeros there: no branch in the lane loop
+            ct, stj = C[j + 1, k], S[j + 1, k]
+            y = ca1 * fy - sa1 * fz
+            fx, fy, fz = ct * fx - stj * y, stj * fx + ct * y, sa1 * fy + ca1 * fz
+            y = ca1 * ny - sa1 * nz
+            nx, ny, nz = ct * nx - stj * y, stj * nx + ct * y, sa1 * ny + ca1 * nz
+            nx += py * fz - pz * fy
+            ny += pz * fx - px * fz
+            nz += px * fy - py * fx
             Fx, Fy, Fz = ws[j, 3, k], ws[j, 4, k], ws[j, 5, k]
             ux, uy = px + pv(V, j, COM, i), py + pv(V, j, COM + 1, i)
             uz = pz + pv(V, j, COM + 2, i)
@@ -123,20 +161,12 @@ def inward(P, V, i0, S, C, ws, st, T):
             fx, fy, fz = fx + Fx, fy + Fy, fz + Fz
             st[0, k], st[1, k], st[2, k] = fx, fy, fz
             st[3, k], st[4, k], st[5, k] = nx, ny, nz
-            T[j, k] = saj * fy + caj * fz if pris else saj * ny + caj * nz
-
-
-@_inline
-def motor_terms(P, V, i0, QD, QDD, T):
-    """Add ``armature qdd`` and the friction ``visc qd + Tc(sign qd)`` to the block's ``T``
-    (Coulomb 0 at rest, ``|qd| <= QD_REST``, as the scalar kernel's ``friction``)."""
-    for j in range(P.shape[0]):
-        for k in range(B):
-            i = i0 + k
-            v = QD[j, k]
-            tc = pv(V, j, TCP, i) if v > QD_REST else (pv(V, j, TCM, i) if v < -QD_REST else 0.0)
-            T[j, k] += pv(V, j, ARM, i) * QDD[j, k]
-            T[j, k] += pv(V, j, VISC, i) * v + tc
+            t = saj * fy + caj * fz if pris else saj * ny + caj * nz
+            v, tp, tm = QD[j, k], pv(V, j, TCP, i), pv(V, j, TCM, i)  # all read: selects
+            tc = tp if v > QD_REST else (tm if v < -QD_REST else 0.0)
+            u = t + pv(V, j, ARM, i) * QDD[j, k]
+            u = u + (pv(V, j, VISC, i) * v + tc)
+            T[j, k] = u if motor else t
 
 
 @_jit
@@ -148,22 +178,21 @@ def rne(P, V, base, q, qd, qdd, g, motor, out):
         return bad
     n, N = P.shape[0], out.shape[0]
     sq, sv, sa = q.shape[0] > 1, qd.shape[0] > 1, qdd.shape[0] > 1
-    X, S, C = np.empty((n, B)), np.empty((n, B)), np.empty((n, B))
-    QD, QDD, T = np.empty((n, B)), np.empty((n, B)), np.empty((n, B))
-    st, ws = np.empty((9, B)), np.empty((n, 9, B))
-    for b in range(N // B):
+    nb, m = blocks(n, N)
+    X, S, C = scratch(m)
+    QD, QDD, T = lanes2(m), lanes2(m), lanes2(m)
+    st, ws = lanes2(9), lanes3(m, 9)
+    for b in range(nb):
         i0 = b * B
         angles(P, q, i0, sq, X, S, C)
         block(q, i0, sq, X)  # the joint variables (a prismatic joint's d = q + offset)
         block(qd, i0, sv, QD)
         block(qdd, i0, sa, QDD)
         outward(P, V, base + i0, X, S, C, QD, QDD, g[0], g[1], g[2], st, ws)
-        inward(P, V, base + i0, S, C, ws, st, T)
-        if motor:
-            motor_terms(P, V, base + i0, QD, QDD, T)
+        inward(P, V, base + i0, S, C, ws, st, T, QD, QDD, motor)
         store(T, i0, out)
     cs, w1, Pi = np.empty((n, 2)), np.empty((n, 9)), np.empty(P.shape)
-    for i in range(N - N % B, N):  # the rest: the scalar code
+    for i in range(nb * B, N):  # the rest: the scalar code
         Ps = robot_of(P, V, base + i, Pi)
         rne_sample(
             Ps,
@@ -192,7 +221,8 @@ def gravity_block(P, V, i0, Q, S, C, gx, gy, gz, st, ws):
             i = i0 + k
             vx, vy, vz = st[6, k], st[7, k], st[8, k]
             ct, stj = C[j, k], S[j, k]
-            d = Q[j, k] + off if pris else pv(V, j, D, i)
+            dq, dd = Q[j, k] + off, pv(V, j, D, i)  # both read: a select, not a branch
+            d = dq if pris else dd
             x = ct * vx + stj * vy
             y = ct * vy - stj * vx
             vx, vy, vz = x, ca * y + sa * vz, ca * vz - sa * y
@@ -210,17 +240,18 @@ def gravload(P, V, base, q, g, out):
         return 1
     n, N = P.shape[0], out.shape[0]
     sq = q.shape[0] > 1
-    X, S, C, T = np.empty((n, B)), np.empty((n, B)), np.empty((n, B)), np.empty((n, B))
-    st, ws = np.empty((9, B)), np.empty((n, 9, B))
-    for b in range(N // B):
+    nb, m = blocks(n, N)
+    X, S, C = scratch(m)
+    T, st, ws = lanes2(m), lanes2(9), lanes3(m, 9)
+    for b in range(nb):
         i0 = b * B
         angles(P, q, i0, sq, X, S, C)
         block(q, i0, sq, X)
         gravity_block(P, V, base + i0, X, S, C, g[0], g[1], g[2], st, ws)
-        inward(P, V, base + i0, S, C, ws, st, T)
+        inward(P, V, base + i0, S, C, ws, st, T, X, X, False)
         store(T, i0, out)
     cs, w1, Pi = np.empty((n, 2)), np.empty((n, 9)), np.empty(P.shape)
-    for i in range(N - N % B, N):
+    for i in range(nb * B, N):
         Ps = robot_of(P, V, base + i, Pi)
         qi = q[i if sq else 0]
         trig(Ps, qi, cs)
