@@ -4,20 +4,21 @@
 
 First issue 21's table: per sample at N = 10,000, rne, gravload, inertia (lower triangle filled)
 and accel against Pinocchio's own C++ algorithms in a C++ loop over the same samples
-(benchmarks/pin_cpp.py builds it with g++; skipped with a line saying so without g++), thread
-count matched (1 vs 1, 2 vs 2), best of interleaved rounds with the spread (best-worst of the
-rounds, each round itself a best of 3), results checked equal before timing; beside it the
-figures the issue printed; then the general D-H rne against the Puma's generated closed form
-(target within 1.5x). Then rne and accel of N different robots in one call
-(fruitarm.batch) against N samples of one robot. Then per-call time at N = 1 (argument
-checks included) of rne, gravload, inertia, accel against pin.rnea / computeGeneralizedGravity /
-crba / aba called from Python; per-sample rne at N = 100 and 10,000 against a Python loop over
-pin.rnea (one thread each); "fresh" is this process before glibc's allocator has seen a large
-array, "warm" after (see dynamics.py). Then fdyn of a 2 s Puma free fall against solve_ivp over
-pin.aba; the first call of every core function in a fresh process with the on-disk cache warm
-(beside the floor that numba and scipy set alone: importing numba, numba's first call of one
-cached function, importing solve_ivp), and with an empty cache (cold compile); last, time per
-sample and peak memory (ru_maxrss of a fresh process) at 10^4 and 10^6 samples.
+(benchmarks/pin_cpp.py builds it with g++; skipped with a line saying so without g++), thread count
+matched (1 vs 1, 2 vs 2), best of interleaved rounds with the spread (best-worst of the rounds,
+each round itself a best of 3), results checked equal before timing; beside it the figures the
+issue printed; then the general D-H rne against the Puma's generated closed form (target within
+1.5x). Then rne and accel of N different robots in one call (fruitarm.batch) against N samples of
+one robot. Then per-call time at N = 1 (argument checks included) of rne, gravload, inertia, accel
+against pin.rnea / computeGeneralizedGravity / crba / aba called from Python, and what limits
+inertia there (numba's dispatch, the Python around the kernel, the kernel itself); per-sample rne
+at N = 100 and 10,000 against a Python loop over pin.rnea (one thread each); "fresh" is this
+process before glibc's allocator has seen a large array, "warm" after (see dynamics.py). Then fdyn
+of a 2 s Puma free fall against solve_ivp over pin.aba; the first call of every core function in a
+fresh process with the on-disk cache warm (beside the floor that numba and scipy set alone:
+importing numba, numba's first call of one cached function, importing solve_ivp), and with an empty
+cache (cold compile); last, time per sample and peak memory (ru_maxrss of a fresh process) at 10^4
+and 10^6 samples.
 """
 
 from __future__ import annotations
@@ -124,6 +125,40 @@ def n1_rows(robot, model, q, label):
         t = best_interleaved({"ours": many(ours), "ref": many(ref)}, 7)
         a, b = t["ours"] / loops * 1e6, t["ref"] / loops * 1e6
         print(f"{name + ' N=1 ' + label:28s} {a:10.2f} us {b:10.2f} us {a / b:8.2f}x of pin")
+
+
+def n1_limits(robot, model, q):
+    """What limits inertia at N = 1 (issue 21 asks): the call split into numba's dispatch of a
+    one-sample entry point (a no-op of the same signature), the entry point itself (dispatch +
+    checks + sin/cos + CRBA) and the Python around it (the robot's table, the one-sample test,
+    the output array), beside pin.crba from Python."""
+    from numba import njit, types
+
+    from fruitarm import kernels
+
+    dy.inertia(robot, q)  # the entry point is compiled (or loaded) on its first call
+    one = kernels.one
+    noop = njit([types.int64(*one.inertia1.signatures[0])])(lambda P, q, out: 0)
+    P, out, data = kernels.params(robot)[0], np.empty((robot.n, robot.n)), model.createData()
+    loops = 2000
+    t = best_interleaved(
+        {
+            k: (lambda f: lambda: [f() for _ in range(loops)])(f)
+            for k, f in {
+                "call": lambda: dy.inertia(robot, q),
+                "entry": lambda: one.inertia1(P, q, out),
+                "dispatch": lambda: noop(P, q, out),
+                "pin": lambda: pin.crba(model, data, q),
+            }.items()
+        },
+        7,
+    )
+    us = {k: v / loops * 1e6 for k, v in t.items()}
+    print(
+        f"{'inertia N=1, what limits it':28s} {us['call']:10.2f} us = Python around the kernel "
+        f"{us['call'] - us['entry']:.2f} + numba's dispatch {us['dispatch']:.2f} + checks, "
+        f"sin/cos and CRBA {us['entry'] - us['dispatch']:.2f}; pin.crba {us['pin']:.2f} us"
+    )
 
 
 def batch_rows(robot, model, rng, label):
@@ -310,28 +345,41 @@ def closed_form_row(rng, N=10_000):
     )
 
 
-def batch_params_rows(robot, rng, N=10_000):
+def batch_params_rows(robot, rng, sizes=(1_000, 10_000)):
     """Per-sample time of N different robots in one call (masses etc. +-20 %) against N samples
-    of one robot, one thread, best of interleaved repeats."""
-    p = bt.robot_params(robot) * rng.uniform(0.8, 1.2, (N, robot.n, 10))
-    batch = bt.batch_params(robot, p)
-    q, qd, qdd = rng.uniform(-np.pi, np.pi, (3, N, robot.n))
+    of one robot, one thread, best of interleaved repeats; at N = 1,000 the robots' tables
+    (~1.2 KB each) stay in the core's cache, at 10,000 (11.5 MB) they stream from memory, which
+    the last line measures (a sum over an array of that size: the best one core reads it)."""
     numba.set_num_threads(1)
-    pairs = {
-        "rne": (lambda: dy.rne(robot, q, qd, qdd), lambda: bt.rne_batch_params(batch, q, qd, qdd)),
-        "accel": (
-            lambda: dy.accel(robot, q, qd, qdd),
-            lambda: bt.accel_batch_params(batch, q, qd, qdd),
-        ),
-    }
-    for name, (one, many) in pairs.items():
-        one(), many()  # compiled and the pages touched before the clock runs
-        t = best_interleaved({"one": one, "many": many}, 7, every=True)
-        a, b = (min(t[k]) / N * 1e9 for k in ("many", "one"))
-        print(
-            f"{name + ' N robots, 1thr':28s} {a:10.0f} ns {b:10.0f} ns {a / b:8.2f}x of one robot "
-            f"(spread {spread(t['many'])}, {spread(t['one'])})"
-        )
+    for N in sizes:
+        p = bt.robot_params(robot) * rng.uniform(0.8, 1.2, (N, robot.n, 10))
+        batch = bt.batch_params(robot, p)
+        q, qd, qdd = rng.uniform(-np.pi, np.pi, (3, N, robot.n))
+        pairs = {
+            "rne": (
+                lambda: dy.rne(robot, q, qd, qdd),
+                lambda: bt.rne_batch_params(batch, q, qd, qdd),
+            ),
+            "accel": (
+                lambda: dy.accel(robot, q, qd, qdd),
+                lambda: bt.accel_batch_params(batch, q, qd, qdd),
+            ),
+        }
+        for name, (one, many) in pairs.items():
+            one(), many()  # compiled and the pages touched before the clock runs
+            t = best_interleaved({"one": one, "many": many}, 7, every=True)
+            a, b = (min(t[k]) / N * 1e9 for k in ("many", "one"))
+            print(
+                f"{f'{name} {N:,} robots, 1thr':28s} {a:10.0f} ns {b:10.0f} ns {a / b:8.2f}x of "
+                f"one robot (spread {spread(t['many'])}, {spread(t['one'])})"
+            )
+    V = batch.V
+    t = best_interleaved({"sum": V.sum}, 7)["sum"]
+    print(
+        f"{'reading the robots (memory)':28s} {t / V.shape[2] * 1e9:10.0f} ns per robot's "
+        f"{V.nbytes / V.shape[2]:.0f} B ({V.nbytes / t / 1e9:.1f} GB/s: the table of "
+        f"{V.shape[2]:,} robots summed by numpy, one stream)"
+    )
     numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
 
 
@@ -350,6 +398,7 @@ def main():
     batch_rows(robot, model, rng, "fresh")
     warm_allocator()
     n1_rows(robot, model, q, "warm")
+    n1_limits(robot, model, q)
     batch_rows(robot, model, rng, "warm")
     fdyn_row(robot, model)
     first_call_rows()

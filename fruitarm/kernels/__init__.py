@@ -10,8 +10,9 @@ numba's ``cache=True`` stores the machine code beside the modules (``__pycache__
 Large batches are split into contiguous chunks, one per thread (``numba.get_num_threads()``,
 set with ``NUMBA_NUM_THREADS`` or ``numba.set_num_threads``), run by a pool of threads kept for
 the process (:func:`_pool`: starting a thread costs ~0.1 ms, a tenth of a 10,000-sample call);
-the kernels release the GIL and allocate only their output and a few n-sized scratch arrays, so
-memory stays at the output size.
+the batch kernels release the GIL (the one-sample entry points of :mod:`._one` keep it: releasing
+it costs more than they would run meanwhile) and allocate only their output and a few n-sized
+scratch arrays, so memory stays at the output size.
 
 >>> from fruitarm import puma560
 >>> P, BT, g = params(puma560())

@@ -13,8 +13,9 @@ import sys
 import numpy as np
 from numba import njit, types
 
-from ._dynamics import _jit, finite_out, gravity_core, rne_sample, trig
+from ._dynamics import _jit, gravity_core, rne_sample, trig
 from ._kinematics import fkine_one, frames_one, jacobian_one
+from ._lanes import nonfinite
 from ._mass import accel_sample, inertia_one
 from ._stack import stack
 
@@ -39,7 +40,9 @@ class _Entry:
         self.__doc__, self.__name__ = f.__doc__, f.__name__
 
     def __call__(self, *args):
-        compiled = njit([self.signature], cache=True, nogil=True, error_model="numpy")(self.f)
+        # Not nogil: releasing and taking back the GIL costs ~0.09 us, an eighth of a one-sample
+        # call, and nothing of a sub-microsecond call would run meanwhile.
+        compiled = njit([self.signature], cache=True, error_model="numpy")(self.f)
         sys.modules[self.f.__module__].__dict__[self.f.__name__] = compiled
         return compiled(*args)
 
@@ -96,7 +99,7 @@ def inertia1(P, q, out):
     cs, ws = stack(n, 2), stack(n, 9)
     trig(P, q, cs)
     inertia_one(P, cs, q, ws, out)
-    return 0 if finite_out(out) else -1
+    return -1 if nonfinite(out) else 0  # by index: vectorised
 
 
 @_entry(_P, _IN, _IN, _IN, _IN, _OUT)
@@ -129,7 +132,7 @@ def fkine1(P, BT, q, out):
     if not finite1(q):
         return 1
     fkine_one(P, BT, q, np.empty((n, 2)), np.empty((4, 4)), np.empty((4, 4)), out)
-    return 0 if finite_out(out) else -1
+    return -1 if nonfinite(out) else 0  # by index: vectorised
 
 
 @_entry(_P, _BT, _IN, _OUT3)
@@ -141,7 +144,7 @@ def fkine_all1(P, BT, q, out):
     if not finite1(q):
         return 1
     frames_one(P, BT, q, np.empty((n, 2)), out)
-    return 0 if finite_out(out) else -1
+    return -1 if nonfinite(out) else 0  # by index: vectorised
 
 
 @_entry(_P, _BT, _IN, _OUT2)
@@ -155,4 +158,4 @@ def jacob01(P, BT, q, out):
     F = np.empty((n + 1, 4, 4))
     frames_one(P, BT, q, np.empty((n, 2)), F)
     jacobian_one(P, F, out)
-    return 0 if finite_out(out) else -1
+    return -1 if nonfinite(out) else 0  # by index: vectorised
