@@ -280,9 +280,9 @@ def ctraj(T0, T1, t=None, s="lspb") -> np.ndarray:
 
     - ``s="lspb"`` (default): the trapezoidal ``s = lspb(0, 1, t)`` of Toolbox release 9 and later
       (smooth start and stop);
-    - ``s="linear"``: constant speed, ``s_i = (i - 1) / (N - 1)`` for N steps (``t / max(t)`` for a
-      time vector), as Toolbox releases before 9 — those with the ``link()``/``robot()`` calls the
-      thesis lists — so ``ctraj(T0, T1, 36, s="linear")`` reproduces the thesis's
+    - ``s="linear"``: constant speed, ``s_i = (i - 1) / (N - 1)`` for N steps (``t / max(t)`` for
+      a time vector), as Toolbox releases before 9 — those with the ``link()``/``robot()``
+      calls the thesis lists — so ``ctraj(T0, T1, 36, s="linear")`` reproduces the thesis's
       ``ctraj(T0, T1, length(t))``;
     - an array (N,) of fractions: used as given (the Toolbox's ``ctraj(T0, T1, s)`` with a vector);
       ``t`` may then be omitted.

@@ -35,6 +35,7 @@ from ..friction import QD_REST
 from .layout import ARM, CA, COM, INER, MASS, OFF, PRIS, SA, TCM, TCP, THETA, VISC, A, D
 
 _jit = njit(cache=True, nogil=True, error_model="numpy")
+_inline = njit(cache=True, nogil=True, error_model="numpy", inline="always")
 
 
 @_jit
@@ -47,13 +48,20 @@ def finite_rows(x):
     return True
 
 
+@_inline
+def nonfinite(x):
+    """How many elements of the C-contiguous array ``x`` are NaN or infinite (vectorisable)."""
+    bad = 0
+    flat = x.reshape(x.size)
+    for t in range(flat.shape[0]):  # by index, not iterator: a unit stride, so vectors
+        bad += not abs(flat[t]) <= 1.7976931348623157e308
+    return bad
+
+
 @_jit
 def finite_out(x):
-    """True when every element of ``x`` (any shape) is finite."""
-    for v in x.ravel():
-        if not math.isfinite(v):
-            return False
-    return True
+    """True when every element of the C-contiguous array ``x`` (any shape) is finite."""
+    return nonfinite(x) == 0
 
 
 @_jit
@@ -64,9 +72,6 @@ def _first_bad3(a, b, c):
     if not finite_rows(b):
         return 2
     return 0 if finite_rows(c) else 3
-
-
-_inline = njit(cache=True, nogil=True, error_model="numpy", inline="always")
 
 
 @_inline
@@ -148,6 +153,22 @@ def rne_core(P, cs, q, qd, qdd, gx, gy, gz, ws, tau):
 
 
 @_inline
+def wrench_in(ct, st, ca, sa, px, py, pz, fx, fy, fz, nx, ny, nz):
+    """One inward step (eqs. 2-29, 2-30, no link wrench yet): the force ``f`` and moment ``n``
+    that link j+1 exerts, from frame j+1 into frame j (``R_{j+1}`` by its joint's cos/sin ``ct,
+    st`` and twist ``ca, sa``), the moment taken about ``o_j`` (``+ p* x f``, ``p*`` of link j).
+    The one copy of this step: the scalar and the lane recursions (rne, CRBA) all call it."""
+    y = ca * fy - sa * fz
+    fx, fy, fz = ct * fx - st * y, st * fx + ct * y, sa * fy + ca * fz
+    y = ca * ny - sa * nz
+    nx, ny, nz = ct * nx - st * y, st * nx + ct * y, sa * ny + ca * nz
+    nx += py * fz - pz * fy
+    ny += pz * fx - px * fz
+    nz += px * fy - py * fx
+    return fx, fy, fz, nx, ny, nz
+
+
+@_inline
 def inward(P, cs, ws, tau):
     """The inward pass (eqs. 2-29 ... 2-31): joint torques ``tau`` (n,) from each link's ``p*``,
     ``F`` and ``N`` in ``ws`` (n, 9) (columns 0-2, 3-5, 6-8) and the joint cos/sin ``cs``."""
@@ -158,13 +179,7 @@ def inward(P, cs, ws, tau):
         px, py, pz = ws[j, 0], ws[j, 1], ws[j, 2]
         if j < n - 1:  # R_{j+1} f, R_{j+1} n
             ct, st, ca, sa = cs[j + 1, 0], cs[j + 1, 1], P[j + 1, CA], P[j + 1, SA]
-            y = ca * fy - sa * fz
-            fx, fy, fz = ct * fx - st * y, st * fx + ct * y, sa * fy + ca * fz
-            y = ca * ny - sa * nz
-            nx, ny, nz = ct * nx - st * y, st * nx + ct * y, sa * ny + ca * nz
-            nx += py * fz - pz * fy
-            ny += pz * fx - px * fz
-            nz += px * fy - py * fx
+            fx, fy, fz, nx, ny, nz = wrench_in(ct, st, ca, sa, px, py, pz, fx, fy, fz, nx, ny, nz)
         Fx, Fy, Fz = ws[j, 3], ws[j, 4], ws[j, 5]
         ux, uy, uz = px + P[j, COM], py + P[j, COM + 1], pz + P[j, COM + 2]
         nx += uy * Fz - uz * Fy + ws[j, 6]

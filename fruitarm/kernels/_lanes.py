@@ -16,6 +16,7 @@ import numpy as np
 from numba import njit
 from numba.extending import overload
 
+from ._dynamics import nonfinite
 from ._stack import stack, stack3
 from .layout import CA, OFF, PRIS, SA, THETA
 
@@ -123,16 +124,6 @@ def sincos(x, s, c):
         c[t] = (1.0 - ((quad + 1) & 2)) * b  # cos: c, -s, -c, s
         big += abs(v) > BIG
     return big
-
-
-@_inline
-def nonfinite(x):
-    """How many elements of the C-contiguous array ``x`` are NaN or infinite (vectorisable)."""
-    bad = 0
-    flat = x.reshape(x.size)
-    for t in range(flat.shape[0]):  # by index, not iterator: a unit stride, so vectors
-        bad += not abs(flat[t]) <= 1.7976931348623157e308
-    return bad
 
 
 @_inline

@@ -18,14 +18,53 @@ import numpy as np
 
 from ._dynamics import (
     _first_bad3,
+    _inline,
     _jit,
     finite_out,
     finite_rows,
     friction_one,
     rne_core,
     trig,
+    wrench_in,
 )
 from .layout import ARM, CA, COM, INER, MASS, OFF, PRIS, SA, A, D
+
+
+@_inline
+def body_in(ct, st, ca, sa, hx, hy, hz, J00, J01, J02, J11, J12, J22):
+    """The composite body's first moment ``h`` and inertia ``J`` (upper triangle) from frame
+    j+1 into frame j: ``R h``, ``R J R^T`` with ``R = R_{j+1}`` (its joint's cos/sin ``ct, st``,
+    twist ``ca, sa``; ``R[2, 0] = 0``). The one copy: the scalar and the lane CRBA call it."""
+    R00, R01, R02 = ct, -st * ca, st * sa
+    R10, R11, R12 = st, ct * ca, -ct * sa
+    R21, R22 = sa, ca
+    hx, hy, hz = (
+        R00 * hx + R01 * hy + R02 * hz,
+        R10 * hx + R11 * hy + R12 * hz,
+        R21 * hy + R22 * hz,
+    )
+    A00, A01, A02 = (
+        R00 * J00 + R01 * J01 + R02 * J02,
+        R00 * J01 + R01 * J11 + R02 * J12,
+        R00 * J02 + R01 * J12 + R02 * J22,
+    )
+    A10, A11, A12 = (
+        R10 * J00 + R11 * J01 + R12 * J02,
+        R10 * J01 + R11 * J11 + R12 * J12,
+        R10 * J02 + R11 * J12 + R12 * J22,
+    )
+    A21, A22 = R21 * J11 + R22 * J12, R21 * J12 + R22 * J22
+    J00, J01, J02 = (
+        A00 * R00 + A01 * R01 + A02 * R02,
+        A00 * R10 + A01 * R11 + A02 * R12,
+        A01 * R21 + A02 * R22,
+    )
+    J11, J12, J22 = (
+        A10 * R10 + A11 * R11 + A12 * R12,
+        A11 * R21 + A12 * R22,
+        A21 * R21 + A22 * R22,
+    )
+    return hx, hy, hz, J00, J01, J02, J11, J12, J22
 
 
 @_jit
@@ -50,34 +89,8 @@ def inertia_one(P, cs, q, ws, M):
     for j in range(n - 1, -1, -1):
         if j < n - 1:  # the body j+1 ... into frame j: h = R h, J = R J R^T
             ct, st, ca, sa = cs[j + 1, 0], cs[j + 1, 1], P[j + 1, CA], P[j + 1, SA]
-            R00, R01, R02 = ct, -st * ca, st * sa
-            R10, R11, R12 = st, ct * ca, -ct * sa
-            R21, R22 = sa, ca
-            hx, hy, hz = (
-                R00 * hx + R01 * hy + R02 * hz,
-                R10 * hx + R11 * hy + R12 * hz,
-                R21 * hy + R22 * hz,
-            )
-            A00, A01, A02 = (
-                R00 * J00 + R01 * J01 + R02 * J02,
-                R00 * J01 + R01 * J11 + R02 * J12,
-                R00 * J02 + R01 * J12 + R02 * J22,
-            )
-            A10, A11, A12 = (
-                R10 * J00 + R11 * J01 + R12 * J02,
-                R10 * J01 + R11 * J11 + R12 * J12,
-                R10 * J02 + R11 * J12 + R12 * J22,
-            )
-            A21, A22 = R21 * J11 + R22 * J12, R21 * J12 + R22 * J22
-            J00, J01, J02 = (
-                A00 * R00 + A01 * R01 + A02 * R02,
-                A00 * R10 + A01 * R11 + A02 * R12,
-                A01 * R21 + A02 * R22,
-            )
-            J11, J12, J22 = (
-                A10 * R10 + A11 * R11 + A12 * R12,
-                A11 * R21 + A12 * R22,
-                A21 * R21 + A22 * R22,
+            hx, hy, hz, J00, J01, J02, J11, J12, J22 = body_in(
+                ct, st, ca, sa, hx, hy, hz, J00, J01, J02, J11, J12, J22
             )
         tx, ty, tz = ws[j, 0], ws[j, 1], ws[j, 2]  # about o_{j-1}: x -> x + p*
         s = 2.0 * (hx * tx + hy * ty + hz * tz) + mc * (tx * tx + ty * ty + tz * tz)
@@ -110,14 +123,8 @@ def inertia_one(P, cs, q, ws, M):
             M[j, j] = zy * ny + zz * nz + P[j, ARM]
         for i in range(j - 1, -1, -1):  # inward, as in rne_core
             ct, st, ca, sa = cs[i + 1, 0], cs[i + 1, 1], P[i + 1, CA], P[i + 1, SA]
-            y = ca * fy - sa * fz
-            fx, fy, fz = ct * fx - st * y, st * fx + ct * y, sa * fy + ca * fz
-            y = ca * ny - sa * nz
-            nx, ny, nz = ct * nx - st * y, st * nx + ct * y, sa * ny + ca * nz
             px, py, pz = ws[i, 0], ws[i, 1], ws[i, 2]
-            nx += py * fz - pz * fy
-            ny += pz * fx - px * fz
-            nz += px * fy - py * fx
+            fx, fy, fz, nx, ny, nz = wrench_in(ct, st, ca, sa, px, py, pz, fx, fy, fz, nx, ny, nz)
             if P[i, PRIS] != 0.0:
                 v = P[i, SA] * fy + P[i, CA] * fz
             else:

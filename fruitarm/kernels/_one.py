@@ -13,9 +13,8 @@ import sys
 import numpy as np
 from numba import njit, types
 
-from ._dynamics import _jit, gravity_core, rne_sample, trig
+from ._dynamics import _jit, finite_out, gravity_core, rne_sample, trig
 from ._kinematics import fkine_one, frames_one, jacobian_one
-from ._lanes import nonfinite
 from ._mass import accel_sample, inertia_one
 from ._stack import stack
 
@@ -99,7 +98,7 @@ def inertia1(P, q, out):
     cs, ws = stack(n, 2), stack(n, 9)
     trig(P, q, cs)
     inertia_one(P, cs, q, ws, out)
-    return -1 if nonfinite(out) else 0  # by index: vectorised
+    return 0 if finite_out(out) else -1
 
 
 @_entry(_P, _IN, _IN, _IN, _IN, _OUT)
@@ -132,7 +131,7 @@ def fkine1(P, BT, q, out):
     if not finite1(q):
         return 1
     fkine_one(P, BT, q, np.empty((n, 2)), np.empty((4, 4)), np.empty((4, 4)), out)
-    return -1 if nonfinite(out) else 0  # by index: vectorised
+    return 0 if finite_out(out) else -1
 
 
 @_entry(_P, _BT, _IN, _OUT3)
@@ -144,7 +143,7 @@ def fkine_all1(P, BT, q, out):
     if not finite1(q):
         return 1
     frames_one(P, BT, q, np.empty((n, 2)), out)
-    return -1 if nonfinite(out) else 0  # by index: vectorised
+    return 0 if finite_out(out) else -1
 
 
 @_entry(_P, _BT, _IN, _OUT2)
@@ -158,4 +157,4 @@ def jacob01(P, BT, q, out):
     F = np.empty((n + 1, 4, 4))
     frames_one(P, BT, q, np.empty((n, 2)), F)
     jacobian_one(P, F, out)
-    return -1 if nonfinite(out) else 0  # by index: vectorised
+    return 0 if finite_out(out) else -1

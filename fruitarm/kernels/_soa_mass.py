@@ -12,9 +12,9 @@ import math
 import numpy as np
 from numba import njit
 
-from ._dynamics import trig
+from ._dynamics import trig, wrench_in
 from ._lanes import B, angles, block, first_bad, lanes2, lanes3, nonfinite, pv, robot_of, store
-from ._mass import accel_sample, inertia_one
+from ._mass import accel_sample, body_in, inertia_one
 from ._soa_rne import blocks, inward, outward, scratch
 from .layout import ARM, CA, COM, INER, MASS, OFF, PRIS, SA, A, D
 
@@ -55,30 +55,8 @@ def inertia_block(P, V, i0, Q, S, C, ws, st, M):
             # the body j+1 ... into frame j; at the last link it is empty (zeros) and row n
             # of S, C is (0, 1): exact zeros, no branch in the lane loop
             ct, stj = C[j + 1, k], S[j + 1, k]
-            R00, R01, R02 = ct, -stj * ca1, stj * sa1
-            R10, R11, R12 = stj, ct * ca1, -ct * sa1
-            R21, R22 = sa1, ca1
-            hx, hy, hz = (
-                R00 * hx + R01 * hy + R02 * hz,
-                R10 * hx + R11 * hy + R12 * hz,
-                R21 * hy + R22 * hz,
-            )
-            A00 = R00 * J00 + R01 * J01 + R02 * J02
-            A01 = R00 * J01 + R01 * J11 + R02 * J12
-            A02 = R00 * J02 + R01 * J12 + R02 * J22
-            A10 = R10 * J00 + R11 * J01 + R12 * J02
-            A11 = R10 * J01 + R11 * J11 + R12 * J12
-            A12 = R10 * J02 + R11 * J12 + R12 * J22
-            A21, A22 = R21 * J11 + R22 * J12, R21 * J12 + R22 * J22
-            J00, J01, J02 = (
-                A00 * R00 + A01 * R01 + A02 * R02,
-                A00 * R10 + A01 * R11 + A02 * R12,
-                A01 * R21 + A02 * R22,
-            )
-            J11, J12, J22 = (
-                A10 * R10 + A11 * R11 + A12 * R12,
-                A11 * R21 + A12 * R22,
-                A21 * R21 + A22 * R22,
+            hx, hy, hz, J00, J01, J02, J11, J12, J22 = body_in(
+                ct, stj, ca1, sa1, hx, hy, hz, J00, J01, J02, J11, J12, J22
             )
             tx, ty, tz = ws[j, 0, k], ws[j, 1, k], ws[j, 2, k]
             s = 2.0 * (hx * tx + hy * ty + hz * tz) + mc * (tx * tx + ty * ty + tz * tz)
@@ -123,14 +101,10 @@ def inertia_block(P, V, i0, Q, S, C, ws, st, M):
                 fx, fy, fz = st[10, k], st[11, k], st[12, k]
                 nx, ny, nz = st[13, k], st[14, k], st[15, k]
                 ct, stj = C[r + 1, k], S[r + 1, k]
-                y = ca * fy - sa * fz
-                fx, fy, fz = ct * fx - stj * y, stj * fx + ct * y, sa * fy + ca * fz
-                y = ca * ny - sa * nz
-                nx, ny, nz = ct * nx - stj * y, stj * nx + ct * y, sa * ny + ca * nz
                 px, py, pz = ws[r, 0, k], ws[r, 1, k], ws[r, 2, k]
-                nx += py * fz - pz * fy
-                ny += pz * fx - px * fz
-                nz += px * fy - py * fx
+                fx, fy, fz, nx, ny, nz = wrench_in(
+                    ct, stj, ca, sa, px, py, pz, fx, fy, fz, nx, ny, nz
+                )
                 v = zyr * fy + zzr * fz if prisr else zyr * ny + zzr * nz
                 M[r, j, k] = v  # the upper triangle only (one store: the lanes vectorise)
                 st[10, k], st[11, k], st[12, k] = fx, fy, fz

@@ -10,7 +10,7 @@ import numpy as np
 from numba import njit
 
 from ..friction import QD_REST
-from ._dynamics import gravity_core, rne_sample, trig
+from ._dynamics import gravity_core, rne_sample, trig, wrench_in
 from ._lanes import (
     NMAX,
     B,
@@ -145,13 +145,9 @@ def inward(P, V, i0, S, C, ws, st, T, QD, QDD, motor):
             # link j+1's f, n into frame j; at the last link f = n = 0 and row n of S, C is
             # (0, 1), so the step adds exact zeros there: no branch in the lane loop
             ct, stj = C[j + 1, k], S[j + 1, k]
-            y = ca1 * fy - sa1 * fz
-            fx, fy, fz = ct * fx - stj * y, stj * fx + ct * y, sa1 * fy + ca1 * fz
-            y = ca1 * ny - sa1 * nz
-            nx, ny, nz = ct * nx - stj * y, stj * nx + ct * y, sa1 * ny + ca1 * nz
-            nx += py * fz - pz * fy
-            ny += pz * fx - px * fz
-            nz += px * fy - py * fx
+            fx, fy, fz, nx, ny, nz = wrench_in(
+                ct, stj, ca1, sa1, px, py, pz, fx, fy, fz, nx, ny, nz
+            )
             Fx, Fy, Fz = ws[j, 3, k], ws[j, 4, k], ws[j, 5, k]
             ux, uy = px + pv(V, j, COM, i), py + pv(V, j, COM + 1, i)
             uz = pz + pv(V, j, COM + 2, i)

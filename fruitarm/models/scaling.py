@@ -5,7 +5,8 @@ scaled by its length ratio ``k_j = L / L0_j`` with ``L0 = (-, a2, d4)`` of the P
 D-H length and keeps its values, ``k_1 = 1``):
 
 - mass ``∝ k`` (same density), centre of gravity ``∝ k``;
-- inertia from Armstrong's suspension model ``I ∝ M r^2``: ``∝ k^3`` about axes across the link;
+- inertia from Armstrong's suspension model ``I ∝ M r^2``: ``∝ k^3`` about axes across
+  the link;
   about the link's own long axis (:data:`LONG_AXIS`: ``x2``, ``z3``) the radius is the
   cross-section's, so ``∝ k`` (``inertia="suspension"``, the thesis's), or ``∝ k^3`` too
   (``inertia="cube"``);

@@ -5,8 +5,9 @@ Newton-Euler equations in both frames and Armstrong's explicit model, with code 
   :func:`from_robot`; twists near multiples of pi/2 made exact;
 - :mod:`.kinematics` — :func:`link_transform` (eq. 2-2), :func:`fkine` (2-1, 2-3) in readable
   closed form, :func:`abbreviate` (``s_1, c_23`` ...);
-- :mod:`.newton_euler` — :func:`rne` by the base-frame (2-8 ... 2-11, 2-22 ... 2-28) or link-frame
-  (2-12 ... 2-21, 2-29 ... 2-31) recursion, exact polynomial arithmetic (:mod:`.algebra`);
+- :mod:`.newton_euler` — :func:`rne` by the base-frame (2-8 ... 2-11, 2-22 ... 2-28) or
+  link-frame (2-12 ... 2-21, 2-29 ... 2-31) recursion, exact polynomial arithmetic
+  (:mod:`.algebra`);
 - :mod:`.explicit` — :func:`armstrong_form` ``(A, B, C, G)`` of eq. 2-7 in the thesis's
   orderings of ``[qd qd]`` and ``[qd^2]`` (:func:`pairs`);
 - :mod:`.codegen`, :mod:`.generate` — Horner nesting, CSE and the generated numpy module
