@@ -185,33 +185,63 @@ def test_an_interrupt_leaves_no_staging_folder(design, tmp_path, monkeypatch, wh
         assert (snapshot(d) if d.exists() else None) == before
 
 
-def test_sigterm_during_the_report_leaves_all_or_nothing(tmp_path):
-    """A real process ended by SIGTERM part-way (after 1.5 and 4 s): the folder holds the whole
-    report or nothing, and never a staging folder."""
+def _report_process(d):
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    return subprocess.Popen(
+        [sys.executable, "-m", "fruitarm", "design", "--fruits", "peach", "--report", str(d)],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=env,
+    )
+
+
+def _staging(d):
+    return d.is_dir() and any(x.name.startswith(".fruitarm-report-") for x in d.iterdir())
+
+
+def test_sigterm_while_the_plots_are_rendered_undoes_the_report(tmp_path):
+    """A real process ended by SIGTERM as soon as its staging folder appears (the PNGs take a
+    second or two to render after it): the command exits 130, quietly, and the folder it made
+    is gone, staging folder and all."""
     import signal
     import time
 
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
-    for delay in (1.5, 4.0):
+    d = tmp_path / "r"
+    p = _report_process(d)
+    deadline = time.monotonic() + 120
+    while not _staging(d):
+        assert p.poll() is None, "the command ended before it staged the report"
+        assert time.monotonic() < deadline
+        time.sleep(0.005)
+    p.send_signal(signal.SIGTERM)
+    _, err = p.communicate(timeout=120)
+    assert "Traceback" not in err, err
+    assert p.returncode == 130
+    assert not d.exists()
+
+
+def test_sigterm_at_any_moment_leaves_all_or_nothing(tmp_path):
+    """SIGTERM after 0.3, 1.5 and 4 s (while Python starts, while the design is computed, near
+    the end: the whole command takes ~4 s here): the folder holds the whole report or does not
+    exist, never a part or a staging folder. A SIGTERM that lands after the report is in place
+    (during the last lines, or once Python has reset its handlers to exit) may end the process
+    with 130 or -15: the report then stays whole."""
+    import signal
+    import time
+
+    for delay in (0.3, 1.5, 4.0):
         d = tmp_path / f"r{delay:g}"
-        p = subprocess.Popen(
-            [sys.executable, "-m", "fruitarm", "design", "--fruits", "peach", "--report", str(d)],
-            stdout=subprocess.DEVNULL,
-            stderr=subprocess.PIPE,
-            text=True,
-            env=env,
-        )
+        p = _report_process(d)
         time.sleep(delay)
         p.send_signal(signal.SIGTERM)
         _, err = p.communicate(timeout=120)
         assert "Traceback" not in err
-        if d.exists():
-            names = sorted(x.name for x in d.iterdir())
-            assert names in ([], NAMES), names
+        names = sorted(x.name for x in d.iterdir()) if d.exists() else None
+        assert names in (None, NAMES), names
+        assert p.returncode in (0, 130, -signal.SIGTERM), p.returncode
         if p.returncode == 0:
-            assert sorted(x.name for x in d.iterdir()) == NAMES
-        else:  # 130: ended cleanly; -15: ended while Python was still starting, before any file
-            assert p.returncode in (130, -signal.SIGTERM) and not d.exists(), p.returncode
+            assert names == NAMES
 
 
 def test_an_interrupt_inside_a_finaliser_still_ends_the_command(tmp_path):
