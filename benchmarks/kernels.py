@@ -11,8 +11,8 @@ issue printed; then the general D-H rne against the Puma's generated closed form
 1.5x). Then rne and accel of N different robots in one call (fruitarm.batch) against N samples of
 one robot. Then per-call time at N = 1 (argument checks included) of rne, gravload, inertia, accel
 against pin.rnea / computeGeneralizedGravity / crba / aba called from Python, and what limits
-inertia there (numba's dispatch, the Python around the kernel, the kernel itself); per-sample rne
-at N = 100 and 10,000 against a Python loop over pin.rnea (one thread each); "fresh" is this
+inertia there (calling compiled code, the Python around the kernel, the kernel itself); per-sample
+rne at N = 100 and 10,000 against a Python loop over pin.rnea (one thread each); "fresh" is this
 process before glibc's allocator has seen a large array, "warm" after (see dynamics.py). Then fdyn
 of a 2 s Puma free fall against solve_ivp over pin.aba; the first call of every core function in a
 fresh process with the on-disk cache warm (beside the floor that numba and scipy set alone:
@@ -128,8 +128,9 @@ def n1_rows(robot, model, q, label):
 
 
 def n1_limits(robot, model, q):
-    """What limits inertia at N = 1 (issue 21 asks): the call split into numba's dispatch of a
-    one-sample entry point (a no-op of the same signature), the entry point itself (dispatch +
+    """What limits inertia at N = 1 (issue 21 asks): the call split into the cost of calling
+    compiled code (a no-op of the same signature, called by its entry point as the per-call path
+    calls inertia1: the arguments unboxed), the entry point itself (that call +
     checks + sin/cos + CRBA) and the Python around it (the robot's table, the one-sample test,
     the output array), beside pin.crba from Python."""
     from numba import njit, types
@@ -138,7 +139,9 @@ def n1_limits(robot, model, q):
 
     dy.inertia(robot, q)  # the entry point is compiled (or loaded) on its first call
     one = kernels.one
-    noop = njit([types.int64(*one.inertia1.signatures[0])])(lambda P, q, out: 0)
+    sig = one.DISPATCHERS["inertia1"].signatures[0]
+    noop = njit([types.int64(*sig)])(lambda P, q, out: 0)
+    noop = noop.overloads[noop.signatures[0]].entry_point  # called as inertia1 is
     P, out, data = kernels.params(robot)[0], np.empty((robot.n, robot.n)), model.createData()
     loops = 2000
     t = best_interleaved(
@@ -156,7 +159,7 @@ def n1_limits(robot, model, q):
     us = {k: v / loops * 1e6 for k, v in t.items()}
     print(
         f"{'inertia N=1, what limits it':28s} {us['call']:10.2f} us = Python around the kernel "
-        f"{us['call'] - us['entry']:.2f} + numba's dispatch {us['dispatch']:.2f} + checks, "
+        f"{us['call'] - us['entry']:.2f} + calling compiled code {us['dispatch']:.2f} + checks, "
         f"sin/cos and CRBA {us['entry'] - us['dispatch']:.2f}; pin.crba {us['pin']:.2f} us"
     )
 

@@ -105,10 +105,11 @@ def rne(robot, q, qd, qdd, gravity=None) -> np.ndarray:
     >>> rne(puma560(), QREADY, np.zeros(6), np.zeros(6)).round(3)[:3]
     array([ 0.   , 35.809,  1.28 ])
     """
-    P, _, g = kernels.params(robot)
+    one = kernels.one_sample3(robot, q, qd, qdd)
+    P, _, g = one or kernels.params(robot)
     if gravity is not None:
         g = _gravity(robot, g, gravity)
-    if kernels.is_one3(q, qd, qdd):
+    if one:
         out = np.empty(P.shape[0])
         if kernels.one.rne1(P, q, qd, qdd, g, True, out) == 0:
             return out  # else the checked path below explains
@@ -134,10 +135,11 @@ def gravload(robot, q, gravity=None) -> np.ndarray:
     >>> gravload(puma560(), QREADY).round(3)[:3]
     array([ 0.   , 35.809,  1.28 ])
     """
-    P, _, g = kernels.params(robot)
+    one = kernels.one_sample(robot, q)
+    P, _, g = one or kernels.params(robot)
     if gravity is not None:
         g = _gravity(robot, g, gravity)
-    if kernels.is_one(q):
+    if one:
         out = np.empty(P.shape[0])
         if kernels.one.gravload1(P, q, g, out) == 0:
             return out
@@ -156,9 +158,10 @@ def inertia(robot, q) -> np.ndarray:
     >>> float(inertia(puma560(), QREADY)[5, 5].round(4))
     0.1941
     """
-    P = kernels.params(robot)[0]
+    one = kernels.one_sample(robot, q)
+    P = (one or kernels.params(robot))[0]
     n = P.shape[0]
-    if kernels.is_one(q):
+    if one:
         out = np.empty((n, n))
         if kernels.one.inertia1(P, q, out) == 0:
             return out
@@ -217,8 +220,9 @@ def accel(robot, q, qd, tau) -> np.ndarray:
     >>> bool(np.allclose(accel(r, QREADY, np.zeros(6), r.gravload(QREADY)), 0))
     True
     """
-    P, _, g = kernels.params(robot)
-    if kernels.is_one3(q, qd, tau):
+    one = kernels.one_sample3(robot, q, qd, tau)
+    P, _, g = one or kernels.params(robot)
+    if one:
         out = np.empty(P.shape[0])
         if kernels.one.accel1(P, q, qd, tau, g, out) == 0:
             return out

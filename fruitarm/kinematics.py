@@ -57,9 +57,11 @@ def joint_placements(robot) -> tuple[np.ndarray, np.ndarray]:
 
 def _run(robot, kernel, one, q, shape):
     """Run a kinematics kernel on q (n,) or (N, n) into a new (N, *shape) output; ``one`` is
-    its per-call entry point for a float64 (n,) array (see :func:`fruitarm.kernels.is_one`)."""
-    P, BT, _ = kernels.params(robot)
-    if kernels.is_one(q):
+    its per-call entry point for a float64 (n,) array (see
+    :func:`fruitarm.kernels.one_sample`)."""
+    got = kernels.one_sample(robot, q)
+    P, BT, _ = got or kernels.params(robot)
+    if got:
         out = np.empty(shape)
         if one(P, BT, q, out) == 0:
             return out  # else the checked path below explains

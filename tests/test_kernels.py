@@ -202,7 +202,8 @@ def test_import_does_not_load_numba():
 
 def test_per_call_kernels_compile_on_their_first_call():
     """A first fkine compiles (or loads) fkine1 only, not the dynamics' entry points; after its
-    first call an entry point is numba's compiled function itself."""
+    first call an entry point is the compiled overload's own (unchecked) entry point, and numba's
+    dispatcher is kept in DISPATCHERS."""
     import pathlib
     import subprocess
     import sys
@@ -211,13 +212,15 @@ def test_per_call_kernels_compile_on_their_first_call():
         "import numpy as np, fruitarm as fa; from fruitarm import kernels; "
         "r = fa.puma560(); r.fkine(np.zeros(6)); k = d = kernels.one; "
         "a = (type(k.fkine1).__name__, type(d.rne1).__name__); r.rne(*np.zeros((3, 6))); "
-        "print(*a, type(d.rne1).__name__, type(d.gravload1).__name__)"
+        "print(*a, type(d.rne1).__name__, type(d.gravload1).__name__, "
+        "*sorted(d.DISPATCHERS), type(d.DISPATCHERS['rne1']).__name__)"
     )
     root = pathlib.Path(__file__).resolve().parents[1]
     out = subprocess.run(
         [sys.executable, "-c", code], capture_output=True, text=True, cwd=root, check=True
     ).stdout.split()
-    assert out == ["CPUDispatcher", "_Entry", "CPUDispatcher", "_Entry"]
+    entry = "builtin_function_or_method"
+    assert out == [entry, "_Entry", entry, "_Entry", "fkine1", "rne1", "CPUDispatcher"]
 
 
 @settings(max_examples=30, deadline=None)
@@ -320,6 +323,51 @@ def test_one_sample_kinematics_converts_or_explains(name):
     q[4] = np.nan
     with pytest.raises(ValueError, match=r"q must be finite, got nan at index \(4,\)"):
         f(q, None)
+
+
+class _Sub(np.ndarray):
+    """An ndarray subclass: not what an unchecked entry point may be given."""
+
+
+def _unusual_float64(q):
+    """q as float64 arrays the per-call entry points must not unbox as they are (a subclass, a
+    byte-swapped dtype, 0 or 2 dimensions), or may (misaligned memory, a negative stride)."""
+    buf = bytearray(q.size * 8 + 1)
+    misaligned = np.frombuffer(buf, dtype=float, offset=1, count=q.size)
+    misaligned[:] = q
+    assert not misaligned.flags.aligned
+    return {
+        "subclass": q.view(_Sub),
+        "byte-swapped": q.astype(">f8"),
+        "misaligned": misaligned,
+        "reversed": q[::-1].copy()[::-1],
+        "one row": q.reshape(1, -1),
+    }
+
+
+@pytest.mark.parametrize("name", [*FAST, "fkine", "fkine_all", "jacob0"])
+def test_the_unchecked_entry_points_get_only_what_they_can_unbox(name):
+    """After its first call a per-call entry point unboxes its arrays unchecked (~0.2 us of a
+    ~1 us call): :func:`fruitarm.kernels.one_sample` lets only native float64 ndarrays of one
+    dimension through. Every other float64 array, alone or beside ordinary ones, gives the
+    numbers of the ordinary array (the one-row batch a one-row batch)."""
+    f = {**FAST, "fkine": kin.fkine, "fkine_all": kin.fkine_all, "jacob0": kin.jacob0}[name]
+    mixed = {  # the unusual array in one place, ordinary ones in the others
+        "rne": lambda r, q, x: dy.rne(r, q, x, q),
+        "accel": lambda r, q, x: dy.accel(r, x, q, q),
+    }.get(name)
+    q = np.linspace(-1, 1, 6)
+    f(PUMA, q)  # the entry point is now unchecked
+    ref = f(PUMA, q)
+    for label, other in _unusual_float64(q).items():
+        got = f(PUMA, other)
+        want = ref[None] if label == "one row" else ref
+        assert type(got) is np.ndarray and got.dtype == np.float64, label
+        np.testing.assert_array_equal(got, want, err_msg=label)
+        if mixed is not None and label != "one row":
+            np.testing.assert_array_equal(mixed(PUMA, q, other), mixed(PUMA, q, q), label)
+    with pytest.raises(ValueError, match="must have shape"):
+        f(PUMA, np.array(0.5))
 
 
 def test_gravity_is_given_in_the_world_frame():

@@ -35,11 +35,11 @@ __all__ = [
     "call",
     "F64",
     "fail",
-    "is_one",
-    "is_one3",
     "jit",
     "layout",
     "ND",
+    "one_sample",
+    "one_sample3",
     "PARALLEL_MIN",
     "params",
     "rows",
@@ -54,22 +54,36 @@ PARALLEL_MIN = 4096  # samples below which one thread does all (measured break-e
 ND, F64 = np.ndarray, np.dtype(float)
 
 
-def is_one(q) -> bool:
-    """True when ``q`` is one sample as a float64 (n,) ndarray: the callers then go straight to a
-    per-call kernel (:mod:`._one`); anything else (a batch, a list, another dtype) takes the
-    checked batch path. Checked here, not by calling the kernel, because a kernel given another
-    type raises numba's TypeError, which costs ~0.1 ms. :func:`is_one3` for three arrays."""
-    return type(q) is ND and q.ndim == 1 and q.dtype is F64
+def one_sample(robot, q):
+    """``params(robot)`` when ``q`` is one sample as a float64 (n,) ndarray, else None.
+
+    A result says the caller may go straight to a per-call kernel of :mod:`._one`, whose entry
+    points unbox their arguments unchecked: this test is what makes that safe (an ndarray, not a
+    subclass; one dimension; the native float64 dtype, not a byte-swapped one). The entry point
+    still checks the length and the finiteness. Anything else (a batch, a list, another dtype)
+    takes the checked batch path. One call for both (the table and the test), because at
+    N = 1 each Python call is ~5 % of the time. :func:`one_sample3` for three arrays."""
+    got = robot.__dict__.get("_kernel_params")
+    if got is None:
+        got = params(robot)
+    if type(q) is ND and q.ndim == 1 and q.dtype is F64:
+        return got
+    return None
 
 
-def is_one3(q, qd, x) -> bool:
-    """:func:`is_one` of three arrays (``q, qd`` and ``qdd`` or ``tau``), in one expression (a
-    loop over :func:`single` costs more than the per-call kernel saves)."""
-    return (
+def one_sample3(robot, q, qd, x):
+    """:func:`one_sample` of three arrays (``q, qd`` and ``qdd`` or ``tau``), in one expression
+    (a loop over :func:`single` costs more than the per-call kernel saves)."""
+    got = robot.__dict__.get("_kernel_params")
+    if got is None:
+        got = params(robot)
+    if (
         type(q) is type(qd) is type(x) is ND
         and q.ndim == qd.ndim == x.ndim == 1
         and q.dtype is qd.dtype is x.dtype is F64
-    )
+    ):
+        return got
+    return None
 
 
 def jit():

@@ -21,18 +21,33 @@ from ._stack import stack
 # One sample, (n,) arrays in and out: the entry points of the per-call path. Their signatures
 # are fixed (each compiled or loaded on its first call): inputs are float64 (n,) arrays of
 # any layout, read-only or not, outputs new C arrays. The caller checks that the inputs are float64
-# (n,) arrays before calling (a mismatch would cost numba's TypeError, ~0.1 ms) and otherwise takes
-# the checked batch path (same code per sample, so the same numbers).
+# (n,) ndarrays before calling (after the first call an entry point unboxes them unchecked: see
+# _Entry) and otherwise takes the checked batch path (same code per sample, so the same numbers).
 # Status: 0 ok, SHAPE when an array has not n entries (nothing is read then), else not 0.
 SHAPE = -1000
 _IN = types.Array(types.float64, 1, "A", readonly=True)
 _OUT, _P, _OUT2 = (types.Array(types.float64, k, "C") for k in (1, 2, 2))
 
 
+# The compiled dispatcher of every entry point called so far, by name (its signature, its
+# overload: what the benchmark and the tests inspect).
+DISPATCHERS: dict = {}
+
+
 class _Entry:
     """A per-call entry point: compiled with its one signature (or loaded from the on-disk cache)
-    on its first call, when the compiled function replaces this placeholder in its module, so a
-    first ``fkine`` does not wait for the compilation of ``rne1``."""
+    on its first call, so a first ``fkine`` does not wait for the compilation of ``rne1``.
+
+    The first call goes through numba's dispatcher (which types the arguments). The function
+    then replaces this placeholder in its module by the compiled overload's own entry point
+    (``overloads[signature].entry_point``, the wrapper numba's dispatcher calls once it has
+    typed the arguments). That skips the typing and the overload look-up, ~0.15-0.25 us of a
+    ~1 us call, and it is unchecked: it unboxes whatever it is given as the signature's types.
+    So every caller checks first that the joint arrays are float64 ndarrays of one dimension
+    (:func:`fruitarm.kernels.one_sample`), and passes the parameter tables of
+    :func:`fruitarm.kernels.params` and a new output of its own, as the per-call paths of
+    :mod:`fruitarm.dynamics` and :mod:`fruitarm.kinematics` do. The dispatcher stays in
+    :data:`DISPATCHERS`."""
 
     def __init__(self, f, signature):
         self.f, self.signature = f, signature
@@ -42,7 +57,9 @@ class _Entry:
         # Not nogil: releasing and taking back the GIL costs ~0.09 us, an eighth of a one-sample
         # call, and nothing of a sub-microsecond call would run meanwhile.
         compiled = njit([self.signature], cache=True, error_model="numpy")(self.f)
-        sys.modules[self.f.__module__].__dict__[self.f.__name__] = compiled
+        DISPATCHERS[self.f.__name__] = compiled
+        entry = compiled.overloads[compiled.signatures[0]].entry_point
+        sys.modules[self.f.__module__].__dict__[self.f.__name__] = entry
         return compiled(*args)
 
 
