@@ -41,6 +41,7 @@ from timing import best_interleaved, pin_loop, spread, warm_allocator
 import fruitarm as fa
 from fruitarm import batch as bt
 from fruitarm import dynamics as dy
+from fruitarm import kernels
 from fruitarm.pinocchio import to_pinocchio
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -134,8 +135,6 @@ def n1_limits(robot, model, q):
     checks + sin/cos + CRBA) and the Python around it (the robot's table, the one-sample test,
     the output array), beside pin.crba from Python."""
     from numba import njit, types
-
-    from fruitarm import kernels
 
     dy.inertia(robot, q)  # the entry point is compiled (or loaded) on its first call
     one = kernels.one
@@ -350,9 +349,11 @@ def closed_form_row(rng, N=10_000):
 
 def batch_params_rows(robot, rng, sizes=(1_000, 10_000)):
     """Per-sample time of N different robots in one call (masses etc. +-20 %) against N samples
-    of one robot, one thread, best of interleaved repeats; at N = 1,000 the robots' tables
-    (~1.2 KB each) stay in the core's cache, at 10,000 (11.5 MB) they stream from memory, which
-    the last line measures (a sum over an array of that size: the best one core reads it)."""
+    of one robot, one thread, best of interleaved repeats. Each robot's kernels read 12 columns
+    per joint (a, d, mass, centre of mass, the inertia's upper triangle; the motor inertia and
+    friction are the robot's): 576 B for the Puma. At N = 1,000 the tables stay in the core's
+    cache; at 10,000 they stream from memory, which the last line measures (numpy summing the
+    table's column ranges that hold them: the best one core reads them)."""
     numba.set_num_threads(1)
     for N in sizes:
         p = bt.robot_params(robot) * rng.uniform(0.8, 1.2, (N, robot.n, 10))
@@ -376,12 +377,15 @@ def batch_params_rows(robot, rng, sizes=(1_000, 10_000)):
                 f"{f'{name} {N:,} robots, 1thr':28s} {a:10.0f} ns {b:10.0f} ns {a / b:8.2f}x of "
                 f"one robot (spread {spread(t['many'])}, {spread(t['one'])})"
             )
-    V = batch.V
-    t = best_interleaved({"sum": V.sum}, 7)["sum"]
+    V, lay = batch.V, kernels.layout
+    parts = (V[:, lay.A : lay.D + 1], V[:, lay.MASS : lay.INER + 9])  # 15 columns of 24
+    t = best_interleaved({"sum": lambda: [x.sum() for x in parts]}, 7)["sum"]
+    read = 12 * robot.n * 8  # the bytes per robot the kernels read
+    rate = sum(x.nbytes for x in parts) / t
     print(
-        f"{'reading the robots (memory)':28s} {t / V.shape[2] * 1e9:10.0f} ns per robot's "
-        f"{V.nbytes / V.shape[2]:.0f} B ({V.nbytes / t / 1e9:.1f} GB/s: the table of "
-        f"{V.shape[2]:,} robots summed by numpy, one stream)"
+        f"{'reading the robots (memory)':28s} {read / rate * 1e9:10.0f} ns per robot's "
+        f"{read} B read ({rate / 1e9:.1f} GB/s: numpy summing the table of {V.shape[2]:,} "
+        "robots, the column ranges that hold them)"
     )
     numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
 

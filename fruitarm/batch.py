@@ -45,10 +45,15 @@ class RobotBatch(NamedTuple):
     ``robot``: the structure (joint types, twists, offsets, theta, base, tool, gravity) and the
     table of every column not given per sample; ``V`` (n, NCOL, N): one table per sample
     (:mod:`fruitarm.kernels.layout`), sample i's lengths, masses, inertias, motor inertia and
-    friction in ``V[:, :, i]``."""
+    friction in ``V[:, :, i]`` (the inertia's upper triangle is read). ``own_motors``: whether
+    the kernels read each sample's motor inertia and friction from ``V`` (:func:`robots_batch`
+    of robots that differ in them) or the robot's (False: :func:`batch_params`, whose ``V``
+    holds the robot's); the kernels then read 12 of the 19 columns per joint and sample, a
+    third fewer bytes, which is what a batch over more robots than the caches hold costs."""
 
     robot: object
     V: np.ndarray
+    own_motors: bool = False
 
     @property
     def N(self) -> int:
@@ -137,7 +142,9 @@ def robots_batch(robots) -> RobotBatch:
                 f"robots[{i}] ({r.name!r}) differs from robots[0] in its joints, twists, offsets "
                 "or gravity in its base frame: a batch holds robots of one structure"
             )
-    return RobotBatch(r0, np.stack([kernels.params(r)[0] for r in robots], axis=-1))
+    V = np.stack([kernels.params(r)[0] for r in robots], axis=-1)
+    motors = V[:, lay.ARM : lay.TCM + 1]  # armature, viscous and Coulomb friction
+    return RobotBatch(r0, V, own_motors=bool(np.any(motors != motors[:, :, :1])))
 
 
 def _run_batch(batch, what, kernel, names, values, tail, shape):
@@ -147,11 +154,12 @@ def _run_batch(batch, what, kernel, names, values, tail, shape):
         raise TypeError(f"expected a RobotBatch (see batch_params), got {type(batch).__name__}")
     P, V = kernels.params(batch.robot)[0], batch.V
     n, N = P.shape[0], V.shape[2]
+    W = V if batch.own_motors else P  # the motor inertia and friction: own or the robot's
     ins, M, _ = kernels.states(n, names, values)
     if M not in (1, N):
         raise ValueError(f"{names[0]} has {M} samples, the batch {N} robots")
     out = np.empty((N,) + shape)
-    status = kernels.call(kernel, (P, V), ins, tail, out, based=True)
+    status = kernels.call(kernel, (P, V, W), ins, tail, out, based=True)
     if status:
         kernels.fail(status, what, n, names, ins, out, values)
     return out

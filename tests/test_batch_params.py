@@ -107,3 +107,44 @@ def test_a_singular_robot_in_the_second_chunk_is_named_by_its_sample():
     q = np.random.default_rng(2).uniform(-2, 2, (N, 6))
     with pytest.raises(ValueError, match=rf"sample {N - 3}\b.*joint 6|joint 6.*sample {N - 3}\b"):
         bt.accel_batch_params(bt.batch_params(robot, p), q, q, q)
+
+
+@settings(max_examples=10, deadline=None)
+@given(n=st.integers(1, 8), seed=st.integers(0, 2**32 - 1), N=st.integers(1, 40))
+def test_robots_of_their_own_motors_and_friction(n, seed, N):
+    """robots_batch of robots whose armature, viscous and Coulomb friction differ reads them per
+    sample (own_motors); robots that share them read the robot's (a third fewer bytes): both
+    equal N separate robots. A batch that says it shares them uses the robot's."""
+    rng = np.random.default_rng(seed)
+    robot = random_robot(n, seed).replace(friction_model="rtb9")
+    robots = _variants(robot, N, rng, True)
+    robots = [
+        r.replace(
+            Jm=rng.uniform(1e-5, 1e-3, n),
+            B=rng.uniform(0, 1e-3, n),
+            Tc=np.c_[rng.uniform(0, 0.5, n), -rng.uniform(0, 0.5, n)],
+        )
+        for r in robots
+    ]
+    q, qd, qdd = rng.uniform(-2, 2, (3, N, n))
+    qd[::3, 0] = 0.0  # at rest: no Coulomb term
+    own = bt.robots_batch(robots)
+    assert own.own_motors == (N > 1)
+    alike = _variants(robot, N, rng, False)
+    shared = bt.robots_batch(alike)
+    assert not shared.own_motors
+    assert not bt.batch_params(robot, bt.robot_params(robot)[None]).own_motors
+    for batch, rs in ((own, robots), (shared, alike)):
+        one = np.array([r.rne(q[i], qd[i], qdd[i]) for i, r in enumerate(rs)])
+        assert _rel(bt.rne_batch_params(batch, q, qd, qdd), one) <= 1e-14
+        one = np.array([r.inertia(q[i]) for i, r in enumerate(rs)])
+        assert _rel(bt.inertia_batch_params(batch, q), one) <= 1e-14
+        one = np.array([r.accel(q[i], qd[i], qdd[i]) for i, r in enumerate(rs)])
+        cond = max(np.linalg.cond(r.inertia(q[i])) for i, r in enumerate(rs))
+        assert _rel(bt.accel_batch_params(batch, q, qd, qdd), one) <= 1e-14 * cond
+    if N > 1:  # told they share them, the kernels read robots[0]'s (the batch's robot)
+        told = own._replace(own_motors=False)
+        r0 = robots[0]
+        ref = [r.replace(Jm=r0.Jm, B=r0.B, Tc=r0.Tc) for r in robots]
+        one = np.array([r.rne(q[i], qd[i], qdd[i]) for i, r in enumerate(ref)])
+        assert _rel(bt.rne_batch_params(told, q, qd, qdd), one) <= 1e-14

@@ -52,18 +52,18 @@ def test_blocks_equal_the_scalar_kernels(n, seed, N, model):
     q, qd, qdd = _states(rng, N, n)
     a, b = np.empty((N, n)), np.empty((N, n))
     for motor in (False, True):
-        assert soa.rne(P, P, 0, q, qd, qdd, g, motor, a) == 0
+        assert soa.rne(P, P, P, 0, q, qd, qdd, g, motor, a) == 0
         assert dyn.rne(P, q, qd, qdd, g, motor, b) == 0
         assert _rel(a, b) <= 1e-14
         tail = N - N % B  # the samples after the last whole block: the scalar code itself
         np.testing.assert_array_equal(a[tail:], b[tail:])
-    assert soa.gravload(P, P, 0, q, g, a) == 0 and dyn.gravload(P, q, g, b) == 0
+    assert soa.gravload(P, P, P, 0, q, g, a) == 0 and dyn.gravload(P, q, g, b) == 0
     assert _rel(a, b) <= 1e-14
     Ma, Mb = np.empty((N, n, n)), np.empty((N, n, n))
-    assert soa.inertia(P, P, 0, q, Ma) == 0 and mass.inertia(P, q, Mb) == 0
+    assert soa.inertia(P, P, P, 0, q, Ma) == 0 and mass.inertia(P, q, Mb) == 0
     assert _rel(Ma, Mb) <= 1e-14
     np.testing.assert_array_equal(Ma, Ma.transpose(0, 2, 1))
-    assert soa.accel(P, P, 0, q, qd, qdd, g, a) == 0 and mass.accel(P, q, qd, qdd, g, b) == 0
+    assert soa.accel(P, P, P, 0, q, qd, qdd, g, a) == 0 and mass.accel(P, q, qd, qdd, g, b) == 0
     # M^-1 amplifies the sin/cos's last bit by M's condition number (up to ~1e3 here)
     assert _rel(a, b) <= 1e-14 * np.linalg.cond(Mb).max()
 
@@ -79,16 +79,16 @@ def test_robots_of_more_than_nmax_joints_run_the_scalar_code(n):
     q, qd, qdd = _states(rng, N, n)
     a, b = np.empty((N, n)), np.empty((N, n))
     V = np.repeat(P[:, :, None], N, axis=2)  # the batch over robots' table, every robot the same
-    for VV in (P, V):
-        assert soa.rne(P, VV, 0, q, qd, qdd, g, True, a) == 0
+    for VV, W in ((P, P), (V, V), (V, P)):  # W: the armature and friction, own or shared
+        assert soa.rne(P, VV, W, 0, q, qd, qdd, g, True, a) == 0
         assert dyn.rne(P, q, qd, qdd, g, True, b) == 0
         np.testing.assert_array_equal(a, b)
-        assert soa.gravload(P, VV, 0, q, g, a) == 0 and dyn.gravload(P, q, g, b) == 0
+        assert soa.gravload(P, VV, W, 0, q, g, a) == 0 and dyn.gravload(P, q, g, b) == 0
         np.testing.assert_array_equal(a, b)
         Ma, Mb = np.empty((N, n, n)), np.empty((N, n, n))
-        assert soa.inertia(P, VV, 0, q, Ma) == 0 and mass.inertia(P, q, Mb) == 0
+        assert soa.inertia(P, VV, W, 0, q, Ma) == 0 and mass.inertia(P, q, Mb) == 0
         np.testing.assert_array_equal(Ma, Mb)
-        assert soa.accel(P, VV, 0, q, qd, qdd, g, a) == 0
+        assert soa.accel(P, VV, W, 0, q, qd, qdd, g, a) == 0
         assert mass.accel(P, q, qd, qdd, g, b) == 0
         np.testing.assert_array_equal(a, b)
 
@@ -158,3 +158,26 @@ def test_singular_mass_matrix_inside_a_block_names_the_sample():
     )
     with pytest.raises(ValueError, match="singular at sample 0: joint 3 moves no mass"):
         robot.accel(np.zeros((2 * B, 3)), np.zeros(3), np.zeros(3))
+
+
+def test_the_table_holds_the_inertias_upper_triangle_so_lanes_and_scalar_code_agree():
+    """A Robot accepts an inertia symmetric to 1e-9; the dynamics read its upper triangle. The
+    table mirrors it, so the lanes (six entries read) and the scalar kernels (nine) agree bit
+    for bit on the samples the scalar code runs, and to 1e-14 on the blocks."""
+    robot = random_robot(4, 7)
+    I = robot.link_inertia.copy()
+    I[:, 1, 0] += 1e-10 * np.abs(I).max()
+    skewed = robot.replace(link_inertia=I)
+    P = kernels.params(skewed)[0]
+    J = P[:, kernels.layout.INER : kernels.layout.INER + 9].reshape(-1, 3, 3)
+    np.testing.assert_array_equal(J, J.transpose(0, 2, 1))
+    np.testing.assert_array_equal(np.triu(J), np.triu(I))
+    rng = np.random.default_rng(3)
+    N = 2 * B + 5
+    q, qd, qdd = _states(rng, N, 4)
+    g = kernels.params(skewed)[2]
+    a, b = np.empty((N, 4)), np.empty((N, 4))
+    assert soa.rne(P, P, P, 0, q, qd, qdd, g, True, a) == 0
+    assert dyn.rne(P, q, qd, qdd, g, True, b) == 0
+    assert _rel(a, b) <= 1e-14
+    np.testing.assert_array_equal(a[2 * B :], b[2 * B :])

@@ -140,7 +140,7 @@ def peak_torques_batch(batch: RobotBatch, qreach, t=None, qready=None, chunk: in
         if V.size != n * batch.V.shape[1] * M * k.size:  # one table per sample, reused
             V = np.empty(batch.V.shape[:2] + (M * k.size,))
         V.reshape(V.shape[:2] + (M, k.size))[...] = batch.V[:, :, k][:, :, None, :]
-        tau = rne_batch_params(RobotBatch(batch.robot, V), *_legs(Q[k], t, qready))
+        tau = rne_batch_params(batch._replace(V=V), *_legs(Q[k], t, qready))
         out[k] = np.abs(tau.reshape(M, k.size, n)).max(axis=0)
     return out
 

@@ -18,7 +18,7 @@ from numba.extending import overload
 
 from ._dynamics import nonfinite
 from ._stack import stack, stack3
-from .layout import CA, OFF, PRIS, SA, THETA
+from .layout import ARM, CA, INER, OFF, PRIS, SA, TCM, TCP, THETA, VISC
 
 __all__ = [
     "angles",
@@ -67,7 +67,8 @@ def lanes3(rows, cols):
 
 
 def pv(V, j, c, i):  # pragma: no cover - replaced by the overload below inside numba
-    """Column ``c`` of joint ``j`` for sample ``i``: ``V[j, c]`` (one robot) or ``V[j, c, i]``."""
+    """Column ``c`` of joint ``j`` for sample ``i``: ``V[j, c]`` (one robot, or a column every
+    robot of a batch shares) or ``V[j, c, i]``."""
     raise NotImplementedError
 
 
@@ -80,22 +81,30 @@ def _pv(V, j, c, i):
     return lambda V, j, c, i: V[j, c, np.uint64(i)]
 
 
-def robot_of(P, V, i, Pi):  # pragma: no cover - replaced by the overload below inside numba
-    """The (n, NCOL) table of sample ``i``: ``P`` itself, or ``Pi`` filled from ``V[:, :, i]``."""
+def robot_of(P, V, W, i, Pi):  # pragma: no cover - replaced by the overload below inside numba
+    """The (n, NCOL) table of sample ``i`` as the lanes read it: ``P`` itself, or ``Pi`` filled
+    from ``V[:, :, i]`` (the structure from ``P``; the inertia's upper triangle mirrored; the
+    armature and friction from ``W``, which is ``P`` or ``V``)."""
     raise NotImplementedError
 
 
 @overload(robot_of, inline="always")
-def _robot_of(P, V, i, Pi):
+def _robot_of(P, V, W, i, Pi):
     if V.ndim == 2:
-        return lambda P, V, i, Pi: P
+        return lambda P, V, W, i, Pi: P
+    own = W.ndim == 3
 
-    def fill(P, V, i, Pi):
+    def fill(P, V, W, i, Pi):
         for j in range(P.shape[0]):
             for c in range(P.shape[1]):
                 Pi[j, c] = V[j, c, i]
             for c in (CA, SA, OFF, THETA, PRIS):
                 Pi[j, c] = P[j, c]
+            for c, u in ((INER + 3, INER + 1), (INER + 6, INER + 2), (INER + 7, INER + 5)):
+                Pi[j, c] = Pi[j, u]
+            if not own:
+                for c in (ARM, VISC, TCP, TCM):
+                    Pi[j, c] = P[j, c]
         return Pi
 
     return fill

@@ -22,9 +22,12 @@ them when ``N < B``, so one sample is the scalar code bit for bit) run the scala
 
 Parameters: ``P`` the (n, NCOL) table of :func:`fruitarm.kernels.params`; ``V`` either the same
 ``P`` (every sample the same robot) or an (n, NCOL, N) table, one robot per sample (the batches
-over robots of :mod:`fruitarm.batch`), from which the columns a robot's lengths, masses,
-inertias, motor inertia and friction are read per sample (:func:`pv`); the joint types, twists,
-offsets and theta always come from ``P``; ``base`` is the index in ``V`` of the call's first
+over robots of :mod:`fruitarm.batch`), from which a robot's lengths, masses and inertias are read
+per sample (:func:`pv`; of the inertia its upper triangle, six columns, which
+:func:`.layout.upper` makes the whole tensor of ``P``); ``W`` is ``P`` or ``V``, the table of
+the motor inertia and friction (a batch whose robots share them reads ``P``: 12 columns per
+joint and sample from memory instead of 19); the joint types, twists, offsets and theta always
+come from ``P``; ``base`` is the index in ``V`` of the call's first
 sample (a thread's chunk of a batch reads its robots in place), 0 for one robot. In the block
 functions ``i0`` is the index in ``V`` of the block's first sample. Statuses as in
 :mod:`._dynamics`.

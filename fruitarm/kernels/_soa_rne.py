@@ -102,8 +102,8 @@ def outward(P, V, i0, Q, S, C, QD, QDD, gx, gy, gz, st, ws):
             hz = ax * ry - ay * rx + wx * cy - wy * cx + vz
             m = pv(V, j, MASS, i)
             I0, I1, I2 = pv(V, j, INER, i), pv(V, j, INER + 1, i), pv(V, j, INER + 2, i)
-            I3, I4, I5 = pv(V, j, INER + 3, i), pv(V, j, INER + 4, i), pv(V, j, INER + 5, i)
-            I6, I7, I8 = pv(V, j, INER + 6, i), pv(V, j, INER + 7, i), pv(V, j, INER + 8, i)
+            I3, I4, I5 = I1, pv(V, j, INER + 4, i), pv(V, j, INER + 5, i)  # the upper triangle
+            I6, I7, I8 = I2, I5, pv(V, j, INER + 8, i)
             iwx = I0 * wx + I1 * wy + I2 * wz
             iwy = I3 * wx + I4 * wy + I5 * wz
             iwz = I6 * wx + I7 * wy + I8 * wz
@@ -118,7 +118,7 @@ def outward(P, V, i0, Q, S, C, QD, QDD, gx, gy, gz, st, ws):
 
 
 @_inline
-def inward(P, V, i0, S, C, ws, st, T, QD, QDD, motor):
+def inward(P, V, W, i0, S, C, ws, st, T, QD, QDD, motor):
     """The inward pass (:func:`fruitarm.kernels._dynamics.inward`) for a block: joint torques
     into ``T`` (n, B); ``st`` (6, B) scratch (f, n of the lanes); ``S``, ``C`` (n + 1, B) with
     row n (0, 1) (see :func:`scratch`).
@@ -158,15 +158,15 @@ def inward(P, V, i0, S, C, ws, st, T, QD, QDD, motor):
             st[0, k], st[1, k], st[2, k] = fx, fy, fz
             st[3, k], st[4, k], st[5, k] = nx, ny, nz
             t = saj * fy + caj * fz if pris else saj * ny + caj * nz
-            v, tp, tm = QD[j, k], pv(V, j, TCP, i), pv(V, j, TCM, i)  # all read: selects
+            v, tp, tm = QD[j, k], pv(W, j, TCP, i), pv(W, j, TCM, i)  # all read: selects
             tc = tp if v > QD_REST else (tm if v < -QD_REST else 0.0)
-            u = t + pv(V, j, ARM, i) * QDD[j, k]
-            u = u + (pv(V, j, VISC, i) * v + tc)
+            u = t + pv(W, j, ARM, i) * QDD[j, k]
+            u = u + (pv(W, j, VISC, i) * v + tc)
             T[j, k] = u if motor else t
 
 
 @_jit
-def rne(P, V, base, q, qd, qdd, g, motor, out):
+def rne(P, V, W, base, q, qd, qdd, g, motor, out):
     """Torques (N, n) as :func:`fruitarm.kernels._dynamics.rne`, blocks of samples across the
     vector lanes; ``V`` the per-sample table or ``P`` (see the module)."""
     bad = first_bad(q, qd, qdd)
@@ -185,11 +185,11 @@ def rne(P, V, base, q, qd, qdd, g, motor, out):
         block(qd, i0, sv, QD)
         block(qdd, i0, sa, QDD)
         outward(P, V, base + i0, X, S, C, QD, QDD, g[0], g[1], g[2], st, ws)
-        inward(P, V, base + i0, S, C, ws, st, T, QD, QDD, motor)
+        inward(P, V, W, base + i0, S, C, ws, st, T, QD, QDD, motor)
         store(T, i0, out)
     cs, w1, Pi = np.empty((n, 2)), np.empty((n, 9)), np.empty(P.shape)
     for i in range(nb * B, N):  # the rest: the scalar code
-        Ps = robot_of(P, V, base + i, Pi)
+        Ps = robot_of(P, V, W, base + i, Pi)
         rne_sample(
             Ps,
             q[i if sq else 0],
@@ -230,7 +230,7 @@ def gravity_block(P, V, i0, Q, S, C, gx, gy, gz, st, ws):
 
 
 @_jit
-def gravload(P, V, base, q, g, out):
+def gravload(P, V, W, base, q, g, out):
     """Gravity torques (N, n) as :func:`fruitarm.kernels._dynamics.gravload`, by blocks."""
     if nonfinite(q):
         return 1
@@ -244,11 +244,11 @@ def gravload(P, V, base, q, g, out):
         angles(P, q, i0, sq, X, S, C)
         block(q, i0, sq, X)
         gravity_block(P, V, base + i0, X, S, C, g[0], g[1], g[2], st, ws)
-        inward(P, V, base + i0, S, C, ws, st, T, X, X, False)
+        inward(P, V, W, base + i0, S, C, ws, st, T, X, X, False)
         store(T, i0, out)
     cs, w1, Pi = np.empty((n, 2)), np.empty((n, 9)), np.empty(P.shape)
     for i in range(nb * B, N):
-        Ps = robot_of(P, V, base + i, Pi)
+        Ps = robot_of(P, V, W, base + i, Pi)
         qi = q[i if sq else 0]
         trig(Ps, qi, cs)
         gravity_core(Ps, cs, qi, g[0], g[1], g[2], w1, out[i])

@@ -41,6 +41,7 @@ __all__ = [
     "VISC",
     "A",
     "pack",
+    "upper",
 ]
 
 #: The fields of a row, in order: (name, number of columns).
@@ -95,6 +96,21 @@ def _eps0(x: np.ndarray) -> np.ndarray:
     return np.where(np.abs(x) < 1e-15, 0.0, x)
 
 
+def upper(I: np.ndarray) -> np.ndarray:
+    """The (..., 3, 3) inertia tensors with their lower triangle the mirror of the upper one.
+
+    The dynamics read the upper triangle (a :class:`~fruitarm.dh.Robot` accepts a tensor
+    symmetric to 1e-9 relative), so the table holds exactly that symmetric tensor: the kernels
+    that read all nine entries and the lanes, which read six, agree bit for bit.
+
+    >>> I = np.array([[2.0, 0.1, 0.0], [0.1 + 1e-12, 3.0, 0.0], [0.0, 0.0, 4.0]])
+    >>> bool(upper(I)[1, 0] == 0.1)
+    True
+    """
+    iu = np.triu(I)
+    return iu + np.swapaxes(np.triu(I, 1), -1, -2)
+
+
 def pack(robot) -> np.ndarray:
     """The (n, NCOL) table of ``robot`` (a new writable float64 array)."""
     n = robot.n
@@ -109,7 +125,7 @@ def pack(robot) -> np.ndarray:
         "PRIS": robot.prismatic,
         "MASS": robot.mass,
         "COM": robot.com,
-        "INER": robot.link_inertia.reshape(n, 9),
+        "INER": upper(robot.link_inertia).reshape(n, 9),
         "ARM": robot.armature,
         "VISC": visc,
         "TCP": tc[:, 0],
