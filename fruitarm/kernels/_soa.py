@@ -40,7 +40,7 @@ Imported only through :func:`fruitarm.kernels.jit`.
 >>> import numpy as np; from fruitarm import puma560, QREADY, kernels
 >>> P, _, g = kernels.params(puma560())
 >>> q = np.tile(QREADY, (B, 1)); z = np.zeros_like(q); tau = np.empty_like(q)
->>> rne(P, P, 0, q, z, z, g, False, tau), tau.round(3)[-1, :3]
+>>> rne(P, P, P, 0, q, z, z, g, False, tau), tau.round(3)[-1, :3]
 (0, array([ 0.   , 35.809,  1.28 ]))
 """
 
