@@ -105,6 +105,11 @@ print(json.dumps({"us": t / N * 1e6, "peak_mb": peak / 1024, "inputs_mb": before
 """
 
 
+def _repeat(f, loops):
+    """``f`` called ``loops`` times in one timed call (per-call times below a microsecond)."""
+    return lambda: [f() for _ in range(loops)]
+
+
 def n1_rows(robot, model, q, label):
     data = model.createData()
     z = np.zeros(6)
@@ -119,11 +124,7 @@ def n1_rows(robot, model, q, label):
     }
     for name, (ours, ref) in pairs.items():
         loops = 2000
-
-        def many(f):
-            return lambda: [f() for _ in range(loops)]
-
-        t = best_interleaved({"ours": many(ours), "ref": many(ref)}, 7)
+        t = best_interleaved({"ours": _repeat(ours, loops), "ref": _repeat(ref, loops)}, 7)
         a, b = t["ours"] / loops * 1e6, t["ref"] / loops * 1e6
         print(f"{name + ' N=1 ' + label:28s} {a:10.2f} us {b:10.2f} us {a / b:8.2f}x of pin")
 
@@ -143,18 +144,13 @@ def n1_limits(robot, model, q):
     noop = noop.overloads[noop.signatures[0]].entry_point  # called as inertia1 is
     P, out, data = kernels.params(robot)[0], np.empty((robot.n, robot.n)), model.createData()
     loops = 2000
-    t = best_interleaved(
-        {
-            k: (lambda f: lambda: [f() for _ in range(loops)])(f)
-            for k, f in {
-                "call": lambda: dy.inertia(robot, q),
-                "entry": lambda: one.inertia1(P, q, out),
-                "dispatch": lambda: noop(P, q, out),
-                "pin": lambda: pin.crba(model, data, q),
-            }.items()
-        },
-        7,
-    )
+    calls = {
+        "call": lambda: dy.inertia(robot, q),
+        "entry": lambda: one.inertia1(P, q, out),
+        "dispatch": lambda: noop(P, q, out),
+        "pin": lambda: pin.crba(model, data, q),
+    }
+    t = best_interleaved({k: _repeat(f, loops) for k, f in calls.items()}, 7)
     us = {k: v / loops * 1e6 for k, v in t.items()}
     print(
         f"{'inertia N=1, what limits it':28s} {us['call']:10.2f} us = Python around the kernel "

@@ -244,7 +244,7 @@ def gravload(P, V, W, base, q, g, out):
         angles(P, q, i0, sq, X, S, C)
         block(q, i0, sq, X)
         gravity_block(P, V, base + i0, X, S, C, g[0], g[1], g[2], st, ws)
-        inward(P, V, W, base + i0, S, C, ws, st, T, X, X, False)
+        inward(P, V, P, base + i0, S, C, ws, st, T, X, X, False)  # no motor terms: P's
         store(T, i0, out)
     cs, w1, Pi = np.empty((n, 2)), np.empty((n, 9)), np.empty(P.shape)
     for i in range(nb * B, N):
