@@ -9,16 +9,18 @@ matched (1 vs 1, 2 vs 2), best of interleaved rounds with the spread (best-worst
 each round itself a best of 3), results checked equal before timing; beside it the figures the
 issue printed; then the general D-H rne against the Puma's generated closed form (target within
 1.5x). Then rne and accel of N different robots in one call (fruitarm.batch) against N samples of
-one robot. Then per-call time at N = 1 (argument checks included) of rne, gravload, inertia, accel
-against pin.rnea / computeGeneralizedGravity / crba / aba called from Python, and what limits
-inertia there (calling compiled code, the Python around the kernel, the kernel itself); per-sample
-rne at N = 100 and 10,000 against a Python loop over pin.rnea (one thread each); "fresh" is this
-process before glibc's allocator has seen a large array, "warm" after (see dynamics.py). Then fdyn
-of a 2 s Puma free fall against solve_ivp over pin.aba; the first call of every core function in a
-fresh process with the on-disk cache warm (beside the floor that numba and scipy set alone:
-importing numba, numba's first call of one cached function, importing solve_ivp), and with an empty
-cache (cold compile); last, time per sample and peak memory (ru_maxrss of a fresh process) at 10^4
-and 10^6 samples.
+one robot, at 1,000, 10,000 and 100,000 robots, and this machine's floor for them: the same
+arithmetic beside a stream of each robot's bytes, against it with those bytes in L1. Then per-call
+time at N = 1 (argument checks included) of rne, gravload, inertia, accel against pin.rnea /
+computeGeneralizedGravity / crba / aba called from Python, and what limits inertia there (calling
+compiled code, the Python around the kernel, the kernel itself); per-sample rne at N = 100 and
+10,000 against a Python loop over pin.rnea (one thread each); "fresh" is this process before
+glibc's allocator has seen a large array, "warm" after (see dynamics.py). Then fdyn of a 2 s Puma
+free fall against solve_ivp over pin.aba; the first call of every core function in a fresh process
+with the on-disk cache warm (beside the floor that numba and scipy set alone: importing numba,
+numba's first call of one cached function, importing solve_ivp), and with an empty cache (cold
+compile); last, time per sample and peak memory (ru_maxrss of a fresh process) at 10^4 and 10^6
+samples.
 """
 
 from __future__ import annotations
@@ -343,13 +345,14 @@ def closed_form_row(rng, N=10_000):
     )
 
 
-def batch_params_rows(robot, rng, sizes=(1_000, 10_000)):
+def batch_params_rows(robot, rng, sizes=(1_000, 10_000, 100_000)):
     """Per-sample time of N different robots in one call (masses etc. +-20 %) against N samples
     of one robot, one thread, best of interleaved repeats. Each robot's kernels read 12 columns
     per joint (a, d, mass, centre of mass, the inertia's upper triangle; the motor inertia and
-    friction are the robot's): 576 B for the Puma. At N = 1,000 the tables stay in the core's
-    cache; at 10,000 they stream from memory, which the last line measures (numpy summing the
-    table's column ranges that hold them: the best one core reads them)."""
+    friction are the robot's): 576 B for the Puma, one contiguous stream (the lane table,
+    prefetched two blocks ahead). At N = 1,000 the tables stay in the core's cache; at 10,000
+    and more they stream from memory, which the last line measures (numpy summing the table:
+    the best one core reads it)."""
     numba.set_num_threads(1)
     for N in sizes:
         p = bt.robot_params(robot) * rng.uniform(0.8, 1.2, (N, robot.n, 10))
@@ -373,16 +376,59 @@ def batch_params_rows(robot, rng, sizes=(1_000, 10_000)):
                 f"{f'{name} {N:,} robots, 1thr':28s} {a:10.0f} ns {b:10.0f} ns {a / b:8.2f}x of "
                 f"one robot (spread {spread(t['many'])}, {spread(t['one'])})"
             )
-    V, lay = batch.V, kernels.layout
-    parts = (V[:, lay.A : lay.D + 1], V[:, lay.MASS : lay.INER + 9])  # 15 columns of 24
-    t = best_interleaved({"sum": lambda: [x.sum() for x in parts]}, 7)["sum"]
-    read = 12 * robot.n * 8  # the bytes per robot the kernels read
-    rate = sum(x.nbytes for x in parts) / t
+    T = batch.body  # the lane table: one contiguous stream
+    t = best_interleaved({"sum": T.sum}, 7)["sum"]
+    read = T.shape[2] * robot.n * 8  # the bytes per robot the kernels read
+    rate = T.nbytes / t
     print(
         f"{'reading the robots (memory)':28s} {read / rate * 1e9:10.0f} ns per robot's "
-        f"{read} B read ({rate / 1e9:.1f} GB/s: numpy summing the table of {V.shape[2]:,} "
-        "robots, the column ranges that hold them)"
+        f"{read} B read ({rate / 1e9:.1f} GB/s: numpy summing the lane table of {batch.N:,} "
+        "robots)"
     )
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+
+
+@numba.njit(boundscheck=False, error_model="numpy")
+def _stream_beside(x, T, reps, out):
+    """``reps`` dependent multiply-adds per lane on each (K, 16) row of block ``b % len(T)`` of
+    ``T``: the arithmetic of a kernel beside a stream of its table (one block: no stream)."""
+    acc = np.empty(16)
+    for b in range(x.shape[0] // 16):
+        t = b % T.shape[0]
+        for k in range(16):
+            acc[k] = x[b * 16 + k]
+        for c in range(T.shape[1]):
+            for _ in range(reps):
+                for k in range(16):
+                    acc[k] = acc[k] * 0.9999999 + T[t, c, k]
+        for k in range(16):
+            out[b * 16 + k] = acc[k]
+
+
+def machine_floor_rows(robot, sizes=(10_000, 100_000), reps=4):
+    """What this machine allows a batch over robots: the same arithmetic (``reps`` multiply-adds
+    per value, about one robot's rne per sample) beside a stream of each robot's 576 B from
+    memory, against the same code reading one block again and again (in L1: no stream).
+    A ratio of 1 would mean the memory reads hide behind the arithmetic."""
+    numba.set_num_threads(1)
+    K = 12 * robot.n
+    for N in sizes:
+        x, out = np.random.default_rng(0).random(N), np.empty(N)
+        T = np.random.default_rng(1).random((N // 16, K, 16))
+        l1 = T[:1].copy()
+        runs = {
+            "memory": lambda: _stream_beside(x, T, reps, out),
+            "L1": lambda: _stream_beside(x, l1, reps, out),
+        }
+        for f in runs.values():
+            f()
+        t = best_interleaved(runs, 7, every=True)
+        a, b = (min(t[k]) / N * 1e9 for k in ("memory", "L1"))
+        print(
+            f"{f'stream {K * 8} B beside, {N:,}':28s} {a:10.0f} ns {b:10.0f} ns {a / b:8.2f}x of "
+            f"the same arithmetic from L1 (the machine's floor for the robots rows; spread "
+            f"{spread(t['memory'])}, {spread(t['L1'])})"
+        )
     numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
 
 
@@ -396,6 +442,7 @@ def main():
     cpp_table(robot, rng)
     closed_form_row(rng)
     batch_params_rows(robot, rng)
+    machine_floor_rows(robot)
     print(f"{'what':28s} {'fruitarm':>13s} {'pinocchio':>13s} {'ratio':>9s}")
     n1_rows(robot, model, q, "fresh")
     batch_rows(robot, model, rng, "fresh")

@@ -36,28 +36,81 @@ __all__ = [
 #: (kg), centre of mass in the link frame (m), inertia about the centre of mass in the link frame
 #: (kg m^2) in the Toolbox's order.
 PARAM_NAMES = ("m", "rx", "ry", "rz", "Ixx", "Iyy", "Izz", "Ixy", "Iyz", "Ixz")
+# the table column of each of PARAM_NAMES (the inertia's upper triangle)
+_PARAM_COLUMNS: tuple[int, ...] = (lay.MASS, lay.COM, lay.COM + 1, lay.COM + 2) + tuple(
+    lay.INER + k
+    for k in (0, 4, 8, 1, 5, 2)  # Ixx, Iyy, Izz, Ixy, Iyz, Ixz
+)
 
 
 class RobotBatch(NamedTuple):
     """N robots of one structure, as the batch kernels read them (build with :func:`batch_params`
-    or :func:`robots_batch`; then reuse it for every call).
+    or :func:`robots_batch`; then reuse it for every call; :meth:`take` picks or repeats robots).
 
-    ``robot``: the structure (joint types, twists, offsets, theta, base, tool, gravity) and the
-    table of every column not given per sample; ``V`` (n, NCOL, N): one table per sample
-    (:mod:`fruitarm.kernels.layout`), sample i's lengths, masses, inertias, motor inertia and
-    friction in ``V[:, :, i]`` (the inertia's upper triangle is read). ``own_motors``: whether
-    the kernels read each sample's motor inertia and friction from ``V`` (:func:`robots_batch`
-    of robots that differ in them) or the robot's (False: :func:`batch_params`, whose ``V``
-    holds the robot's); the kernels then read 12 of the 19 columns per joint and sample, a
-    third fewer bytes, which is what a batch over more robots than the caches hold costs."""
+    ``robot``: the structure (joint types, twists, offsets, theta, base, tool, gravity) and every
+    column not held per robot. ``body`` (nb, n, 12, B): each robot's lengths, mass, centre of mass
+    and the inertia's upper triangle (columns :data:`fruitarm.kernels.layout.BODY`) as a lane
+    table (:func:`fruitarm.kernels.layout.lanes`: B = 16 robots per contiguous block, so a call
+    streams them from memory as one sequence, prefetched two blocks ahead). ``motors`` (nb, n, 4,
+    B): each robot's armature and friction (:data:`~fruitarm.kernels.layout.MOTOR`), or None when
+    the robots share the robot's (:func:`batch_params`; then none of those columns is read: 12
+    per joint and robot, 576 B for the Puma). ``N``: the number of robots. :attr:`V` gives the
+    (n, NCOL, N) tables back."""
 
     robot: object
-    V: np.ndarray
-    own_motors: bool = False
+    body: np.ndarray
+    motors: np.ndarray | None
+    N: int
 
     @property
-    def N(self) -> int:
-        return self.V.shape[2]
+    def own_motors(self) -> bool:
+        """Whether the robots have their own motor inertia and friction (``motors``)."""
+        return self.motors is not None
+
+    @property
+    def V(self) -> np.ndarray:
+        """The (n, NCOL, N) tables of the robots, ``V[:, :, i]`` robot i's
+        :func:`fruitarm.kernels.params` table (a new array)."""
+        V = np.repeat(kernels.params(self.robot)[0][None], self.N, axis=0)
+        V[:, :, list(lay.BODY)] = lay.unlanes(self.body, self.N)
+        if self.motors is not None:
+            V[:, :, list(lay.MOTOR)] = lay.unlanes(self.motors, self.N)
+        for c, u in lay.MIRROR:
+            V[:, :, c] = V[:, :, u]
+        return V.transpose(1, 2, 0)
+
+    def take(self, index) -> RobotBatch:
+        """The batch of robots ``index`` (a 1-D array of robot indices, in any order, repeats
+        allowed): sample k of the new batch is robot ``index[k]`` of this one.
+
+        >>> from fruitarm import puma560
+        >>> r = puma560(); p = np.tile(robot_params(r), (3, 1, 1)); p[:, 1, 0] = [1.0, 2.0, 3.0]
+        >>> batch_params(r, p).take([2, 2, 0]).V[1, kernels.layout.MASS].tolist()
+        [3.0, 3.0, 1.0]
+        """
+        k = np.asarray(index)
+        if k.ndim != 1 or (k.size and k.dtype.kind not in "iu"):
+            raise ValueError(f"index must be a 1-D array of robot indices, got shape {k.shape}")
+        if k.size == 0:
+            raise ValueError("index must pick at least one robot")
+        bad = (k < -self.N) | (k >= self.N)
+        if bad.any():
+            raise IndexError(f"robot index {k[bad][0]} is out of range for {self.N} robots")
+        k = k % self.N
+
+        def pick(T):
+            return (
+                None if T is None else lay.lanes(T[k // lay.BLOCK, :, :, k % lay.BLOCK], lay.BLOCK)
+            )
+
+        return RobotBatch(self.robot, pick(self.body), pick(self.motors), int(k.size))
+
+
+def _tables(robot, X, motors=None) -> RobotBatch:
+    """The :class:`RobotBatch` of ``robot`` with the (N, n, 12) body columns ``X`` and,
+    optionally, the (N, n, 4) motor columns."""
+    own = None if motors is None else lay.lanes(motors, lay.BLOCK)
+    return RobotBatch(robot, lay.lanes(X, lay.BLOCK), own, X.shape[0])
 
 
 def _per_sample(x, shape: tuple, name: str) -> np.ndarray:
@@ -90,20 +143,18 @@ def batch_params(robot, params, *, a=None, d=None) -> RobotBatch:
         i, j = np.argwhere(p[:, :, 0] < 0)[0]
         raise ValueError(f"params[{i}, {j}, 0] (a mass) must be >= 0, got {p[i, j, 0]:g}")
     P = kernels.params(robot)[0]
-    V = np.empty((n, P.shape[1], p.shape[0]))
-    V[:] = P[:, :, None]
-    V[:, lay.MASS] = p[:, :, 0].T
-    V[:, lay.COM : lay.COM + 3] = p[:, :, 1:4].transpose(1, 2, 0)
-    Ixx, Iyy, Izz, Ixy, Iyz, Ixz = (p[:, :, k].T for k in range(4, 10))
-    for c, v in enumerate((Ixx, Ixy, Ixz, Ixy, Iyy, Iyz, Ixz, Iyz, Izz)):
-        V[:, lay.INER + c] = v
+    X = np.empty((p.shape[0], n, len(lay.BODY)))
+    X[:] = P[:, list(lay.BODY)]
+    # the columns of PARAM_NAMES: m, r (3), Ixx, Iyy, Izz, Ixy, Iyz, Ixz
+    for k, c in enumerate(_PARAM_COLUMNS):
+        X[:, :, lay.LANE[c]] = p[:, :, k]
     for name, col, x in (("a", lay.A, a), ("d", lay.D, d)):
         if x is not None:
             x = _per_sample(x, (n,), name)
             if x.shape[0] != p.shape[0]:
                 raise ValueError(f"{name} has {x.shape[0]} samples, params {p.shape[0]}")
-            V[:, col] = x.T
-    return RobotBatch(robot, V)
+            X[:, :, lay.LANE[col]] = x
+    return _tables(robot, X)
 
 
 def robot_params(robot) -> np.ndarray:
@@ -142,24 +193,50 @@ def robots_batch(robots) -> RobotBatch:
                 f"robots[{i}] ({r.name!r}) differs from robots[0] in its joints, twists, offsets "
                 "or gravity in its base frame: a batch holds robots of one structure"
             )
-    V = np.stack([kernels.params(r)[0] for r in robots], axis=-1)
-    motors = V[:, lay.ARM : lay.TCM + 1]  # armature, viscous and Coulomb friction
-    return RobotBatch(r0, V, own_motors=bool(np.any(motors != motors[:, :, :1])))
+    V = np.stack([kernels.params(r)[0] for r in robots])
+    motors = V[:, :, list(lay.MOTOR)]  # armature, viscous and Coulomb friction
+    return _tables(r0, V[:, :, list(lay.BODY)], motors if np.any(motors != motors[:1]) else None)
+
+
+def _robot(batch):
+    """The robot of a :class:`RobotBatch` (TypeError for anything else)."""
+    if not isinstance(batch, RobotBatch):
+        raise TypeError(f"expected a RobotBatch (see batch_params), got {type(batch).__name__}")
+    return batch.robot
+
+
+def _check(batch, P) -> tuple[int, int]:
+    """``(n, N)`` of a :class:`RobotBatch` whose tables the kernels can read (they read them
+    unchecked); ValueError naming what does not fit."""
+    n, N = P.shape[0], batch.N
+    if not isinstance(N, int | np.integer) or N < 1:
+        raise ValueError(f"a RobotBatch holds at least one robot, got N = {N!r}")
+    nb = -(-int(N) // lay.BLOCK)
+    for name, T, K in (("body", batch.body, len(lay.BODY)), ("motors", batch.motors, 4)):
+        if T is None and name == "motors":
+            continue
+        want = (nb, n, K, lay.BLOCK)
+        ok = isinstance(T, np.ndarray) and T.dtype == np.float64 and T.flags.c_contiguous
+        if not ok or T.shape != want:
+            got = T.shape if isinstance(T, np.ndarray) else type(T).__name__
+            raise ValueError(
+                f"batch.{name} must be a C-contiguous float64 lane table of shape {want} "
+                f"for {N} robots of {n} joints, got {got} (build it with batch_params)"
+            )
+    return n, int(N)
 
 
 def _run_batch(batch, what, kernel, names, values, tail, shape):
     """``dynamics._run`` for a :class:`RobotBatch`: N of the batch; each thread's chunk of
     samples reads its robots in place (the kernel's ``base``)."""
-    if not isinstance(batch, RobotBatch):
-        raise TypeError(f"expected a RobotBatch (see batch_params), got {type(batch).__name__}")
-    P, V = kernels.params(batch.robot)[0], batch.V
-    n, N = P.shape[0], V.shape[2]
-    W = V if batch.own_motors else P  # the motor inertia and friction: own or the robot's
+    P = kernels.params(_robot(batch))[0]
+    n, N = _check(batch, P)
+    W = P if batch.motors is None else batch.motors  # motor inertia and friction: the robot's
     ins, M, _ = kernels.states(n, names, values)
     if M not in (1, N):
         raise ValueError(f"{names[0]} has {M} samples, the batch {N} robots")
     out = np.empty((N,) + shape)
-    status = kernels.call(kernel, (P, V, W), ins, tail, out, based=True)
+    status = kernels.call(kernel, (P, batch.body, W), ins, tail, out, based=True)
     if status:
         kernels.fail(status, what, n, names, ins, out, values)
     return out
@@ -168,7 +245,7 @@ def _run_batch(batch, what, kernel, names, values, tail, shape):
 def rne_batch_params(batch, q, qd, qdd, gravity=None) -> np.ndarray:
     """:func:`~fruitarm.dynamics.rne` of sample i with robot i of ``batch``
     (:func:`batch_params`): q, qd, qdd (N, n) or one (n,) row for all -> (N, n) N m."""
-    P, _, g = kernels.params(batch.robot)
+    P, _, g = kernels.params(_robot(batch))
     g = g if gravity is None else _gravity(batch.robot, g, gravity)
     return _run_batch(
         batch, "rne", kernels.soa.rne, ("q", "qd", "qdd"), (q, qd, qdd), (g, True), (P.shape[0],)
@@ -178,7 +255,7 @@ def rne_batch_params(batch, q, qd, qdd, gravity=None) -> np.ndarray:
 def gravload_batch_params(batch, q, gravity=None) -> np.ndarray:
     """:func:`~fruitarm.dynamics.gravload` of sample i with robot i of ``batch``: q (N, n) or
     (n,) -> (N, n) N m."""
-    P, _, g = kernels.params(batch.robot)
+    P, _, g = kernels.params(_robot(batch))
     g = g if gravity is None else _gravity(batch.robot, g, gravity)
     return _run_batch(batch, "gravload", kernels.soa.gravload, ("q",), (q,), (g,), (P.shape[0],))
 
@@ -186,15 +263,15 @@ def gravload_batch_params(batch, q, gravity=None) -> np.ndarray:
 def inertia_batch_params(batch, q) -> np.ndarray:
     """:func:`~fruitarm.dynamics.inertia` of sample i with robot i of ``batch``: q (N, n) or
     (n,) -> (N, n, n) kg m^2."""
-    n = batch.robot.n
+    n = _robot(batch).n
     return _run_batch(batch, "inertia", kernels.soa.inertia, ("q",), (q,), (), (n, n))
 
 
 def accel_batch_params(batch, q, qd, tau) -> np.ndarray:
     """:func:`~fruitarm.dynamics.accel` of sample i with robot i of ``batch``: q, qd, tau (N, n)
     or (n,) -> (N, n) rad/s^2."""
-    g = kernels.params(batch.robot)[2]
-    n = batch.robot.n
+    g = kernels.params(_robot(batch))[2]
+    n = _robot(batch).n
     return _run_batch(
         batch, "accel", kernels.soa.accel, ("q", "qd", "tau"), (q, qd, tau), (g,), (n,)
     )

@@ -65,7 +65,8 @@ def test_threaded_batch_over_robots_and_errors():
     batch = bt.batch_params(robot, p)
     q = rng.uniform(-2, 2, (N, 6))
     tau = bt.rne_batch_params(batch, q, q, q)
-    for i in (0, 17, N // 2 + 3, N - 1):
+    # every sample about the chunks' edge (N // 2, moved down to a block of the lane table)
+    for i in [0, 17, *range(N // 2 - 40, N // 2 + 40, 3), N - 1]:
         ri = robot.replace(
             mass=p[i, :, 0],
             com=p[i, :, 1:4],
@@ -143,8 +144,57 @@ def test_robots_of_their_own_motors_and_friction(n, seed, N):
         cond = max(np.linalg.cond(r.inertia(q[i])) for i, r in enumerate(rs))
         assert _rel(bt.accel_batch_params(batch, q, qd, qdd), one) <= 1e-14 * cond
     if N > 1:  # told they share them, the kernels read robots[0]'s (the batch's robot)
-        told = own._replace(own_motors=False)
+        told = own._replace(motors=None)
         r0 = robots[0]
         ref = [r.replace(Jm=r0.Jm, B=r0.B, Tc=r0.Tc) for r in robots]
         one = np.array([r.rne(q[i], qd[i], qdd[i]) for i, r in enumerate(ref)])
         assert _rel(bt.rne_batch_params(told, q, qd, qdd), one) <= 1e-14
+
+
+def test_take_picks_and_repeats_robots():
+    """take(index): sample k of the new batch is robot index[k], the body and the motor tables
+    alike; bad indices are named."""
+    rng = np.random.default_rng(5)
+    robot = random_robot(3, 5).replace(friction_model="rtb9")
+    robots = [r.replace(Jm=rng.uniform(1e-5, 1e-3, 3)) for r in _variants(robot, 37, rng, True)]
+    batch = bt.robots_batch(robots)
+    assert batch.own_motors and batch.N == 37
+    for idx in ([36, 0, 0, 17], list(range(36, -1, -1)) * 2, [-1], np.arange(37)):
+        got = batch.take(np.asarray(idx))
+        assert got.N == len(idx) and got.own_motors
+        assert np.array_equal(got.V, batch.V[:, :, np.asarray(idx)])
+        q = rng.uniform(-2, 2, (len(idx), 3))
+        one = np.array([robots[i].rne(q[k], q[k], q[k]) for k, i in enumerate(idx)])
+        assert _rel(bt.rne_batch_params(got, q, q, q), one) <= 1e-14
+    shared = bt.batch_params(robot, np.tile(bt.robot_params(robot), (5, 1, 1)))
+    assert shared.take([4, 1]).motors is None
+    with pytest.raises(IndexError, match="robot index 37 is out of range for 37 robots"):
+        batch.take([0, 37])
+    with pytest.raises(ValueError, match="1-D array of robot indices"):
+        batch.take([[0, 1]])
+    with pytest.raises(ValueError, match="1-D array of robot indices"):
+        batch.take([0.5])
+    with pytest.raises(ValueError, match="at least one robot"):
+        batch.take([])
+
+
+def test_a_hand_built_batch_whose_tables_do_not_fit_is_refused():
+    """The kernels read a batch's tables unchecked: a RobotBatch whose tables do not fit its
+    robot and N is refused before any is read."""
+    robot = fa.puma560()
+    batch = bt.batch_params(robot, np.tile(bt.robot_params(robot), (20, 1, 1)))
+    q = np.zeros(6)
+    bad = {
+        "N past the table": batch._replace(N=40),
+        "no robots": batch._replace(N=0),
+        "a joint short": batch._replace(body=batch.body[:, :5].copy()),
+        "not float64": batch._replace(body=batch.body.astype(np.float32)),
+        "not contiguous": batch._replace(body=np.asfortranarray(batch.body)),
+        "a list": batch._replace(body=batch.body.tolist()),
+        "motors short": batch._replace(motors=batch.body[:, :, :3].copy()),
+    }
+    for b in bad.values():
+        with pytest.raises(ValueError, match="RobotBatch holds at least one|lane table"):
+            bt.rne_batch_params(b, q, q, q)
+    with pytest.raises(TypeError, match="expected a RobotBatch"):
+        bt.gravload_batch_params((robot, batch.body), q)

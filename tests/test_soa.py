@@ -14,6 +14,7 @@ from hypothesis import strategies as st
 
 import fruitarm as fa
 from fruitarm import kernels
+from fruitarm.kernels import layout as lay
 from fruitarm.pinocchio import pin_batch, to_pinocchio
 from test_kernels import random_robot
 
@@ -78,8 +79,9 @@ def test_robots_of_more_than_nmax_joints_run_the_scalar_code(n):
     N = 2 * B + 3
     q, qd, qdd = _states(rng, N, n)
     a, b = np.empty((N, n)), np.empty((N, n))
-    V = np.repeat(P[:, :, None], N, axis=2)  # the batch over robots' table, every robot the same
-    for VV, W in ((P, P), (V, V), (V, P)):  # W: the armature and friction, own or shared
+    X = np.repeat(P[None], N, axis=0)  # a batch over robots, every robot the same
+    V, M = (kernels.layout.lanes(X[:, :, list(c)], B) for c in (lay.BODY, lay.MOTOR))
+    for VV, W in ((P, P), (V, M), (V, P)):  # W: the armature and friction, own or shared
         assert soa.rne(P, VV, W, 0, q, qd, qdd, g, True, a) == 0
         assert dyn.rne(P, q, qd, qdd, g, True, b) == 0
         np.testing.assert_array_equal(a, b)

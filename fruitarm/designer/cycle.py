@@ -124,7 +124,7 @@ def peak_torques_batch(batch: RobotBatch, qreach, t=None, qready=None, chunk: in
     """
     if not isinstance(batch, RobotBatch):
         raise TypeError(f"batch must be a RobotBatch, got {type(batch).__name__}")
-    n, N = batch.V.shape[0], batch.N
+    n, N = batch.body.shape[1], batch.N
     Q = np.atleast_2d(np.asarray(qreach, dtype=float))
     if Q.shape != (N, n):
         raise ValueError(f"qreach must have shape ({N}, {n}) for the batch, got {Q.shape}")
@@ -134,13 +134,10 @@ def peak_torques_batch(batch: RobotBatch, qreach, t=None, qready=None, chunk: in
     M = t.size
     out = np.full((N, n), np.nan)
     ok = np.flatnonzero(np.all(np.isfinite(Q), axis=1))
-    V = np.empty(0)
     for s in range(0, ok.size, int(chunk)):
         k = ok[s : s + int(chunk)]
-        if V.size != n * batch.V.shape[1] * M * k.size:  # one table per sample, reused
-            V = np.empty(batch.V.shape[:2] + (M * k.size,))
-        V.reshape(V.shape[:2] + (M, k.size))[...] = batch.V[:, :, k][:, :, None, :]
-        tau = rne_batch_params(batch._replace(V=V), *_legs(Q[k], t, qready))
+        robots = batch.take(np.tile(k, M))  # sample (m, i): time m of target k[i]
+        tau = rne_batch_params(robots, *_legs(Q[k], t, qready))
         out[k] = np.abs(tau.reshape(M, k.size, n)).max(axis=0)
     return out
 

@@ -345,7 +345,7 @@ def _own_designs(pts, a, b, d, puma, chunk: int = 4 * CHUNK) -> tuple[np.ndarray
             continue
         k = np.flatnonzero(ok)
         arms = scaled_arms(a[c], puma=puma)
-        arms = arms._replace(V=arms.V[:, :, k // 5])  # fruit k is picked by its tree's arm
+        arms = arms.take(k // 5)  # fruit k is picked by its tree's arm
         fruit = np.full((len(ok), 3), np.nan)
         fruit[k] = peak_torques_batch(arms, r.q[k], t, ready)
         peak[c] = np.fmax.reduce(fruit.reshape(-1, 5, 3), axis=1)  # NaN: none reached

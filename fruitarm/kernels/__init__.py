@@ -236,6 +236,8 @@ def call(kernel, head: tuple, ins: list, tail: tuple, out: np.ndarray, based: bo
     if k <= 1:
         return kernel(*head, *((0,) if based else ()), *ins, *tail, out)
     edges = np.linspace(0, N, k + 1).astype(int)
+    if based:  # each chunk starts a block of a lane table (:func:`.layout.lanes`)
+        edges[1:-1] -= edges[1:-1] % layout.BLOCK
     status = [0] * k
 
     def work(c):

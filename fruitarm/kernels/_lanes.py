@@ -1,6 +1,7 @@
 """The lanes of the batch kernels (:mod:`._soa`): blocks of :data:`B` samples as rows of ``B``
-lanes, the per-sample parameter reads (:func:`pv`, :func:`robot_of`), the vectorisable
-:func:`sincos`, the NaN counts and the moves between (N, n) rows and (n, B) blocks.
+lanes, the per-sample parameter reads (:func:`pv`, :func:`robot_of`, :func:`ahead`), the
+vectorisable :func:`sincos`, the NaN counts and the moves between (N, n) rows and (n, B)
+blocks.
 
 >>> import numpy as np
 >>> x = np.linspace(-3, 3, B); s, c = np.empty(B), np.empty(B)
@@ -13,14 +14,17 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from llvmlite import ir
 from numba import njit
-from numba.extending import overload
+from numba.core import cgutils, types
+from numba.extending import intrinsic, overload
 
 from ._dynamics import nonfinite
 from ._stack import stack, stack3
-from .layout import ARM, CA, INER, OFF, PRIS, SA, TCM, TCP, THETA, VISC
+from .layout import BLOCK, BODY, LANE, MIRROR, MOTOR, OFF, PRIS, THETA
 
 __all__ = [
+    "ahead",
     "angles",
     "B",
     "BIG",
@@ -36,8 +40,9 @@ __all__ = [
     "store",
 ]
 
-B = 16  # samples per block (lanes); 16 measured best of 8, 16, 32 (AVX2 and AVX-512)
+B = BLOCK  # samples per block (lanes)
 NMAX = 16  # joints up to which a batch runs in lanes (the scratch, on the stack: ~0.1 MB)
+AHEAD = 2  # blocks ahead that :func:`ahead` prefetches (1, 2, 4, 8 measured alike)
 BIG = 1e5  # |angle| (rad) above which sin/cos are the C library's (the reduction's range)
 _jit = njit(cache=True, nogil=True, error_model="numpy")
 _inline = njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -66,25 +71,68 @@ def lanes3(rows, cols):
     return stack3(rows, cols, B)
 
 
-def pv(V, j, c, i):  # pragma: no cover - replaced by the overload below inside numba
-    """Column ``c`` of joint ``j`` for sample ``i``: ``V[j, c]`` (one robot, or a column every
-    robot of a batch shares) or ``V[j, c, i]``."""
+def pv(V, j, c, i0, k):  # pragma: no cover - replaced by the overload below inside numba
+    """Column ``c`` of joint ``j`` for lane ``k`` of the block whose first sample is ``i0`` (a
+    multiple of :data:`B`): ``V[j, c]`` (one robot, or a column every robot of a batch shares)
+    or, in a lane table (:func:`.layout.lanes`), ``V[i0 // B, j, LANE[c], k]``."""
     raise NotImplementedError
 
 
 @overload(pv, inline="always")
-def _pv(V, j, c, i):
+def _pv(V, j, c, i0, k):
     if V.ndim == 2:
-        return lambda V, j, c, i: V[j, c]
-    # an unsigned sample index: no wrap-around test of a negative index, so a lane loop reads
-    # V[j, c, i0 ... i0 + B) as one vector instead of gathering it lane by lane
-    return lambda V, j, c, i: V[j, c, np.uint64(i)]
+        return lambda V, j, c, i0, k: V[j, c]
+    # the block's robots are one piece of memory, lane k's at k: a lane loop reads them as one
+    # vector, and a batch reads its robots as one stream
+    return lambda V, j, c, i0, k: V[i0 // B, j, LANE[c], k]
+
+
+@intrinsic
+def _prefetch(_typingctx, arr, index):
+    """Prefetch (for reading, into every cache level) the line holding ``arr.flat[index]``."""
+
+    def codegen(context, builder, signature, args):
+        ary = context.make_array(signature.args[0])(context, builder, args[0])
+        ptr = builder.gep(ary.data, [args[1]])
+        i8p = ir.IntType(8).as_pointer()
+        fnty = ir.FunctionType(
+            ir.VoidType(), [i8p, ir.IntType(32), ir.IntType(32), ir.IntType(32)]
+        )
+        fn = cgutils.get_or_insert_function(builder.module, fnty, "llvm.prefetch.p0")
+        i32 = ir.IntType(32)
+        builder.call(fn, [builder.bitcast(ptr, i8p), i32(0), i32(3), i32(1)])
+        return context.get_dummy_value()
+
+    return types.void(arr, index), codegen
+
+
+def ahead(V, i0, j):  # pragma: no cover - replaced by the overload below inside numba
+    """Prefetch joint ``j``'s columns of the lane table's block :data:`AHEAD` blocks after the one
+    at ``i0`` (nothing for a table ``P``). The hardware's own prefetch does not keep a lane
+    table's stream ahead of the arithmetic: 10,000 Puma robots' rne took 1.24-1.55x one robot's
+    time per sample without this, 1.09-1.18x with it (same runs, issue 21)."""
+    raise NotImplementedError
+
+
+@overload(ahead, inline="always")
+def _ahead(V, i0, j):
+    if V.ndim == 2:
+        return lambda V, i0, j: None
+
+    def go(V, i0, j):
+        b = i0 // B + AHEAD
+        if b < V.shape[0]:
+            start = ((b * V.shape[1] + j) * V.shape[2]) * B
+            for off in range(0, V.shape[2] * B, 8):
+                _prefetch(V, start + off)
+
+    return go
 
 
 def robot_of(P, V, W, i, Pi):  # pragma: no cover - replaced by the overload below inside numba
     """The (n, NCOL) table of sample ``i`` as the lanes read it: ``P`` itself, or ``Pi`` filled
-    from ``V[:, :, i]`` (the structure from ``P``; the inertia's upper triangle mirrored; the
-    armature and friction from ``W``, which is ``P`` or ``V``)."""
+    from the lane tables ``V`` (:data:`.layout.BODY`) and ``W`` (:data:`.layout.MOTOR`, or ``P``
+    when the robots share them), the rest from ``P`` (the inertia's lower triangle mirrored)."""
     raise NotImplementedError
 
 
@@ -92,19 +140,20 @@ def robot_of(P, V, W, i, Pi):  # pragma: no cover - replaced by the overload bel
 def _robot_of(P, V, W, i, Pi):
     if V.ndim == 2:
         return lambda P, V, W, i, Pi: P
-    own = W.ndim == 3
+    own = W.ndim == 4
 
     def fill(P, V, W, i, Pi):
+        b, k = i // B, i % B
         for j in range(P.shape[0]):
             for c in range(P.shape[1]):
-                Pi[j, c] = V[j, c, i]
-            for c in (CA, SA, OFF, THETA, PRIS):
                 Pi[j, c] = P[j, c]
-            for c, u in ((INER + 3, INER + 1), (INER + 6, INER + 2), (INER + 7, INER + 5)):
+            for c in BODY:
+                Pi[j, c] = V[b, j, LANE[c], k]
+            for c, u in MIRROR:
                 Pi[j, c] = Pi[j, u]
-            if not own:
-                for c in (ARM, VISC, TCP, TCM):
-                    Pi[j, c] = P[j, c]
+            if own:
+                for c in MOTOR:
+                    Pi[j, c] = W[b, j, LANE[c], k]
         return Pi
 
     return fill

@@ -21,16 +21,18 @@ sample's result differs from the scalar kernel's only through the last bit of a 
 them when ``N < B``, so one sample is the scalar code bit for bit) run the scalar code.
 
 Parameters: ``P`` the (n, NCOL) table of :func:`fruitarm.kernels.params`; ``V`` either the same
-``P`` (every sample the same robot) or an (n, NCOL, N) table, one robot per sample (the batches
-over robots of :mod:`fruitarm.batch`), from which a robot's lengths, masses and inertias are read
-per sample (:func:`pv`; of the inertia its upper triangle, six columns, which
-:func:`.layout.upper` makes the whole tensor of ``P``); ``W`` is ``P`` or ``V``, the table of
-the motor inertia and friction (a batch whose robots share them reads ``P``: 12 columns per
-joint and sample from memory instead of 19); the joint types, twists, offsets and theta always
-come from ``P``; ``base`` is the index in ``V`` of the call's first
-sample (a thread's chunk of a batch reads its robots in place), 0 for one robot. In the block
-functions ``i0`` is the index in ``V`` of the block's first sample. Statuses as in
-:mod:`._dynamics`.
+``P`` (every sample the same robot) or a lane table (nb, n, 12, B) of :func:`.layout.lanes`, one
+robot per sample (the batches over robots of :mod:`fruitarm.batch`): each block of B robots'
+lengths, masses, centres of mass and the inertias' upper triangle (:data:`.layout.BODY`; the
+whole tensor of ``P`` is :func:`.layout.upper`'s mirror of it) as one contiguous piece, read per
+sample by :func:`pv` and prefetched :data:`._lanes.AHEAD` blocks ahead (:func:`._lanes.ahead`),
+so that a batch reads its robots as one stream; ``W`` is ``P`` or the (nb, n, 4, B) lane table
+of the motor inertia and friction (:data:`.layout.MOTOR`; a batch whose robots share them reads
+``P``: 12 columns per joint and sample from memory); the joint types, twists, offsets and theta
+always come from ``P``; ``base`` is the index in ``V`` of the call's first sample, a multiple of
+B (a thread's chunk of a batch reads its robots in place; :func:`fruitarm.kernels.call` cuts the
+chunks at blocks), 0 for one robot. In the block functions ``i0`` is the index in ``V`` of the
+block's first sample. Statuses as in :mod:`._dynamics`.
 
 Files: :mod:`._lanes` (blocks, parameter reads, sin/cos), :mod:`._soa_rne` (rne, gravload),
 :mod:`._soa_mass` (inertia, accel); this module gathers them.

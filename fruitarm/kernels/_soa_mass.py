@@ -13,7 +13,19 @@ import numpy as np
 from numba import njit
 
 from ._dynamics import trig, wrench_in
-from ._lanes import B, angles, block, first_bad, lanes2, lanes3, nonfinite, pv, robot_of, store
+from ._lanes import (
+    B,
+    ahead,
+    angles,
+    block,
+    first_bad,
+    lanes2,
+    lanes3,
+    nonfinite,
+    pv,
+    robot_of,
+    store,
+)
 from ._mass import accel_sample, body_in, inertia_one
 from ._soa_rne import blocks, inward, outward, scratch
 from .layout import ARM, CA, COM, INER, MASS, OFF, PRIS, SA, A, D
@@ -34,10 +46,11 @@ def inertia_block(P, V, W, i0, Q, S, C, ws, st, M):
     for j in range(n):
         pris = P[j, PRIS] != 0.0
         off, sa, ca = P[j, OFF], P[j, SA], P[j, CA]
+        ahead(V, i0, j)
         for k in range(B):
-            dq, dd = Q[j, k] + off, pv(V, j, D, i0 + k)  # both read: a select, not a branch
+            dq, dd = Q[j, k] + off, pv(V, j, D, i0, k)  # both read: a select, not a branch
             d = dq if pris else dd
-            ws[j, 0, k], ws[j, 1, k], ws[j, 2, k] = pv(V, j, A, i0 + k), d * sa, d * ca
+            ws[j, 0, k], ws[j, 1, k], ws[j, 2, k] = pv(V, j, A, i0, k), d * sa, d * ca
     for k in range(B):
         for r in range(10):
             st[r, k] = 0.0
@@ -48,7 +61,6 @@ def inertia_block(P, V, W, i0, Q, S, C, ws, st, M):
         zy, zz = P[j, SA], P[j, CA]
         pris = P[j, PRIS] != 0.0
         for k in range(B):
-            i = i0 + k
             mc, hx, hy, hz = st[0, k], st[1, k], st[2, k], st[3, k]
             J00, J01, J02 = st[4, k], st[5, k], st[6, k]
             J11, J12, J22 = st[7, k], st[8, k], st[9, k]
@@ -67,16 +79,16 @@ def inertia_block(P, V, W, i0, Q, S, C, ws, st, M):
             J02 -= tx * hz + hx * tz + mc * tx * tz
             J12 -= ty * hz + hy * tz + mc * ty * tz
             hx, hy, hz = hx + mc * tx, hy + mc * ty, hz + mc * tz
-            m = pv(V, j, MASS, i)
-            ux, uy = tx + pv(V, j, COM, i), ty + pv(V, j, COM + 1, i)
-            uz = tz + pv(V, j, COM + 2, i)
+            m = pv(V, j, MASS, i0, k)
+            ux, uy = tx + pv(V, j, COM, i0, k), ty + pv(V, j, COM + 1, i0, k)
+            uz = tz + pv(V, j, COM + 2, i0, k)
             uu = ux * ux + uy * uy + uz * uz
-            J00 += pv(V, j, INER, i) + m * (uu - ux * ux)
-            J11 += pv(V, j, INER + 4, i) + m * (uu - uy * uy)
-            J22 += pv(V, j, INER + 8, i) + m * (uu - uz * uz)
-            J01 += pv(V, j, INER + 1, i) - m * ux * uy
-            J02 += pv(V, j, INER + 2, i) - m * ux * uz
-            J12 += pv(V, j, INER + 5, i) - m * uy * uz
+            J00 += pv(V, j, INER, i0, k) + m * (uu - ux * ux)
+            J11 += pv(V, j, INER + 4, i0, k) + m * (uu - uy * uy)
+            J22 += pv(V, j, INER + 8, i0, k) + m * (uu - uz * uz)
+            J01 += pv(V, j, INER + 1, i0, k) - m * ux * uy
+            J02 += pv(V, j, INER + 2, i0, k) - m * ux * uz
+            J12 += pv(V, j, INER + 5, i0, k) - m * uy * uz
             hx, hy, hz = hx + m * ux, hy + m * uy, hz + m * uz
             mc += m
             if pris:
@@ -87,7 +99,7 @@ def inertia_block(P, V, W, i0, Q, S, C, ws, st, M):
                 fx, fy, fz = zy * hz - zz * hy, zz * hx, -zy * hx
                 nx, ny, nz = J01 * zy + J02 * zz, J11 * zy + J12 * zz, J12 * zy + J22 * zz
                 v = zy * ny + zz * nz
-            M[j, j, k] = v + pv(W, j, ARM, i)
+            M[j, j, k] = v + pv(W, j, ARM, i0, k)
             st[0, k], st[1, k], st[2, k], st[3, k] = mc, hx, hy, hz
             st[4, k], st[5, k], st[6, k] = J00, J01, J02
             st[7, k], st[8, k], st[9, k] = J11, J12, J22

@@ -14,6 +14,7 @@ from ._dynamics import gravity_core, rne_sample, trig, wrench_in
 from ._lanes import (
     NMAX,
     B,
+    ahead,
     angles,
     block,
     first_bad,
@@ -62,15 +63,15 @@ def outward(P, V, i0, Q, S, C, QD, QDD, gx, gy, gz, st, ws):
     for j in range(n):
         ca, sa, off = P[j, CA], P[j, SA], P[j, OFF]
         pris = P[j, PRIS] != 0.0
+        ahead(V, i0, j)
         for k in range(B):
-            i = i0 + k
             wx, wy, wz = st[0, k], st[1, k], st[2, k]
             ax, ay, az = st[3, k], st[4, k], st[5, k]
             vx, vy, vz = st[6, k], st[7, k], st[8, k]
             ct, stj = C[j, k], S[j, k]
-            dq, dd = Q[j, k] + off, pv(V, j, D, i)  # both read: a select, not a branch
+            dq, dd = Q[j, k] + off, pv(V, j, D, i0, k)  # both read: a select, not a branch
             d = dq if pris else dd
-            px, py, pz = pv(V, j, A, i), d * sa, d * ca
+            px, py, pz = pv(V, j, A, i0, k), d * sa, d * ca
             qdj, qddj = QD[j, k], QDD[j, k]
             if pris:
                 bx, by, bz = ax, ay, az
@@ -95,15 +96,23 @@ def outward(P, V, i0, Q, S, C, QD, QDD, gx, gy, gz, st, ws):
             vx += ay * pz - az * py + wy * cz - wz * cy
             vy += az * px - ax * pz + wz * cx - wx * cz
             vz += ax * py - ay * px + wx * cy - wy * cx
-            rx, ry, rz = pv(V, j, COM, i), pv(V, j, COM + 1, i), pv(V, j, COM + 2, i)
+            rx, ry, rz = pv(V, j, COM, i0, k), pv(V, j, COM + 1, i0, k), pv(V, j, COM + 2, i0, k)
             cx, cy, cz = wy * rz - wz * ry, wz * rx - wx * rz, wx * ry - wy * rx
             hx = ay * rz - az * ry + wy * cz - wz * cy + vx
             hy = az * rx - ax * rz + wz * cx - wx * cz + vy
             hz = ax * ry - ay * rx + wx * cy - wy * cx + vz
-            m = pv(V, j, MASS, i)
-            I0, I1, I2 = pv(V, j, INER, i), pv(V, j, INER + 1, i), pv(V, j, INER + 2, i)
-            I3, I4, I5 = I1, pv(V, j, INER + 4, i), pv(V, j, INER + 5, i)  # the upper triangle
-            I6, I7, I8 = I2, I5, pv(V, j, INER + 8, i)
+            m = pv(V, j, MASS, i0, k)
+            I0, I1, I2 = (
+                pv(V, j, INER, i0, k),
+                pv(V, j, INER + 1, i0, k),
+                pv(V, j, INER + 2, i0, k),
+            )
+            I3, I4, I5 = (
+                I1,
+                pv(V, j, INER + 4, i0, k),
+                pv(V, j, INER + 5, i0, k),
+            )  # the upper triangle
+            I6, I7, I8 = I2, I5, pv(V, j, INER + 8, i0, k)
             iwx = I0 * wx + I1 * wy + I2 * wz
             iwy = I3 * wx + I4 * wy + I5 * wz
             iwz = I6 * wx + I7 * wy + I8 * wz
@@ -138,7 +147,6 @@ def inward(P, V, W, i0, S, C, ws, st, T, QD, QDD, motor):
         pris = P[j, PRIS] != 0.0
         saj, caj = P[j, SA], P[j, CA]
         for k in range(B):
-            i = i0 + k
             fx, fy, fz = st[0, k], st[1, k], st[2, k]
             nx, ny, nz = st[3, k], st[4, k], st[5, k]
             px, py, pz = ws[j, 0, k], ws[j, 1, k], ws[j, 2, k]
@@ -149,8 +157,8 @@ def inward(P, V, W, i0, S, C, ws, st, T, QD, QDD, motor):
                 ct, stj, ca1, sa1, px, py, pz, fx, fy, fz, nx, ny, nz
             )
             Fx, Fy, Fz = ws[j, 3, k], ws[j, 4, k], ws[j, 5, k]
-            ux, uy = px + pv(V, j, COM, i), py + pv(V, j, COM + 1, i)
-            uz = pz + pv(V, j, COM + 2, i)
+            ux, uy = px + pv(V, j, COM, i0, k), py + pv(V, j, COM + 1, i0, k)
+            uz = pz + pv(V, j, COM + 2, i0, k)
             nx += uy * Fz - uz * Fy + ws[j, 6, k]
             ny += uz * Fx - ux * Fz + ws[j, 7, k]
             nz += ux * Fy - uy * Fx + ws[j, 8, k]
@@ -158,10 +166,10 @@ def inward(P, V, W, i0, S, C, ws, st, T, QD, QDD, motor):
             st[0, k], st[1, k], st[2, k] = fx, fy, fz
             st[3, k], st[4, k], st[5, k] = nx, ny, nz
             t = saj * fy + caj * fz if pris else saj * ny + caj * nz
-            v, tp, tm = QD[j, k], pv(W, j, TCP, i), pv(W, j, TCM, i)  # all read: selects
+            v, tp, tm = QD[j, k], pv(W, j, TCP, i0, k), pv(W, j, TCM, i0, k)  # all read: selects
             tc = tp if v > QD_REST else (tm if v < -QD_REST else 0.0)
-            u = t + pv(W, j, ARM, i) * QDD[j, k]
-            u = u + (pv(W, j, VISC, i) * v + tc)
+            u = t + pv(W, j, ARM, i0, k) * QDD[j, k]
+            u = u + (pv(W, j, VISC, i0, k) * v + tc)
             T[j, k] = u if motor else t
 
 
@@ -213,17 +221,17 @@ def gravity_block(P, V, i0, Q, S, C, gx, gy, gz, st, ws):
     for j in range(n):
         ca, sa, off = P[j, CA], P[j, SA], P[j, OFF]
         pris = P[j, PRIS] != 0.0
+        ahead(V, i0, j)
         for k in range(B):
-            i = i0 + k
             vx, vy, vz = st[6, k], st[7, k], st[8, k]
             ct, stj = C[j, k], S[j, k]
-            dq, dd = Q[j, k] + off, pv(V, j, D, i)  # both read: a select, not a branch
+            dq, dd = Q[j, k] + off, pv(V, j, D, i0, k)  # both read: a select, not a branch
             d = dq if pris else dd
             x = ct * vx + stj * vy
             y = ct * vy - stj * vx
             vx, vy, vz = x, ca * y + sa * vz, ca * vz - sa * y
-            m = pv(V, j, MASS, i)
-            ws[j, 0, k], ws[j, 1, k], ws[j, 2, k] = pv(V, j, A, i), d * sa, d * ca
+            m = pv(V, j, MASS, i0, k)
+            ws[j, 0, k], ws[j, 1, k], ws[j, 2, k] = pv(V, j, A, i0, k), d * sa, d * ca
             ws[j, 3, k], ws[j, 4, k], ws[j, 5, k] = m * vx, m * vy, m * vz
             ws[j, 6, k] = ws[j, 7, k] = ws[j, 8, k] = 0.0
             st[6, k], st[7, k], st[8, k] = vx, vy, vz

@@ -30,6 +30,13 @@ __all__ = [
     "D",
     "FIELDS",
     "INER",
+    "BLOCK",
+    "BODY",
+    "LANE",
+    "lanes",
+    "unlanes",
+    "MIRROR",
+    "MOTOR",
     "MASS",
     "NCOL",
     "OFF",
@@ -89,6 +96,61 @@ ARM = COLUMNS["ARM"].start
 VISC = COLUMNS["VISC"].start
 TCP = COLUMNS["TCP"].start
 TCM = COLUMNS["TCM"].start
+
+
+#: Samples per block of the batch kernels' lanes (:mod:`fruitarm.kernels._soa`) and of a lane
+#: table (:func:`lanes`); 16 measured best of 8, 16, 32 (AVX2 and AVX-512).
+BLOCK: int = 16
+#: The inertia's lower triangle as the mirror of its upper one: (column, the column it copies).
+MIRROR: tuple[tuple[int, int], ...] = (
+    (INER + 3, INER + 1),
+    (INER + 6, INER + 2),
+    (INER + 7, INER + 5),
+)
+#: The columns a batch over robots holds per robot (:func:`lanes`), in the order of its lane
+#: table: the lengths, the mass, the centre of mass and the inertia's upper triangle
+#: (:data:`BODY`), and, for robots of their own motors, the armature and friction (:data:`MOTOR`,
+#: a table of its own, so that robots that share them read none of those columns).
+BODY: tuple[int, ...] = (A, D, MASS, COM, COM + 1, COM + 2, INER, INER + 1, INER + 2, INER + 4)
+BODY = BODY + (INER + 5, INER + 8)
+MOTOR: tuple[int, ...] = (ARM, VISC, TCP, TCM)
+
+
+def _lane_of() -> tuple[int, ...]:
+    out = [-1] * NCOL
+    for cols in (BODY, MOTOR):
+        for k, c in enumerate(cols):
+            out[c] = k
+    return tuple(out)
+
+
+#: ``LANE[c]``: where column ``c`` of a robot's row sits in its lane table (:data:`BODY` or
+#: :data:`MOTOR`), -1 for the columns every robot of a batch shares.
+LANE: tuple[int, ...] = _lane_of()
+
+
+def lanes(X: np.ndarray, width: int) -> np.ndarray:
+    """The (nb, n, K, width) lane table of N robots' (N, n, K) columns ``X``: block b, joint j,
+    column k, lane l holds ``X[b * width + l, j, k]``; the last block is padded with the last
+    robot (its lanes' results are never kept). A block of ``width`` robots is one contiguous
+    piece of memory, so the kernels read a batch's robots as one stream.
+
+    >>> X = np.arange(3 * 2 * 4.0).reshape(3, 2, 4)
+    >>> T = lanes(X, 2); T.shape, bool(T[1, 1, 3, 0] == X[2, 1, 3]), bool(T[1, 0, 0, 1] == 16)
+    ((2, 2, 4, 2), True, True)
+    >>> bool(np.array_equal(unlanes(T, 3), X))
+    True
+    """
+    N = X.shape[0]
+    nb = -(-N // width)
+    pad = np.concatenate([X, np.repeat(X[-1:], nb * width - N, axis=0)])
+    return np.ascontiguousarray(pad.reshape((nb, width) + X.shape[1:]).transpose(0, 2, 3, 1))
+
+
+def unlanes(T: np.ndarray, N: int) -> np.ndarray:
+    """The (N, n, K) columns of the first N robots of the lane table ``T`` (:func:`lanes`)."""
+    nb, n, K, width = T.shape
+    return T.transpose(0, 3, 1, 2).reshape(nb * width, n, K)[:N]
 
 
 def _eps0(x: np.ndarray) -> np.ndarray:
