@@ -347,9 +347,9 @@ def closed_form_row(rng, N=10_000):
 
 def batch_params_rows(robot, rng, sizes=(1_000, 10_000, 100_000)):
     """Per-sample time of N different robots in one call (masses etc. +-20 %) against N samples
-    of one robot, one thread, best of interleaved repeats. Each robot's kernels read 12 columns
-    per joint (a, d, mass, centre of mass, the inertia's upper triangle; the motor inertia and
-    friction are the robot's): 576 B for the Puma, one contiguous stream (the lane table,
+    of one robot, one thread, best of interleaved repeats. Each robot's kernels read 10 columns
+    per joint (mass, centre of mass, the inertia's upper triangle; the lengths, motor inertia
+    and friction are the robot's): 480 B for the Puma, one contiguous stream (the lane table,
     prefetched two blocks ahead). At N = 1,000 the tables stay in the core's cache; at 10,000
     and more they stream from memory, which the last line measures (numpy summing the table:
     the best one core reads it)."""
@@ -407,11 +407,12 @@ def _stream_beside(x, T, reps, out):
 
 def machine_floor_rows(robot, sizes=(10_000, 100_000), reps=4):
     """What this machine allows a batch over robots: the same arithmetic (``reps`` multiply-adds
-    per value, about one robot's rne per sample) beside a stream of each robot's 576 B from
-    memory, against the same code reading one block again and again (in L1: no stream).
-    A ratio of 1 would mean the memory reads hide behind the arithmetic."""
+    per value, about one robot's rne per sample) beside a stream of each robot's bytes (10 columns
+    per joint, 480 B for the Puma) from memory, against the same code reading one block again
+    and again (in L1: no stream). A ratio of 1 would mean the memory reads hide behind the
+    arithmetic."""
     numba.set_num_threads(1)
-    K = 12 * robot.n
+    K = len(kernels.layout.BODY) * robot.n
     for N in sizes:
         x, out = np.random.default_rng(0).random(N), np.empty(N)
         T = np.random.default_rng(1).random((N // 16, K, 16))

@@ -48,17 +48,19 @@ class RobotBatch(NamedTuple):
     or :func:`robots_batch`; then reuse it for every call; :meth:`take` picks or repeats robots).
 
     ``robot``: the structure (joint types, twists, offsets, theta, base, tool, gravity) and every
-    column not held per robot. ``body`` (nb, n, 12, B): each robot's lengths, mass, centre of mass
-    and the inertia's upper triangle (columns :data:`fruitarm.kernels.layout.BODY`) as a lane
-    table (:func:`fruitarm.kernels.layout.lanes`: B = 16 robots per contiguous block, so a call
-    streams them from memory as one sequence, prefetched two blocks ahead). ``motors`` (nb, n, 4,
-    B): each robot's armature and friction (:data:`~fruitarm.kernels.layout.MOTOR`), or None when
-    the robots share the robot's (:func:`batch_params`; then none of those columns is read: 12
-    per joint and robot, 576 B for the Puma). ``N``: the number of robots. :attr:`V` gives the
-    (n, NCOL, N) tables back."""
+    column not held per robot. ``body`` (nb, n, 10, B): each robot's mass, centre of mass and
+    the inertia's upper triangle (columns :data:`fruitarm.kernels.layout.BODY`) as a lane table
+    (:func:`fruitarm.kernels.layout.lanes`: B = 16 robots per contiguous block, so a call streams
+    them from memory as one sequence, prefetched two blocks ahead). ``lengths`` (nb, n, 2, B):
+    each robot's D-H a and d (:data:`~fruitarm.kernels.layout.LENGTHS`), ``motors`` (nb, n, 4,
+    B): its armature and friction (:data:`~fruitarm.kernels.layout.MOTOR`); each None when the
+    robots share the robot's (:func:`batch_params` without ``a``, ``d``: 10 columns per joint and
+    robot read, 480 B for the Puma). ``N``: the number of robots. :attr:`V` gives the (n, NCOL, N)
+    tables back."""
 
     robot: object
     body: np.ndarray
+    lengths: np.ndarray | None
     motors: np.ndarray | None
     N: int
 
@@ -73,8 +75,9 @@ class RobotBatch(NamedTuple):
         :func:`fruitarm.kernels.params` table (a new array)."""
         V = np.repeat(kernels.params(self.robot)[0][None], self.N, axis=0)
         V[:, :, list(lay.BODY)] = lay.unlanes(self.body, self.N)
-        if self.motors is not None:
-            V[:, :, list(lay.MOTOR)] = lay.unlanes(self.motors, self.N)
+        for cols, T in ((lay.LENGTHS, self.lengths), (lay.MOTOR, self.motors)):
+            if T is not None:
+                V[:, :, list(cols)] = lay.unlanes(T, self.N)
         for c, u in lay.MIRROR:
             V[:, :, c] = V[:, :, u]
         return V.transpose(1, 2, 0)
@@ -103,14 +106,23 @@ class RobotBatch(NamedTuple):
                 None if T is None else lay.lanes(T[k // lay.BLOCK, :, :, k % lay.BLOCK], lay.BLOCK)
             )
 
-        return RobotBatch(self.robot, pick(self.body), pick(self.motors), int(k.size))
+        return RobotBatch(
+            self.robot, pick(self.body), pick(self.lengths), pick(self.motors), int(k.size)
+        )
 
 
-def _tables(robot, X, motors=None) -> RobotBatch:
-    """The :class:`RobotBatch` of ``robot`` with the (N, n, 12) body columns ``X`` and,
-    optionally, the (N, n, 4) motor columns."""
-    own = None if motors is None else lay.lanes(motors, lay.BLOCK)
-    return RobotBatch(robot, lay.lanes(X, lay.BLOCK), own, X.shape[0])
+def _tables(robot, V) -> RobotBatch:
+    """The :class:`RobotBatch` of ``robot`` and N robots' (N, n, NCOL) tables ``V``; the lengths
+    and the motors held only when a robot's differ from ``robot``'s (which the kernels then
+    read)."""
+    P = kernels.params(robot)[0]
+
+    def own(cols):
+        X = V[:, :, list(cols)]
+        return lay.lanes(X, lay.BLOCK) if np.any(X != P[:, list(cols)]) else None
+
+    body = lay.lanes(V[:, :, list(lay.BODY)], lay.BLOCK)
+    return RobotBatch(robot, body, own(lay.LENGTHS), own(lay.MOTOR), V.shape[0])
 
 
 def _per_sample(x, shape: tuple, name: str) -> np.ndarray:
@@ -143,18 +155,16 @@ def batch_params(robot, params, *, a=None, d=None) -> RobotBatch:
         i, j = np.argwhere(p[:, :, 0] < 0)[0]
         raise ValueError(f"params[{i}, {j}, 0] (a mass) must be >= 0, got {p[i, j, 0]:g}")
     P = kernels.params(robot)[0]
-    X = np.empty((p.shape[0], n, len(lay.BODY)))
-    X[:] = P[:, list(lay.BODY)]
-    # the columns of PARAM_NAMES: m, r (3), Ixx, Iyy, Izz, Ixy, Iyz, Ixz
+    V = np.repeat(P[None], p.shape[0], axis=0)
     for k, c in enumerate(_PARAM_COLUMNS):
-        X[:, :, lay.LANE[c]] = p[:, :, k]
+        V[:, :, c] = p[:, :, k]
     for name, col, x in (("a", lay.A, a), ("d", lay.D, d)):
         if x is not None:
             x = _per_sample(x, (n,), name)
             if x.shape[0] != p.shape[0]:
                 raise ValueError(f"{name} has {x.shape[0]} samples, params {p.shape[0]}")
-            X[:, :, lay.LANE[col]] = x
-    return _tables(robot, X)
+            V[:, :, col] = x
+    return _tables(robot, V)
 
 
 def robot_params(robot) -> np.ndarray:
@@ -194,8 +204,7 @@ def robots_batch(robots) -> RobotBatch:
                 "or gravity in its base frame: a batch holds robots of one structure"
             )
     V = np.stack([kernels.params(r)[0] for r in robots])
-    motors = V[:, :, list(lay.MOTOR)]  # armature, viscous and Coulomb friction
-    return _tables(r0, V[:, :, list(lay.BODY)], motors if np.any(motors != motors[:1]) else None)
+    return _tables(r0, V)
 
 
 def _robot(batch):
@@ -212,8 +221,10 @@ def _check(batch, P) -> tuple[int, int]:
     if not isinstance(N, int | np.integer) or N < 1:
         raise ValueError(f"a RobotBatch holds at least one robot, got N = {N!r}")
     nb = -(-int(N) // lay.BLOCK)
-    for name, T, K in (("body", batch.body, len(lay.BODY)), ("motors", batch.motors, 4)):
-        if T is None and name == "motors":
+    tables = (("body", lay.BODY), ("lengths", lay.LENGTHS), ("motors", lay.MOTOR))
+    for name, cols in tables:
+        T, K = getattr(batch, name), len(cols)
+        if T is None and name != "body":
             continue
         want = (nb, n, K, lay.BLOCK)
         ok = isinstance(T, np.ndarray) and T.dtype == np.float64 and T.flags.c_contiguous
@@ -231,12 +242,12 @@ def _run_batch(batch, what, kernel, names, values, tail, shape):
     samples reads its robots in place (the kernel's ``base``)."""
     P = kernels.params(_robot(batch))[0]
     n, N = _check(batch, P)
-    W = P if batch.motors is None else batch.motors  # motor inertia and friction: the robot's
+    L, W = (P if T is None else T for T in (batch.lengths, batch.motors))  # None: the robot's
     ins, M, _ = kernels.states(n, names, values)
     if M not in (1, N):
         raise ValueError(f"{names[0]} has {M} samples, the batch {N} robots")
     out = np.empty((N,) + shape)
-    status = kernels.call(kernel, (P, batch.body, W), ins, tail, out, based=True)
+    status = kernels.call(kernel, (P, batch.body, L, W), ins, tail, out, based=True)
     if status:
         kernels.fail(status, what, n, names, ins, out, values)
     return out

@@ -117,7 +117,7 @@ def rne(robot, q, qd, qdd, gravity=None) -> np.ndarray:
         P,
         "rne",
         kernels.soa.rne,
-        (P, P, P, 0),
+        (P, P, P, P, 0),
         ("q", "qd", "qdd"),
         (q, qd, qdd),
         (g, True),
@@ -144,7 +144,7 @@ def gravload(robot, q, gravity=None) -> np.ndarray:
         if kernels.one.gravload1(P, q, g, out) == 0:
             return out
     return _run(
-        P, "gravload", kernels.soa.gravload, (P, P, P, 0), ("q",), (q,), (g,), (P.shape[0],)
+        P, "gravload", kernels.soa.gravload, (P, P, P, P, 0), ("q",), (q,), (g,), (P.shape[0],)
     )
 
 
@@ -167,7 +167,7 @@ def inertia(robot, q) -> np.ndarray:
         out = np.empty((n, n))
         if kernels.one.inertia1(P, q, out) == 0:
             return out
-    return _run(P, "inertia", kernels.soa.inertia, (P, P, P, 0), ("q",), (q,), (), (n, n))
+    return _run(P, "inertia", kernels.soa.inertia, (P, P, P, P, 0), ("q",), (q,), (), (n, n))
 
 
 def velocity_torques(robot, q, qd) -> np.ndarray:
@@ -183,7 +183,7 @@ def velocity_torques(robot, q, qd) -> np.ndarray:
         P,
         "velocity_torques",
         kernels.soa.rne,
-        (P, P, P, 0),
+        (P, P, P, P, 0),
         ("q", "qd"),
         (q, qd),
         (z, g, False),
@@ -232,7 +232,7 @@ def accel(robot, q, qd, tau) -> np.ndarray:
         P,
         "accel",
         kernels.soa.accel,
-        (P, P, P, 0),
+        (P, P, P, P, 0),
         ("q", "qd", "tau"),
         (q, qd, tau),
         (g,),

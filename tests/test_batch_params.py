@@ -135,6 +135,16 @@ def test_robots_of_their_own_motors_and_friction(n, seed, N):
     shared = bt.robots_batch(alike)
     assert not shared.own_motors
     assert not bt.batch_params(robot, bt.robot_params(robot)[None]).own_motors
+    assert (own.lengths is not None) == (N > 1) and shared.lengths is None  # robots[0]'s: own
+    same = bt.batch_params(robot, np.tile(bt.robot_params(robot), (N, 1, 1)), a=[robot.a] * N)
+    assert same.lengths is None and same.motors is None  # a, d as the robot's: read from it
+    longer = bt.batch_params(robot, np.tile(bt.robot_params(robot), (1, 1, 1)), a=[robot.a + 0.1])
+    assert longer.lengths is not None  # one robot, its a not the robot's
+    ref = robot.replace(a=robot.a + 0.1)
+    assert (
+        _rel(bt.rne_batch_params(longer, q[0], qd[0], qdd[0]), ref.rne(q[0], qd[0], qdd[0])[None])
+        <= 1e-14
+    )
     for batch, rs in ((own, robots), (shared, alike)):
         one = np.array([r.rne(q[i], qd[i], qdd[i]) for i, r in enumerate(rs)])
         assert _rel(bt.rne_batch_params(batch, q, qd, qdd), one) <= 1e-14
@@ -192,6 +202,7 @@ def test_a_hand_built_batch_whose_tables_do_not_fit_is_refused():
         "not contiguous": batch._replace(body=np.asfortranarray(batch.body)),
         "a list": batch._replace(body=batch.body.tolist()),
         "motors short": batch._replace(motors=batch.body[:, :, :3].copy()),
+        "lengths wide": batch._replace(lengths=batch.body[:, :, :4].copy()),
     }
     for b in bad.values():
         with pytest.raises(ValueError, match="RobotBatch holds at least one|lane table"):

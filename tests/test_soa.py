@@ -53,18 +53,18 @@ def test_blocks_equal_the_scalar_kernels(n, seed, N, model):
     q, qd, qdd = _states(rng, N, n)
     a, b = np.empty((N, n)), np.empty((N, n))
     for motor in (False, True):
-        assert soa.rne(P, P, P, 0, q, qd, qdd, g, motor, a) == 0
+        assert soa.rne(P, P, P, P, 0, q, qd, qdd, g, motor, a) == 0
         assert dyn.rne(P, q, qd, qdd, g, motor, b) == 0
         assert _rel(a, b) <= 1e-14
         tail = N - N % B  # the samples after the last whole block: the scalar code itself
         np.testing.assert_array_equal(a[tail:], b[tail:])
-    assert soa.gravload(P, P, P, 0, q, g, a) == 0 and dyn.gravload(P, q, g, b) == 0
+    assert soa.gravload(P, P, P, P, 0, q, g, a) == 0 and dyn.gravload(P, q, g, b) == 0
     assert _rel(a, b) <= 1e-14
     Ma, Mb = np.empty((N, n, n)), np.empty((N, n, n))
-    assert soa.inertia(P, P, P, 0, q, Ma) == 0 and mass.inertia(P, q, Mb) == 0
+    assert soa.inertia(P, P, P, P, 0, q, Ma) == 0 and mass.inertia(P, q, Mb) == 0
     assert _rel(Ma, Mb) <= 1e-14
     np.testing.assert_array_equal(Ma, Ma.transpose(0, 2, 1))
-    assert soa.accel(P, P, P, 0, q, qd, qdd, g, a) == 0 and mass.accel(P, q, qd, qdd, g, b) == 0
+    assert soa.accel(P, P, P, P, 0, q, qd, qdd, g, a) == 0 and mass.accel(P, q, qd, qdd, g, b) == 0
     # M^-1 amplifies the sin/cos's last bit by M's condition number (up to ~1e3 here)
     assert _rel(a, b) <= 1e-14 * np.linalg.cond(Mb).max()
 
@@ -80,17 +80,20 @@ def test_robots_of_more_than_nmax_joints_run_the_scalar_code(n):
     q, qd, qdd = _states(rng, N, n)
     a, b = np.empty((N, n)), np.empty((N, n))
     X = np.repeat(P[None], N, axis=0)  # a batch over robots, every robot the same
-    V, M = (kernels.layout.lanes(X[:, :, list(c)], B) for c in (lay.BODY, lay.MOTOR))
-    for VV, W in ((P, P), (V, M), (V, P)):  # W: the armature and friction, own or shared
-        assert soa.rne(P, VV, W, 0, q, qd, qdd, g, True, a) == 0
+    V, L, M = (
+        kernels.layout.lanes(X[:, :, list(c)], B) for c in (lay.BODY, lay.LENGTHS, lay.MOTOR)
+    )
+    # L, W: the lengths and the armature and friction, own or shared
+    for VV, LL, W in ((P, P, P), (V, L, M), (V, P, P), (V, L, P), (V, P, M)):
+        assert soa.rne(P, VV, LL, W, 0, q, qd, qdd, g, True, a) == 0
         assert dyn.rne(P, q, qd, qdd, g, True, b) == 0
         np.testing.assert_array_equal(a, b)
-        assert soa.gravload(P, VV, W, 0, q, g, a) == 0 and dyn.gravload(P, q, g, b) == 0
+        assert soa.gravload(P, VV, LL, W, 0, q, g, a) == 0 and dyn.gravload(P, q, g, b) == 0
         np.testing.assert_array_equal(a, b)
         Ma, Mb = np.empty((N, n, n)), np.empty((N, n, n))
-        assert soa.inertia(P, VV, W, 0, q, Ma) == 0 and mass.inertia(P, q, Mb) == 0
+        assert soa.inertia(P, VV, LL, W, 0, q, Ma) == 0 and mass.inertia(P, q, Mb) == 0
         np.testing.assert_array_equal(Ma, Mb)
-        assert soa.accel(P, VV, W, 0, q, qd, qdd, g, a) == 0
+        assert soa.accel(P, VV, LL, W, 0, q, qd, qdd, g, a) == 0
         assert mass.accel(P, q, qd, qdd, g, b) == 0
         np.testing.assert_array_equal(a, b)
 
@@ -179,7 +182,7 @@ def test_the_table_holds_the_inertias_upper_triangle_so_lanes_and_scalar_code_ag
     q, qd, qdd = _states(rng, N, 4)
     g = kernels.params(skewed)[2]
     a, b = np.empty((N, 4)), np.empty((N, 4))
-    assert soa.rne(P, P, P, 0, q, qd, qdd, g, True, a) == 0
+    assert soa.rne(P, P, P, P, 0, q, qd, qdd, g, True, a) == 0
     assert dyn.rne(P, q, qd, qdd, g, True, b) == 0
     assert _rel(a, b) <= 1e-14
     np.testing.assert_array_equal(a[2 * B :], b[2 * B :])

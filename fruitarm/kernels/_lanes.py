@@ -21,7 +21,7 @@ from numba.extending import intrinsic, overload
 
 from ._dynamics import nonfinite
 from ._stack import stack, stack3
-from .layout import BLOCK, BODY, LANE, MIRROR, MOTOR, OFF, PRIS, THETA
+from .layout import BLOCK, BODY, LANE, LENGTHS, MIRROR, MOTOR, OFF, PRIS, THETA
 
 __all__ = [
     "ahead",
@@ -129,20 +129,21 @@ def _ahead(V, i0, j):
     return go
 
 
-def robot_of(P, V, W, i, Pi):  # pragma: no cover - replaced by the overload below inside numba
+def robot_of(P, V, L, W, i, Pi):  # pragma: no cover - replaced by the overload below in numba
     """The (n, NCOL) table of sample ``i`` as the lanes read it: ``P`` itself, or ``Pi`` filled
-    from the lane tables ``V`` (:data:`.layout.BODY`) and ``W`` (:data:`.layout.MOTOR`, or ``P``
-    when the robots share them), the rest from ``P`` (the inertia's lower triangle mirrored)."""
+    from the lane tables ``V`` (:data:`.layout.BODY`), ``L`` (:data:`.layout.LENGTHS`) and ``W``
+    (:data:`.layout.MOTOR`), each ``P`` when the robots share those columns, the rest from ``P``
+    (the inertia's lower triangle mirrored)."""
     raise NotImplementedError
 
 
 @overload(robot_of, inline="always")
-def _robot_of(P, V, W, i, Pi):
+def _robot_of(P, V, L, W, i, Pi):
     if V.ndim == 2:
-        return lambda P, V, W, i, Pi: P
-    own = W.ndim == 4
+        return lambda P, V, L, W, i, Pi: P
+    lengths, own = L.ndim == 4, W.ndim == 4
 
-    def fill(P, V, W, i, Pi):
+    def fill(P, V, L, W, i, Pi):
         b, k = i // B, i % B
         for j in range(P.shape[0]):
             for c in range(P.shape[1]):
@@ -151,6 +152,9 @@ def _robot_of(P, V, W, i, Pi):
                 Pi[j, c] = V[b, j, LANE[c], k]
             for c, u in MIRROR:
                 Pi[j, c] = Pi[j, u]
+            if lengths:
+                for c in LENGTHS:
+                    Pi[j, c] = L[b, j, LANE[c], k]
             if own:
                 for c in MOTOR:
                     Pi[j, c] = W[b, j, LANE[c], k]

@@ -21,16 +21,17 @@ sample's result differs from the scalar kernel's only through the last bit of a 
 them when ``N < B``, so one sample is the scalar code bit for bit) run the scalar code.
 
 Parameters: ``P`` the (n, NCOL) table of :func:`fruitarm.kernels.params`; ``V`` either the same
-``P`` (every sample the same robot) or a lane table (nb, n, 12, B) of :func:`.layout.lanes`, one
+``P`` (every sample the same robot) or a lane table (nb, n, 10, B) of :func:`.layout.lanes`, one
 robot per sample (the batches over robots of :mod:`fruitarm.batch`): each block of B robots'
-lengths, masses, centres of mass and the inertias' upper triangle (:data:`.layout.BODY`; the
-whole tensor of ``P`` is :func:`.layout.upper`'s mirror of it) as one contiguous piece, read per
-sample by :func:`pv` and prefetched :data:`._lanes.AHEAD` blocks ahead (:func:`._lanes.ahead`),
-so that a batch reads its robots as one stream; ``W`` is ``P`` or the (nb, n, 4, B) lane table
-of the motor inertia and friction (:data:`.layout.MOTOR`; a batch whose robots share them reads
-``P``: 12 columns per joint and sample from memory); the joint types, twists, offsets and theta
-always come from ``P``; ``base`` is the index in ``V`` of the call's first sample, a multiple of
-B (a thread's chunk of a batch reads its robots in place; :func:`fruitarm.kernels.call` cuts the
+masses, centres of mass and the inertias' upper triangle (:data:`.layout.BODY`; the whole tensor of
+``P`` is :func:`.layout.upper`'s mirror of it) as one contiguous piece, read per sample by
+:func:`pv` and prefetched :data:`._lanes.AHEAD` blocks ahead (:func:`._lanes.ahead`), so that a
+batch reads its robots as one stream; ``L`` is ``P`` or the (nb, n, 2, B) lane table of the lengths
+a, d (:data:`.layout.LENGTHS`), ``W`` is ``P`` or the (nb, n, 4, B) lane table of the motor inertia
+and friction (:data:`.layout.MOTOR`): a batch whose robots share them reads ``P`` (10 columns per
+joint and sample from memory when they share both); the joint types, twists, offsets and theta
+always come from ``P``; ``base`` is the index in ``V`` of the call's first sample, a multiple of B
+(a thread's chunk of a batch reads its robots in place; :func:`fruitarm.kernels.call` cuts the
 chunks at blocks), 0 for one robot. In the block functions ``i0`` is the index in ``V`` of the
 block's first sample. Statuses as in :mod:`._dynamics`.
 
@@ -42,7 +43,7 @@ Imported only through :func:`fruitarm.kernels.jit`.
 >>> import numpy as np; from fruitarm import puma560, QREADY, kernels
 >>> P, _, g = kernels.params(puma560())
 >>> q = np.tile(QREADY, (B, 1)); z = np.zeros_like(q); tau = np.empty_like(q)
->>> rne(P, P, P, 0, q, z, z, g, False, tau), tau.round(3)[-1, :3]
+>>> rne(P, P, P, P, 0, q, z, z, g, False, tau), tau.round(3)[-1, :3]
 (0, array([ 0.   , 35.809,  1.28 ]))
 """
 

@@ -37,7 +37,7 @@ _inline = njit(cache=True, nogil=True, error_model="numpy", inline="always")
 
 
 @_inline
-def inertia_block(P, V, W, i0, Q, S, C, ws, st, M):
+def inertia_block(P, V, L, W, i0, Q, S, C, ws, st, M):
     """``M(q)`` (n, n, B) of a block, upper triangle (rows <= columns): :func:`fruitarm.kernels.
     _mass.inertia_one` lane by lane; ``ws`` (n, 9, B) and ``st`` (16, B) scratch (the composite
     body: mass, h, J; then f, n); ``S``, ``C`` (n + 1, B) as :func:`._soa_rne.scratch` makes
@@ -47,10 +47,11 @@ def inertia_block(P, V, W, i0, Q, S, C, ws, st, M):
         pris = P[j, PRIS] != 0.0
         off, sa, ca = P[j, OFF], P[j, SA], P[j, CA]
         ahead(V, i0, j)
+        ahead(L, i0, j)
         for k in range(B):
-            dq, dd = Q[j, k] + off, pv(V, j, D, i0, k)  # both read: a select, not a branch
+            dq, dd = Q[j, k] + off, pv(L, j, D, i0, k)  # both read: a select, not a branch
             d = dq if pris else dd
-            ws[j, 0, k], ws[j, 1, k], ws[j, 2, k] = pv(V, j, A, i0, k), d * sa, d * ca
+            ws[j, 0, k], ws[j, 1, k], ws[j, 2, k] = pv(L, j, A, i0, k), d * sa, d * ca
     for k in range(B):
         for r in range(10):
             st[r, k] = 0.0
@@ -124,7 +125,7 @@ def inertia_block(P, V, W, i0, Q, S, C, ws, st, M):
 
 
 @_jit
-def inertia(P, V, W, base, q, out):
+def inertia(P, V, L, W, base, q, out):
     """Joint-space inertia (N, n, n) as :func:`fruitarm.kernels._mass.inertia`, by blocks."""
     if nonfinite(q):
         return 1
@@ -137,7 +138,7 @@ def inertia(P, V, W, base, q, out):
         i0 = b * B
         angles(P, q, i0, sq, X, S, C)
         block(q, i0, sq, X)
-        inertia_block(P, V, W, base + i0, X, S, C, ws, st, M)
+        inertia_block(P, V, L, W, base + i0, X, S, C, ws, st, M)
         for r in range(n):
             for c in range(n):
                 rr, cc = min(r, c), max(r, c)
@@ -145,7 +146,7 @@ def inertia(P, V, W, base, q, out):
                     out[i0 + k, r, c] = M[rr, cc, k]
     cs, w1, Pi = np.empty((n, 2)), np.empty((n, 9)), np.empty(P.shape)
     for i in range(nb * B, N):
-        Ps = robot_of(P, V, W, base + i, Pi)
+        Ps = robot_of(P, V, L, W, base + i, Pi)
         qi = q[i if sq else 0]
         trig(Ps, qi, cs)
         inertia_one(Ps, cs, qi, w1, out[i])
@@ -205,7 +206,7 @@ def cholesky_block(M, T, L, Ld, acc, rel, scale):
 
 
 @_jit
-def accel(P, V, W, base, q, qd, tau, g, out):
+def accel(P, V, L, W, base, q, qd, tau, g, out):
     """Forward dynamics (N, n) as :func:`fruitarm.kernels._mass.accel`, by blocks; a block with
     a singular mass matrix is redone by the scalar code, which names the sample and joint."""
     bad = first_bad(q, qd, tau)
@@ -220,7 +221,7 @@ def accel(P, V, W, base, q, qd, tau, g, out):
         for k in range(B):
             Z[j, k] = 0.0
     st, ws = lanes2(16), lanes3(m, 9)
-    M, L, Ld, w = lanes3(m, m), lanes3(m, m), lanes2(m), lanes2(2)
+    M, Lc, Ld, w = lanes3(m, m), lanes3(m, m), lanes2(m), lanes2(2)
     acc, scale = w[0], w[1]
     one = (  # cs, w1, z1, M1, L1, Pi of the scalar code
         np.empty((n, 2)), np.empty((n, 9)), np.zeros(n),
@@ -232,27 +233,27 @@ def accel(P, V, W, base, q, qd, tau, g, out):
         block(q, i0, sq, X)
         block(qd, i0, sv, QD)
         block(tau, i0, st_, U)
-        outward(P, V, base + i0, X, S, C, QD, Z, g[0], g[1], g[2], st, ws)
+        outward(P, V, L, base + i0, X, S, C, QD, Z, g[0], g[1], g[2], st, ws)
         inward(P, V, W, base + i0, S, C, ws, st, T, QD, Z, True)  # friction; Z: no armature term
         for j in range(n):
             for k in range(B):
                 T[j, k] = U[j, k] - T[j, k]
-        inertia_block(P, V, W, base + i0, X, S, C, ws, st, M)
-        if cholesky_block(M, T, L, Ld, acc, 1e-14, scale) == 0:
+        inertia_block(P, V, L, W, base + i0, X, S, C, ws, st, M)
+        if cholesky_block(M, T, Lc, Ld, acc, 1e-14, scale) == 0:
             store(T, i0, out)
             continue
         # a pivot too small: the scalar code decides and names it
-        bad = scalar_accel(P, V, W, base, i0, i0 + B, q, qd, tau, g, one, out)
+        bad = scalar_accel(P, V, L, W, base, i0, i0 + B, q, qd, tau, g, one, out)
         if bad:
             return bad
-    bad = scalar_accel(P, V, W, base, nb * B, N, q, qd, tau, g, one, out)
+    bad = scalar_accel(P, V, L, W, base, nb * B, N, q, qd, tau, g, one, out)
     if bad:
         return bad
     return -1 if nonfinite(out) else 0
 
 
 @_inline
-def scalar_accel(P, V, W, base, lo, hi, q, qd, tau, g, scratch, out):
+def scalar_accel(P, V, L, W, base, lo, hi, q, qd, tau, g, scratch, out):
     """Samples ``lo ... hi`` of a batch by the scalar code (:func:`._mass.accel_sample`; a
     block with a singular mass matrix and the last ``N mod B``): 0, or the status naming the
     first sample and joint that moves no mass. ``scratch``: its (cs, w1, z1, M1, L1, Pi)."""
@@ -260,7 +261,7 @@ def scalar_accel(P, V, W, base, lo, hi, q, qd, tau, g, scratch, out):
     n = P.shape[0]
     sq, sv, st_ = q.shape[0] > 1, qd.shape[0] > 1, tau.shape[0] > 1
     for i in range(lo, hi):
-        Ps = robot_of(P, V, W, base + i, Pi)
+        Ps = robot_of(P, V, L, W, base + i, Pi)
         j = accel_sample(
             Ps, q[i if sq else 0], qd[i if sv else 0], tau[i if st_ else 0], g,
             cs, w1, z1, M1, L1, out[i],

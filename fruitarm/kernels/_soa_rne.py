@@ -52,7 +52,7 @@ def scratch(m):
 
 
 @_inline
-def outward(P, V, i0, Q, S, C, QD, QDD, gx, gy, gz, st, ws):
+def outward(P, V, L, i0, Q, S, C, QD, QDD, gx, gy, gz, st, ws):
     """The outward pass of :func:`fruitarm.kernels._dynamics.rne_core` for a block: each link's
     p*, F and N into ``ws`` (n, 9, B); ``st`` (9, B) scratch (w, wd, vd of the lanes)."""
     n = P.shape[0]
@@ -64,14 +64,15 @@ def outward(P, V, i0, Q, S, C, QD, QDD, gx, gy, gz, st, ws):
         ca, sa, off = P[j, CA], P[j, SA], P[j, OFF]
         pris = P[j, PRIS] != 0.0
         ahead(V, i0, j)
+        ahead(L, i0, j)
         for k in range(B):
             wx, wy, wz = st[0, k], st[1, k], st[2, k]
             ax, ay, az = st[3, k], st[4, k], st[5, k]
             vx, vy, vz = st[6, k], st[7, k], st[8, k]
             ct, stj = C[j, k], S[j, k]
-            dq, dd = Q[j, k] + off, pv(V, j, D, i0, k)  # both read: a select, not a branch
+            dq, dd = Q[j, k] + off, pv(L, j, D, i0, k)  # both read: a select, not a branch
             d = dq if pris else dd
-            px, py, pz = pv(V, j, A, i0, k), d * sa, d * ca
+            px, py, pz = pv(L, j, A, i0, k), d * sa, d * ca
             qdj, qddj = QD[j, k], QDD[j, k]
             if pris:
                 bx, by, bz = ax, ay, az
@@ -174,7 +175,7 @@ def inward(P, V, W, i0, S, C, ws, st, T, QD, QDD, motor):
 
 
 @_jit
-def rne(P, V, W, base, q, qd, qdd, g, motor, out):
+def rne(P, V, L, W, base, q, qd, qdd, g, motor, out):
     """Torques (N, n) as :func:`fruitarm.kernels._dynamics.rne`, blocks of samples across the
     vector lanes; ``V`` the per-sample table or ``P`` (see the module)."""
     bad = first_bad(q, qd, qdd)
@@ -192,12 +193,12 @@ def rne(P, V, W, base, q, qd, qdd, g, motor, out):
         block(q, i0, sq, X)  # the joint variables (a prismatic joint's d = q + offset)
         block(qd, i0, sv, QD)
         block(qdd, i0, sa, QDD)
-        outward(P, V, base + i0, X, S, C, QD, QDD, g[0], g[1], g[2], st, ws)
+        outward(P, V, L, base + i0, X, S, C, QD, QDD, g[0], g[1], g[2], st, ws)
         inward(P, V, W, base + i0, S, C, ws, st, T, QD, QDD, motor)
         store(T, i0, out)
     cs, w1, Pi = np.empty((n, 2)), np.empty((n, 9)), np.empty(P.shape)
     for i in range(nb * B, N):  # the rest: the scalar code
-        Ps = robot_of(P, V, W, base + i, Pi)
+        Ps = robot_of(P, V, L, W, base + i, Pi)
         rne_sample(
             Ps,
             q[i if sq else 0],
@@ -213,7 +214,7 @@ def rne(P, V, W, base, q, qd, qdd, g, motor, out):
 
 
 @_inline
-def gravity_block(P, V, i0, Q, S, C, gx, gy, gz, st, ws):
+def gravity_block(P, V, L, i0, Q, S, C, gx, gy, gz, st, ws):
     """The outward pass of :func:`fruitarm.kernels._dynamics.gravity_core` for a block."""
     n = P.shape[0]
     for k in range(B):
@@ -222,23 +223,24 @@ def gravity_block(P, V, i0, Q, S, C, gx, gy, gz, st, ws):
         ca, sa, off = P[j, CA], P[j, SA], P[j, OFF]
         pris = P[j, PRIS] != 0.0
         ahead(V, i0, j)
+        ahead(L, i0, j)
         for k in range(B):
             vx, vy, vz = st[6, k], st[7, k], st[8, k]
             ct, stj = C[j, k], S[j, k]
-            dq, dd = Q[j, k] + off, pv(V, j, D, i0, k)  # both read: a select, not a branch
+            dq, dd = Q[j, k] + off, pv(L, j, D, i0, k)  # both read: a select, not a branch
             d = dq if pris else dd
             x = ct * vx + stj * vy
             y = ct * vy - stj * vx
             vx, vy, vz = x, ca * y + sa * vz, ca * vz - sa * y
             m = pv(V, j, MASS, i0, k)
-            ws[j, 0, k], ws[j, 1, k], ws[j, 2, k] = pv(V, j, A, i0, k), d * sa, d * ca
+            ws[j, 0, k], ws[j, 1, k], ws[j, 2, k] = pv(L, j, A, i0, k), d * sa, d * ca
             ws[j, 3, k], ws[j, 4, k], ws[j, 5, k] = m * vx, m * vy, m * vz
             ws[j, 6, k] = ws[j, 7, k] = ws[j, 8, k] = 0.0
             st[6, k], st[7, k], st[8, k] = vx, vy, vz
 
 
 @_jit
-def gravload(P, V, W, base, q, g, out):
+def gravload(P, V, L, W, base, q, g, out):
     """Gravity torques (N, n) as :func:`fruitarm.kernels._dynamics.gravload`, by blocks."""
     if nonfinite(q):
         return 1
@@ -251,12 +253,12 @@ def gravload(P, V, W, base, q, g, out):
         i0 = b * B
         angles(P, q, i0, sq, X, S, C)
         block(q, i0, sq, X)
-        gravity_block(P, V, base + i0, X, S, C, g[0], g[1], g[2], st, ws)
+        gravity_block(P, V, L, base + i0, X, S, C, g[0], g[1], g[2], st, ws)
         inward(P, V, P, base + i0, S, C, ws, st, T, X, X, False)  # no motor terms: P's
         store(T, i0, out)
     cs, w1, Pi = np.empty((n, 2)), np.empty((n, 9)), np.empty(P.shape)
     for i in range(nb * B, N):
-        Ps = robot_of(P, V, W, base + i, Pi)
+        Ps = robot_of(P, V, L, W, base + i, Pi)
         qi = q[i if sq else 0]
         trig(Ps, qi, cs)
         gravity_core(Ps, cs, qi, g[0], g[1], g[2], w1, out[i])

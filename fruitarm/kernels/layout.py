@@ -33,6 +33,7 @@ __all__ = [
     "BLOCK",
     "BODY",
     "LANE",
+    "LENGTHS",
     "lanes",
     "unlanes",
     "MIRROR",
@@ -107,25 +108,26 @@ MIRROR: tuple[tuple[int, int], ...] = (
     (INER + 6, INER + 2),
     (INER + 7, INER + 5),
 )
-#: The columns a batch over robots holds per robot (:func:`lanes`), in the order of its lane
-#: table: the lengths, the mass, the centre of mass and the inertia's upper triangle
-#: (:data:`BODY`), and, for robots of their own motors, the armature and friction (:data:`MOTOR`,
-#: a table of its own, so that robots that share them read none of those columns).
-BODY: tuple[int, ...] = (A, D, MASS, COM, COM + 1, COM + 2, INER, INER + 1, INER + 2, INER + 4)
+#: The columns a batch over robots holds per robot (:func:`lanes`), in the order of their lane
+#: tables: the mass, the centre of mass and the inertia's upper triangle (:data:`BODY`); the
+#: lengths (:data:`LENGTHS`) and the armature and friction (:data:`MOTOR`) in tables of their
+#: own, held only for robots that differ in them (robots that share them read the robot's).
+BODY: tuple[int, ...] = (MASS, COM, COM + 1, COM + 2, INER, INER + 1, INER + 2, INER + 4)
 BODY = BODY + (INER + 5, INER + 8)
+LENGTHS: tuple[int, ...] = (A, D)
 MOTOR: tuple[int, ...] = (ARM, VISC, TCP, TCM)
 
 
 def _lane_of() -> tuple[int, ...]:
     out = [-1] * NCOL
-    for cols in (BODY, MOTOR):
+    for cols in (BODY, LENGTHS, MOTOR):
         for k, c in enumerate(cols):
             out[c] = k
     return tuple(out)
 
 
-#: ``LANE[c]``: where column ``c`` of a robot's row sits in its lane table (:data:`BODY` or
-#: :data:`MOTOR`), -1 for the columns every robot of a batch shares.
+#: ``LANE[c]``: where column ``c`` of a robot's row sits in its lane table (:data:`BODY`,
+#: :data:`LENGTHS` or :data:`MOTOR`), -1 for the columns every robot of a batch shares.
 LANE: tuple[int, ...] = _lane_of()
 
 
