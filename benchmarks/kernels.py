@@ -9,10 +9,10 @@ matched (1 vs 1, 2 vs 2), best of interleaved rounds with the spread (best-worst
 each round itself a best of 3), results checked equal before timing; beside it the figures the
 issue printed; then the general D-H rne against the Puma's generated closed form (target within
 1.5x). Then rne and accel of N different robots in one call (fruitarm.batch) against N samples of
-one robot, at 1,000, 10,000 and 100,000 robots, and this machine's floor for them: the same
-arithmetic beside a stream of each robot's bytes, against it with those bytes in L1. Then per-call
-time at N = 1 (argument checks included) of rne, gravload, inertia, accel against pin.rnea /
-computeGeneralizedGravity / crba / aba called from Python, and what limits inertia there (calling
+one robot, at 1,000, 10,000 and 100,000 robots, and how much of such a stream this machine hides:
+arithmetic alone beside a stream of each robot's bytes, against it with those bytes in L1. Then
+per-call time at N = 1 (argument checks included) of rne, gravload, inertia, accel against pin.rnea
+/ computeGeneralizedGravity / crba / aba called from Python, and what limits inertia there (calling
 compiled code, the Python around the kernel, the kernel itself); per-sample rne at N = 100 and
 10,000 against a Python loop over pin.rnea (one thread each); "fresh" is this process before
 glibc's allocator has seen a large array, "warm" after (see dynamics.py). Then fdyn of a 2 s Puma
@@ -405,12 +405,13 @@ def _stream_beside(x, T, reps, out):
             out[b * 16 + k] = acc[k]
 
 
-def machine_floor_rows(robot, sizes=(10_000, 100_000), reps=4):
-    """What this machine allows a batch over robots: the same arithmetic (``reps`` multiply-adds
-    per value, about one robot's rne per sample) beside a stream of each robot's bytes (10 columns
-    per joint, 480 B for the Puma) from memory, against the same code reading one block again
-    and again (in L1: no stream). A ratio of 1 would mean the memory reads hide behind the
-    arithmetic."""
+def stream_rows(robot, sizes=(10_000, 100_000), reps=4):
+    """How much of a stream this machine hides behind arithmetic: a kernel of nothing but
+    arithmetic (``reps`` dependent multiply-adds per value, about one robot's rne per sample)
+    beside a stream of each robot's bytes (10 columns per joint, 480 B for the Puma) from memory,
+    against the same code reading one block again and again (in L1: no stream). A ratio of 1
+    would mean the memory reads hide behind the arithmetic; the batches over robots above pay
+    the same kind of cost."""
     numba.set_num_threads(1)
     K = len(kernels.layout.BODY) * robot.n
     for N in sizes:
@@ -427,7 +428,7 @@ def machine_floor_rows(robot, sizes=(10_000, 100_000), reps=4):
         a, b = (min(t[k]) / N * 1e9 for k in ("memory", "L1"))
         print(
             f"{f'stream {K * 8} B beside, {N:,}':28s} {a:10.0f} ns {b:10.0f} ns {a / b:8.2f}x of "
-            f"the same arithmetic from L1 (the machine's floor for the robots rows; spread "
+            f"the same arithmetic from L1 (arithmetic only, hardware prefetch; spread "
             f"{spread(t['memory'])}, {spread(t['L1'])})"
         )
     numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
@@ -443,7 +444,7 @@ def main():
     cpp_table(robot, rng)
     closed_form_row(rng)
     batch_params_rows(robot, rng)
-    machine_floor_rows(robot)
+    stream_rows(robot)
     print(f"{'what':28s} {'fruitarm':>13s} {'pinocchio':>13s} {'ratio':>9s}")
     n1_rows(robot, model, q, "fresh")
     batch_rows(robot, model, rng, "fresh")
