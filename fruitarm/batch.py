@@ -36,10 +36,11 @@ __all__ = [
 #: (kg), centre of mass in the link frame (m), inertia about the centre of mass in the link frame
 #: (kg m^2) in the Toolbox's order.
 PARAM_NAMES = ("m", "rx", "ry", "rz", "Ixx", "Iyy", "Izz", "Ixy", "Iyz", "Ixz")
-# the table column of each of PARAM_NAMES (the inertia's upper triangle)
-_PARAM_COLUMNS: tuple[int, ...] = (lay.MASS, lay.COM, lay.COM + 1, lay.COM + 2) + tuple(
-    lay.INER + k
-    for k in (0, 4, 8, 1, 5, 2)  # Ixx, Iyy, Izz, Ixy, Iyz, Ixz
+# the table column of each of PARAM_NAMES: the inertia's Ixx, Iyy, Izz, Ixy, Iyz, Ixz are its
+# upper triangle's entries 0, 4, 8, 1, 5, 2 (row-major)
+_INER_ENTRIES = (0, 4, 8, 1, 5, 2)
+_PARAM_COLUMNS = (lay.MASS, lay.COM, lay.COM + 1, lay.COM + 2) + tuple(
+    lay.INER + k for k in _INER_ENTRIES
 )
 
 
