@@ -42,6 +42,7 @@ __all__ = [
 
 B = BLOCK  # samples per block (lanes)
 NMAX = 16  # joints up to which a batch runs in lanes (the scratch, on the stack: ~0.1 MB)
+LINE = 8  # float64 per 64-byte cache line: one prefetch each
 AHEAD = 2  # blocks ahead that :func:`ahead` prefetches (1, 2, 4, 8 measured alike)
 BIG = 1e5  # |angle| (rad) above which sin/cos are the C library's (the reduction's range)
 _jit = njit(cache=True, nogil=True, error_model="numpy")
@@ -123,7 +124,7 @@ def _ahead(V, i0, j):
         b = i0 // B + AHEAD
         if b < V.shape[0]:
             start = ((b * V.shape[1] + j) * V.shape[2]) * B
-            for off in range(0, V.shape[2] * B, 8):
+            for off in range(0, V.shape[2] * B, LINE):
                 _prefetch(V, start + off)
 
     return go

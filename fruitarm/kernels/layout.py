@@ -112,8 +112,7 @@ MIRROR: tuple[tuple[int, int], ...] = (
 #: tables: the mass, the centre of mass and the inertia's upper triangle (:data:`BODY`); the
 #: lengths (:data:`LENGTHS`) and the armature and friction (:data:`MOTOR`) in tables of their
 #: own, held only for robots that differ in them (robots that share them read the robot's).
-BODY: tuple[int, ...] = (MASS, COM, COM + 1, COM + 2, INER, INER + 1, INER + 2, INER + 4)
-BODY = BODY + (INER + 5, INER + 8)
+BODY: tuple[int, ...] = (MASS, COM, COM + 1, COM + 2) + tuple(INER + e for e in (0, 1, 2, 4, 5, 8))
 LENGTHS: tuple[int, ...] = (A, D)
 MOTOR: tuple[int, ...] = (ARM, VISC, TCP, TCM)
 
