@@ -21,10 +21,16 @@ from numba.extending import intrinsic, overload
 
 from ._dynamics import nonfinite
 from ._stack import stack, stack3
-from .layout import BLOCK, BODY, LANE, LENGTHS, MIRROR, MOTOR, OFF, PRIS, THETA
+from .layout import BLOCK, BODY, COM, LANE, LENGTHS, MIRROR, MOTOR, OFF, PRIS, THETA
 
 __all__ = [
     "ahead",
+    "ALL",
+    "GRAVITY_HALVES",
+    "HALVES",
+    "NONE",
+    "pieces",
+    "THIRDS",
     "angles",
     "B",
     "BIG",
@@ -43,7 +49,22 @@ __all__ = [
 B = BLOCK  # samples per block (lanes)
 NMAX = 16  # joints up to which a batch runs in lanes (the scratch, on the stack: ~0.1 MB)
 LINE = 8  # float64 per 64-byte cache line: one prefetch each
-AHEAD = 2  # blocks ahead that :func:`ahead` prefetches (1, 2, 4, 8 measured alike)
+AHEAD = 2  # blocks ahead that :func:`ahead` prefetches (1 and 2 alike; 4: 1.55x at 100,000)
+ALL = (0, 1 << 20)  # every line of a joint's columns (:func:`ahead`)
+
+
+def pieces(lines, k):
+    """``lines`` (a joint's lines) cut into k consecutive (lo, hi) pieces for :func:`ahead`."""
+    return tuple((i * lines // k, (i + 1) * lines // k) for i in range(k))
+
+
+#: A joint's body lines (:data:`.layout.BODY`, 20) in the pieces the passes of a kernel
+#: prefetch: rne's outward and inward passes; accel's outward, inward and mass-matrix passes;
+#: gravload's two passes, which read the mass and centre of mass only (the first 8 lines).
+HALVES = pieces(len(BODY) * BLOCK // LINE, 2)
+THIRDS = pieces(len(BODY) * BLOCK // LINE, 3)
+GRAVITY_HALVES = pieces((BODY.index(COM + 2) + 1) * BLOCK // LINE, 2)
+NONE = (0, 0)
 BIG = 1e5  # |angle| (rad) above which sin/cos are the C library's (the reduction's range)
 _jit = njit(cache=True, nogil=True, error_model="numpy")
 _inline = njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -107,25 +128,31 @@ def _prefetch(_typingctx, arr, index):
     return types.void(arr, index), codegen
 
 
-def ahead(V, i0, j):  # pragma: no cover - replaced by the overload below inside numba
-    """Prefetch joint ``j``'s columns of the lane table's block :data:`AHEAD` blocks after the one
-    at ``i0`` (nothing for a table ``P``). The hardware's own prefetch does not keep a lane
-    table's stream ahead of the arithmetic: 10,000 Puma robots' rne took 1.24-1.55x one robot's
-    time per sample without this, 1.09-1.18x with it (same runs, issue 21)."""
+def ahead(V, i0, j, lines):  # pragma: no cover - replaced by the overload below inside numba
+    """Prefetch lines ``lines = (lo, hi)`` (of :data:`LINE` float64 each; clipped to the joint's)
+    of joint ``j``'s columns in the lane table's block :data:`AHEAD` blocks after the one at
+    ``i0`` (nothing for a table ``P``). The hardware's own prefetch does not keep a lane table's
+    stream ahead of the arithmetic: 10,000 Puma robots' rne took 1.24-1.55x one robot's time
+    per sample without this, 1.09-1.18x with it (same runs, issue 21). A joint's lines are
+    prefetched in pieces (for rne half in the outward pass, half in the inward one): 100,000
+    robots' rne took 1.40-1.50x one robot's time with all of a joint's 20 lines at once,
+    1.26-1.28x in two pieces (3 interleaved runs each). Our reading: a burst of 20 misses is
+    more than the core keeps in flight (its line fill buffers), so the burst's tail waits."""
     raise NotImplementedError
 
 
 @overload(ahead, inline="always")
-def _ahead(V, i0, j):
+def _ahead(V, i0, j, lines):
     if V.ndim == 2:
-        return lambda V, i0, j: None
+        return lambda V, i0, j, lines: None
 
-    def go(V, i0, j):
+    def go(V, i0, j, lines):
         b = i0 // B + AHEAD
         if b < V.shape[0]:
             start = ((b * V.shape[1] + j) * V.shape[2]) * B
-            for off in range(0, V.shape[2] * B, LINE):
-                _prefetch(V, start + off)
+            top = (V.shape[2] * B) // LINE
+            for line in range(lines[0], min(lines[1], top)):
+                _prefetch(V, start + line * LINE)
 
     return go
 

@@ -14,6 +14,10 @@ from numba import njit
 
 from ._dynamics import trig, wrench_in
 from ._lanes import (
+    ALL,
+    HALVES,
+    NONE,
+    THIRDS,
     B,
     ahead,
     angles,
@@ -37,17 +41,18 @@ _inline = njit(cache=True, nogil=True, error_model="numpy", inline="always")
 
 
 @_inline
-def inertia_block(P, V, L, W, i0, Q, S, C, ws, st, M):
+def inertia_block(P, V, L, W, i0, Q, S, C, ws, st, M, first, then):
     """``M(q)`` (n, n, B) of a block, upper triangle (rows <= columns): :func:`fruitarm.kernels.
     _mass.inertia_one` lane by lane; ``ws`` (n, 9, B) and ``st`` (16, B) scratch (the composite
     body: mass, h, J; then f, n); ``S``, ``C`` (n + 1, B) as :func:`._soa_rne.scratch` makes
-    them."""
+    them. ``first``, ``then``: the lines of each joint's body columns its first (outward) and
+    second (inward) loops prefetch (:func:`._lanes.ahead`)."""
     n = P.shape[0]
     for j in range(n):
         pris = P[j, PRIS] != 0.0
         off, sa, ca = P[j, OFF], P[j, SA], P[j, CA]
-        ahead(V, i0, j)
-        ahead(L, i0, j)
+        ahead(V, i0, j, first)
+        ahead(L, i0, j, ALL)
         for k in range(B):
             dq, dd = Q[j, k] + off, pv(L, j, D, i0, k)  # both read: a select, not a branch
             d = dq if pris else dd
@@ -60,6 +65,8 @@ def inertia_block(P, V, L, W, i0, Q, S, C, ws, st, M):
         ca1 = P[j + 1, CA] if not last else 1.0
         sa1 = P[j + 1, SA] if not last else 0.0
         zy, zz = P[j, SA], P[j, CA]
+        ahead(V, i0, j, then)
+        ahead(W, i0, j, ALL)
         pris = P[j, PRIS] != 0.0
         for k in range(B):
             mc, hx, hy, hz = st[0, k], st[1, k], st[2, k], st[3, k]
@@ -138,7 +145,7 @@ def inertia(P, V, L, W, base, q, out):
         i0 = b * B
         angles(P, q, i0, sq, X, S, C)
         block(q, i0, sq, X)
-        inertia_block(P, V, L, W, base + i0, X, S, C, ws, st, M)
+        inertia_block(P, V, L, W, base + i0, X, S, C, ws, st, M, HALVES[0], HALVES[1])
         for r in range(n):
             for c in range(n):
                 rr, cc = min(r, c), max(r, c)
@@ -233,12 +240,12 @@ def accel(P, V, L, W, base, q, qd, tau, g, out):
         block(q, i0, sq, X)
         block(qd, i0, sv, QD)
         block(tau, i0, st_, U)
-        outward(P, V, L, base + i0, X, S, C, QD, Z, g[0], g[1], g[2], st, ws)
-        inward(P, V, W, base + i0, S, C, ws, st, T, QD, Z, True)  # friction; Z: no armature term
+        outward(P, V, L, base + i0, X, S, C, QD, Z, g[0], g[1], g[2], st, ws, THIRDS[0])
+        inward(P, V, W, base + i0, S, C, ws, st, T, QD, Z, True, THIRDS[1])  # Z: no armature
         for j in range(n):
             for k in range(B):
                 T[j, k] = U[j, k] - T[j, k]
-        inertia_block(P, V, L, W, base + i0, X, S, C, ws, st, M)
+        inertia_block(P, V, L, W, base + i0, X, S, C, ws, st, M, NONE, THIRDS[2])
         if cholesky_block(M, T, Lc, Ld, acc, 1e-14, scale) == 0:
             store(T, i0, out)
             continue

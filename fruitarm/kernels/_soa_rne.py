@@ -12,6 +12,9 @@ from numba import njit
 from ..friction import QD_REST
 from ._dynamics import gravity_core, rne_sample, trig, wrench_in
 from ._lanes import (
+    ALL,
+    GRAVITY_HALVES,
+    HALVES,
     NMAX,
     B,
     ahead,
@@ -52,9 +55,10 @@ def scratch(m):
 
 
 @_inline
-def outward(P, V, L, i0, Q, S, C, QD, QDD, gx, gy, gz, st, ws):
+def outward(P, V, L, i0, Q, S, C, QD, QDD, gx, gy, gz, st, ws, lines):
     """The outward pass of :func:`fruitarm.kernels._dynamics.rne_core` for a block: each link's
-    p*, F and N into ``ws`` (n, 9, B); ``st`` (9, B) scratch (w, wd, vd of the lanes)."""
+    p*, F and N into ``ws`` (n, 9, B); ``st`` (9, B) scratch (w, wd, vd of the lanes); ``lines``
+    the lines of each joint's body columns it prefetches (:func:`._lanes.ahead`)."""
     n = P.shape[0]
     for k in range(B):
         for r in range(6):
@@ -63,8 +67,8 @@ def outward(P, V, L, i0, Q, S, C, QD, QDD, gx, gy, gz, st, ws):
     for j in range(n):
         ca, sa, off = P[j, CA], P[j, SA], P[j, OFF]
         pris = P[j, PRIS] != 0.0
-        ahead(V, i0, j)
-        ahead(L, i0, j)
+        ahead(V, i0, j, lines)
+        ahead(L, i0, j, ALL)
         for k in range(B):
             wx, wy, wz = st[0, k], st[1, k], st[2, k]
             ax, ay, az = st[3, k], st[4, k], st[5, k]
@@ -128,7 +132,7 @@ def outward(P, V, L, i0, Q, S, C, QD, QDD, gx, gy, gz, st, ws):
 
 
 @_inline
-def inward(P, V, W, i0, S, C, ws, st, T, QD, QDD, motor):
+def inward(P, V, W, i0, S, C, ws, st, T, QD, QDD, motor, lines):
     """The inward pass (:func:`fruitarm.kernels._dynamics.inward`) for a block: joint torques
     into ``T`` (n, B); ``st`` (6, B) scratch (f, n of the lanes); ``S``, ``C`` (n + 1, B) with
     row n (0, 1) (see :func:`scratch`).
@@ -136,7 +140,8 @@ def inward(P, V, W, i0, S, C, ws, st, T, QD, QDD, motor):
     With ``motor`` each torque gets ``armature QDD`` and the friction ``visc QD + Tc(sign QD)``
     (Coulomb 0 at rest, ``|qd| <= QD_REST``), added as the scalar ``rne_sample`` and
     ``friction_one`` add them. They are in this loop, not one of their own: a loop that small is
-    unrolled over its 16 lanes first and then runs a joint at a time."""
+    unrolled over its 16 lanes first and then runs a joint at a time. ``lines``: as
+    :func:`outward`'s."""
     n = P.shape[0]
     for k in range(B):
         for r in range(6):
@@ -147,6 +152,8 @@ def inward(P, V, W, i0, S, C, ws, st, T, QD, QDD, motor):
         sa1 = P[j + 1, SA] if not last else 0.0
         pris = P[j, PRIS] != 0.0
         saj, caj = P[j, SA], P[j, CA]
+        ahead(V, i0, j, lines)
+        ahead(W, i0, j, ALL)
         for k in range(B):
             fx, fy, fz = st[0, k], st[1, k], st[2, k]
             nx, ny, nz = st[3, k], st[4, k], st[5, k]
@@ -193,8 +200,8 @@ def rne(P, V, L, W, base, q, qd, qdd, g, motor, out):
         block(q, i0, sq, X)  # the joint variables (a prismatic joint's d = q + offset)
         block(qd, i0, sv, QD)
         block(qdd, i0, sa, QDD)
-        outward(P, V, L, base + i0, X, S, C, QD, QDD, g[0], g[1], g[2], st, ws)
-        inward(P, V, W, base + i0, S, C, ws, st, T, QD, QDD, motor)
+        outward(P, V, L, base + i0, X, S, C, QD, QDD, g[0], g[1], g[2], st, ws, HALVES[0])
+        inward(P, V, W, base + i0, S, C, ws, st, T, QD, QDD, motor, HALVES[1])
         store(T, i0, out)
     cs, w1, Pi = np.empty((n, 2)), np.empty((n, 9)), np.empty(P.shape)
     for i in range(nb * B, N):  # the rest: the scalar code
@@ -214,16 +221,17 @@ def rne(P, V, L, W, base, q, qd, qdd, g, motor, out):
 
 
 @_inline
-def gravity_block(P, V, L, i0, Q, S, C, gx, gy, gz, st, ws):
-    """The outward pass of :func:`fruitarm.kernels._dynamics.gravity_core` for a block."""
+def gravity_block(P, V, L, i0, Q, S, C, gx, gy, gz, st, ws, lines):
+    """The outward pass of :func:`fruitarm.kernels._dynamics.gravity_core` for a block; ``lines``
+    as :func:`outward`'s."""
     n = P.shape[0]
     for k in range(B):
         st[6, k], st[7, k], st[8, k] = gx, gy, gz
     for j in range(n):
         ca, sa, off = P[j, CA], P[j, SA], P[j, OFF]
         pris = P[j, PRIS] != 0.0
-        ahead(V, i0, j)
-        ahead(L, i0, j)
+        ahead(V, i0, j, lines)
+        ahead(L, i0, j, ALL)
         for k in range(B):
             vx, vy, vz = st[6, k], st[7, k], st[8, k]
             ct, stj = C[j, k], S[j, k]
@@ -253,8 +261,9 @@ def gravload(P, V, L, W, base, q, g, out):
         i0 = b * B
         angles(P, q, i0, sq, X, S, C)
         block(q, i0, sq, X)
-        gravity_block(P, V, L, base + i0, X, S, C, g[0], g[1], g[2], st, ws)
-        inward(P, V, P, base + i0, S, C, ws, st, T, X, X, False)  # no motor terms: P's
+        gravity_block(P, V, L, base + i0, X, S, C, g[0], g[1], g[2], st, ws, GRAVITY_HALVES[0])
+        # no motor terms: P's
+        inward(P, V, P, base + i0, S, C, ws, st, T, X, X, False, GRAVITY_HALVES[1])
         store(T, i0, out)
     cs, w1, Pi = np.empty((n, 2)), np.empty((n, 9)), np.empty(P.shape)
     for i in range(nb * B, N):
