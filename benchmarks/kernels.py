@@ -347,12 +347,13 @@ def closed_form_row(rng, N=10_000):
 
 def batch_params_rows(robot, rng, sizes=(1_000, 10_000, 100_000)):
     """Per-sample time of N different robots in one call (masses etc. +-20 %) against N samples
-    of one robot, one thread, best of interleaved repeats. Each robot's kernels read 10 columns
+    of one robot, one thread, best of 11 interleaved rounds (and the median of each round's own
+    ratio, which a load that comes and goes moves less). Each robot's kernels read 10 columns
     per joint (mass, centre of mass, the inertia's upper triangle; the lengths, motor inertia
     and friction are the robot's): 480 B for the Puma, one contiguous stream (the lane table,
-    prefetched two blocks ahead). At N = 1,000 the tables stay in the core's cache; at 10,000
-    and more they stream from memory, which the last line measures (numpy summing the table:
-    the best one core reads it)."""
+    prefetched two blocks ahead, a joint's lines in pieces spread over the kernel's passes). At
+    N = 1,000 the tables stay in the core's cache; at 10,000 and more they stream from memory,
+    which the last line measures (numpy summing the table: the best one core reads it)."""
     numba.set_num_threads(1)
     for N in sizes:
         p = bt.robot_params(robot) * rng.uniform(0.8, 1.2, (N, robot.n, 10))
@@ -370,11 +371,13 @@ def batch_params_rows(robot, rng, sizes=(1_000, 10_000, 100_000)):
         }
         for name, (one, many) in pairs.items():
             one(), many()  # compiled and the pages touched before the clock runs
-            t = best_interleaved({"one": one, "many": many}, 7, every=True)
+            t = best_interleaved({"one": one, "many": many}, 11, every=True)
             a, b = (min(t[k]) / N * 1e9 for k in ("many", "one"))
+            paired = float(np.median(np.divide(t["many"], t["one"])))  # each round's own ratio
             print(
                 f"{f'{name} {N:,} robots, 1thr':28s} {a:10.0f} ns {b:10.0f} ns {a / b:8.2f}x of "
-                f"one robot (spread {spread(t['many'])}, {spread(t['one'])})"
+                f"one robot (median of the rounds' own ratios {paired:.2f}x; spread "
+                f"{spread(t['many'])}, {spread(t['one'])})"
             )
     T = batch.body  # the lane table: one contiguous stream
     t = best_interleaved({"sum": T.sum}, 7)["sum"]
