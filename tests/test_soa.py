@@ -188,6 +188,11 @@ def test_the_table_holds_the_inertias_upper_triangle_so_lanes_and_scalar_code_ag
     np.testing.assert_array_equal(a[2 * B :], b[2 * B :])
 
 
+def _covered(pieces):
+    """The lines that prefetch pieces ``(lo, hi)`` cover, in the order they cover them."""
+    return [line for lo, hi in pieces for line in range(lo, hi)]
+
+
 @settings(max_examples=50, deadline=None)
 @given(lines=st.integers(0, 200), k=st.integers(1, 8))
 def test_prefetch_pieces_cover_a_joints_lines_once_in_order(lines, k):
@@ -195,7 +200,7 @@ def test_prefetch_pieces_cover_a_joints_lines_once_in_order(lines, k):
 
     got = _lanes.pieces(lines, k)
     assert len(got) == k
-    assert [line for lo, hi in got for line in range(lo, hi)] == list(range(lines))
+    assert _covered(got) == list(range(lines))
 
 
 def test_the_passes_of_each_kernel_prefetch_every_line_they_read():
@@ -203,10 +208,7 @@ def test_the_passes_of_each_kernel_prefetch_every_line_they_read():
     gravload's two the lines of the mass and centre of mass (the first four columns)."""
     from fruitarm.kernels import _lanes
 
-    def covered(parts):
-        return [line for lo, hi in parts for line in range(lo, hi)]
-
     body = len(lay.BODY) * B // _lanes.LINE
-    assert covered(_lanes.HALVES) == covered(_lanes.THIRDS) == list(range(body))
+    assert _covered(_lanes.HALVES) == _covered(_lanes.THIRDS) == list(range(body))
     assert lay.BODY[:4] == (lay.MASS, lay.COM, lay.COM + 1, lay.COM + 2)
-    assert covered(_lanes.GRAVITY_HALVES) == list(range(4 * B // _lanes.LINE))
+    assert _covered(_lanes.GRAVITY_HALVES) == list(range(4 * B // _lanes.LINE))
