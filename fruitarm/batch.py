@@ -52,7 +52,9 @@ class RobotBatch(NamedTuple):
     column not held per robot. ``body`` (nb, n, 10, B): each robot's mass, centre of mass and
     the inertia's upper triangle (columns :data:`fruitarm.kernels.layout.BODY`) as a lane table
     (:func:`fruitarm.kernels.layout.lanes`: B = 16 robots per contiguous block, so a call streams
-    them from memory as one sequence, prefetched two blocks ahead). ``lengths`` (nb, n, 2, B):
+    them from memory as one sequence, prefetched two blocks ahead); (nb, n, 7, B), the first
+    :data:`~fruitarm.kernels.layout.DIAGONAL` columns, when no robot has a product of inertia
+    (the kernels read them as 0: 336 B per Puma robot, not 480). ``lengths`` (nb, n, 2, B):
     each robot's D-H a and d (:data:`~fruitarm.kernels.layout.LENGTHS`), ``motors`` (nb, n, 4,
     B): its armature and friction (:data:`~fruitarm.kernels.layout.MOTOR`); each None when the
     robots share the robot's (:func:`batch_params` without ``a``, ``d``: 10 columns per joint and
@@ -75,7 +77,9 @@ class RobotBatch(NamedTuple):
         """The (n, NCOL, N) tables of the robots, ``V[:, :, i]`` robot i's
         :func:`fruitarm.kernels.params` table (a new array)."""
         V = np.repeat(kernels.params(self.robot)[0][None], self.N, axis=0)
-        V[:, :, list(lay.BODY)] = lay.unlanes(self.body, self.N)
+        body, K = list(lay.BODY), self.body.shape[2]
+        V[:, :, body[:K]] = lay.unlanes(self.body, self.N)
+        V[:, :, body[K:]] = 0.0  # a table of DIAGONAL columns: no products of inertia
         for cols, T in ((lay.LENGTHS, self.lengths), (lay.MOTOR, self.motors)):
             if T is not None:
                 V[:, :, list(cols)] = lay.unlanes(T, self.N)
@@ -115,14 +119,18 @@ class RobotBatch(NamedTuple):
 def _tables(robot, V) -> RobotBatch:
     """The :class:`RobotBatch` of ``robot`` and N robots' (N, n, NCOL) tables ``V``; the lengths
     and the motors held only when a robot's differ from ``robot``'s (which the kernels then
-    read)."""
+    read). The body table holds only the first :data:`~fruitarm.kernels.layout.DIAGONAL`
+    columns when every product of inertia is zero."""
     P = kernels.params(robot)[0]
 
     def own(cols):
         X = V[:, :, list(cols)]
         return lay.lanes(X, lay.BLOCK) if np.any(X != P[:, list(cols)]) else None
 
-    body = lay.lanes(V[:, :, list(lay.BODY)], lay.BLOCK)
+    cols = list(lay.BODY)
+    if not np.any(V[:, :, cols[lay.DIAGONAL :]]):
+        cols = cols[: lay.DIAGONAL]
+    body = lay.lanes(V[:, :, cols], lay.BLOCK)
     return RobotBatch(robot, body, own(lay.LENGTHS), own(lay.MOTOR), V.shape[0])
 
 
@@ -222,15 +230,17 @@ def _check(batch, P) -> tuple[int, int]:
     if not isinstance(N, int | np.integer) or N < 1:
         raise ValueError(f"a RobotBatch holds at least one robot, got N = {N!r}")
     nb = -(-int(N) // lay.BLOCK)
-    tables = (("body", lay.BODY), ("lengths", lay.LENGTHS), ("motors", lay.MOTOR))
-    for name, cols in tables:
-        T, K = getattr(batch, name), len(cols)
+    body = (len(lay.BODY), lay.DIAGONAL)  # all columns, or no products of inertia
+    tables = (("body", body), ("lengths", (len(lay.LENGTHS),)), ("motors", (len(lay.MOTOR),)))
+    for name, widths in tables:
+        T = getattr(batch, name)
         if T is None and name != "body":
             continue
-        want = (nb, n, K, lay.BLOCK)
         ok = isinstance(T, np.ndarray) and T.dtype == np.float64 and T.flags.c_contiguous
-        if not ok or T.shape != want:
+        wants = [(nb, n, K, lay.BLOCK) for K in widths]
+        if not ok or T.shape not in wants:
             got = T.shape if isinstance(T, np.ndarray) else type(T).__name__
+            want = " or ".join(map(str, wants))
             raise ValueError(
                 f"batch.{name} must be a C-contiguous float64 lane table of shape {want} "
                 f"for {N} robots of {n} joints, got {got} (build it with batch_params)"

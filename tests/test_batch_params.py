@@ -188,6 +188,40 @@ def test_take_picks_and_repeats_robots():
         batch.take([])
 
 
+def test_a_batch_without_products_of_inertia_holds_their_columns_as_zeros_it_does_not_read():
+    """The Puma's inertias are diagonal, and so are a +-20 % Monte Carlo's: the body table holds
+    the first DIAGONAL columns (336 B per robot, not 480), and the kernels read the products as
+    0, bit for bit as from a table that holds them as zeros. One product anywhere: all columns."""
+    lay = kernels.layout
+    robot = fa.puma560()
+    rng = np.random.default_rng(3)
+    N = 53  # three blocks of 16 and five samples for the scalar code
+    p = np.tile(bt.robot_params(robot), (N, 1, 1)) * rng.uniform(0.8, 1.2, (N, 6, 10))
+    narrow = bt.batch_params(robot, p)
+    assert narrow.body.shape == (4, 6, lay.DIAGONAL, lay.BLOCK)
+    zeros = np.zeros((4, 6, len(lay.BODY) - lay.DIAGONAL, lay.BLOCK))
+    wide = narrow._replace(body=np.ascontiguousarray(np.concatenate([narrow.body, zeros], 2)))
+    q, qd, qdd = rng.uniform(-2, 2, (3, N, 6))
+    for f, args in (
+        (bt.rne_batch_params, (q, qd, qdd)),
+        (bt.gravload_batch_params, (q,)),
+        (bt.inertia_batch_params, (q,)),
+        (bt.accel_batch_params, (q, qd, qdd)),
+    ):
+        got = f(narrow, *args)
+        assert np.array_equal(got, f(wide, *args)), f.__name__
+        assert np.array_equal(got[N - 1], f(narrow.take([N - 1]), *(x[N - 1 :] for x in args))[0])
+    assert np.array_equal(narrow.V, wide.V)
+    p[50, 2, 9] = 1e-3  # robot 50's Ixz of link 3
+    full = bt.batch_params(robot, p)
+    assert full.body.shape == (4, 6, len(lay.BODY), lay.BLOCK)
+    iner = full.V[2, lay.INER : lay.INER + 9, 50].reshape(3, 3)
+    assert iner[0, 2] == iner[2, 0] == 1e-3
+    tensors = full.V[:, lay.INER : lay.INER + 9, 50].reshape(6, 3, 3)
+    ri = robot.replace(mass=p[50, :, 0], com=p[50, :, 1:4], link_inertia=tensors)
+    assert _rel(bt.rne_batch_params(full, q, qd, qdd)[50], ri.rne(q[50], qd[50], qdd[50])) <= 1e-14
+
+
 def test_a_hand_built_batch_whose_tables_do_not_fit_is_refused():
     """The kernels read a batch's tables unchecked: a RobotBatch whose tables do not fit its
     robot and N is refused before any is read."""
@@ -203,6 +237,7 @@ def test_a_hand_built_batch_whose_tables_do_not_fit_is_refused():
         "a list": batch._replace(body=batch.body.tolist()),
         "motors short": batch._replace(motors=batch.body[:, :, :3].copy()),
         "lengths wide": batch._replace(lengths=batch.body[:, :, :4].copy()),
+        "body of 8 columns": batch._replace(body=np.zeros(batch.body.shape[:2] + (8, 16))),
     }
     for b in bad.values():
         with pytest.raises(ValueError, match="RobotBatch holds at least one|lane table"):

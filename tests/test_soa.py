@@ -194,21 +194,26 @@ def _covered(pieces):
 
 
 @settings(max_examples=50, deadline=None)
-@given(lines=st.integers(0, 200), k=st.integers(1, 8))
-def test_prefetch_pieces_cover_a_joints_lines_once_in_order(lines, k):
+@given(top=st.integers(0, 200), k=st.integers(1, 8), cap=st.integers(0, 300))
+def test_prefetch_pieces_cover_a_joints_lines_once_in_order(top, k, cap):
     from fruitarm.kernels import _lanes
 
-    got = _lanes.pieces(lines, k)
-    assert len(got) == k
-    assert _covered(got) == list(range(lines))
+    got = [_lanes.span((i, k, cap), top) for i in range(k)]
+    assert _covered(got) == list(range(min(cap, top)))
 
 
 def test_the_passes_of_each_kernel_prefetch_every_line_they_read():
-    """rne's two passes and accel's three prefetch all 20 lines of a joint's body columns,
-    gravload's two the lines of the mass and centre of mass (the first four columns)."""
+    """rne's two passes and accel's three prefetch all the lines of a joint's body columns (20,
+    or 14 in a table without the products of inertia), gravload's two the lines of the mass and
+    centre of mass (the first four columns)."""
     from fruitarm.kernels import _lanes
 
-    body = len(lay.BODY) * B // _lanes.LINE
-    assert _covered(_lanes.HALVES) == _covered(_lanes.THIRDS) == list(range(body))
+    for K in (len(lay.BODY), lay.DIAGONAL):
+        top = K * B // _lanes.LINE
+        for pieces in (_lanes.HALVES, _lanes.THIRDS):
+            assert _covered([_lanes.span(p, top) for p in pieces]) == list(range(top))
+        gravity = [_lanes.span(p, top) for p in _lanes.GRAVITY_HALVES]
+        assert _covered(gravity) == list(range(4 * B // _lanes.LINE))
+    assert _lanes.span(_lanes.NONE, 20) == (0, 0) and _lanes.span(_lanes.ALL, 20) == (0, 20)
     assert lay.BODY[:4] == (lay.MASS, lay.COM, lay.COM + 1, lay.COM + 2)
-    assert _covered(_lanes.GRAVITY_HALVES) == list(range(4 * B // _lanes.LINE))
+    assert lay.BODY[lay.DIAGONAL :] == (lay.INER + 1, lay.INER + 2, lay.INER + 5)

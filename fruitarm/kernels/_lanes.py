@@ -21,7 +21,7 @@ from numba.extending import intrinsic, overload
 
 from ._dynamics import nonfinite
 from ._stack import stack, stack3
-from .layout import BLOCK, BODY, COM, LANE, LENGTHS, MIRROR, MOTOR, OFF, PRIS, THETA
+from .layout import BLOCK, BODY, COM, DIAGONAL, LANE, LENGTHS, MIRROR, MOTOR, OFF, PRIS, THETA
 
 __all__ = [
     "ahead",
@@ -38,10 +38,10 @@ __all__ = [
     "NMAX",
     "NONE",
     "nonfinite",
-    "pieces",
     "pv",
     "robot_of",
     "sincos",
+    "span",
     "store",
     "THIRDS",
 ]
@@ -50,21 +50,17 @@ B = BLOCK  # samples per block (lanes)
 NMAX = 16  # joints up to which a batch runs in lanes (the scratch, on the stack: ~0.1 MB)
 LINE = 8  # float64 per 64-byte cache line: one prefetch each
 AHEAD = 2  # blocks ahead that :func:`ahead` prefetches (1 and 2 alike; 4: 1.55x at 100,000)
-ALL = (0, 1 << 20)  # every line of a joint's columns (:func:`ahead`)
+EVERY = 1 << 20  # no cap on a piece's lines (:func:`span`)
+ALL = (0, 1, EVERY)  # every line of a joint's columns (:func:`ahead`)
+NONE = (0, 1, 0)  # no line
 
-
-def pieces(lines, k):
-    """``lines`` (a joint's lines) cut into k consecutive (lo, hi) pieces for :func:`ahead`."""
-    return tuple((i * lines // k, (i + 1) * lines // k) for i in range(k))
-
-
-#: A joint's body lines (:data:`.layout.BODY`, 20) in the pieces the passes of a kernel
-#: prefetch: rne's outward and inward passes; accel's outward, inward and mass-matrix passes;
-#: gravload's two passes, which read the mass and centre of mass only (the first 8 lines).
-HALVES = pieces(len(BODY) * BLOCK // LINE, 2)
-THIRDS = pieces(len(BODY) * BLOCK // LINE, 3)
-GRAVITY_HALVES = pieces((BODY.index(COM + 2) + 1) * BLOCK // LINE, 2)
-NONE = (0, 0)
+#: A joint's body lines (:data:`.layout.BODY`: 20, or 14 in a table of :data:`.layout.DIAGONAL`
+#: columns) in the pieces the passes of a kernel prefetch (:func:`span`): rne's outward and
+#: inward passes; accel's outward, inward and mass-matrix passes; gravload's two passes, which
+#: read the mass and centre of mass only (the first 8 lines).
+HALVES = tuple((i, 2, EVERY) for i in range(2))
+THIRDS = tuple((i, 3, EVERY) for i in range(3))
+GRAVITY_HALVES = tuple((i, 2, (BODY.index(COM + 2) + 1) * BLOCK // LINE) for i in range(2))
 BIG = 1e5  # |angle| (rad) above which sin/cos are the C library's (the reduction's range)
 _jit = njit(cache=True, nogil=True, error_model="numpy")
 _inline = njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -104,9 +100,18 @@ def pv(V, j, c, i0, k):  # pragma: no cover - replaced by the overload below ins
 def _pv(V, j, c, i0, k):
     if V.ndim == 2:
         return lambda V, j, c, i0, k: V[j, c]
+
     # the block's robots are one piece of memory, lane k's at k: a lane loop reads them as one
     # vector, and a batch reads its robots as one stream
-    return lambda V, j, c, i0, k: V[i0 // B, j, LANE[c], k]
+    def read(V, j, c, i0, k):
+        # a table of DIAGONAL columns holds no products of inertia: they read as 0 (the test
+        # folds for the columns every table holds; for the products it is the same for every
+        # lane, so LLVM takes it out of the lane loop)
+        if LANE[c] < DIAGONAL or LANE[c] < V.shape[2]:
+            return V[i0 // B, j, LANE[c], k]
+        return 0.0
+
+    return read
 
 
 @intrinsic
@@ -128,16 +133,27 @@ def _prefetch(_typingctx, arr, index):
     return types.void(arr, index), codegen
 
 
+@_inline
+def span(lines, top):
+    """The ``(lo, hi)`` lines of piece ``lines = (i, k, cap)`` of a joint's ``top`` lines: piece
+    i of k consecutive pieces of its first ``min(cap, top)`` lines."""
+    i, k, cap = lines
+    m = min(cap, top)
+    return i * m // k, (i + 1) * m // k
+
+
 def ahead(V, i0, j, lines):  # pragma: no cover - replaced by the overload below inside numba
-    """Prefetch lines ``lines = (lo, hi)`` (of :data:`LINE` float64 each; clipped to the joint's)
-    of joint ``j``'s columns in the lane table's block :data:`AHEAD` blocks after the one at
-    ``i0`` (nothing for a table ``P``). The hardware's own prefetch does not keep a lane table's
+    """Prefetch the piece ``lines`` (:func:`span`; lines of :data:`LINE` float64) of joint
+    ``j``'s columns in the lane table's block :data:`AHEAD` blocks after the one at ``i0``
+    (nothing for a table ``P``). The hardware's own prefetch does not keep a lane table's
     stream ahead of the arithmetic: 10,000 Puma robots' rne took 1.24-1.55x one robot's time
     per sample without this, 1.09-1.18x with it (same runs, issue 21). A joint's lines are
     prefetched in pieces (for rne half in the outward pass, half in the inward one): 100,000
     robots' rne took 1.40-1.50x one robot's time with all of a joint's 20 lines at once,
     1.26-1.28x in two pieces (3 interleaved runs each). Our reading: a burst of 20 misses is
-    more than the core keeps in flight (its line fill buffers), so the burst's tail waits."""
+    more than the core keeps in flight (its line fill buffers), so the burst's tail waits.
+    The pieces are fractions of the table's own lines, so a table of :data:`.layout.DIAGONAL`
+    columns (14 lines a joint) is cut as evenly as a full one (20)."""
     raise NotImplementedError
 
 
@@ -150,8 +166,8 @@ def _ahead(V, i0, j, lines):
         b = i0 // B + AHEAD
         if b < V.shape[0]:
             start = ((b * V.shape[1] + j) * V.shape[2]) * B
-            top = (V.shape[2] * B) // LINE
-            for line in range(lines[0], min(lines[1], top)):
+            lo, hi = span(lines, (V.shape[2] * B) // LINE)
+            for line in range(lo, hi):
                 _prefetch(V, start + line * LINE)
 
     return go
@@ -177,7 +193,7 @@ def _robot_of(P, V, L, W, i, Pi):
             for c in range(P.shape[1]):
                 Pi[j, c] = P[j, c]
             for c in BODY:
-                Pi[j, c] = V[b, j, LANE[c], k]
+                Pi[j, c] = V[b, j, LANE[c], k] if LANE[c] < V.shape[2] else 0.0
             for c, u in MIRROR:
                 Pi[j, c] = Pi[j, u]
             if lengths:

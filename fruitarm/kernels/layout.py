@@ -28,6 +28,7 @@ __all__ = [
     "COM",
     "CA",
     "D",
+    "DIAGONAL",
     "FIELDS",
     "INER",
     "BLOCK",
@@ -109,10 +110,15 @@ MIRROR: tuple[tuple[int, int], ...] = (
     (INER + 7, INER + 5),
 )
 #: The columns a batch over robots holds per robot (:func:`lanes`), in the order of their lane
-#: tables: the mass, the centre of mass and the inertia's upper triangle (:data:`BODY`); the
-#: lengths (:data:`LENGTHS`) and the armature and friction (:data:`MOTOR`) in tables of their
-#: own, held only for robots that differ in them (robots that share them read the robot's).
-BODY: tuple[int, ...] = (MASS, COM, COM + 1, COM + 2) + tuple(INER + e for e in (0, 1, 2, 4, 5, 8))
+#: tables: the mass, the centre of mass and the inertia's upper triangle (:data:`BODY`: its
+#: diagonal first, its products Ixy, Ixz, Iyz last); the lengths (:data:`LENGTHS`) and the
+#: armature and friction (:data:`MOTOR`) in tables of their own, held only for robots that
+#: differ in them (robots that share them read the robot's).
+BODY: tuple[int, ...] = (MASS, COM, COM + 1, COM + 2) + tuple(INER + e for e in (0, 4, 8, 1, 2, 5))
+#: How many of :data:`BODY`'s columns a body table holds when every robot's products of inertia
+#: are zero (the Puma's, the designer's arms'): the mass, the centre of mass and the inertia's
+#: diagonal, 336 B per robot of six joints, not 480; the kernels read the products as 0.
+DIAGONAL: int = BODY.index(INER + 8) + 1
 LENGTHS: tuple[int, ...] = (A, D)
 MOTOR: tuple[int, ...] = (ARM, VISC, TCP, TCM)
 
