@@ -9,8 +9,8 @@ matched (1 vs 1, 2 vs 2), best of interleaved rounds with the spread (best-worst
 each round itself a best of 3), results checked equal before timing; beside it the figures the
 issue printed; then the general D-H rne against the Puma's generated closed form (target within
 1.5x). Then rne and accel of N different robots in one call (fruitarm.batch) against N samples of
-one robot, at 1,000, 10,000 and 100,000 robots, and how much of such a stream this machine hides:
-arithmetic alone beside a stream of each robot's bytes, against it with those bytes in L1. Then
+one robot, at 1,000, 10,000 and 100,000 robots, each beside the floor of such a stream on this
+machine: arithmetic alone beside a stream of each robot's bytes, against it with those bytes in L1. Then
 per-call time at N = 1 (argument checks included) of rne, gravload, inertia, accel against pin.rnea
 / computeGeneralizedGravity / crba / aba called from Python, and what limits inertia there (calling
 compiled code, the Python around the kernel, the kernel itself); per-sample rne at N = 100 and
@@ -44,6 +44,7 @@ import fruitarm as fa
 from fruitarm import batch as bt
 from fruitarm import dynamics as dy
 from fruitarm import kernels
+from fruitarm.kernels._lanes import _prefetch
 from fruitarm.pinocchio import to_pinocchio
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -348,17 +349,26 @@ def closed_form_row(rng, N=10_000):
 def batch_params_rows(robot, rng, sizes=(1_000, 10_000, 100_000)):
     """Per-sample time of N different robots in one call (masses etc. +-20 %) against N samples
     of one robot, one thread, best of 11 interleaved rounds (and the median of each round's own
-    ratio, which a load that comes and goes moves less). Each robot's kernels read 10 columns
-    per joint (mass, centre of mass, the inertia's upper triangle; the lengths, motor inertia
-    and friction are the robot's): 480 B for the Puma, one contiguous stream (the lane table,
-    prefetched two blocks ahead, a joint's lines in pieces spread over the kernel's passes). At
-    N = 1,000 the tables stay in the core's cache; at 10,000 and more they stream from memory,
-    which the last line measures (numpy summing the table: the best one core reads it)."""
+    ratio, which a load that comes and goes moves less). Each robot's kernels read 7 columns per
+    joint (mass, centre of mass, the inertia's diagonal: the Puma has no products of inertia;
+    the lengths, motor inertia and friction are the robot's): 336 B for the Puma, one
+    contiguous stream (the lane table, prefetched two blocks ahead, a joint's lines in pieces
+    spread over the kernel's passes). At N = 1,000 the tables stay in the core's cache; at
+    10,000 and more they stream from memory.
+
+    Beside each, in the same rounds, the floor of that stream on this machine (:func:`_floor`):
+    arithmetic alone, as long as one robot's, beside the same bytes per sample from memory with
+    the prefetch spread evenly, against the same code with those bytes in L1. One robot reads no
+    such bytes, so where the floor is above 1 no batch over robots can reach one robot's speed;
+    a batch at the floor's ratio loses nothing to the way it reads its robots. The last line
+    is numpy summing the table: the best one core reads it."""
     numba.set_num_threads(1)
     for N in sizes:
         p = bt.robot_params(robot) * rng.uniform(0.8, 1.2, (N, robot.n, 10))
         batch = bt.batch_params(robot, p)
         q, qd, qdd = rng.uniform(-np.pi, np.pi, (3, N, robot.n))
+        T = batch.body.reshape(batch.body.shape[0], -1, batch.body.shape[3])  # no copy
+        x, out = rng.random(N), np.empty(N)
         pairs = {
             "rne": (
                 lambda: dy.rne(robot, q, qd, qdd),
@@ -371,18 +381,28 @@ def batch_params_rows(robot, rng, sizes=(1_000, 10_000, 100_000)):
         }
         for name, (one, many) in pairs.items():
             one(), many()  # compiled and the pages touched before the clock runs
-            t = best_interleaved({"one": one, "many": many}, 11, every=True)
+            reps = _floor_reps(x, T, out, best_interleaved({"one": one}, 3)["one"])
+            runs = {
+                "one": one,
+                "many": many,
+                "floor": lambda: _floor(x, T, reps, out),
+                "floor L1": lambda: _floor(x, T[:1], reps, out),
+            }
+            t = best_interleaved(runs, 11, every=True)
             a, b = (min(t[k]) / N * 1e9 for k in ("many", "one"))
             paired = float(np.median(np.divide(t["many"], t["one"])))  # each round's own ratio
+            f = min(t["floor"]) / min(t["floor L1"])
+            f_paired = float(np.median(np.divide(t["floor"], t["floor L1"])))
             print(
                 f"{f'{name} {N:,} robots, 1thr':28s} {a:10.0f} ns {b:10.0f} ns {a / b:8.2f}x of "
                 f"one robot (median of the rounds' own ratios {paired:.2f}x; spread "
-                f"{spread(t['many'])}, {spread(t['one'])})"
+                f"{spread(t['many'])}, {spread(t['one'])}); the floor {f:.2f}x (median "
+                f"{f_paired:.2f}x): arithmetic as long beside the same {T.shape[1] * 8} B "
+                "per sample from memory"
             )
-    T = batch.body  # the lane table: one contiguous stream
-    t = best_interleaved({"sum": T.sum}, 7)["sum"]
-    read = T.shape[2] * robot.n * 8  # the bytes per robot the kernels read
-    rate = T.nbytes / t
+    t = best_interleaved({"sum": batch.body.sum}, 7)["sum"]
+    read = T.shape[1] * 8  # the bytes per robot the kernels read
+    rate = batch.body.nbytes / t
     print(
         f"{'reading the robots (memory)':28s} {read / rate * 1e9:10.0f} ns per robot's "
         f"{read} B read ({rate / 1e9:.1f} GB/s: numpy summing the lane table of {batch.N:,} "
@@ -392,49 +412,39 @@ def batch_params_rows(robot, rng, sizes=(1_000, 10_000, 100_000)):
 
 
 @numba.njit(boundscheck=False, error_model="numpy")
-def _stream_beside(x, T, reps, out):
-    """``reps`` dependent multiply-adds per lane on each (K, 16) row of block ``b % len(T)`` of
-    ``T``: the arithmetic of a kernel beside a stream of its table (one block: no stream)."""
-    acc = np.empty(16)
+def _floor(x, T, reps, out):
+    """Arithmetic alone (``reps`` dependent multiply-adds per lane and column, none on ``T``)
+    beside a stream of ``T`` (nb, C, 16), one block per 16 samples (block ``b % nb``: with one
+    block, the same bytes from L1), each value read once, each column's two lines prefetched
+    two blocks ahead as the column comes up (spread evenly over the block's arithmetic, the
+    best a kernel can do: a burst of 10 lines or more was slower on this VM)."""
+    acc, s = np.empty(16), np.zeros(16)
+    nb, C = T.shape[0], T.shape[1]
     for b in range(x.shape[0] // 16):
-        t = b % T.shape[0]
+        t = b % nb
         for k in range(16):
             acc[k] = x[b * 16 + k]
-        for c in range(T.shape[1]):
+        for c in range(C):
+            if nb > 1:
+                at = (((b + 2) % nb) * C + c) * 16
+                _prefetch(T, at)
+                _prefetch(T, at + 8)
             for _ in range(reps):
                 for k in range(16):
-                    acc[k] = acc[k] * 0.9999999 + T[t, c, k]
+                    acc[k] = acc[k] * 0.9999999 + 1e-9
+            for k in range(16):
+                s[k] += T[t, c, k]
         for k in range(16):
-            out[b * 16 + k] = acc[k]
+            out[b * 16 + k] = acc[k] + s[k]
 
 
-def stream_rows(robot, sizes=(10_000, 100_000), reps=4):
-    """How much of a stream this machine hides behind arithmetic: a kernel of nothing but
-    arithmetic (``reps`` dependent multiply-adds per value, about one robot's rne per sample)
-    beside a stream of each robot's bytes (10 columns per joint, 480 B for the Puma) from memory,
-    against the same code reading one block again and again (in L1: no stream). A ratio of 1
-    would mean the memory reads hide behind the arithmetic; the batches over robots above pay
-    the same kind of cost."""
-    numba.set_num_threads(1)
-    K = len(kernels.layout.BODY) * robot.n
-    for N in sizes:
-        x, out = np.random.default_rng(0).random(N), np.empty(N)
-        T = np.random.default_rng(1).random((N // 16, K, 16))
-        l1 = T[:1].copy()
-        runs = {
-            "memory": lambda: _stream_beside(x, T, reps, out),
-            "L1": lambda: _stream_beside(x, l1, reps, out),
-        }
-        for f in runs.values():
-            f()
-        t = best_interleaved(runs, 7, every=True)
-        a, b = (min(t[k]) / N * 1e9 for k in ("memory", "L1"))
-        print(
-            f"{f'stream {K * 8} B beside, {N:,}':28s} {a:10.0f} ns {b:10.0f} ns {a / b:8.2f}x of "
-            f"the same arithmetic from L1 (arithmetic only, hardware prefetch; spread "
-            f"{spread(t['memory'])}, {spread(t['L1'])})"
-        )
-    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+def _floor_reps(x, T, out, one):
+    """The ``reps`` of :func:`_floor` whose arithmetic (from L1) takes about ``one`` seconds."""
+    _floor(x, T[:1], 1, out)
+    t1 = best_interleaved({"1": lambda: _floor(x, T[:1], 1, out)}, 3)["1"]
+    t4 = best_interleaved({"4": lambda: _floor(x, T[:1], 4, out)}, 3)["4"]
+    per = max((t4 - t1) / 3, 1e-12)  # one more rep; the rest is the loop around it
+    return max(1, round(1 + (one - t1) / per))
 
 
 def main():
@@ -447,7 +457,6 @@ def main():
     cpp_table(robot, rng)
     closed_form_row(rng)
     batch_params_rows(robot, rng)
-    stream_rows(robot)
     print(f"{'what':28s} {'fruitarm':>13s} {'pinocchio':>13s} {'ratio':>9s}")
     n1_rows(robot, model, q, "fresh")
     batch_rows(robot, model, rng, "fresh")

@@ -192,8 +192,10 @@ def _robot_of(P, V, L, W, i, Pi):
         for j in range(P.shape[0]):
             for c in range(P.shape[1]):
                 Pi[j, c] = P[j, c]
-            for c in BODY:
-                Pi[j, c] = V[b, j, LANE[c], k] if LANE[c] < V.shape[2] else 0.0
+            for t in range(V.shape[2]):
+                Pi[j, BODY[t]] = V[b, j, t, k]
+            for t in range(V.shape[2], len(BODY)):  # DIAGONAL columns: no products of inertia
+                Pi[j, BODY[t]] = 0.0
             for c, u in MIRROR:
                 Pi[j, c] = Pi[j, u]
             if lengths:
