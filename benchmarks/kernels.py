@@ -10,7 +10,7 @@ each round itself a best of 3), results checked equal before timing; beside it t
 issue printed; then the general D-H rne against the Puma's generated closed form (target within
 1.5x). Then rne and accel of N different robots in one call (fruitarm.batch) against N samples of
 one robot, at 1,000, 10,000 and 100,000 robots, each beside the floor of such a stream on this
-machine: arithmetic alone beside a stream of each robot's bytes, against it with those bytes in L1. Then
+machine (arithmetic alone beside a stream of each robot's bytes, against it from L1). Then
 per-call time at N = 1 (argument checks included) of rne, gravload, inertia, accel against pin.rnea
 / computeGeneralizedGravity / crba / aba called from Python, and what limits inertia there (calling
 compiled code, the Python around the kernel, the kernel itself); per-sample rne at N = 100 and
