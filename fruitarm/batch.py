@@ -223,28 +223,38 @@ def _robot(batch):
     return batch.robot
 
 
+#: The widths each lane table of a batch may have: the body all of :data:`~fruitarm.kernels.
+#: layout.BODY` or, without products of inertia, its first DIAGONAL columns.
+_WIDTHS = (
+    ("body", (len(lay.BODY), lay.DIAGONAL)),
+    ("lengths", (len(lay.LENGTHS),)),
+    ("motors", (len(lay.MOTOR),)),
+)
+_F64 = np.dtype(np.float64)
+
+
 def _check(batch, P) -> tuple[int, int]:
     """``(n, N)`` of a :class:`RobotBatch` whose tables the kernels can read (they read them
-    unchecked); ValueError naming what does not fit."""
+    unchecked); ValueError naming what does not fit. Lean: it runs on every call (~0.4 us)."""
     n, N = P.shape[0], batch.N
-    if not isinstance(N, int | np.integer) or N < 1:
+    if not isinstance(N, (int, np.integer)) or N < 1:
         raise ValueError(f"a RobotBatch holds at least one robot, got N = {N!r}")
     nb = -(-int(N) // lay.BLOCK)
-    body = (len(lay.BODY), lay.DIAGONAL)  # all columns, or no products of inertia
-    tables = (("body", body), ("lengths", (len(lay.LENGTHS),)), ("motors", (len(lay.MOTOR),)))
-    for name, widths in tables:
+    for name, widths in _WIDTHS:
         T = getattr(batch, name)
         if T is None and name != "body":
             continue
-        ok = isinstance(T, np.ndarray) and T.dtype == np.float64 and T.flags.c_contiguous
-        wants = [(nb, n, K, lay.BLOCK) for K in widths]
-        if not ok or T.shape not in wants:
-            got = T.shape if isinstance(T, np.ndarray) else type(T).__name__
-            want = " or ".join(map(str, wants))
-            raise ValueError(
-                f"batch.{name} must be a C-contiguous float64 lane table of shape {want} "
-                f"for {N} robots of {n} joints, got {got} (build it with batch_params)"
-            )
+        if isinstance(T, np.ndarray) and T.dtype == _F64 and T.flags.c_contiguous:
+            shape = T.shape
+            if len(shape) == 4 and shape[:2] == (nb, n) and shape[3] == lay.BLOCK:
+                if shape[2] in widths:
+                    continue
+        got = T.shape if isinstance(T, np.ndarray) else type(T).__name__
+        want = " or ".join(str((nb, n, K, lay.BLOCK)) for K in widths)
+        raise ValueError(
+            f"batch.{name} must be a C-contiguous float64 lane table of shape {want} "
+            f"for {N} robots of {n} joints, got {got} (build it with batch_params)"
+        )
     return n, int(N)
 
 
@@ -253,7 +263,8 @@ def _run_batch(batch, what, kernel, names, values, tail, shape):
     samples reads its robots in place (the kernel's ``base``)."""
     P = kernels.params(_robot(batch))[0]
     n, N = _check(batch, P)
-    L, W = (P if T is None else T for T in (batch.lengths, batch.motors))  # None: the robot's
+    L = P if batch.lengths is None else batch.lengths  # None: the robot's
+    W = P if batch.motors is None else batch.motors
     ins, M, _ = kernels.states(n, names, values)
     if M not in (1, N):
         raise ValueError(f"{names[0]} has {M} samples, the batch {N} robots")
