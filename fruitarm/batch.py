@@ -57,8 +57,8 @@ class RobotBatch(NamedTuple):
     (the kernels read them as 0: 336 B per Puma robot, not 480). ``lengths`` (nb, n, 2, B):
     each robot's D-H a and d (:data:`~fruitarm.kernels.layout.LENGTHS`), ``motors`` (nb, n, 4,
     B): its armature and friction (:data:`~fruitarm.kernels.layout.MOTOR`); each None when the
-    robots share the robot's (:func:`batch_params` without ``a``, ``d``: 10 columns per joint and
-    robot read, 480 B for the Puma). ``N``: the number of robots. :attr:`V` gives the (n, NCOL, N)
+    robots share the robot's (:func:`batch_params` without ``a``, ``d``: 10 or 7 columns per
+    joint and robot read, 336 B for the Puma). ``N``: the number of robots. :attr:`V` gives the (n, NCOL, N)
     tables back."""
 
     robot: object
@@ -235,7 +235,7 @@ _F64 = np.dtype(np.float64)
 
 def _check(batch, P) -> tuple[int, int]:
     """``(n, N)`` of a :class:`RobotBatch` whose tables the kernels can read (they read them
-    unchecked); ValueError naming what does not fit. Lean: it runs on every call (~0.4 us)."""
+    unchecked); ValueError naming what does not fit. Lean: it runs on every call (~0.7 us)."""
     n, N = P.shape[0], batch.N
     if not isinstance(N, (int, np.integer)) or N < 1:
         raise ValueError(f"a RobotBatch holds at least one robot, got N = {N!r}")

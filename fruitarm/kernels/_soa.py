@@ -24,11 +24,10 @@ Parameters: ``P`` the (n, NCOL) table of :func:`fruitarm.kernels.params`; ``V`` 
 ``P`` (every sample the same robot) or a lane table (nb, n, 10, B) of :func:`.layout.lanes`, one
 robot per sample (the batches over robots of :mod:`fruitarm.batch`): each block of B robots'
 masses, centres of mass and the inertias' upper triangle (:data:`.layout.BODY`; the whole tensor of
-``P`` is :func:`.layout.upper`'s mirror of it; (nb, n, 7, B), the first :data:`.layout.DIAGONAL`
-columns, when no robot has a product of inertia: :func:`pv` reads those as 0) as one contiguous
-piece, read per sample by
+``P`` is :func:`.layout.upper`'s mirror of it) as one contiguous piece, read per sample by
 :func:`pv` and prefetched :data:`._lanes.AHEAD` blocks ahead (:func:`._lanes.ahead`), so that a
-batch reads its robots as one stream; ``L`` is ``P`` or the (nb, n, 2, B) lane table of the lengths
+batch reads its robots as one stream (a table (nb, n, 7, B) of the first :data:`.layout.DIAGONAL`
+columns when no robot has a product of inertia: :func:`pv` reads the products as 0); ``L`` is ``P`` or the (nb, n, 2, B) lane table of the lengths
 a, d (:data:`.layout.LENGTHS`), ``W`` is ``P`` or the (nb, n, 4, B) lane table of the motor inertia
 and friction (:data:`.layout.MOTOR`): a batch whose robots share them reads ``P`` (10 or 7 columns
 per joint and sample from memory when they share both); the joint types, twists, offsets and theta
