@@ -58,8 +58,8 @@ class RobotBatch(NamedTuple):
     each robot's D-H a and d (:data:`~fruitarm.kernels.layout.LENGTHS`), ``motors`` (nb, n, 4,
     B): its armature and friction (:data:`~fruitarm.kernels.layout.MOTOR`); each None when the
     robots share the robot's (:func:`batch_params` without ``a``, ``d``: 10 or 7 columns per
-    joint and robot read, 336 B for the Puma). ``N``: the number of robots. :attr:`V` gives the (n, NCOL, N)
-    tables back."""
+    joint and robot read, 336 B for the Puma). ``N``: the number of robots. :attr:`V` gives the
+    (n, NCOL, N) tables back."""
 
     robot: object
     body: np.ndarray

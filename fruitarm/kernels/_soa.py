@@ -27,14 +27,15 @@ masses, centres of mass and the inertias' upper triangle (:data:`.layout.BODY`; 
 ``P`` is :func:`.layout.upper`'s mirror of it) as one contiguous piece, read per sample by
 :func:`pv` and prefetched :data:`._lanes.AHEAD` blocks ahead (:func:`._lanes.ahead`), so that a
 batch reads its robots as one stream (a table (nb, n, 7, B) of the first :data:`.layout.DIAGONAL`
-columns when no robot has a product of inertia: :func:`pv` reads the products as 0); ``L`` is ``P`` or the (nb, n, 2, B) lane table of the lengths
-a, d (:data:`.layout.LENGTHS`), ``W`` is ``P`` or the (nb, n, 4, B) lane table of the motor inertia
-and friction (:data:`.layout.MOTOR`): a batch whose robots share them reads ``P`` (10 or 7 columns
-per joint and sample from memory when they share both); the joint types, twists, offsets and theta
-always come from ``P``; ``base`` is the index in ``V`` of the call's first sample, a multiple of B
-(a thread's chunk of a batch reads its robots in place; :func:`fruitarm.kernels.call` cuts the
-chunks at blocks), 0 for one robot. In the block functions ``i0`` is the index in ``V`` of the
-block's first sample. Statuses as in :mod:`._dynamics`.
+columns when no robot has a product of inertia: :func:`pv` reads the products as 0); ``L`` is ``P``
+or the (nb, n, 2, B) lane table of the lengths a, d (:data:`.layout.LENGTHS`), ``W`` is ``P`` or
+the (nb, n, 4, B) lane table of the motor inertia and friction (:data:`.layout.MOTOR`): a batch
+whose robots share them reads ``P`` (10 or 7 columns per joint and sample from memory when they
+share both); the joint types, twists, offsets and theta always come from ``P``; ``base`` is the
+index in ``V`` of the call's first sample, a multiple of B (a thread's chunk of a batch reads its
+robots in place; :func:`fruitarm.kernels.call` cuts the chunks at blocks), 0 for one robot. In the
+block functions ``i0`` is the index in ``V`` of the block's first sample. Statuses as in
+:mod:`._dynamics`.
 
 Files: :mod:`._lanes` (blocks, parameter reads, sin/cos), :mod:`._soa_rne` (rne, gravload),
 :mod:`._soa_mass` (inertia, accel); this module gathers them.
