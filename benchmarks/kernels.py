@@ -44,7 +44,7 @@ import fruitarm as fa
 from fruitarm import batch as bt
 from fruitarm import dynamics as dy
 from fruitarm import kernels
-from fruitarm.kernels._lanes import _prefetch
+from fruitarm.kernels._lanes import EVERY, _prefetch
 from fruitarm.pinocchio import to_pinocchio
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -367,7 +367,7 @@ def batch_params_rows(robot, rng, sizes=(1_000, 10_000, 100_000)):
         p = bt.robot_params(robot) * rng.uniform(0.8, 1.2, (N, robot.n, 10))
         batch = bt.batch_params(robot, p)
         q, qd, qdd = rng.uniform(-np.pi, np.pi, (3, N, robot.n))
-        T = batch.body.reshape(batch.body.shape[0], -1, batch.body.shape[3])  # no copy
+        T = batch.body  # the lane table: one contiguous stream
         x, out = rng.random(N), np.empty(N)
         pairs = {
             "rne": (
@@ -397,11 +397,11 @@ def batch_params_rows(robot, rng, sizes=(1_000, 10_000, 100_000)):
                 f"{f'{name} {N:,} robots, 1thr':28s} {a:10.0f} ns {b:10.0f} ns {a / b:8.2f}x of "
                 f"one robot (median of the rounds' own ratios {paired:.2f}x; spread "
                 f"{spread(t['many'])}, {spread(t['one'])}); the floor {f:.2f}x (median "
-                f"{f_paired:.2f}x): arithmetic as long beside the same {T.shape[1] * 8} B "
+                f"{f_paired:.2f}x): arithmetic as long beside the same {T[0].size // 2} B "
                 "per sample from memory"
             )
     t = best_interleaved({"sum": batch.body.sum}, 7)["sum"]
-    read = T.shape[1] * 8  # the bytes per robot the kernels read
+    read = T[0].size // 2  # the bytes per robot the kernels read (8 B x the block's / 16)
     rate = batch.body.nbytes / t
     print(
         f"{'reading the robots (memory)':28s} {read / rate * 1e9:10.0f} ns per robot's "
@@ -414,26 +414,26 @@ def batch_params_rows(robot, rng, sizes=(1_000, 10_000, 100_000)):
 @numba.njit(boundscheck=False, error_model="numpy")
 def _floor(x, T, reps, out):
     """Arithmetic alone (``reps`` dependent multiply-adds per lane and column, none on ``T``)
-    beside a stream of ``T`` (nb, C, 16), one block per 16 samples (block ``b % nb``: with one
-    block, the same bytes from L1), each value read once, each column's two lines prefetched
-    two blocks ahead as the column comes up (spread evenly over the block's arithmetic, the
-    best a kernel can do: a burst of 10 lines or more was slower on this VM)."""
+    beside a stream of the lane table ``T`` (nb, n, K, 16), one block per 16 samples (block
+    ``b % nb``: with one block, the same bytes from L1), each value read once, each column's two
+    lines prefetched two blocks ahead (the kernels' ``_prefetch``) as the column comes up
+    (spread evenly over the block's arithmetic, the best a kernel can do: a burst of 10 lines
+    or more was slower on this VM)."""
     acc, s = np.empty(16), np.zeros(16)
-    nb, C = T.shape[0], T.shape[1]
+    nb, n, K = T.shape[0], T.shape[1], T.shape[2]
     for b in range(x.shape[0] // 16):
         t = b % nb
         for k in range(16):
             acc[k] = x[b * 16 + k]
-        for c in range(C):
-            if nb > 1:
-                at = (((b + 2) % nb) * C + c) * 16
-                _prefetch(T, at)
-                _prefetch(T, at + 8)
-            for _ in range(reps):
+        for j in range(n):
+            for c in range(K):
+                if nb > 1:
+                    _prefetch(T, b * 16, j, (c, K, EVERY))  # column c's 2 lines, 2 blocks on
+                for _ in range(reps):
+                    for k in range(16):
+                        acc[k] = acc[k] * 0.9999999 + 1e-9
                 for k in range(16):
-                    acc[k] = acc[k] * 0.9999999 + 1e-9
-            for k in range(16):
-                s[k] += T[t, c, k]
+                    s[k] += T[t, j, c, k]
         for k in range(16):
             out[b * 16 + k] = acc[k] + s[k]
 

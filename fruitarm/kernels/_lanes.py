@@ -114,32 +114,66 @@ def _pv(V, j, c, i0, k):
     return read
 
 
+def _lines(builder, lines, top):
+    """LLVM IR of ``(lo, hi)``: piece ``lines = (i, k, cap)`` of a joint's ``top`` lines, piece
+    i of k consecutive pieces of its first ``min(cap, top)`` lines (:func:`span`)."""
+    i, k, cap = (builder.extract_value(lines, t) for t in range(3))
+    m = builder.select(builder.icmp_signed("<", cap, top), cap, top)
+    one = ir.Constant(m.type, 1)
+    return builder.sdiv(builder.mul(i, m), k), builder.sdiv(builder.mul(builder.add(i, one), m), k)
+
+
+_LINES = types.UniTuple(types.int64, 3)
+
+
 @intrinsic
-def _prefetch(_typingctx, arr, index):
-    """Prefetch (for reading, into every cache level) the line holding ``arr.flat[index]``."""
+def _span(_typingctx, lines, top):
+    """:func:`span` as one intrinsic (straight-line code to numba: see :func:`_prefetch`)."""
 
     def codegen(context, builder, signature, args):
-        ary = context.make_array(signature.args[0])(context, builder, args[0])
-        ptr = builder.gep(ary.data, [args[1]])
-        i8p = ir.IntType(8).as_pointer()
-        fnty = ir.FunctionType(
-            ir.VoidType(), [i8p, ir.IntType(32), ir.IntType(32), ir.IntType(32)]
-        )
-        fn = cgutils.get_or_insert_function(builder.module, fnty, "llvm.prefetch.p0")
-        i32 = ir.IntType(32)
-        builder.call(fn, [builder.bitcast(ptr, i8p), i32(0), i32(3), i32(1)])
-        return context.get_dummy_value()
+        lo, hi = _lines(builder, args[0], args[1])
+        return context.make_tuple(builder, signature.return_type, [lo, hi])
 
-    return types.void(arr, index), codegen
+    return types.UniTuple(types.int64, 2)(_LINES, types.int64), codegen
 
 
 @_inline
 def span(lines, top):
     """The ``(lo, hi)`` lines of piece ``lines = (i, k, cap)`` of a joint's ``top`` lines: piece
-    i of k consecutive pieces of its first ``min(cap, top)`` lines."""
-    i, k, cap = lines
-    m = min(cap, top)
-    return i * m // k, (i + 1) * m // k
+    i of k consecutive pieces of its first ``min(cap, top)`` lines (what :func:`ahead`
+    prefetches: the same IR)."""
+    return _span(lines, top)
+
+
+@intrinsic
+def _prefetch(_typingctx, V, i0, j, lines):
+    """Prefetch (for reading, into every cache level) the piece ``lines`` (:func:`span`; lines
+    of :data:`LINE` float64) of joint ``j``'s columns in the lane table ``V``'s block
+    :data:`AHEAD` after the one at sample ``i0`` (nothing past its last block). One intrinsic,
+    the piece's arithmetic and the loop included, because numba code that loops or branches
+    around an array holds a reference to it: the atomic reference counts that cost in every
+    block made rne over 1,000 robots 1.11-1.13x of one robot's time, 1.04-1.07x without
+    (100,000 robots: 1.09-1.14x, 1.06-1.09x; 3 interleaved runs each)."""
+
+    def codegen(context, builder, signature, args):
+        ary = context.make_array(signature.args[0])(context, builder, args[0])
+        i0, j = args[1], args[2]
+        nb, nj, K = cgutils.unpack_tuple(builder, ary.shape, 4)[:3]
+        i64 = ir.IntType(64)
+        b = builder.add(builder.sdiv(i0, i64(B)), i64(AHEAD))
+        lo, hi = _lines(builder, args[3], builder.sdiv(builder.mul(K, i64(B)), i64(LINE)))
+        hi = builder.select(builder.icmp_signed("<", b, nb), hi, lo)  # past the end: none
+        start = builder.mul(builder.mul(builder.add(builder.mul(b, nj), j), K), i64(B))
+        i8p, i32 = ir.IntType(8).as_pointer(), ir.IntType(32)
+        fnty = ir.FunctionType(ir.VoidType(), [i8p, i32, i32, i32])
+        fn = cgutils.get_or_insert_function(builder.module, fnty, "llvm.prefetch.p0")
+        with cgutils.for_range_slice(builder, lo, hi, i64(1), inc=True) as (line, _):
+            at = builder.add(start, builder.mul(line, i64(LINE)))
+            ptr = builder.bitcast(builder.gep(ary.data, [at]), i8p)
+            builder.call(fn, [ptr, i32(0), i32(3), i32(1)])
+        return context.get_dummy_value()
+
+    return types.void(V, types.int64, types.int64, _LINES), codegen
 
 
 def ahead(V, i0, j, lines):  # pragma: no cover - replaced by the overload below inside numba
@@ -153,7 +187,8 @@ def ahead(V, i0, j, lines):  # pragma: no cover - replaced by the overload below
     1.26-1.28x in two pieces (3 interleaved runs each). Our reading: a burst of 20 misses is
     more than the core keeps in flight (its line fill buffers), so the burst's tail waits.
     The pieces are fractions of the table's own lines, so a table of :data:`.layout.DIAGONAL`
-    columns (14 lines a joint) is cut as evenly as a full one (20)."""
+    columns (14 lines a joint) is cut as evenly as a full one (20). For a lane table this is
+    :func:`_prefetch`, one intrinsic."""
     raise NotImplementedError
 
 
@@ -162,15 +197,7 @@ def _ahead(V, i0, j, lines):
     if V.ndim == 2:
         return lambda V, i0, j, lines: None
 
-    def go(V, i0, j, lines):
-        b = i0 // B + AHEAD
-        if b < V.shape[0]:
-            start = ((b * V.shape[1] + j) * V.shape[2]) * B
-            lo, hi = span(lines, (V.shape[2] * B) // LINE)
-            for line in range(lo, hi):
-                _prefetch(V, start + line * LINE)
-
-    return go
+    return lambda V, i0, j, lines: _prefetch(V, i0, j, lines)
 
 
 def robot_of(P, V, L, W, i, Pi):  # pragma: no cover - replaced by the overload below in numba
