@@ -103,15 +103,32 @@ def _pv(V, j, c, i0, k):
 
     # the block's robots are one piece of memory, lane k's at k: a lane loop reads them as one
     # vector, and a batch reads its robots as one stream
-    def read(V, j, c, i0, k):
-        # a table of DIAGONAL columns holds no products of inertia: they read as 0 (the test
-        # folds for the columns every table holds; for the products it is the same for every
-        # lane, so LLVM takes it out of the lane loop)
-        if LANE[c] < DIAGONAL or LANE[c] < V.shape[2]:
-            return V[i0 // B, j, LANE[c], k]
-        return 0.0
+    return lambda V, j, c, i0, k: _read(V, i0, j, LANE[c], k, LANE[c] < DIAGONAL)
 
-    return read
+
+@intrinsic
+def _read(_typingctx, V, i0, j, lane, k, always):
+    """``V[i0 // B, j, lane, k]`` of a C-contiguous lane table, or 0.0 for a column past a
+    table of :data:`.layout.DIAGONAL` columns (the products of inertia; ``always``: a column
+    every table holds). One intrinsic, straight-line code to numba: a branch there made numba
+    hold a reference to ``V`` in every block (see :func:`_prefetch`); in LLVM it is a select,
+    folded away for the columns every table holds."""
+
+    def codegen(context, builder, signature, args):
+        ary = context.make_array(signature.args[0])(context, builder, args[0])
+        i0, j, lane, k, always = args[1:]
+        nj, K = cgutils.unpack_tuple(builder, ary.shape, 4)[1:3]
+        i64 = ir.IntType(64)
+        held = builder.icmp_signed("<", lane, K)
+        has = builder.or_(builder.icmp_signed("!=", always, i64(0)), held)
+        lane = builder.select(held, lane, builder.sub(K, i64(1)))  # a column the table holds
+        at = builder.mul(builder.add(builder.mul(builder.sdiv(i0, i64(B)), nj), j), K)
+        at = builder.add(builder.mul(builder.add(at, lane), i64(B)), k)
+        value = builder.load(builder.gep(ary.data, [at]))
+        return builder.select(has, value, ir.Constant(ir.DoubleType(), 0.0))
+
+    sig = types.float64(V, types.int64, types.int64, types.int64, types.int64, types.int64)
+    return sig, codegen
 
 
 def _lines(builder, lines, top):
