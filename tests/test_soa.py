@@ -217,3 +217,17 @@ def test_the_passes_of_each_kernel_prefetch_every_line_they_read():
     assert _lanes.span(_lanes.NONE, 20) == (0, 0) and _lanes.span(_lanes.ALL, 20) == (0, 20)
     assert lay.BODY[:4] == (lay.MASS, lay.COM, lay.COM + 1, lay.COM + 2)
     assert lay.BODY[lay.DIAGONAL :] == (lay.INER + 1, lay.INER + 2, lay.INER + 5)
+
+
+def test_a_lane_table_that_is_not_c_contiguous_is_refused_when_compiling():
+    """The lane reads and the prefetch work a table's addresses out from its shape alone, so a
+    kernel is not compiled for a lane table of any other layout."""
+    from numba.core.errors import TypingError
+
+    robot = fa.puma560()
+    P, _, g = kernels.params(robot)
+    N = 2 * B
+    V = np.asfortranarray(lay.lanes(np.repeat(P[None][:, :, list(lay.BODY)], N, axis=0), B))
+    q = np.zeros((N, 6))
+    with pytest.raises(TypingError, match="a lane table must be C-contiguous"):
+        kernels.soa.rne(P, V, P, P, 0, q, q, q, g, True, np.empty((N, 6)))

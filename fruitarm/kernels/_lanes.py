@@ -17,6 +17,7 @@ import numpy as np
 from llvmlite import ir
 from numba import njit
 from numba.core import cgutils, types
+from numba.core.errors import TypingError
 from numba.extending import intrinsic, overload
 
 from ._dynamics import nonfinite
@@ -101,9 +102,17 @@ def _pv(V, j, c, i0, k):
     if V.ndim == 2:
         return lambda V, j, c, i0, k: V[j, c]
 
+    _c_contiguous(V)
     # the block's robots are one piece of memory, lane k's at k: a lane loop reads them as one
     # vector, and a batch reads its robots as one stream
     return lambda V, j, c, i0, k: _read(V, i0, j, LANE[c], k, LANE[c] < DIAGONAL)
+
+
+def _c_contiguous(V):
+    """TypingError unless the lane table's type is C-contiguous: :func:`_read` and
+    :func:`_prefetch` work its addresses out from its shape alone."""
+    if V.layout != "C":
+        raise TypingError(f"a lane table must be C-contiguous, got {V}")
 
 
 @intrinsic
@@ -213,7 +222,7 @@ def ahead(V, i0, j, lines):  # pragma: no cover - replaced by the overload below
 def _ahead(V, i0, j, lines):
     if V.ndim == 2:
         return lambda V, i0, j, lines: None
-
+    _c_contiguous(V)
     return lambda V, i0, j, lines: _prefetch(V, i0, j, lines)
 
 
