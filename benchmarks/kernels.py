@@ -368,6 +368,7 @@ def batch_params_rows(robot, rng, sizes=(1_000, 10_000, 100_000)):
         batch = bt.batch_params(robot, p)
         q, qd, qdd = rng.uniform(-np.pi, np.pi, (3, N, robot.n))
         T = batch.body  # the lane table: one contiguous stream
+        read = T.shape[1] * T.shape[2] * 8  # the bytes per robot the kernels read
         x, out = rng.random(N), np.empty(N)
         pairs = {
             "rne": (
@@ -397,11 +398,10 @@ def batch_params_rows(robot, rng, sizes=(1_000, 10_000, 100_000)):
                 f"{f'{name} {N:,} robots, 1thr':28s} {a:10.0f} ns {b:10.0f} ns {a / b:8.2f}x of "
                 f"one robot (median of the rounds' own ratios {paired:.2f}x; spread "
                 f"{spread(t['many'])}, {spread(t['one'])}); the floor {f:.2f}x (median "
-                f"{f_paired:.2f}x): arithmetic as long beside the same {T[0].size // 2} B "
+                f"{f_paired:.2f}x): arithmetic as long beside the same {read} B "
                 "per sample from memory"
             )
     t = best_interleaved({"sum": batch.body.sum}, 7)["sum"]
-    read = T[0].size // 2  # the bytes per robot the kernels read (8 B x the block's / 16)
     rate = batch.body.nbytes / t
     print(
         f"{'reading the robots (memory)':28s} {read / rate * 1e9:10.0f} ns per robot's "

@@ -91,8 +91,8 @@ def lanes3(rows, cols):
 
 
 def pv(V, j, c, i0, k):  # pragma: no cover - replaced by the overload below inside numba
-    """Column ``c`` of joint ``j`` for lane ``k`` of the block whose first sample is ``i0`` (a
-    multiple of :data:`B`): ``V[j, c]`` (one robot, or a column every robot of a batch shares)
+    """Column ``c`` of joint ``j`` for lane ``k`` of the block that holds sample ``i0``:
+    ``V[j, c]`` (one robot, or a column every robot of a batch shares)
     or, in a lane table (:func:`.layout.lanes`), ``V[i0 // B, j, LANE[c], k]``."""
     raise NotImplementedError
 
@@ -115,6 +115,14 @@ def _c_contiguous(V):
         raise TypingError(f"a lane table must be C-contiguous, got {V}")
 
 
+def _at(builder, ary, b, j, column):
+    """LLVM IR of the flat index of block ``b``, joint ``j``, column ``column``, lane 0 of the
+    C-contiguous lane table ``ary`` (nb, n, K, B)."""
+    nj, K = cgutils.unpack_tuple(builder, ary.shape, 4)[1:3]
+    row = builder.add(builder.mul(builder.add(builder.mul(b, nj), j), K), column)
+    return builder.mul(row, ir.Constant(row.type, B))
+
+
 @intrinsic
 def _read(_typingctx, V, i0, j, lane, k, always):
     """``V[i0 // B, j, lane, k]`` of a C-contiguous lane table, or 0.0 for a column past a
@@ -126,13 +134,12 @@ def _read(_typingctx, V, i0, j, lane, k, always):
     def codegen(context, builder, signature, args):
         ary = context.make_array(signature.args[0])(context, builder, args[0])
         i0, j, lane, k, always = args[1:]
-        nj, K = cgutils.unpack_tuple(builder, ary.shape, 4)[1:3]
+        K = cgutils.unpack_tuple(builder, ary.shape, 4)[2]
         i64 = ir.IntType(64)
         held = builder.icmp_signed("<", lane, K)
         has = builder.or_(builder.icmp_signed("!=", always, i64(0)), held)
         lane = builder.select(held, lane, builder.sub(K, i64(1)))  # a column the table holds
-        at = builder.mul(builder.add(builder.mul(builder.sdiv(i0, i64(B)), nj), j), K)
-        at = builder.add(builder.mul(builder.add(at, lane), i64(B)), k)
+        at = builder.add(_at(builder, ary, builder.sdiv(i0, i64(B)), j, lane), k)
         value = builder.load(builder.gep(ary.data, [at]))
         return builder.select(has, value, ir.Constant(ir.DoubleType(), 0.0))
 
@@ -184,12 +191,12 @@ def _prefetch(_typingctx, V, i0, j, lines):
     def codegen(context, builder, signature, args):
         ary = context.make_array(signature.args[0])(context, builder, args[0])
         i0, j = args[1], args[2]
-        nb, nj, K = cgutils.unpack_tuple(builder, ary.shape, 4)[:3]
+        nb, _, K = cgutils.unpack_tuple(builder, ary.shape, 4)[:3]
         i64 = ir.IntType(64)
         b = builder.add(builder.sdiv(i0, i64(B)), i64(AHEAD))
         lo, hi = _lines(builder, args[3], builder.sdiv(builder.mul(K, i64(B)), i64(LINE)))
         hi = builder.select(builder.icmp_signed("<", b, nb), hi, lo)  # past the end: none
-        start = builder.mul(builder.mul(builder.add(builder.mul(b, nj), j), K), i64(B))
+        start = _at(builder, ary, b, j, i64(0))
         i8p, i32 = ir.IntType(8).as_pointer(), ir.IntType(32)
         fnty = ir.FunctionType(ir.VoidType(), [i8p, i32, i32, i32])
         fn = cgutils.get_or_insert_function(builder.module, fnty, "llvm.prefetch.p0")
@@ -238,25 +245,20 @@ def robot_of(P, V, L, W, i, Pi):  # pragma: no cover - replaced by the overload 
 def _robot_of(P, V, L, W, i, Pi):
     if V.ndim == 2:
         return lambda P, V, L, W, i, Pi: P
-    lengths, own = L.ndim == 4, W.ndim == 4
 
-    def fill(P, V, L, W, i, Pi):
-        b, k = i // B, i % B
+    def fill(P, V, L, W, i, Pi):  # pv: the lanes' own reads (P's columns for a table P)
+        k = i % B
         for j in range(P.shape[0]):
             for c in range(P.shape[1]):
                 Pi[j, c] = P[j, c]
-            for t in range(V.shape[2]):
-                Pi[j, BODY[t]] = V[b, j, t, k]
-            for t in range(V.shape[2], len(BODY)):  # DIAGONAL columns: no products of inertia
-                Pi[j, BODY[t]] = 0.0
+            for c in BODY:
+                Pi[j, c] = pv(V, j, c, i, k)
             for c, u in MIRROR:
                 Pi[j, c] = Pi[j, u]
-            if lengths:
-                for c in LENGTHS:
-                    Pi[j, c] = L[b, j, LANE[c], k]
-            if own:
-                for c in MOTOR:
-                    Pi[j, c] = W[b, j, LANE[c], k]
+            for c in LENGTHS:
+                Pi[j, c] = pv(L, j, c, i, k)
+            for c in MOTOR:
+                Pi[j, c] = pv(W, j, c, i, k)
         return Pi
 
     return fill
