@@ -10,10 +10,26 @@ import time
 from .app.cli import PROG, main
 from .textsafe import shorten
 
+# Where the command stands, for the signal handler: a signal raises KeyboardInterrupt once.
+ARMED, ENDING, DONE = "armed", "ending", "done"
+_now = ARMED
 
-def _terminated(_signum, _frame):
-    """SIGTERM ends the command as Ctrl-C does: cleanly (a report being written is undone)."""
-    raise KeyboardInterrupt
+
+def _terminated(signum, _frame):
+    """SIGTERM (and Ctrl-C) ends the command cleanly: a report being written is undone.
+
+    Once only. A second signal while that interrupt is handled is ignored: the command is
+    already ending, and a second KeyboardInterrupt would stop its clean-up, or escape past
+    ``run``'s handler, which Python reports by killing itself with SIGINT (exit -2). A signal
+    that lands once the work is done ends the process as the signal's default does (-15 for
+    SIGTERM)."""
+    global _now
+    if _now == ARMED:
+        _now = ENDING
+        raise KeyboardInterrupt
+    if _now == DONE:
+        signal.signal(signum, signal.SIG_DFL)
+        os.kill(os.getpid(), signum)
 
 
 def _interrupt_again(args) -> None:
@@ -24,8 +40,11 @@ def _interrupt_again(args) -> None:
     The signal is sent a moment later from another thread: ``signal.raise_signal`` and
     ``os.kill`` would run the handler at once, inside this hook, where it is swallowed again (and
     so would ``Thread.start``, which waits). Should it land in a finaliser again, so does this."""
+    global _now
     if isinstance(args.exc_value, KeyboardInterrupt):
-        _thread.start_new_thread(_send_sigterm_soon, ())
+        if _now != DONE:
+            _now = ARMED  # the interrupt was lost: the next signal raises it again
+            _thread.start_new_thread(_send_sigterm_soon, ())
         return
     sys.__unraisablehook__(args)
 
@@ -36,12 +55,29 @@ def _send_sigterm_soon() -> None:
 
 
 def _install_handlers() -> None:
+    """Ours for SIGTERM, and for SIGINT where Python's own handler has it (not where it is
+    ignored, as under ``nohup``), so that every signal goes through the same once-only rule."""
     signal.signal(signal.SIGTERM, _terminated)
+    if signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+        signal.signal(signal.SIGINT, _terminated)
     sys.unraisablehook = _interrupt_again
 
 
 def run() -> int:
-    _install_handlers()
+    """The command's exit status; a SIGTERM or Ctrl-C at any moment gives 130 (or, once the work
+    is done, the signal's own status), never a traceback."""
+    global _now
+    try:
+        _install_handlers()
+        status = _status()
+        _now = DONE
+        return status
+    except KeyboardInterrupt:
+        _now = DONE
+        return 130
+
+
+def _status() -> int:
     try:
         status = main()
         sys.stdout.flush()
@@ -49,8 +85,6 @@ def run() -> int:
     except BrokenPipeError:  # the reader went away: stop without a message
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
-    except KeyboardInterrupt:
-        return 130
     except Exception as exc:  # pragma: no cover - a bug; still no traceback
         print(shorten(f"{PROG}: internal error: {type(exc).__name__}: {exc}"), file=sys.stderr)
         return 1

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import os
 import shutil
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -270,3 +271,71 @@ def test_an_interrupt_inside_a_finaliser_still_ends_the_command(tmp_path):
         cwd=tmp_path,
     )
     assert (p.returncode, p.stderr) == (130, "")
+
+
+def _child(tmp_path, code):
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    head = "import os, signal, sys, time, fruitarm.__main__ as m\n"
+    return subprocess.run(
+        [sys.executable, "-c", head + code],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        env=env,
+        cwd=tmp_path,
+    )
+
+
+def test_a_sigterm_once_the_work_is_done_ends_as_sigterm_does(tmp_path):
+    """The CI failure of session 10: a SIGTERM that lands after ``run`` has returned (the command
+    is exiting) used to raise KeyboardInterrupt where nothing caught it, and Python killed
+    itself with SIGINT (-2, and a traceback). It now ends the process as SIGTERM's default does."""
+    code = (
+        "m.main = lambda: 0\n"
+        "status = m.run()\n"
+        "os.kill(os.getpid(), signal.SIGTERM)\n"
+        "time.sleep(30)\n"
+        "sys.exit(status)\n"
+    )
+    p = _child(tmp_path, code)
+    assert (p.returncode, p.stderr) == (-signal.SIGTERM, "")
+
+
+def test_a_second_sigterm_does_not_stop_the_clean_up(tmp_path):
+    """A second SIGTERM while the first one's KeyboardInterrupt is being handled (a report being
+    undone) is ignored: the clean-up runs to its end and the command exits 130."""
+    code = (
+        "def body():\n"
+        "    try:\n"
+        "        os.kill(os.getpid(), signal.SIGTERM)\n"
+        "        time.sleep(30)\n"
+        "    finally:\n"
+        "        os.kill(os.getpid(), signal.SIGTERM)\n"
+        "        time.sleep(0.2)\n"
+        "        open('cleaned', 'w').close()\n"
+        "m.main = body\n"
+        "sys.exit(m.run())\n"
+    )
+    p = _child(tmp_path, code)
+    assert (p.returncode, p.stderr) == (130, "")
+    assert (tmp_path / "cleaned").exists()
+
+
+def test_ctrl_c_goes_through_the_same_rule(tmp_path):
+    """SIGINT (Ctrl-C) is handled as SIGTERM is: 130, and a second one during the clean-up is
+    ignored."""
+    code = (
+        "def body():\n"
+        "    try:\n"
+        "        os.kill(os.getpid(), signal.SIGINT)\n"
+        "        time.sleep(30)\n"
+        "    finally:\n"
+        "        os.kill(os.getpid(), signal.SIGINT)\n"
+        "        time.sleep(0.2)\n"
+        "        open('cleaned', 'w').close()\n"
+        "m.main = body\n"
+        "sys.exit(m.run())\n"
+    )
+    p = _child(tmp_path, code)
+    assert (p.returncode, p.stderr) == (130, "")
+    assert (tmp_path / "cleaned").exists()
