@@ -16,10 +16,10 @@ per-call time at N = 1 (argument checks included) of rne, gravload, inertia, acc
 compiled code, the Python around the kernel, the kernel itself); per-sample rne at N = 100 and
 10,000 against a Python loop over pin.rnea (one thread each); "fresh" is this process before
 glibc's allocator has seen a large array, "warm" after (see dynamics.py). Then fdyn of a 2 s Puma
-free fall against solve_ivp over pin.aba; the first call of every core function in a fresh process
-with the on-disk cache warm (beside the floor that numba and scipy set alone: importing numba,
-numba's first call of one cached function, importing solve_ivp), and with an empty cache (cold
-compile); last, time per sample and peak memory (ru_maxrss of a fresh process) at 10^4 and 10^6
+free fall against solve_ivp over pin.aba; importing fruitarm and the first call of every core
+function in a fresh process with the on-disk cache warm (their sum beside the floor that numba and
+scipy set alone: importing numba, numba's first call of one cached function, importing
+solve_ivp), and with an empty cache (cold compile); last, time per sample and peak memory (ru_maxrss of a fresh process) at 10^4 and 10^6
 samples.
 """
 
@@ -237,6 +237,9 @@ def first_call_rows():
             f.write(FLOOR_MODULE)
         subprocess_json(FLOOR, tmp)  # compiles and caches the one function
         floor = min((subprocess_json(FLOOR, tmp) for _ in range(3)), key=lambda d: d["all"])
+    # the floor's parts fall in both phases (numba is imported with fruitarm): it is a part of
+    # their sum, not of the first calls alone
+    print(f"{'import + first calls':28s} {(warm['import'] + warm['first']) * 1e3:10.1f} ms")
     print(
         f"{'  of which third-party':28s} {floor['all'] * 1e3:10.1f} ms (import numba "
         f"{floor['numba'] * 1e3:.0f}, numba's first cached call {floor['init'] * 1e3:.0f} incl. "
