@@ -19,8 +19,8 @@ glibc's allocator has seen a large array, "warm" after (see dynamics.py). Then f
 free fall against solve_ivp over pin.aba; importing fruitarm and the first call of every core
 function in a fresh process with the on-disk cache warm (their sum beside the floor that numba and
 scipy set alone: importing numba, numba's first call of one cached function, importing
-solve_ivp), and with an empty cache (cold compile); last, time per sample and peak memory (ru_maxrss of a fresh process) at 10^4 and 10^6
-samples.
+solve_ivp), and with an empty cache (cold compile); last, time per sample and peak memory
+(ru_maxrss of a fresh process) at 10^4 and 10^6 samples.
 """
 
 from __future__ import annotations
