@@ -301,36 +301,18 @@ def test_a_sigterm_once_the_work_is_done_ends_as_sigterm_does(tmp_path):
     assert (p.returncode, p.stderr) == (-signal.SIGTERM, "")
 
 
-def test_a_second_sigterm_does_not_stop_the_clean_up(tmp_path):
-    """A second SIGTERM while the first one's KeyboardInterrupt is being handled (a report being
-    undone) is ignored: the clean-up runs to its end and the command exits 130."""
+@pytest.mark.parametrize("name", ["SIGTERM", "SIGINT"])
+def test_a_second_signal_does_not_stop_the_clean_up(tmp_path, name):
+    """A second SIGTERM (or Ctrl-C, SIGINT: the same rule) while the first one's
+    KeyboardInterrupt is being handled (a report being undone) is ignored: the clean-up runs to
+    its end and the command exits 130."""
     code = (
         "def body():\n"
         "    try:\n"
-        "        os.kill(os.getpid(), signal.SIGTERM)\n"
+        f"        os.kill(os.getpid(), signal.{name})\n"
         "        time.sleep(30)\n"
         "    finally:\n"
-        "        os.kill(os.getpid(), signal.SIGTERM)\n"
-        "        time.sleep(0.2)\n"
-        "        open('cleaned', 'w').close()\n"
-        "m.main = body\n"
-        "sys.exit(m.run())\n"
-    )
-    p = _child(tmp_path, code)
-    assert (p.returncode, p.stderr) == (130, "")
-    assert (tmp_path / "cleaned").exists()
-
-
-def test_ctrl_c_goes_through_the_same_rule(tmp_path):
-    """SIGINT (Ctrl-C) is handled as SIGTERM is: 130, and a second one during the clean-up is
-    ignored."""
-    code = (
-        "def body():\n"
-        "    try:\n"
-        "        os.kill(os.getpid(), signal.SIGINT)\n"
-        "        time.sleep(30)\n"
-        "    finally:\n"
-        "        os.kill(os.getpid(), signal.SIGINT)\n"
+        f"        os.kill(os.getpid(), signal.{name})\n"
         "        time.sleep(0.2)\n"
         "        open('cleaned', 'w').close()\n"
         "m.main = body\n"
