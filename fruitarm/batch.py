@@ -244,11 +244,10 @@ def _check(batch, P) -> tuple[int, int]:
         T = getattr(batch, name)
         if T is None and name != "body":
             continue
-        if isinstance(T, np.ndarray) and T.dtype == _F64 and T.flags.c_contiguous:
-            shape = T.shape
-            if len(shape) == 4 and shape[:2] == (nb, n) and shape[3] == lay.BLOCK:
-                if shape[2] in widths:
-                    continue
+        ok = isinstance(T, np.ndarray) and T.dtype == _F64 and T.flags.c_contiguous
+        ok = ok and T.ndim == 4 and T.shape[:2] == (nb, n) and T.shape[3] == lay.BLOCK
+        if ok and T.shape[2] in widths:
+            continue
         got = T.shape if isinstance(T, np.ndarray) else type(T).__name__
         want = " or ".join(str((nb, n, K, lay.BLOCK)) for K in widths)
         raise ValueError(

@@ -245,34 +245,6 @@ def test_sigterm_at_any_moment_leaves_all_or_nothing(tmp_path):
             assert names == NAMES
 
 
-def test_an_interrupt_inside_a_finaliser_still_ends_the_command(tmp_path):
-    """Python swallows an exception raised in a finaliser (how the SIGTERM of the test above once
-    landed in a matplotlib weakref callback) and prints a traceback: the command delivers it again
-    and ends with 130, quietly. Without the hook the child would print and sleep on."""
-    code = (
-        "import sys, time, fruitarm.__main__ as m\n"
-        "class Finaliser:\n"
-        "    def __del__(self):\n"
-        "        raise KeyboardInterrupt\n"
-        "def body():\n"
-        "    Finaliser()\n"
-        "    time.sleep(60)\n"
-        "    return 0\n"
-        "m.main = body\n"
-        "sys.exit(m.run())\n"
-    )
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
-    p = subprocess.run(
-        [sys.executable, "-c", code],
-        capture_output=True,
-        text=True,
-        timeout=30,
-        env=env,
-        cwd=tmp_path,
-    )
-    assert (p.returncode, p.stderr) == (130, "")
-
-
 def _child(tmp_path, code):
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     head = "import os, signal, sys, time, fruitarm.__main__ as m\n"
@@ -284,6 +256,25 @@ def _child(tmp_path, code):
         env=env,
         cwd=tmp_path,
     )
+
+
+def test_an_interrupt_inside_a_finaliser_still_ends_the_command(tmp_path):
+    """Python swallows an exception raised in a finaliser (how the SIGTERM of the test above once
+    landed in a matplotlib weakref callback) and prints a traceback: the command delivers it again
+    and ends with 130, quietly. Without the hook the child would print and sleep on."""
+    code = (
+        "class Finaliser:\n"
+        "    def __del__(self):\n"
+        "        raise KeyboardInterrupt\n"
+        "def body():\n"
+        "    Finaliser()\n"
+        "    time.sleep(60)\n"
+        "    return 0\n"
+        "m.main = body\n"
+        "sys.exit(m.run())\n"
+    )
+    p = _child(tmp_path, code)
+    assert (p.returncode, p.stderr) == (130, "")
 
 
 def test_a_sigterm_once_the_work_is_done_ends_as_sigterm_does(tmp_path):
