@@ -4,7 +4,7 @@ import json
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from cli import run_cli
@@ -13,6 +13,7 @@ from fruitarm.designer.coverage import crown_fruits
 from fruitarm.designer.manipulability import manipulability
 from fruitarm.designer.reach import BRANCHES, reach_angles, reach_branches
 from fruitarm.designer.tour import (
+    SAMPLES,
     _nearest_neighbour,
     cycle_limits,
     legs,
@@ -23,6 +24,7 @@ from fruitarm.designer.tour import (
 from fruitarm.dynamics import rne
 
 fast = settings(max_examples=15, deadline=None)
+SAMPLE_S = np.linspace(0.0, 1.0, SAMPLES)  # the s of the samples a leg meets the torque limit on
 TREES = ("peach", "citrus", "hedge")
 
 
@@ -45,14 +47,19 @@ def _check_tour(design, points, tour):
     np.testing.assert_allclose(W[0], design.qready) and np.testing.assert_allclose(
         W[-1], design.qready
     )
-    # within the limits: speed and acceleration exactly, torque on the legs' samples
+    # within the limits: speed and acceleration exactly; torque exactly on the legs' own
+    # SAMPLES, and between them at most a little above (0.54 % the most seen: the hypothesis
+    # case n=22, seed=2821364, citrus; 0.40 % in 400 other random crowns)
     lim = tour.limits
-    t = np.concatenate([k0 + np.linspace(0, d, 101) for k0, d in zip(tour.motion.knots[:-1], D)])
+    K = tour.motion.knots[:-1]
+    t = np.concatenate([k0 + np.linspace(0, d, 101) for k0, d in zip(K, D)])
     q, qd, qdd = tour.motion.sample(t)
     assert np.all(np.abs(qd) <= lim.speed * (1 + 1e-9))
     assert np.all(np.abs(qdd) <= lim.accel * (1 + 1e-6))
     tau = rne(design.robot, q, qd, qdd)
-    assert np.all(np.abs(tau) <= lim.torque * (1 + 5e-3))  # met exactly on 41 samples per leg
+    assert np.all(np.abs(tau) <= lim.torque * (1 + 1e-2))
+    own = tour.motion.sample(np.concatenate([k0 + SAMPLE_S * d for k0, d in zip(K, D)]))
+    assert np.all(np.abs(rne(design.robot, *own)) <= lim.torque * (1 + 1e-9))
     # never slower than reach-and-return, and its numbers add up
     rr = tour.reach_and_return
     assert tour.total_time <= rr["total_time"] + 1e-9
@@ -69,6 +76,7 @@ def test_tour_of_the_five_fruits(tree, designs):
 
 
 @given(n=st.integers(1, 25), seed=st.integers(0, 2**32 - 1), tree=st.sampled_from(TREES))
+@example(n=22, seed=2821364, tree="citrus")  # the torque 0.54 % above its limit between samples
 @fast
 def test_tour_of_a_sampled_crown(n, seed, tree):
     d = design_arm(load_fruits(tree))

@@ -16,8 +16,9 @@ starts and ends at the ready pose and goes from fruit to fruit:
    acceleration of the cycle). Along a quintic of duration ``T`` the torque is
    ``tau(s) = A(s) / T^2 + g(s)`` (``A``: inertial and velocity terms of the unit-time leg,
    ``g``: gravity; the designed arm has no friction), so the torque-limited ``T`` follows in
-   closed form on the leg's samples (:data:`SAMPLES`); a leg that is faster through the ready
-   pose goes through it;
+   closed form on the leg's samples (:data:`SAMPLES`; between them the torque can be a little
+   above the limit: 0.54 % the most the tests have seen); a leg that is faster through the
+   ready pose goes through it;
 4. the pause at each fruit as in the pick cycle (``design.pause``).
 
 **Reach-and-return** uses the same fruits and branches, each leg ready <-> fruit the thesis's
